@@ -1,0 +1,53 @@
+"""The ``rearrange`` console script (also ``python -m rearrange``).
+
+Commands are registered by the modules in :mod:`rearrange.commands` (one per system plus
+the shared ``solve``/``check``/``render``).  Heavy modules (OR-Tools, PySAT, matplotlib) are
+imported only by the commands that use them, so the CLI starts fast.
+
+Exit codes: 0 success (solved, valid); 1 a search that did not succeed or a plan that is
+not valid; 2 bad input (one line on stderr naming the file, the place and the problem).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMAND_MODULES = [
+    "rearrange.commands.core",
+    "rearrange.commands.push",
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rearrange",
+        description="Plan how robots rearrange movable objects in clutter.")
+    parser.add_argument("--version", action="version", version="rearrange 0.1.0")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    mods = [importlib.import_module(m) for m in COMMAND_MODULES]
+    for mod in mods:
+        mod.register(sub, mods)
+    return parser
+
+
+def main(argv=None) -> int:
+    from rearrange.errors import RearrangeError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except RearrangeError as exc:
+        print(f"rearrange: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        return 0
+    except KeyboardInterrupt:
+        print("rearrange: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Worlds and their validity checks: no search in here (nothing here imports ``solver``)."""

@@ -1,0 +1,74 @@
+"""Reading JSON with line/column errors, and writing files atomically (nothing half-way)."""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from rearrange.errors import InstanceError
+
+
+def read_json(path):
+    """Parse a JSON file; a syntax error names the file, the line and the column."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InstanceError(str(path), None, "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InstanceError(str(path), None, f"cannot read: {exc}") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InstanceError(str(path), f"line {exc.lineno} column {exc.colno}",
+                            f"invalid JSON: {exc.msg}") from None
+
+
+def write_text_atomic(path, text: str) -> None:
+    """Write to a temporary file beside ``path`` and rename it into place."""
+    path = Path(path)
+    if path.parent and not path.parent.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_json_atomic(path, data) -> None:
+    write_text_atomic(path, json.dumps(data, indent=2) + "\n")
+
+
+def atomic_output(path):
+    """A temporary path beside ``path`` for writers that want a file name (images,
+    animations); call ``commit()`` to move it into place, ``discard()`` otherwise."""
+    return _AtomicPath(Path(path))
+
+
+class _AtomicPath:
+    def __init__(self, path: Path):
+        self.path = path
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+
+    def commit(self):
+        os.replace(self.tmp, self.path)
+
+    def discard(self):
+        if self.tmp.exists():
+            self.tmp.unlink()
+
+    def __enter__(self):
+        return self.tmp
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is None and self.tmp.exists():
+            self.commit()
+        else:
+            self.discard()

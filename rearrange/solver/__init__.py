@@ -1,0 +1,1 @@
+"""Planners, one subpackage a system: ``push``, ``multirobot``, ``pebble``."""
