@@ -1,0 +1,258 @@
+"""The grid pushing world (``kind: "grid-push"``) and its reference semantics.
+
+The discretized floor of Ben-Shahar & Rivlin (1998), Sec. II and VIII-A: walls, one robot
+occupying one cell, movable rigid bodies of any polyomino shape, translation-only pushes
+(2 DOF each).  A configuration ``Q = (q_R, q_M1, ..., q_Mn)`` is the robot's cell and one
+*anchor* per body (the top-left corner of the body's bounding box).
+
+This module holds the world and the one reference definition of a legal move
+(:func:`apply_move`), which the independent checker replays.  The planners in
+:mod:`rearrange.solver.push` use their own fast representations; they never call this
+module's stepping code on their hot paths, so the checker stays an outside witness.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+#: Sokoban letters: step direction (d_row, d_col); upper case pushes.
+DIRECTIONS: dict[str, tuple[int, int]] = {"l": (0, -1), "u": (-1, 0), "r": (0, 1), "d": (1, 0)}
+LETTER: dict[tuple[int, int], str] = {v: k for k, v in DIRECTIONS.items()}
+
+Cell = tuple[int, int]
+
+
+@dataclass(frozen=True)
+class Body:
+    """A movable rigid body M_i.
+
+    ``shape`` are the cell offsets from the anchor (normalized: min row and col are 0);
+    ``start`` and ``goal`` are anchors.  ``contact`` is ``"any"`` (the robot may push from
+    any adjacent cell) or ``"cof"``: the pushing line must pass within half a cell of the
+    centre of friction ``cof`` (an offset from the anchor, in cells).
+    """
+
+    name: str
+    shape: tuple[Cell, ...]
+    start: Cell
+    goal: Cell
+    contact: str = "any"
+    cof: tuple[float, float] = (0.0, 0.0)
+
+    def cells(self, anchor: Cell) -> list[Cell]:
+        r, c = anchor
+        return [(r + dr, c + dc) for dr, dc in self.shape]
+
+    def allows(self, robot: Cell, anchor: Cell, direction: tuple[int, int]) -> bool:
+        """The contact rule: may the robot at ``robot`` push this body (at ``anchor``) in
+        ``direction``?  Adjacency is not checked here."""
+        if self.contact == "any":
+            return True
+        if direction[0] == 0:  # a push along a row: the robot's row must hit the centre
+            return abs((robot[0] - anchor[0]) - self.cof[0]) <= 0.5
+        return abs((robot[1] - anchor[1]) - self.cof[1]) <= 0.5
+
+
+@dataclass(frozen=True)
+class GridWorld:
+    """An immutable grid-push instance.
+
+    ``walls`` is a read-only boolean array; ``bodies`` a tuple of :class:`Body`;
+    ``groups`` tuples of body indices that are interchangeable (similar parts): a group is
+    solved when its bodies occupy the group's goal anchors in any assignment.
+    """
+
+    walls: np.ndarray
+    bodies: tuple[Body, ...]
+    robot: Cell
+    robot_goal: Cell | None = None
+    max_chain: int = 1
+    groups: tuple[tuple[int, ...], ...] = ()
+    source: str | None = None
+    note: str = ""
+    name: str = ""
+    kind: str = field(default="grid-push", init=False)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.walls.shape
+
+    @property
+    def n(self) -> int:
+        return len(self.bodies)
+
+    @cached_property
+    def index(self) -> dict[str, int]:
+        return {b.name: i for i, b in enumerate(self.bodies)}
+
+    @cached_property
+    def group_of(self) -> tuple[int | None, ...]:
+        g = [None] * self.n
+        for gi, members in enumerate(self.groups):
+            for i in members:
+                g[i] = gi
+        return tuple(g)
+
+    def goal_anchors(self, i: int) -> tuple[Cell, ...]:
+        """Goal anchors body ``i`` may end on: its own, or any of its group's."""
+        gi = self.group_of[i]
+        if gi is None:
+            return (self.bodies[i].goal,)
+        return tuple(sorted({self.bodies[j].goal for j in self.groups[gi]}))
+
+    @property
+    def start(self) -> "Config":
+        return Config(self.robot, tuple(b.start for b in self.bodies))
+
+    @property
+    def goal_config(self) -> "Config":
+        return Config(self.robot_goal, tuple(b.goal for b in self.bodies))
+
+    def in_bounds(self, cell: Cell) -> bool:
+        return 0 <= cell[0] < self.walls.shape[0] and 0 <= cell[1] < self.walls.shape[1]
+
+    def is_free_static(self, cell: Cell) -> bool:
+        return self.in_bounds(cell) and not self.walls[cell]
+
+
+@dataclass(frozen=True)
+class Config:
+    """A composite configuration Q: the robot's cell and every body's anchor."""
+
+    robot: Cell | None
+    anchors: tuple[Cell, ...]
+
+    def with_body(self, i: int, anchor: Cell, robot: Cell | None = None) -> "Config":
+        anchors = list(self.anchors)
+        anchors[i] = anchor
+        return Config(self.robot if robot is None else robot, tuple(anchors))
+
+
+class IllegalMove(Exception):
+    """A move that the world's semantics forbid (raised by :func:`apply_move`)."""
+
+
+def occupancy(world: GridWorld, anchors) -> dict[Cell, int]:
+    """Map cell -> index of the body covering it."""
+    occ: dict[Cell, int] = {}
+    for i, (b, a) in enumerate(zip(world.bodies, anchors)):
+        for cell in b.cells(a):
+            occ[cell] = i
+    return occ
+
+
+def apply_move(world: GridWorld, config: Config, letter: str) -> Config:
+    """The reference semantics of one Sokoban-letter step (DESIGN.md, grid-push).
+
+    A lower-case letter walks into a free cell.  An upper-case letter steps into a body's
+    cell and pushes it one cell; the pushed line of touching bodies may hold at most
+    ``max_chain`` bodies, every destination cell must be free (the robot's own cell counts
+    as free, since it advances with the push), and the first body's contact rule must
+    allow the push.  Raises :class:`IllegalMove` with the reason.
+    """
+    if letter.lower() not in DIRECTIONS:
+        raise IllegalMove(f"unknown move letter {letter!r}")
+    d = DIRECTIONS[letter.lower()]
+    r0 = config.robot
+    target = (r0[0] + d[0], r0[1] + d[1])
+    if not world.is_free_static(target):
+        raise IllegalMove(f"robot steps into a wall at {target}")
+    occ = occupancy(world, config.anchors)
+    if letter.islower():
+        if target in occ:
+            raise IllegalMove(f"walk '{letter}' runs into body {world.bodies[occ[target]].name}"
+                              f" at {target} (a push is written in upper case)")
+        return Config(target, config.anchors)
+    if target not in occ:
+        raise IllegalMove(f"push '{letter}' at {target} touches no body")
+    first = occ[target]
+    if not world.bodies[first].allows(r0, config.anchors[first], d):
+        raise IllegalMove(f"contact rule of body {world.bodies[first].name} forbids pushing "
+                          f"'{letter}' from {r0}")
+    chain = [first]
+    frontier = [first]
+    while frontier:  # gather every body the moving line runs into
+        nxt = []
+        for i in frontier:
+            for cell in world.bodies[i].cells(config.anchors[i]):
+                dest = (cell[0] + d[0], cell[1] + d[1])
+                if not world.is_free_static(dest):
+                    raise IllegalMove(f"body {world.bodies[i].name} would enter a wall at {dest}")
+                j = occ.get(dest)
+                if j is not None and j not in chain:
+                    chain.append(j)
+                    nxt.append(j)
+        frontier = nxt
+    if len(chain) > world.max_chain:
+        names = ", ".join(world.bodies[i].name for i in chain)
+        raise IllegalMove(f"push moves {len(chain)} bodies ({names}); max_chain is "
+                          f"{world.max_chain}")
+    anchors = list(config.anchors)
+    for i in chain:
+        a = anchors[i]
+        anchors[i] = (a[0] + d[0], a[1] + d[1])
+    return Config(target, tuple(anchors))
+
+
+def is_goal(world: GridWorld, config: Config) -> bool:
+    """Every body on its goal (a group on its goal anchors in any assignment) and, when
+    the goal names one, the robot on its goal cell."""
+    if world.robot_goal is not None and config.robot != world.robot_goal:
+        return False
+    for i, b in enumerate(world.bodies):
+        if world.group_of[i] is None and config.anchors[i] != b.goal:
+            return False
+    for members in world.groups:
+        want = sorted(world.bodies[j].goal for j in members)
+        have = sorted(config.anchors[j] for j in members)
+        if want != have:
+            return False
+    return True
+
+
+def parse_moves(moves: str) -> str:
+    """Expand run-length encoded LURD (``3l2U`` -> ``lllUU``); whitespace is ignored."""
+    out, count = [], ""
+    for ch in moves:
+        if ch.isspace():
+            continue
+        if ch.isdigit():
+            count += ch
+            continue
+        out.append(ch * (int(count) if count else 1))
+        count = ""
+    if count:
+        raise ValueError("moves end in a repeat count with no letter")
+    return "".join(out)
+
+
+def replay(world: GridWorld, moves: str):
+    """The independent checker: replay a move string from the start configuration.
+
+    Returns a :class:`~rearrange.result.CheckReport`: valid when every step is legal and
+    the final configuration is a goal; otherwise the first illegal step (0-based) and why.
+    """
+    from rearrange.result import CheckReport
+
+    try:
+        letters = parse_moves(moves)
+    except ValueError as exc:
+        return CheckReport(False, None, str(exc))
+    config = world.start
+    for k, letter in enumerate(letters):
+        try:
+            config = apply_move(world, config, letter)
+        except IllegalMove as exc:
+            return CheckReport(False, k, f"'{letter}': {exc}")
+    if not is_goal(world, config):
+        wrong = [b.name for i, b in enumerate(world.bodies)
+                 if world.group_of[i] is None and config.anchors[i] != b.goal]
+        for members in world.groups:
+            if sorted(config.anchors[j] for j in members) != \
+                    sorted(world.bodies[j].goal for j in members):
+                wrong.append("group " + "/".join(world.bodies[j].name for j in members))
+        what = ", ".join(wrong) if wrong else f"robot at {config.robot}, goal {world.robot_goal}"
+        return CheckReport(False, len(letters), f"plan ends off the goal: {what}")
+    return CheckReport(True)

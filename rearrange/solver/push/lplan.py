@@ -1,0 +1,225 @@
+"""LPLAN: precedence-guided DFS over the permutation net (Sec. VI-B, VI-C).
+
+A node of the permutation net N_P(S) is the set of bodies already pushed home; an edge
+is one nonpreemptive push (Def. 1).  ``Plan()`` descends only along bodies of zero
+in-degree in the remaining precedence graph (Lemma 1), orders them by distance from the
+robot, and after each push tries every final contact configuration the robot can be left
+in (the contact-mode problem, Fig. 8): here, every robot region at the body's goal
+placement, since two robot cells of one region are interchangeable.
+
+The search is complete for linear problems (resolution complete: the grid is the
+resolution) unless a budget stops it: ``max_plan_calls`` (default n^3, as in Sec. IX) and
+the time limit.
+
+Interchangeable bodies (similar parts) may end on any still-free goal of their group; the
+choice is part of the search, pruned by a matching test: every remaining body of the
+group must still be able to reach a distinct free goal (alone, in the static world).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import networkx as nx
+
+from rearrange.budget import Budget
+from rearrange.geometry.grid import Config, GridWorld
+from rearrange.solver.push.search import CostMap, ForwardSearch, walk_distances, walk_moves
+from rearrange.solver.push.space import PushSpace, frozen_blocked
+
+
+class BudgetExhausted(Exception):
+    """Raised inside the DFS when the Plan() budget or the time limit runs out."""
+
+
+@dataclass
+class Segment:
+    """One nonpreemptive push (or a perturbation push, or the robot's final walk)."""
+
+    body: str | None
+    moves: str
+    pushes: int
+    kind: str = "push"  # "push" | "perturb" | "walk"
+    goal: tuple | None = None
+
+    def to_dict(self) -> dict:
+        d = {"kind": self.kind, "body": self.body, "moves": self.moves, "pushes": self.pushes}
+        if self.goal is not None:
+            d["to"] = list(self.goal)
+        return d
+
+
+@dataclass
+class SearchStats:
+    plan_calls: int = 0
+    pushcpath_calls: int = 0
+    contacts_tried: int = 0
+    backtracks: int = 0
+    extra: dict = field(default_factory=dict)
+
+
+def _matchable(adj: dict[int, set], goals: set) -> bool:
+    """Kuhn's augmenting paths: does every body in ``adj`` get a distinct goal in ``goals``?"""
+    owner: dict = {}
+
+    def try_assign(b, seen):
+        for g in sorted(adj[b] & goals):
+            if g in seen:
+                continue
+            seen.add(g)
+            if g not in owner or try_assign(owner[g], seen):
+                owner[g] = b
+                return True
+        return False
+
+    return all(try_assign(b, set()) for b in sorted(adj))
+
+
+class LPlan:
+    """One LPLAN run from a configuration (usually Q_0, or ELPLAN's Q_perturb)."""
+
+    def __init__(self, world: GridWorld, config: Config, graph: nx.DiGraph | None,
+                 budget: Budget, max_plan_calls: int | None = None, stats: SearchStats = None):
+        self.world = world
+        self.config = config
+        self.graph = graph if graph is not None else nx.DiGraph()
+        self.graph.add_nodes_from(b.name for b in world.bodies)
+        self.budget = budget
+        n = world.n
+        self.max_calls = max_plan_calls if max_plan_calls is not None else max(1, n ** 3)
+        self.stats = stats or SearchStats()
+        self.H, self.W = world.shape
+        self._static_maps: dict = {}
+
+    # -- helpers -----------------------------------------------------------------------
+    def _flat(self, cell):
+        return cell[0] * self.W + cell[1]
+
+    def _static_reach(self, i: int, anchor, goal) -> bool:
+        """Can body i be pushed alone (static world) from anchor to goal?  (cached maps)"""
+        b = self.world.bodies[i]
+        key = (b.shape, b.contact, b.cof, goal)
+        cm = self._static_maps.get(key)
+        if cm is None:
+            sp = PushSpace(frozen_blocked(self.world, [None] * self.world.n, i), b)
+            cm = CostMap(sp, [sp.flat(goal)])
+            self._static_maps[key] = cm
+        return cm.cost_from(self._flat(anchor)) is not None
+
+    def _group_ok(self, remaining: set, anchors, free_goals: dict) -> bool:
+        for gi, members in enumerate(self.world.groups):
+            rest = [i for i in members if i in remaining]
+            if not rest:
+                continue
+            goals = free_goals[gi]
+            adj = {i: {g for g in goals if self._static_reach(i, anchors[i], g)} for i in rest}
+            if not _matchable(adj, goals):
+                return False
+        return True
+
+    def _order(self, candidates, anchors, robot):
+        """Sort CURRENT by the robot's walking distance to each body (Sec. VI-D)."""
+        w = self.world
+        blocked = frozen_blocked(w, anchors, -1).ravel()
+        dist = walk_distances(~blocked, self.W, self._flat(robot))
+        far = 1 << 30
+
+        def d(i):
+            best = far
+            for r, c in w.bodies[i].cells(anchors[i]):
+                for q in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
+                    if w.in_bounds(q):
+                        best = min(best, dist.get(self._flat(q), far))
+            return best
+
+        return sorted(candidates, key=lambda i: (d(i), w.bodies[i].name))
+
+    # -- the search ----------------------------------------------------------------------
+    def run(self) -> list[Segment] | None:
+        w = self.world
+        remaining = set(range(w.n))
+        free_goals = {gi: {w.bodies[i].goal for i in m} for gi, m in enumerate(w.groups)}
+        if w.n == 0:
+            return self._final_walk(list(self.config.anchors), self.config.robot, [])
+        if not self._group_ok(remaining, self.config.anchors, free_goals):
+            return None
+        return self._plan(remaining, list(self.config.anchors), self.config.robot,
+                          self.graph.copy(), free_goals, 1)
+
+    def _final_walk(self, anchors, robot, tail):
+        rg = self.world.robot_goal
+        if rg is None or rg == robot:
+            return tail
+        blocked = frozen_blocked(self.world, anchors, -1).ravel()
+        moves = walk_moves(~blocked, self.W, self._flat(robot), self._flat(rg))
+        if moves is None:
+            return None
+        return tail + [Segment(None, moves, 0, kind="walk")]
+
+    def _plan(self, remaining: set, anchors: list, robot, graph: nx.DiGraph, free_goals,
+              level: int):
+        """Procedure Plan() of Sec. VI-C; returns the segments from here, or None."""
+        st = self.stats
+        st.plan_calls += 1
+        if st.plan_calls > self.max_calls or self.budget.expired():
+            raise BudgetExhausted()
+        w = self.world
+        names = {w.bodies[i].name: i for i in remaining}
+        current = [names[v] for v in graph.nodes if v in names and graph.in_degree(v) == 0]
+        last = len(remaining) == 1
+        for i in self._order(current, anchors, robot):
+            body = w.bodies[i]
+            gi = w.group_of[i]
+            goals = [body.goal] if gi is None else sorted(free_goals[gi])
+            sp = PushSpace(frozen_blocked(w, anchors, i), body)
+            a0, r0 = sp.flat(anchors[i]), sp.flat(robot)
+            st.pushcpath_calls += 1
+            fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))])
+            g2 = graph.copy()
+            g2.remove_node(body.name)
+            for goal in goals:
+                if gi is not None:
+                    free2 = dict(free_goals)
+                    free2[gi] = free_goals[gi] - {goal}
+                    if not self._group_ok(remaining - {i}, anchors, free2):
+                        continue
+                else:
+                    free2 = free_goals
+                ag = sp.flat(goal)
+                targets = sorted(fs.nodes_at(ag), key=lambda n: (fs.dist[n], n))
+                final = None
+                if last and w.robot_goal is not None:
+                    final = sp.flat(w.robot_goal)
+                    if not sp.can_place(ag):
+                        continue
+                    kg = int(sp.labels(ag)[final])
+                    targets = [n for n in targets if n[1] == kg]
+                elif last:
+                    targets = targets[:1]  # nothing follows: any contact will do
+                for node in targets:
+                    st.contacts_tried += 1
+                    path = fs.path_to(a0, r0, node, final)
+                    if path is None:
+                        continue
+                    seg = Segment(body.name, path.moves, path.pushes, goal=goal)
+                    new_anchors = list(anchors)
+                    new_anchors[i] = goal
+                    new_robot = divmod(path.robot, self.W)
+                    if last:
+                        return [seg]
+                    rest = self._plan(remaining - {i}, new_anchors, new_robot, g2, free2,
+                                      level + 1)
+                    if rest is not None:
+                        return [seg] + rest
+        st.backtracks += 1
+        return None
+
+
+def lplan_from(world: GridWorld, config: Config, graph, budget: Budget,
+               max_plan_calls=None, stats: SearchStats | None = None):
+    """Run LPLAN; returns (segments or None, exhausted?)."""
+    lp = LPlan(world, config, graph, budget, max_plan_calls, stats)
+    try:
+        segs = lp.run()
+    except BudgetExhausted:
+        return None, True
+    return segs, False

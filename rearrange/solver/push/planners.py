@@ -1,0 +1,204 @@
+"""The push planner's methods, as ``rearrange solve --method`` sees them.
+
+=========  =========================================================  ==========================
+method     what it is                                                 guarantees
+=========  =========================================================  ==========================
+elplan     Perturb-Configuration + LPLAN (Sec. VII), the default     opportunistic; proves
+                                                                      infeasibility only by the
+                                                                      static test below
+lplan      precedence-guided DFS over the permutation net (Sec. VI)   complete for linear
+                                                                      problems (resolution)
+basic      breadth-first search of the composite configuration        complete, optimal in
+           space (Sec. IV's basic planner; exponential)               pushes, proves infeasible
+=========  =========================================================  ==========================
+
+Every method returns a :class:`~rearrange.result.Result` whose plan holds the class the
+planner established (Sec. V) and its evidence, the order of nonpreemptive pushes, the
+perturbations, the moves string and the paper's counters (Tables III-IV).
+"""
+from __future__ import annotations
+
+import time
+
+import networkx as nx
+
+from rearrange.budget import Budget
+from rearrange.geometry.grid import GridWorld
+from rearrange.result import Result, Status
+from rearrange.solver.push.elplan import PerturbConfiguration
+from rearrange.solver.push.lplan import SearchStats, _matchable, lplan_from
+from rearrange.solver.push.precedence import maximal_precedence_graph, union
+from rearrange.solver.push.pushing import body_space, pushable_in
+from rearrange.solver.push.search import walk_moves
+from rearrange.solver.push.space import frozen_blocked
+
+#: what each method guarantees (cf. OMPL's PlannerSpecs)
+SPECS = {
+    "elplan": {"complete": False, "optimal": False, "proves_infeasibility": "static test only"},
+    "lplan": {"complete": "for linear problems", "optimal": False,
+              "proves_infeasibility": "static test only"},
+    "basic": {"complete": True, "optimal": "pushes", "proves_infeasibility": True},
+}
+
+
+def static_infeasibility(world: GridWorld) -> str | None:
+    """A proof that no plan exists, when one body cannot reach any goal even alone.
+
+    With ``max_chain`` 1 every push is made by the robot itself, and removing the other
+    bodies only frees space; so a body that cannot be pushed home in the empty world cannot
+    be pushed home at all.  Groups: no assignment of distinct reachable goals (Hall).
+    """
+    if world.max_chain != 1:
+        return None
+    empty = [None] * world.n
+    reach = {}
+    for i, b in enumerate(world.bodies):
+        sp = body_space(world, i, empty)
+        goals = world.goal_anchors(i)
+        ok = {g for g in goals if pushable_in(sp, sp.flat(b.start), [sp.flat(g)])}
+        if not ok:
+            return f"body {b.name} cannot be pushed to its goal even with no other body present"
+        reach[i] = ok
+    for members in world.groups:
+        adj = {i: reach[i] for i in members}
+        goals = {world.bodies[i].goal for i in members}
+        if not _matchable(adj, goals):
+            names = ", ".join(world.bodies[i].name for i in members)
+            return f"bodies {names} cannot be matched to distinct reachable goals"
+    if world.robot_goal is not None:
+        blocked = frozen_blocked(world, empty, -1).ravel()
+        W = world.shape[1]
+        if walk_moves(~blocked, W, world.robot[0] * W + world.robot[1],
+                      world.robot_goal[0] * W + world.robot_goal[1]) is None:
+            return "the robot's goal cell is walled off from its start"
+    return None
+
+
+def _cycles(g: nx.DiGraph, limit: int = 5) -> list[list[str]]:
+    out = []
+    for c in nx.simple_cycles(g):
+        out.append(sorted(c) if len(c) == 2 else c)
+        if len(out) >= limit:
+            break
+    return out
+
+
+def _plan_dict(world, status, method, cls, evidence, segments, perts, stats):
+    segs = [s.to_dict() for s in segments]
+    moves = "".join(s.moves for s in segments)
+    return {
+        "status": status.value, "method": method, "class": cls, "evidence": evidence,
+        "order": [s.body for s in segments if s.kind == "push"],
+        "perturbations": [p.to_dict() for p in perts],
+        "segments": segs, "moves": moves if segments or status else "",
+        "n_moves": len(moves), "n_pushes": sum(ch.isupper() for ch in moves),
+        "stats": stats,
+    }
+
+
+def _finish(world, method, status, cls, evidence, segments, perts, st: SearchStats, extra, t0):
+    stats = {"plan_calls": st.plan_calls, "pushcpath_calls": st.pushcpath_calls,
+             "contacts_tried": st.contacts_tried, "backtracks": st.backtracks}
+    stats.update(extra)
+    stats["time_total"] = round(time.perf_counter() - t0, 6)
+    plan = _plan_dict(world, status, method, cls, evidence, segments, perts, stats)
+    return Result(status, plan if status else dict(plan, moves=None), stats)
+
+
+def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
+                 rounds: int = 2, precedence: bool = True, jobs: int = 1,
+                 max_plan_calls: int | None = None, perturb: bool = True, **_) -> Result:
+    """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
+    (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
+    ``precedence=False`` runs Plan() with a null precedence graph (Table III)."""
+    t0 = time.perf_counter()
+    budget = Budget(time_limit)
+    st = SearchStats()
+    extra: dict = {"time_precedence": 0.0, "time_perturb": 0.0, "time_search": 0.0}
+    method = "elplan" if perturb else "lplan"
+    proof = static_infeasibility(world)
+    if proof:
+        return _finish(world, method, Status.INFEASIBLE, "infeasible", [proof], [], [], st,
+                       extra, t0)
+    tp = time.perf_counter()
+    mpg = maximal_precedence_graph(world, jobs=jobs, stats=extra)
+    extra["time_precedence"] += time.perf_counter() - tp
+    extra["mpg_edges"] = mpg.number_of_edges()
+    cycles = _cycles(mpg)
+    evidence = []
+    if cycles:
+        evidence.append("not linear: the MPG has cycles (Lemma 2): " +
+                        "; ".join("->".join(c + [c[0]]) for c in cycles))
+    config, segments, perts = world.start, [], []
+    gi = gg = None
+    rounds_done = 0
+    while True:
+        if not (perturb and _cycles(mpg, 1)):
+            # a cycle-free MPG (or plain LPLAN): search the reduced permutation net
+            graph = mpg if precedence else nx.DiGraph()
+            ts = time.perf_counter()
+            segs, exhausted = lplan_from(world, config, graph.copy(), budget, max_plan_calls, st)
+            extra["time_search"] += time.perf_counter() - ts
+            if segs is not None:
+                segments += segs
+                if not perts:
+                    flat = mpg.number_of_edges() == 0 and st.backtracks == 0
+                    cls = "flat" if flat else "linear"
+                    if flat:
+                        evidence.append("flat (the test of Sec. IX): edgeless MPG and the "
+                                        "first order tried succeeded")
+                else:
+                    k = rounds_done + 1
+                    cls = "ε-linear" if k == 2 else f"ε^{k}-linear"
+                    evidence.append(f"{len(perts)} perturbation(s) within ε = {epsilon}, "
+                                    "then a linear plan")
+                return _finish(world, method, Status.SOLVED, cls, evidence, segments, perts,
+                               st, extra, t0)
+            if exhausted:
+                evidence.append("budget ran out (Plan() calls or time)")
+                extra["budget_hit"] = True
+                return _finish(world, method, Status.LIMIT, "not shown", evidence, [], perts,
+                               st, extra, t0)
+            if not perts and not cycles and precedence:
+                evidence.append("not linear: LPLAN exhausted the reduced permutation net")
+        if not perturb or rounds_done >= rounds - 1:
+            return _finish(world, method, Status.UNKNOWN, "not shown", evidence, [], perts, st,
+                           extra, t0)
+        # Perturb-Configuration; a later round (epsilon^k, Def. 6) or a cycle-free MPG on
+        # which LPLAN failed forces at least one perturbation
+        tq = time.perf_counter()
+        pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg)
+        out = pc.run(force=not _cycles(mpg, 1))
+        extra["time_perturb"] += time.perf_counter() - tq
+        rounds_done += 1
+        if not out.success or not out.perturbations:
+            evidence.append("Perturb-Configuration failed: " + (out.reason or "nothing to do"))
+            return _finish(world, method, Status.UNKNOWN, "not shown", evidence, [], perts, st,
+                           extra, t0)
+        segments += out.segments
+        perts += out.perturbations
+        config, gi, gg = out.config, out.gi, out.gg
+        mpg = union(gi, gg)
+
+
+def solve_lplan(world: GridWorld, **kw) -> Result:
+    """LPLAN alone (Sec. VI-C): no perturbation."""
+    kw.pop("perturb", None)
+    return solve_elplan(world, perturb=False, **kw)
+
+
+def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 2_000_000,
+                **_) -> Result:
+    """The basic pushing planner over the composite configuration space (Sec. IV)."""
+    from rearrange.solver.push.composite import composite_search
+
+    t0 = time.perf_counter()
+    budget = Budget(time_limit)
+    status, segments, extra = composite_search(world, budget, max_states)
+    cls = {Status.OPTIMAL: f"{world.max_chain}-sequential" if world.max_chain > 1 else
+           "1-sequential", Status.INFEASIBLE: "infeasible"}.get(status, "not shown")
+    evidence = {Status.OPTIMAL: ["composite search: fewest pushes"],
+                Status.INFEASIBLE: ["composite search exhausted every reachable state"]
+                }.get(status, ["composite search budget ran out"])
+    return _finish(world, "basic", status, cls, evidence, segments, [], SearchStats(), extra,
+                   t0)
