@@ -107,10 +107,13 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
 
 def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  rounds: int = 2, precedence: bool = True, jobs: int = 1,
-                 max_plan_calls: int | None = None, perturb: bool = True, **_) -> Result:
+                 max_plan_calls: int | None = None, perturb: bool = True,
+                 flat_check: int = 4, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
-    ``precedence=False`` runs Plan() with a null precedence graph (Table III)."""
+    ``precedence=False`` runs Plan() with a null precedence graph (Table III).
+    ``flat_check``: up to this many bodies, a linear problem with an edgeless MPG is
+    called flat only after every one of the n! orders is shown to work (Def. 2)."""
     t0 = time.perf_counter()
     budget = Budget(time_limit)
     st = SearchStats()
@@ -142,11 +145,11 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
             if segs is not None:
                 segments += segs
                 if not perts:
-                    flat = mpg.number_of_edges() == 0 and st.backtracks == 0
-                    cls = "flat" if flat else "linear"
-                    if flat:
-                        evidence.append("flat (the test of Sec. IX): edgeless MPG and the "
-                                        "first order tried succeeded")
+                    cls = "linear"
+                    if mpg.number_of_edges() == 0 and st.backtracks == 0:
+                        flat, why = flatness(world, budget, flat_check)
+                        evidence.append(why)
+                        cls = "flat" if flat else "linear"
                 else:
                     k = rounds_done + 1
                     cls = "ε-linear" if k == 2 else f"ε^{k}-linear"
@@ -179,6 +182,30 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         perts += out.perturbations
         config, gi, gg = out.config, out.gi, out.gg
         mpg = union(gi, gg)
+
+
+def flatness(world: GridWorld, budget: Budget, max_n: int):
+    """Def. 2 exactly, for small n: does every permutation of nonpreemptive pushes solve
+    the problem?  Each order is tried by LPLAN under the precedence graph that is that
+    order's Hamiltonian path, so every contact choice is tried for it."""
+    import itertools
+
+    n = world.n
+    if n > max_n:
+        return False, (f"edgeless MPG and the first order tried succeeded; flatness (all {n}! "
+                       f"orders) not checked above {max_n} bodies")
+    names = [b.name for b in world.bodies]
+    for perm in itertools.permutations(sorted(names)):
+        g = nx.DiGraph()
+        g.add_nodes_from(names)
+        nx.add_path(g, perm)
+        segs, exhausted = lplan_from(world, world.start, g, budget, None, SearchStats())
+        if segs is None:
+            if exhausted:
+                return False, "flatness unknown: budget ran out while checking every order"
+            return False, (f"not flat: the order {' -> '.join(perm)} fails although the MPG "
+                           "is edgeless")
+    return True, f"flat: all {len(list(itertools.permutations(names)))} orders succeed (Def. 2)"
 
 
 def solve_lplan(world: GridWorld, **kw) -> Result:

@@ -1,0 +1,168 @@
+"""Brute-force oracles for the push planner, written only against the reference semantics
+(:func:`rearrange.geometry.grid.apply_move`), never against the planners' fast code."""
+from __future__ import annotations
+
+import heapq
+import itertools
+import random
+from collections import deque
+
+import numpy as np
+
+from rearrange.geometry.grid import (DIRECTIONS, Body, Config, GridWorld, IllegalMove,
+                                     apply_move, is_goal, occupancy)
+
+
+def random_world(seed: int, size: int = 6, max_bodies: int = 3, dominoes: bool = True,
+                 cof: bool = False, groups: bool = False, movable: bool = True) -> GridWorld:
+    """A tiny random world: a walled square, a few interior walls, bodies of one or two
+    cells with random starts and goals.  With ``movable`` (default), a body is kept only
+    when the robot, alone with it, can push it home (brute force), so that most worlds are
+    interesting rather than trapped in a corner."""
+    rng = random.Random(seed)
+    H = W = size
+    walls = np.zeros((H, W), dtype=bool)
+    walls[0, :] = walls[-1, :] = walls[:, 0] = walls[:, -1] = True
+    interior = [(r, c) for r in range(1, H - 1) for c in range(1, W - 1)]
+    for cell in rng.sample(interior, rng.randint(0, len(interior) // 5)):
+        walls[cell] = True
+    free = [c for c in interior if not walls[c]]
+    n = rng.randint(1, max_bodies)
+    shapes = [((0, 0),)]
+    if dominoes:
+        shapes += [((0, 0), (0, 1)), ((0, 0), (1, 0))]
+
+    def place(shape, taken):
+        opts = []
+        for r, c in free:
+            cells = [(r + dr, c + dc) for dr, dc in shape]
+            if all(0 <= a < H and 0 <= b < W and not walls[a, b] and (a, b) not in taken
+                   for a, b in cells):
+                opts.append((r, c))
+        return rng.choice(opts) if opts else None
+
+    bodies, taken, gtaken = [], set(), set()
+    shape_all = rng.choice(shapes) if groups else None
+    for k in range(n):
+        shape = shape_all or rng.choice(shapes)
+        for _ in range(20):
+            s = place(shape, taken)
+            g = place(shape, gtaken)
+            if s is None or g is None or not movable:
+                break
+            mode = "any"
+            probe = GridWorld(walls, (Body("P", tuple(sorted(shape)), s, g),), None, None)
+            if any(single_body_costs(probe, 0, Config(r0, (s,)), g)
+                   for r0 in rng.sample(free, min(3, len(free)))
+                   if r0 not in {(s[0] + dr, s[1] + dc) for dr, dc in shape}):
+                break
+        else:
+            break
+        if s is None or g is None:
+            break
+        taken |= {(s[0] + dr, s[1] + dc) for dr, dc in shape}
+        gtaken |= {(g[0] + dr, g[1] + dc) for dr, dc in shape}
+        mode = "cof" if cof and rng.random() < 0.5 else "any"
+        centre = (float(np.mean([dr for dr, _ in shape])), float(np.mean([dc for _, dc in shape])))
+        bodies.append(Body(chr(ord("A") + k), tuple(sorted(shape)), s, g, mode, centre))
+    robot_opts = [c for c in free if c not in taken]
+    robot = rng.choice(robot_opts)
+    rg_opts = [c for c in free if c not in gtaken]
+    robot_goal = rng.choice(rg_opts) if rg_opts and rng.random() < 0.3 else None
+    walls.setflags(write=False)
+    grp = (tuple(range(len(bodies))),) if groups and len(bodies) > 1 else ()
+    return GridWorld(walls, tuple(bodies), robot, robot_goal, 1, grp)
+
+
+def _moves(world, config, only: int | None = None):
+    """Every legal move from config: (letter, new config); ``only`` restricts pushes to
+    one body (the others frozen)."""
+    out = []
+    occ = occupancy(world, config.anchors) if only is not None else None
+    for letter in "lurd":
+        d = DIRECTIONS[letter]
+        t = (config.robot[0] + d[0], config.robot[1] + d[1])
+        for L in (letter, letter.upper()):
+            if only is not None and L.isupper() and occ.get(t) != only:
+                continue
+            try:
+                out.append((L, apply_move(world, config, L)))
+            except IllegalMove:
+                pass
+    return out
+
+
+def min_pushes(world: GridWorld, max_states: int = 200_000):
+    """0-1 BFS over (robot cell, anchors): the fewest pushes of any plan, or None."""
+    start = world.start
+    dist = {start: 0}
+    dq = deque([start])
+    while dq:
+        c = dq.popleft()
+        if is_goal(world, c):
+            return dist[c]
+        if len(dist) > max_states:
+            raise RuntimeError("oracle budget")
+        for L, n in _moves(world, c):
+            w = 1 if L.isupper() else 0
+            if n not in dist or dist[c] + w < dist[n]:
+                dist[n] = dist[c] + w
+                if w:
+                    dq.append(n)
+                else:
+                    dq.appendleft(n)
+    return None
+
+
+def single_body_costs(world: GridWorld, i: int, config: Config, goal):
+    """Dijkstra over (robot, anchor of body i), others frozen: every reachable end config
+    with body i on ``goal`` and its lexicographic cost (pushes, moves)."""
+    best = {config: (0, 0)}
+    heap = [((0, 0), 0, config)]
+    tie = itertools.count()
+    ends = {}
+    while heap:
+        cost, _, c = heapq.heappop(heap)
+        if best.get(c) != cost:
+            continue
+        if c.anchors[i] == goal:
+            ends[c] = cost
+        for L, n in _moves(world, c, only=i):
+            nc = (cost[0] + L.isupper(), cost[1] + 1)
+            if n not in best or nc < best[n]:
+                best[n] = nc
+                heapq.heappush(heap, (nc, next(tie), n))
+    return ends
+
+
+def linear_orders(world: GridWorld):
+    """Every permutation of nonpreemptive pushes that solves the world (all contact
+    choices tried: every robot cell each push can end on), by brute force."""
+    found = []
+    for perm in itertools.permutations(range(world.n)):
+        if _linear(world, world.start, list(perm)):
+            found.append(tuple(world.bodies[i].name for i in perm))
+    return found
+
+
+def _linear(world, config, order):
+    if not order:
+        return world.robot_goal is None or _walk(world, config, world.robot_goal)
+    i = order[0]
+    for end in single_body_costs(world, i, config, world.bodies[i].goal):
+        if _linear(world, end, order[1:]):
+            return True
+    return False
+
+
+def _walk(world, config, target) -> bool:
+    seen, dq = {config.robot}, deque([config])
+    while dq:
+        c = dq.popleft()
+        if c.robot == target:
+            return True
+        for L, n in _moves(world, c):
+            if L.islower() and n.robot not in seen:
+                seen.add(n.robot)
+                dq.append(n)
+    return False
