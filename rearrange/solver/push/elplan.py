@@ -103,9 +103,9 @@ class PerturbConfiguration:
         self.world, self.config, self.eps = world, config, epsilon
         self.budget, self.stats, self.jobs = budget, stats, jobs
         self.gi = gi if gi is not None else initial_precedence_graph(
-            world, config.anchors, jobs=jobs, stats=stats)
+            world, config.anchors, jobs=jobs, stats=stats, budget=budget)
         self.gg = gg if gg is not None else goal_precedence_graph(
-            world, config.anchors, jobs=jobs, stats=stats)
+            world, config.anchors, jobs=jobs, stats=stats, budget=budget)
         self._trap_maps: dict = {}
 
     def beta(self, i: int) -> int:

@@ -11,6 +11,17 @@ The search is complete for linear problems (resolution complete: the grid is the
 resolution) unless a budget stops it: ``max_plan_calls`` (default n^3, as in Sec. IX) and
 the time limit.
 
+Beyond the paper (``prune=True``, the default; ``prune=False`` is the paper's Plan()):
+
+* a node of the permutation net together with the robot's region fixes the whole rest of
+  the problem (the bodies pushed are on their goals, the others where they started), so a
+  node that failed once is never searched again (memoized nogoods);
+* forward checking: every body still to be pushed must remain pushable home with the
+  bodies already home frozen (they never move again), else the node fails at once.
+
+The DFS decides (body, goal, final robot region) per level; the moves of each push, with
+its transits, are computed once at the end, pushes-then-moves optimal for that decision.
+
 Interchangeable bodies (similar parts) may end on any still-free goal of their group; the
 choice is part of the search, pruned by a matching test: every remaining body of the
 group must still be able to reach a distinct free goal (alone, in the static world).
@@ -23,6 +34,7 @@ import networkx as nx
 
 from rearrange.budget import Budget
 from rearrange.geometry.grid import Config, GridWorld
+from rearrange.solver.push.pushing import pushable_in
 from rearrange.solver.push.search import CostMap, ForwardSearch, walk_distances, walk_moves
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
@@ -78,7 +90,8 @@ class LPlan:
     """One LPLAN run from a configuration (usually Q_0, or ELPLAN's Q_perturb)."""
 
     def __init__(self, world: GridWorld, config: Config, graph: nx.DiGraph | None,
-                 budget: Budget, max_plan_calls: int | None = None, stats: SearchStats = None):
+                 budget: Budget, max_plan_calls: int | None = None, stats: SearchStats = None,
+                 prune: bool = True):
         self.world = world
         self.config = config
         self.graph = graph if graph is not None else nx.DiGraph()
@@ -87,8 +100,11 @@ class LPlan:
         n = world.n
         self.max_calls = max_plan_calls if max_plan_calls is not None else max(1, n ** 3)
         self.stats = stats or SearchStats()
+        self.prune = prune
         self.H, self.W = world.shape
         self._static_maps: dict = {}
+        self._failed: set = set()
+        self._fc_cache: dict = {}
 
     # -- helpers -----------------------------------------------------------------------
     def _flat(self, cell):
@@ -116,11 +132,35 @@ class LPlan:
                 return False
         return True
 
-    def _order(self, candidates, anchors, robot):
+    def _forward_ok(self, remaining: set, anchors, free_goals) -> bool:
+        """Forward checking: each body still to push can get home past the bodies that are
+        home already (those never move again)."""
+        w = self.world
+        home = [None if i in remaining else anchors[i] for i in range(w.n)]
+        for j in sorted(remaining):
+            gi = w.group_of[j]
+            goals = (w.bodies[j].goal,) if gi is None else tuple(sorted(free_goals[gi]))
+            key = (j, anchors[j], goals, tuple(home))
+            ok = self._fc_cache.get(key)
+            if ok is None:
+                frozen = list(home)
+                frozen[j] = None
+                sp = PushSpace(frozen_blocked(w, frozen, j), w.bodies[j])
+                ok = pushable_in(sp, sp.flat(anchors[j]), [sp.flat(g) for g in goals])
+                self._fc_cache[key] = ok
+            if not ok:
+                return False
+        return True
+
+    def _robot_view(self, anchors, robot):
+        """Walking distances from the robot and its region's canonical cell."""
+        blocked = frozen_blocked(self.world, anchors, -1).ravel()
+        dist = walk_distances(~blocked, self.W, self._flat(robot))
+        return dist, min(dist)
+
+    def _order(self, candidates, anchors, dist):
         """Sort CURRENT by the robot's walking distance to each body (Sec. VI-D)."""
         w = self.world
-        blocked = frozen_blocked(w, anchors, -1).ravel()
-        dist = walk_distances(~blocked, self.W, self._flat(robot))
         far = 1 << 30
 
         def d(i):
@@ -142,8 +182,9 @@ class LPlan:
             return self._final_walk(list(self.config.anchors), self.config.robot, [])
         if not self._group_ok(remaining, self.config.anchors, free_goals):
             return None
-        return self._plan(remaining, list(self.config.anchors), self.config.robot,
-                          self.graph.copy(), free_goals, 1)
+        decisions = self._plan(remaining, list(self.config.anchors), self.config.robot,
+                               self.graph.copy(), free_goals, 1)
+        return None if decisions is None else self._realize(decisions)
 
     def _final_walk(self, anchors, robot, tail):
         rg = self.world.robot_goal
@@ -155,18 +196,50 @@ class LPlan:
             return None
         return tail + [Segment(None, moves, 0, kind="walk")]
 
+    def _realize(self, decisions) -> list[Segment]:
+        """The moves of each decided push, pushes-then-moves optimal from where the robot
+        really stands (a cell of the region the DFS assumed)."""
+        w = self.world
+        anchors, robot = list(self.config.anchors), self.config.robot
+        segs = []
+        for k, (i, goal, node) in enumerate(decisions):
+            sp = PushSpace(frozen_blocked(w, anchors, i), w.bodies[i])
+            a0, r0 = sp.flat(anchors[i]), sp.flat(robot)
+            fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))])
+            final = None
+            if k == len(decisions) - 1 and w.robot_goal is not None:
+                final = sp.flat(w.robot_goal)
+            path = fs.path_to(a0, r0, node, final)
+            segs.append(Segment(w.bodies[i].name, path.moves, path.pushes, goal=goal))
+            anchors[i] = goal
+            robot = sp.cell(path.robot)
+        return segs
+
     def _plan(self, remaining: set, anchors: list, robot, graph: nx.DiGraph, free_goals,
               level: int):
-        """Procedure Plan() of Sec. VI-C; returns the segments from here, or None."""
+        """Procedure Plan() of Sec. VI-C: the decisions (body, goal, final region) from
+        here on, or None."""
         st = self.stats
         st.plan_calls += 1
         if st.plan_calls > self.max_calls or self.budget.expired():
             raise BudgetExhausted()
         w = self.world
+        dist, canon = self._robot_view(anchors, robot)
+        key = (frozenset((i, anchors[i]) for i in range(w.n) if i not in remaining), canon)
+        if self.prune:
+            if key in self._failed:
+                st.extra["memo_hits"] = st.extra.get("memo_hits", 0) + 1
+                st.backtracks += 1
+                return None
+            if not self._forward_ok(remaining, anchors, free_goals):
+                st.extra["forward_prunes"] = st.extra.get("forward_prunes", 0) + 1
+                self._failed.add(key)
+                st.backtracks += 1
+                return None
         names = {w.bodies[i].name: i for i in remaining}
         current = [names[v] for v in graph.nodes if v in names and graph.in_degree(v) == 0]
         last = len(remaining) == 1
-        for i in self._order(current, anchors, robot):
+        for i in self._order(current, anchors, dist):
             body = w.bodies[i]
             gi = w.group_of[i]
             goals = [body.goal] if gi is None else sorted(free_goals[gi])
@@ -186,38 +259,31 @@ class LPlan:
                     free2 = free_goals
                 ag = sp.flat(goal)
                 targets = sorted(fs.nodes_at(ag), key=lambda n: (fs.dist[n], n))
-                final = None
                 if last and w.robot_goal is not None:
-                    final = sp.flat(w.robot_goal)
-                    if not sp.can_place(ag):
-                        continue
-                    kg = int(sp.labels(ag)[final])
+                    kg = int(sp.labels(ag)[sp.flat(w.robot_goal)]) if sp.can_place(ag) else -1
                     targets = [n for n in targets if n[1] == kg]
                 elif last:
                     targets = targets[:1]  # nothing follows: any contact will do
                 for node in targets:
                     st.contacts_tried += 1
-                    path = fs.path_to(a0, r0, node, final)
-                    if path is None:
-                        continue
-                    seg = Segment(body.name, path.moves, path.pushes, goal=goal)
+                    if last:
+                        return [(i, goal, node)]
                     new_anchors = list(anchors)
                     new_anchors[i] = goal
-                    new_robot = divmod(path.robot, self.W)
-                    if last:
-                        return [seg]
+                    new_robot = sp.cell(fs.robot_cell(node, r0))
                     rest = self._plan(remaining - {i}, new_anchors, new_robot, g2, free2,
                                       level + 1)
                     if rest is not None:
-                        return [seg] + rest
+                        return [(i, goal, node)] + rest
         st.backtracks += 1
+        self._failed.add(key)
         return None
 
 
 def lplan_from(world: GridWorld, config: Config, graph, budget: Budget,
-               max_plan_calls=None, stats: SearchStats | None = None):
+               max_plan_calls=None, stats: SearchStats | None = None, prune: bool = True):
     """Run LPLAN; returns (segments or None, exhausted?)."""
-    lp = LPlan(world, config, graph, budget, max_plan_calls, stats)
+    lp = LPlan(world, config, graph, budget, max_plan_calls, stats, prune)
     try:
         segs = lp.run()
     except BudgetExhausted:

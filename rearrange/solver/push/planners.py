@@ -99,6 +99,7 @@ def _plan_dict(world, status, method, cls, evidence, segments, perts, stats):
 def _finish(world, method, status, cls, evidence, segments, perts, st: SearchStats, extra, t0):
     stats = {"plan_calls": st.plan_calls, "pushcpath_calls": st.pushcpath_calls,
              "contacts_tried": st.contacts_tried, "backtracks": st.backtracks}
+    stats.update(st.extra)
     stats.update(extra)
     stats["time_total"] = round(time.perf_counter() - t0, 6)
     plan = _plan_dict(world, status, method, cls, evidence, segments, perts, stats)
@@ -108,10 +109,11 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
 def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, perturb: bool = True,
-                 flat_check: int = 4, **_) -> Result:
+                 flat_check: int = 4, prune: bool = True, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
+    ``prune=False`` is the paper's Plan() without nogood memoization and forward checking.
     ``flat_check``: up to this many bodies, a linear problem with an edgeless MPG is
     called flat only after every one of the n! orders is shown to work (Def. 2)."""
     t0 = time.perf_counter()
@@ -124,7 +126,12 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         return _finish(world, method, Status.INFEASIBLE, "infeasible", [proof], [], [], st,
                        extra, t0)
     tp = time.perf_counter()
-    mpg = maximal_precedence_graph(world, jobs=jobs, stats=extra)
+    try:
+        mpg = maximal_precedence_graph(world, jobs=jobs, stats=extra, budget=budget)
+    except TimeoutError as exc:
+        extra["budget_hit"] = True
+        return _finish(world, method, Status.LIMIT, "not shown", [str(exc)], [], [], st,
+                       extra, t0)
     extra["time_precedence"] += time.perf_counter() - tp
     extra["mpg_edges"] = mpg.number_of_edges()
     cycles = _cycles(mpg)
@@ -140,14 +147,15 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
             # a cycle-free MPG (or plain LPLAN): search the reduced permutation net
             graph = mpg if precedence else nx.DiGraph()
             ts = time.perf_counter()
-            segs, exhausted = lplan_from(world, config, graph.copy(), budget, max_plan_calls, st)
+            segs, exhausted = lplan_from(world, config, graph.copy(), budget, max_plan_calls, st,
+                                         prune)
             extra["time_search"] += time.perf_counter() - ts
             if segs is not None:
                 segments += segs
                 if not perts:
                     cls = "linear"
                     if mpg.number_of_edges() == 0 and st.backtracks == 0:
-                        flat, why = flatness(world, budget, flat_check)
+                        flat, why = flatness(world, budget, flat_check, prune)
                         evidence.append(why)
                         cls = "flat" if flat else "linear"
                 else:
@@ -170,10 +178,19 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         # Perturb-Configuration; a later round (epsilon^k, Def. 6) or a cycle-free MPG on
         # which LPLAN failed forces at least one perturbation
         tq = time.perf_counter()
-        pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg)
-        out = pc.run(force=not _cycles(mpg, 1))
+        try:
+            pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg)
+            out = pc.run(force=not _cycles(mpg, 1))
+        except TimeoutError as exc:
+            extra["budget_hit"] = True
+            return _finish(world, method, Status.LIMIT, "not shown", evidence + [str(exc)], [],
+                           perts, st, extra, t0)
         extra["time_perturb"] += time.perf_counter() - tq
         rounds_done += 1
+        if out.reason == "time limit":
+            extra["budget_hit"] = True
+            return _finish(world, method, Status.LIMIT, "not shown", evidence + ["time limit"],
+                           [], perts, st, extra, t0)
         if not out.success or not out.perturbations:
             evidence.append("Perturb-Configuration failed: " + (out.reason or "nothing to do"))
             return _finish(world, method, Status.UNKNOWN, "not shown", evidence, [], perts, st,
@@ -184,7 +201,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         mpg = union(gi, gg)
 
 
-def flatness(world: GridWorld, budget: Budget, max_n: int):
+def flatness(world: GridWorld, budget: Budget, max_n: int, prune: bool = True):
     """Def. 2 exactly, for small n: does every permutation of nonpreemptive pushes solve
     the problem?  Each order is tried by LPLAN under the precedence graph that is that
     order's Hamiltonian path, so every contact choice is tried for it."""
@@ -199,7 +216,8 @@ def flatness(world: GridWorld, budget: Budget, max_n: int):
         g = nx.DiGraph()
         g.add_nodes_from(names)
         nx.add_path(g, perm)
-        segs, exhausted = lplan_from(world, world.start, g, budget, None, SearchStats())
+        segs, exhausted = lplan_from(world, world.start, g, budget, None, SearchStats(),
+                                     prune)
         if segs is None:
             if exhausted:
                 return False, "flatness unknown: budget ran out while checking every order"

@@ -86,9 +86,11 @@ def _run_chunk(args):
     return out, ctx.stats
 
 
-def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None):
+def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None, budget=None):
     stats = stats if stats is not None else {}
     tests = list(_tests(world, which))
+    if budget is not None and budget.expired():
+        raise TimeoutError("time limit reached while building the precedence graph")
     if jobs > 1 and len(tests) > 8:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
@@ -104,7 +106,11 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None)
         answers = [results[t] for t in tests]
     else:
         ctx = PrecedenceContext(world, anchors, stats)
-        answers = [_run(ctx, t) for t in tests]
+        answers = []
+        for t in tests:
+            if budget is not None and budget.expired():
+                raise TimeoutError("time limit reached while building the precedence graph")
+            answers.append(_run(ctx, t))
     g = nx.DiGraph()
     g.add_nodes_from(b.name for b in world.bodies)
     for (kind, i, j), blocked in zip(tests, answers):
@@ -126,21 +132,24 @@ def add_reason(g: nx.DiGraph, u: str, v: str, reason: dict) -> None:
 
 
 def initial_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
-                             stats: dict | None = None) -> nx.DiGraph:
+                             stats: dict | None = None, budget=None) -> nx.DiGraph:
     """IPG (Sec. VII-A): the precedences that follow from the initial configuration."""
-    return _graph(world, anchors or world.start.anchors, "initial", jobs, stats)
+    return _graph(world, anchors or world.start.anchors, "initial", jobs, stats, budget)
 
 
 def goal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
-                          stats: dict | None = None) -> nx.DiGraph:
+                          stats: dict | None = None, budget=None) -> nx.DiGraph:
     """GPG (Sec. VII-A): the precedences that follow from the goal configuration."""
-    return _graph(world, anchors or world.start.anchors, "goal", jobs, stats)
+    return _graph(world, anchors or world.start.anchors, "goal", jobs, stats, budget)
 
 
 def maximal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
-                             stats: dict | None = None) -> nx.DiGraph:
-    """MPG (Sec. VI-B): both freeze tests for each ordered pair; the union of IPG and GPG."""
-    return _graph(world, anchors or world.start.anchors, "both", jobs, stats)
+                             stats: dict | None = None, budget=None) -> nx.DiGraph:
+    """MPG (Sec. VI-B): both freeze tests for each ordered pair; the union of IPG and GPG.
+
+    ``budget`` (a :class:`~rearrange.budget.Budget`) stops construction with TimeoutError.
+    """
+    return _graph(world, anchors or world.start.anchors, "both", jobs, stats, budget)
 
 
 def union(*graphs: nx.DiGraph) -> nx.DiGraph:

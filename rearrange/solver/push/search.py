@@ -41,22 +41,24 @@ class PushPath:
 
 
 def walk_distances(free_flat: np.ndarray, W: int, src: int) -> dict[int, int]:
-    """BFS distances from src over free cells (4-connected)."""
+    """BFS distances from src over free cells (4-connected), layer by layer."""
+    free = free_flat.tolist()
+    n = len(free)
     dist = {src: 0}
-    dq = deque([src])
-    n = free_flat.shape[0]
-    while dq:
-        p = dq.popleft()
-        dp = dist[p] + 1
-        c = p % W
-        for q, ok in ((p - W, p >= W), (p + W, p + W < n), (p - 1, c > 0), (p + 1, c < W - 1)):
-            if ok and free_flat[q] and q not in dist:
-                dist[q] = dp
-                dq.append(q)
+    frontier = [src]
+    d = 0
+    while frontier:
+        d += 1
+        nxt = []
+        for p in frontier:
+            c = p % W
+            for q in (p - W if p >= W else -1, p + W if p + W < n else -1,
+                      p - 1 if c > 0 else -1, p + 1 if c < W - 1 else -1):
+                if q >= 0 and free[q] and q not in dist:
+                    dist[q] = d
+                    nxt.append(q)
+        frontier = nxt
     return dist
-
-
-_LET = {-1: "l", 1: "r"}
 
 
 def walk_moves(free_flat: np.ndarray, W: int, src: int, dst: int) -> str | None:
@@ -223,6 +225,7 @@ class ForwardSearch:
         self.space = space
         self.dist: dict[tuple[int, int], int] = {}
         self.preds: dict[tuple[int, int], list] = {}
+        self.cells: dict[tuple[int, int], int] = {}  # robot cell of the discovering push
         goals = set(goal_anchors or ())
         self.reached_goal = False
         dq = deque()
@@ -240,13 +243,14 @@ class ForwardSearch:
             d = self.dist[node]
             if max_pushes is not None and d >= max_pushes:
                 continue
-            for _, _, a2, k2, _ in space.successors(*node):
+            for _, _, a2, k2, q in space.successors(*node):
                 nxt = (a2, k2)
                 if allowed is not None and a2 not in allowed:
                     continue  # the propagation stops at the rim of the neighbourhood
                 if nxt not in self.dist:
                     self.dist[nxt] = d + 1
                     self.preds[nxt] = [node]
+                    self.cells[nxt] = q
                     dq.append(nxt)
                     if a2 in goals:
                         self.reached_goal = True
@@ -254,6 +258,11 @@ class ForwardSearch:
                             return
                 elif self.dist[nxt] == d + 1:
                     self.preds[nxt].append(node)
+
+    def robot_cell(self, node, start_robot: int) -> int:
+        """A robot cell in the node's region: where the push that found it left the robot
+        (the start cell for a start node)."""
+        return self.cells.get(node, start_robot)
 
     def nodes_at(self, anchor: int) -> list[tuple[int, int]]:
         return sorted(n for n in self.dist if n[0] == anchor)

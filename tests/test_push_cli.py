@@ -1,0 +1,117 @@
+"""The CLI end to end on grid-push files: solve, check, classify, and one-line errors."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+GOOD = {"kind": "grid-push",
+        "map": ["##########", "#@ A  B  #", "#        #", "##########"],
+        "goal": ["##########", "#    A  B#", "#       @#", "##########"],
+        "contacts": {"A": "cof"}, "cof": {"A": [1.0, 3.0]}}
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "rearrange", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, timeout=120)
+
+
+def write(tmp_path, data, name="inst.json"):
+    p = tmp_path / name
+    p.write_text(data if isinstance(data, str) else json.dumps(data, indent=1))
+    return p
+
+
+def test_solve_check_classify(tmp_path):
+    inst = write(tmp_path, GOOD)
+    plan = tmp_path / "plan.json"
+    r = run("solve", inst, "--out", plan)
+    assert r.returncode == 0, r.stderr
+    assert "status: solved" in r.stdout and "order: B -> A" in r.stdout
+    r = run("check", inst, plan)
+    assert r.returncode == 0 and r.stdout.strip() == "valid"
+    r = run("classify", inst)
+    assert r.returncode == 0 and "class: linear" in r.stdout
+
+
+def test_check_reports_the_first_illegal_step(tmp_path):
+    inst = write(tmp_path, GOOD)
+    plan = write(tmp_path, {"status": "solved", "moves": "rrR"}, "bad.json")
+    r = run("check", inst, plan)
+    assert r.returncode == 1
+    # step 2 pushes A from (1,3) into (1,4)? no: r,r walks to (1,3)=A, an illegal walk
+    assert r.stdout.startswith("invalid: step 1:")
+    plan = write(tmp_path, {"status": "solved", "moves": "x"}, "bad2.json")
+    r = run("check", inst, plan)
+    assert r.returncode == 2 and "unknown move letter" in r.stderr
+
+
+def test_solve_json_is_a_plan_file(tmp_path):
+    inst = write(tmp_path, GOOD)
+    r = run("solve", inst, "--json", "--method", "lplan")
+    plan = json.loads(r.stdout)
+    assert plan["status"] == "solved" and plan["moves"]
+    assert plan["stats"]["plan_calls"] >= 2
+
+
+def bad(**changes):
+    d = json.loads(json.dumps(GOOD))
+    for k, v in changes.items():
+        if v is None:
+            d.pop(k, None)
+        else:
+            d[k] = v
+    return d
+
+
+CASES = [
+    ('{"kind": "grid-push",\n  "map": [}', "line 2 column 11"),
+    (bad(goal=["#########", "#    A  B#", "#       @#", "##########"]), "goal row 1"),
+    (bad(goal=["##########", "#    A  B#", "##########"]), "map is 4x10"),
+    (bad(goal=["##########", "#    A  B#", "#   #   @#", "##########"]), "goal row 2 col 4"),
+    (bad(map=["##########", "#  A  B  #", "#        #", "##########"]), "no robot"),
+    (bad(map=["##########", "#@ A  B @#", "#        #", "##########"]), "two robots"),
+    (bad(goal=["##########", "#    A  B#", "#       B#", "##########"]), "not a translation"),
+    (bad(contacts={"Q": "cof"}), "contacts.Q"),
+    (bad(contacts={"A": "side"}), "unknown contact mode"),
+    (bad(bodies={"XY": [[1, 3]]}, goal_bodies={"XY": [[2, 2]]}), "overlap"),
+    (bad(kind="grid-pull"), "unknown kind"),
+    (bad(max_chain=0), "max_chain"),
+    (bad(interchangeable=[["A", "Z"]]), "unknown body name"),
+    (bad(goal=None), "field 'goal'"),
+    (bad(map=["##########", "#@ A  B  #", "#       #", "##########"]), "map row 2"),
+]
+
+
+@pytest.mark.parametrize("data,needle", CASES)
+def test_bad_instance_is_one_line_exit_2_and_writes_nothing(tmp_path, data, needle):
+    inst = write(tmp_path, data)
+    out = tmp_path / "plan.json"
+    r = run("solve", inst, "--out", out)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in r.stderr
+    assert str(inst) in lines[0] and needle in lines[0], lines[0]
+    assert not out.exists()
+
+
+def test_missing_file_and_unknown_method(tmp_path):
+    r = run("solve", tmp_path / "nope.json")
+    assert r.returncode == 2 and "no such file" in r.stderr
+    inst = write(tmp_path, GOOD)
+    r = run("solve", inst, "--method", "magic")
+    assert r.returncode == 2 and "unknown method 'magic'" in r.stderr
+
+
+def test_unsolved_exit_code_and_plan_file(tmp_path):
+    trap = {"kind": "grid-push", "map": ["######", "#A  @#", "#    #", "######"],
+            "goal": ["######", "#    #", "#  A #", "######"]}
+    inst = write(tmp_path, trap)
+    out = tmp_path / "plan.json"
+    r = run("solve", inst, "--out", out)
+    assert r.returncode == 1 and "status: infeasible" in r.stdout
+    assert json.loads(out.read_text())["status"] == "infeasible"
+    r = run("check", inst, out)
+    assert r.returncode == 1 and "no moves" in r.stdout
