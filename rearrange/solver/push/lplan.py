@@ -91,7 +91,7 @@ class LPlan:
 
     def __init__(self, world: GridWorld, config: Config, graph: nx.DiGraph | None,
                  budget: Budget, max_plan_calls: int | None = None, stats: SearchStats = None,
-                 prune: bool = True):
+                 prune: bool = True, first_contact: bool = False):
         self.world = world
         self.config = config
         self.graph = graph if graph is not None else nx.DiGraph()
@@ -101,6 +101,7 @@ class LPlan:
         self.max_calls = max_plan_calls if max_plan_calls is not None else max(1, n ** 3)
         self.stats = stats or SearchStats()
         self.prune = prune
+        self.first_contact = first_contact  # the careless planner of Fig. 8 (one contact)
         self.H, self.W = world.shape
         self._static_maps: dict = {}
         self._failed: set = set()
@@ -262,7 +263,7 @@ class LPlan:
                 if last and w.robot_goal is not None:
                     kg = int(sp.labels(ag)[sp.flat(w.robot_goal)]) if sp.can_place(ag) else -1
                     targets = [n for n in targets if n[1] == kg]
-                elif last:
+                elif last or self.first_contact:
                     targets = targets[:1]  # nothing follows: any contact will do
                 for node in targets:
                     st.contacts_tried += 1
@@ -281,9 +282,11 @@ class LPlan:
 
 
 def lplan_from(world: GridWorld, config: Config, graph, budget: Budget,
-               max_plan_calls=None, stats: SearchStats | None = None, prune: bool = True):
-    """Run LPLAN; returns (segments or None, exhausted?)."""
-    lp = LPlan(world, config, graph, budget, max_plan_calls, stats, prune)
+               max_plan_calls=None, stats: SearchStats | None = None, prune: bool = True,
+               first_contact: bool = False):
+    """Run LPLAN; returns (segments or None, exhausted?).  ``first_contact`` tries only the
+    first final contact after each push (the careless planner of Fig. 8)."""
+    lp = LPlan(world, config, graph, budget, max_plan_calls, stats, prune, first_contact)
     try:
         segs = lp.run()
     except BudgetExhausted:
