@@ -193,7 +193,7 @@ def replay_plan(world: GridWorld, plan: dict) -> Timeline:
         try:
             configs.append(apply_move(world, configs[-1], letter))
         except IllegalMove as exc:
-            raise PlanError(None, f"move {k} ({letter!r})", f"illegal step: {exc}") from None
+            raise PlanError(None, f"plan step {k} ({letter!r})", f"illegal move: {exc}") from None
     segments = plan.get("segments") or [{"kind": "composite", "body": None,
                                          "moves": letters}]
     if not isinstance(segments, list):
