@@ -197,6 +197,8 @@ def _still(timeline: Timeline, plan, view, path: Path, dpi: int = 100, max_panel
     cell_in = max(0.09, min(0.3, 3.4 / max(W, H)))
     panels = []  # (title, draw(ax))
     name = world.name or (Path(world.source).stem if world.source else "grid-push world")
+    if name.isdigit():  # an imported Sokoban level is titled by its number
+        name = f"level {name}"
     if plan is None or view == "final" or not timeline.steps:
         if plan is None:
             title = name
