@@ -257,3 +257,41 @@ def test_precedence_figure(tmp_path, suffix, fmt):
         precedence_figure(_graph(), tmp_path / "g.gif")
     empty = precedence_figure(nx.DiGraph(), tmp_path / "e.png")
     assert _is_image(empty, "PNG")
+
+
+@st.composite
+def random_walks(draw):
+    """A random legal move sequence in SMALL's world (walks and pushes)."""
+    from rearrange.geometry.grid import IllegalMove, apply_move
+
+    world = load_grid_push(SMALL, "small")
+    config, moves = world.start, []
+    for letter in draw(st.lists(st.sampled_from("lurdLURD"), max_size=40)):
+        try:
+            config = apply_move(world, config, letter)
+        except IllegalMove:
+            continue
+        moves.append(letter)
+    return world, "".join(moves)
+
+
+@settings(max_examples=40, deadline=None)
+@given(random_walks())
+def test_split_steps_tile_the_plan_and_push_one_body_each(walk):
+    world, moves = walk
+    tl = replay_plan(world, {"status": "unknown", "moves": moves})
+    assert len(tl.configs) == len(moves) + 1
+    assert [s.number for s in tl.steps] == list(range(1, len(tl.steps) + 1))
+    bounds = [(s.start, s.end) for s in tl.steps]
+    assert all(a < b for a, b in bounds)
+    if bounds:
+        assert [a for a, _ in bounds] == [0] + [b for _, b in bounds[:-1]]
+        assert bounds[-1][1] == len(moves)
+    else:
+        assert moves == ""
+    for s in tl.steps:
+        moved = [world.bodies[i].name for i in tl.moved_bodies(s)]
+        assert moved == ([] if s.kind == "walk" else [s.body])
+        walks = sum(ch.islower() for ch in tl.letters[s.start:s.end])
+        assert sum(len(run) - 1 for run in tl.transit_paths(s)) == walks
+    assert sum(s.kind == "walk" for s in tl.steps) <= 1  # only a trailing walk stands alone

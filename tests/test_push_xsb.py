@@ -8,6 +8,8 @@ from collections import deque
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import rearrange
 from rearrange import cli
@@ -33,10 +35,10 @@ def _count(rows, chars):
 
 
 def _inside(world):
-    """Every non-wall cell lies in the robot's region or in a sealed pocket holding a box
-    (Microban 155 walls boxes in on their goals): the outside of the walls became wall."""
+    """Every non-wall cell lies in the robot's region or in a sealed pocket holding a box or
+    a goal (Microban 155 walls boxes in on their goals): the outside became wall."""
     H, W = world.shape
-    seeds = [world.robot] + [b.start for b in world.bodies]
+    seeds = [world.robot] + [b.start for b in world.bodies] + [b.goal for b in world.bodies]
     seen, queue = set(seeds), deque(seeds)
     while queue:
         r, c = queue.popleft()
@@ -202,10 +204,20 @@ def test_precedence_command(tmp_path, monkeypatch, capsys):
     # stands on B's path (B -> A, goal test): a 2-cycle, so the corridor is not linear
     assert out[0] == "A -> B: B cannot reach its goal while A stands at its start"
     assert out[1].startswith("B -> A: B cannot reach its goal while A stands at its goal")
-    assert out[2] == "nodes: 2  edges: 2  cycles: yes (B->A->B)"
+    assert out[2] == "nodes: 2  edges: 2  cycles: yes (A->B->A)"
     text = dot.read_text()
     assert '"A" -> "B"' in text and '"B" -> "A"' in text and png.stat().st_size > 1000
     assert _main(["precedence", str(inst), "--png", str(tmp_path / "g.bmp")], monkeypatch) == 2
+
+
+def test_shortest_cycles_are_canonical():
+    import networkx as nx
+
+    g = nx.DiGraph([("C", "A"), ("A", "B"), ("B", "C"), ("D", "E"), ("E", "D"), ("B", "A")])
+    assert push_tools.shortest_cycles(g) == [["A", "B"], ["D", "E"]]
+    assert push_tools.shortest_cycles(nx.DiGraph([("A", "B"), ("B", "C"), ("C", "A")])) == \
+        [["A", "B", "C"]]
+    assert push_tools.shortest_cycles(nx.DiGraph([("A", "B")])) == []
 
 
 def test_register_builds_its_own_parser():
@@ -213,3 +225,46 @@ def test_register_builds_its_own_parser():
     push_tools.register(parser.add_subparsers(dest="command"), [])
     args = parser.parse_args(["precedence", "x.json", "--jobs", "2"])
     assert args.jobs == 2 and args.func is push_tools.cmd_precedence
+
+
+@st.composite
+def random_levels(draw):
+    """A walled random level: one player, as many boxes as goals, ragged right edges."""
+    h, w = draw(st.integers(1, 5)), draw(st.integers(2, 7))
+    inner = [[draw(st.sampled_from("  #")) for _ in range(w)] for _ in range(h)]
+    cells = [(r, c) for r in range(h) for c in range(w)]
+    picks = draw(st.permutations(cells))
+    k = draw(st.integers(0, max(0, (len(cells) - 1) // 2)))
+    player, boxes, goals = picks[0], picks[1:1 + k], picks[1 + k:1 + 2 * k]
+    for r, c in boxes:
+        inner[r][c] = "$"
+    for r, c in goals:
+        inner[r][c] = "."
+    inner[player[0]][player[1]] = "@"
+    if draw(st.booleans()) and boxes:  # a box already on a goal
+        r, c = boxes[0]
+        inner[r][c] = "*"
+        inner[goals[0][0]][goals[0][1]] = " "
+    rows = ["#" * (w + 2)] + ["#" + "".join(row) + "#" for row in inner] + ["#" * (w + 2)]
+    cut = draw(st.integers(0, 1))  # a ragged last row, padded by the reader
+    return rows[:-1] + [rows[-1][:len(rows[-1]) - cut]]
+
+
+@settings(max_examples=80, deadline=None)
+@given(random_levels(), st.booleans())
+def test_random_levels_convert_and_load(rows, labelled):
+    data = level_to_instance(rows, "r", labelled=labelled)
+    world = load_grid_push(data, "random")
+    padded = [r.ljust(max(map(len, rows))) for r in rows]
+    boxes = [(r, c) for r, row in enumerate(padded) for c, ch in enumerate(row) if ch in "$*"]
+    goals = [(r, c) for r, row in enumerate(padded) for c, ch in enumerate(row) if ch in ".+*"]
+    # B1..Bn in row-major order (the loader lists bodies by name: B1, B10, B2, ...)
+    assert {b.name: b.start for b in world.bodies} == {f"B{k + 1}": x for k, x in enumerate(boxes)}
+    assert {b.name: b.goal for b in world.bodies} == {f"B{k + 1}": x for k, x in enumerate(goals)}
+    assert world.robot == next((r, c) for r, row in enumerate(padded)
+                               for c, ch in enumerate(row) if ch in "@+")
+    assert all(world.walls[r, c] for r, row in enumerate(padded) for c, ch in enumerate(row)
+               if ch == "#")
+    assert world.groups == (() if labelled or not boxes else (tuple(range(len(boxes))),))
+    assert len(world.bodies) == len(boxes)
+    assert _inside(world)

@@ -58,6 +58,25 @@ def convert_levels(path, labelled: bool = False, select: str | None = None) -> l
     return out
 
 
+def shortest_cycles(graph, cap: int = 10_000) -> list[list]:
+    """The graph's shortest cycles, each rotated to start at its least node, sorted: the
+    same text on every run (networkx's enumeration order follows set iteration order,
+    which string hashing randomizes between processes)."""
+    import itertools
+
+    import networkx as nx
+
+    if nx.is_directed_acyclic_graph(graph):
+        return []
+    for bound in range(2, graph.number_of_nodes() + 1):
+        found = list(itertools.islice(nx.simple_cycles(graph, length_bound=bound), cap))
+        if found:
+            rotated = {tuple(c[c.index(min(c, key=str)):] + c[:c.index(min(c, key=str))])
+                       for c in found}
+            return [list(c) for c in sorted(rotated, key=lambda c: (len(c), [str(v) for v in c]))]
+    return []
+
+
 def cmd_import_xsb(args) -> int:
     from rearrange.io.files import write_json_atomic
 
@@ -72,8 +91,6 @@ def cmd_import_xsb(args) -> int:
 
 
 def cmd_precedence(args) -> int:
-    import networkx as nx
-
     import rearrange
     from rearrange.errors import InstanceError
     from rearrange.solver.push.precedence import describe_edge, maximal_precedence_graph
@@ -89,10 +106,10 @@ def cmd_precedence(args) -> int:
     graph = maximal_precedence_graph(inst, jobs=args.jobs)
     for u, v in sorted(graph.edges):
         print(describe_edge(graph, u, v))
-    cycles = [c for c, _ in zip(nx.simple_cycles(graph), range(3))]
-    shown = "; ".join("->".join(c + [c[0]]) for c in cycles)
+    cycles = shortest_cycles(graph)
+    shown = "; ".join("->".join(c + [c[0]]) for c in cycles[:3])
     print(f"nodes: {graph.number_of_nodes()}  edges: {graph.number_of_edges()}  cycles: "
-          + (f"yes ({shown}{'; ...' if len(cycles) == 3 else ''})" if cycles else "no"))
+          + (f"yes ({shown}{'; ...' if len(cycles) > 3 else ''})" if cycles else "no"))
     if args.dot:
         from rearrange.io.files import write_text_atomic
         from rearrange.render.precedence import to_dot
