@@ -222,8 +222,9 @@ def _still(timeline: Timeline, plan, view, path: Path, dpi: int = 100, max_panel
                                       "final (not the goal)"),
                        lambda ax: draw_config(ax, world, timeline.final, colours, cell_in)))
     pw, ph = W * cell_in + 0.25, H * cell_in + 0.45
-    ncols = max(1, min(len(panels), int(15.5 // pw)))
-    nrows = math.ceil(len(panels) / ncols)
+    widest = max(1, min(len(panels), int(15.5 // pw)))  # panels a ~16 inch row holds
+    nrows = math.ceil(len(panels) / widest)
+    ncols = math.ceil(len(panels) / nrows)  # balanced rows: 7 panels as 4 + 3, not 6 + 1
     fig = Figure(figsize=(ncols * pw, nrows * ph + 0.4))
     axes = fig.subplots(nrows, ncols, squeeze=False)
     for k, ax in enumerate(axes.ravel()):
