@@ -52,7 +52,7 @@ def render_grid(world: GridWorld, plan: dict | None, out, view: str | None = Non
         from rearrange.render.grid_gif import write_gif
 
         with atomic_output(out) as tmp:
-            write_gif(timeline, tmp, plan, **opts)
+            write_gif(timeline, tmp, **opts)
         return out
     with atomic_output(out) as tmp:
         _still(timeline, plan if view != "world" else None, view, tmp, **opts)

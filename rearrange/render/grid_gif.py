@@ -63,7 +63,7 @@ def _frame_indices(n_moves: int, max_frames: int) -> list[int]:
     return sorted({round(j * n_moves / (k - 1)) for j in range(k)})
 
 
-def write_gif(timeline: Timeline, path, plan=None, max_frames: int = 300, frame_ms: int = 100,
+def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 100,
               cell_px: int | None = None, **_):
     """Write the animation of ``timeline`` to ``path`` (a ``.gif`` name)."""
     from PIL import Image, ImageDraw
