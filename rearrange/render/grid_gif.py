@@ -44,6 +44,19 @@ def _font(size: int):
         return ImageFont.load_default()
 
 
+def _text(draw, xy, text, fill, font, anchor):
+    """Text anchored ``"mm"`` (centred) or ``"lm"`` (left, middle); the bitmap font of old
+    Pillow versions takes no anchor, so place it by its box instead."""
+    from PIL import ImageFont
+
+    if isinstance(font, ImageFont.FreeTypeFont):
+        draw.text(xy, text, fill=fill, font=font, anchor=anchor)
+        return
+    x0, y0, x1, y1 = draw.textbbox((0, 0), text, font=font)
+    x = xy[0] - (x1 - x0) / 2 if anchor[0] == "m" else xy[0]
+    draw.text((x, xy[1] - (y1 - y0) / 2), text, fill=fill, font=font)
+
+
 def _dashed(draw, edges, cs, fill, width):
     """Dashed polyomino outline: each unit edge drawn as two dashes."""
     for (x0, y0), (x1, y1) in edges:
@@ -63,6 +76,17 @@ def _frame_indices(n_moves: int, max_frames: int) -> list[int]:
     return sorted({round(j * n_moves / (k - 1)) for j in range(k)})
 
 
+def _caption(timeline: Timeline, k: int) -> str:
+    n = len(timeline.letters)
+    if k == 0:
+        return f"start  ({n} moves)" if n else "start"
+    if k == n:
+        return f"step {k}/{n}  " + ("goal reached" if timeline.reached_goal else
+                                    "end (not the goal)")
+    step = timeline.step_at(k)
+    return f"step {k}/{n}  {step.title if step else ''}"
+
+
 def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 100,
               cell_px: int | None = None, **_):
     """Write the animation of ``timeline`` to ``path`` (a ``.gif`` name)."""
@@ -79,8 +103,15 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
     i_edge = pal((0, 0, 0))
     width = max(1, cs // 10)
 
-    bg = Image.new("P", (W * cs, H * cs + cap), i_bg)
-    bg.putpalette(pal.flat())  # placeholder; the final palette is set on every frame
+    label_font = _font(max(8, int(cs * 0.5)))
+    caption_font = _font(max(10, int(cap * 0.65)))
+    shown = _frame_indices(len(timeline.letters), max_frames)
+    captions = [_caption(timeline, k) for k in shown]
+    # a narrow board gets a wider canvas, so that its captions fit
+    wide = max(W * cs, max(int(caption_font.getlength(t)) + 8 for t in captions))
+
+    bg = Image.new("P", (wide, H * cs + cap), i_bg)
+    bg.putpalette(pal.flat())  # every colour is registered above; copies share it
     d = ImageDraw.Draw(bg)
     d.rectangle([0, 0, W * cs - 1, H * cs - 1], fill=i_floor)
     for r in range(H):
@@ -94,12 +125,9 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
         m = cs * 0.18
         d.ellipse([c * cs + m, r * cs + m, (c + 1) * cs - m, (r + 1) * cs - m], outline=i_robot,
                   width=max(1, cs // 9))
-    label_font = _font(max(8, int(cs * 0.5)))
-    caption_font = _font(max(10, int(cap * 0.65)))
 
     frames, durations = [], []
-    n = len(timeline.letters)
-    for k in _frame_indices(n, max_frames):
+    for k, text in zip(shown, captions):
         config = timeline.configs[k]
         img = bg.copy()
         d = ImageDraw.Draw(img)
@@ -117,28 +145,17 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
                        fill=i_edge, width=width)
             if cs >= 12:
                 r, c = label_cell(cells)
-                d.text(((c + 0.5) * cs, (r + 0.5) * cs), b.name, fill=i_white, font=label_font,
-                       anchor="mm")
+                _text(d, ((c + 0.5) * cs, (r + 0.5) * cs), b.name, i_white, label_font, "mm")
         r, c = config.robot
         m = cs * 0.12
         d.ellipse([c * cs + m, r * cs + m, (c + 1) * cs - m, (r + 1) * cs - m], fill=i_robot,
                   outline=i_white)
         if step is not None and step.kind == "perturb":
             d.rectangle([0, 0, W * cs - 1, H * cs - 1], outline=i_perturb, width=max(3, cs // 5))
-        if k == 0:
-            text = f"start  ({n} moves)" if n else "start"
-        elif k == n:
-            text = f"step {k}/{n}  " + ("goal reached" if timeline.reached_goal else
-                                        "end (not the goal)")
-        else:
-            text = f"step {k}/{n}  {step.title if step else ''}"
-        d.text((4, H * cs + cap // 2), text, fill=i_text, font=caption_font, anchor="lm")
+        _text(d, (4, H * cs + cap // 2), text, i_text, caption_font, "lm")
         frames.append(img)
         durations.append(frame_ms)
     durations[0] = max(frame_ms, 600)
     durations[-1] = 2000
-    flat = pal.flat()
-    for img in frames:
-        img.putpalette(flat)
     frames[0].save(path, format="GIF", save_all=True, append_images=frames[1:],
                    duration=durations, loop=0, optimize=False, disposal=1)
