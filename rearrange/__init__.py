@@ -16,7 +16,7 @@ from __future__ import annotations
 from rearrange.errors import InstanceError, PlanError, RearrangeError
 from rearrange.result import CheckReport, Result, Status
 
-__all__ = ["load", "solve", "check", "render", "plan_to_dict", "methods",
+__all__ = ["load", "solve", "check", "render", "draw", "plan_to_dict", "methods",
            "Result", "Status", "CheckReport", "RearrangeError", "InstanceError", "PlanError"]
 __version__ = "0.1.0"
 
@@ -69,8 +69,12 @@ def check(instance, plan) -> CheckReport:
     return _adapter(instance).check(instance, plan)
 
 
-def render(instance, plan=None, out="out.png", **options):
-    """Draw an instance (and a plan): ``.png``/``.svg`` still, ``.gif`` animation."""
+def draw(instance, plan=None, out="out.png", **options):
+    """Draw an instance (and a plan): ``.png``/``.svg`` still, ``.gif`` animation.
+    Also available as ``rearrange.render(...)``."""
     if isinstance(plan, Result):
         plan = plan_to_dict(instance, plan)
     return _adapter(instance).render(instance, plan, out, **options)
+
+
+render = draw

@@ -9,8 +9,6 @@ was exhausted.
 """
 from __future__ import annotations
 
-import networkx as nx
-
 from rearrange.geometry.grid import GridWorld
 from rearrange.result import Status
 
@@ -44,11 +42,3 @@ def classify(world: GridWorld, *, time_limit=None, epsilon: int = 3, rounds: int
     out["status"] = basic.status.value if basic.status != Status.LIMIT else res.status.value
     return out
 
-
-def cycles_text(g: nx.DiGraph, limit: int = 5) -> list[str]:
-    out = []
-    for c in nx.simple_cycles(g):
-        out.append(" -> ".join(c + [c[0]]))
-        if len(out) >= limit:
-            break
-    return out

@@ -75,12 +75,18 @@ def static_infeasibility(world: GridWorld) -> str | None:
 
 
 def _cycles(g: nx.DiGraph, limit: int = 5) -> list[list[str]]:
-    out = []
-    for c in nx.simple_cycles(g):
-        out.append(sorted(c) if len(c) == 2 else c)
-        if len(out) >= limit:
-            break
-    return out
+    """Some cycles of g, deterministically: every 2-cycle (sorted), else the one cycle a
+    depth-first search finds (networkx's general cycle order follows string hashing)."""
+    out = sorted({tuple(sorted((u, v))) for u, v in g.edges if u != v and g.has_edge(v, u)})
+    if out:
+        return [list(c) for c in out[:limit]]
+    try:
+        cyc = nx.find_cycle(g)
+    except nx.NetworkXNoCycle:
+        return []
+    names = [u for u, _ in cyc]
+    k = names.index(min(names))
+    return [names[k:] + names[:k]]
 
 
 def _plan_dict(world, status, method, cls, evidence, segments, perts, stats):
