@@ -178,6 +178,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                                st, extra, t0)
             if not perts and not cycles and precedence:
                 evidence.append("not linear: LPLAN exhausted the reduced permutation net")
+            elif perts:
+                evidence.append(f"LPLAN found no linear plan after perturbation round "
+                                f"{rounds_done}")
         if not perturb or rounds_done >= rounds - 1:
             return _finish(world, method, Status.UNKNOWN, "not shown", evidence, [], perts, st,
                            extra, t0)
