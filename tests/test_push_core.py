@@ -31,6 +31,8 @@ def test_push_c_path_is_lexicographically_optimal(seed):
     """PushCPath's (pushes, moves) equals Dijkstra over (robot, anchor) with the reference
     semantics, and its moves replay to the goal."""
     w = random_world(seed, max_bodies=2, cof=True)
+    if w.n == 0:
+        return
     i = 0
     ends = single_body_costs(w, i, w.start, w.bodies[i].goal)
     path = push_c_path(w, i, (w.robot, w.bodies[i].start), w.bodies[i].goal)
@@ -57,6 +59,8 @@ def test_push_c_path_is_lexicographically_optimal(seed):
 def test_is_pushable_matches_brute_force(seed):
     """IsPushable ignores the robot's start: true iff some robot cell can push it home."""
     w = random_world(seed, max_bodies=2, cof=True)
+    if w.n == 0:
+        return
     b = w.bodies[0]
     H, W = w.shape
     occupied = set()
@@ -215,3 +219,20 @@ def test_flat_class_agrees_with_brute_force(seed):
         assert len(orders) == math.factorial(w.n)
     if res.plan["class"] in ("linear", "flat"):
         assert orders
+
+
+@FAST
+@given(SEEDS)
+def test_astar_pushability_equals_bfs(seed):
+    """IsPushable by A* with the static heuristic answers exactly as the plain BFS."""
+    from rearrange.solver.push.pushing import push_heuristic, pushable_in
+    from rearrange.solver.push.space import PushSpace, frozen_blocked
+
+    w = random_world(seed, size=7, max_bodies=3, cof=True)
+    for j in range(w.n):
+        static = PushSpace(frozen_blocked(w, [None] * w.n, j), w.bodies[j])
+        goals = [static.flat(w.bodies[j].goal)]
+        h = push_heuristic(static, goals)
+        sp = PushSpace(frozen_blocked(w, w.start.anchors, j), w.bodies[j])
+        a0 = sp.flat(w.bodies[j].start)
+        assert pushable_in(sp, a0, goals, h) == pushable_in(sp, a0, goals)

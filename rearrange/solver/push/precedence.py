@@ -20,7 +20,7 @@ from __future__ import annotations
 import networkx as nx
 
 from rearrange.geometry.grid import GridWorld
-from rearrange.solver.push.pushing import pushable_in, sweep_in
+from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
 
@@ -32,9 +32,18 @@ class PrecedenceContext:
         self.anchors = tuple(anchors)
         self.stats = stats if stats is not None else {}
         self._sweeps: dict[tuple, object] = {}
+        self._h: dict[int, dict] = {}
 
     def goals(self, j: int) -> list:
         return list(self.world.goal_anchors(j))
+
+    def heuristic(self, j: int) -> dict:
+        """Static lower bound of pushes to M_j's goals (walls only), for A*."""
+        if j not in self._h:
+            w = self.world
+            sp = PushSpace(frozen_blocked(w, [None] * w.n, j), w.bodies[j])
+            self._h[j] = push_heuristic(sp, [sp.flat(g) for g in self.goals(j)])
+        return self._h[j]
 
     def sweep(self, j: int):
         """Cells of M_j's unconstrained pushing path (others absent), or None."""
@@ -59,7 +68,8 @@ class PrecedenceContext:
         anchors[i] = at
         sp = PushSpace(frozen_blocked(w, anchors, j), w.bodies[j])
         self.stats["ispushable_calls"] = self.stats.get("ispushable_calls", 0) + 1
-        return not pushable_in(sp, sp.flat(self.anchors[j]), [sp.flat(g) for g in self.goals(j)])
+        return not pushable_in(sp, sp.flat(self.anchors[j]), [sp.flat(g) for g in self.goals(j)],
+                               self.heuristic(j))
 
 
 def _tests(world: GridWorld, which: str):
@@ -95,7 +105,12 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
-        chunks = [tests[k::jobs] for k in range(jobs)]
+        # group the tests by the pushed body, so that each process computes the sweep and
+        # heuristic of a body once; deal the bodies round-robin to balance the load
+        by_j: dict[int, list] = {}
+        for t in tests:
+            by_j.setdefault(t[2], []).append(t)
+        chunks = [[t for j in sorted(by_j)[k::jobs] for t in by_j[j]] for k in range(jobs)]
         with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("fork")) as ex:
             parts = list(ex.map(_run_chunk, [(world, tuple(anchors), c) for c in chunks]))
         results = {}

@@ -10,7 +10,9 @@ False
 """
 from __future__ import annotations
 
-from rearrange.geometry.grid import Cell, GridWorld
+import heapq
+
+from rearrange.geometry.grid import DIRECTIONS, Cell, GridWorld
 from rearrange.solver.push.search import CostMap, ForwardSearch, PushPath
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
@@ -53,14 +55,68 @@ def is_pushable(world: GridWorld, body, q0: Cell, qG, *, frozen=None) -> bool:
     return pushable_in(sp, sp.flat(q0), [sp.flat(g) for g in goals])
 
 
-def pushable_in(sp: PushSpace, a0: int, goals: list[int]) -> bool:
-    """IsPushable on a prepared space (flat anchors)."""
+def pushable_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) -> bool:
+    """IsPushable on a prepared space (flat anchors).
+
+    With ``h`` (a lower bound of the pushes from each anchor to the goals, e.g.
+    :func:`push_heuristic` of the static world), the search is A*: it expands far fewer
+    nodes when the body can get home, and is exhaustive, like BFS, when it cannot.
+    """
     if not sp.can_place(a0):
         return False
     if a0 in goals:
         return True
     sources = [(a0, k) for k in sp.regions_touching(a0)]
-    return ForwardSearch(sp, sources, goal_anchors=goals, first_goal=True).reached_goal
+    if h is None:
+        return ForwardSearch(sp, sources, goal_anchors=goals, first_goal=True).reached_goal
+    goals = set(goals)
+    g = {}
+    heap = []
+    for node in sources:
+        if node[0] in h:
+            g[node] = 0
+            heapq.heappush(heap, (h[node[0]], 0, node))
+    while heap:
+        _, ng, node = heapq.heappop(heap)
+        ng = -ng
+        if g.get(node) != ng:
+            continue
+        for _, _, a2, k2, _ in sp.successors(*node):
+            if a2 in goals:
+                return True
+            hh = h.get(a2)
+            nxt = (a2, k2)
+            if hh is None or g.get(nxt, 1 << 30) <= ng + 1:
+                continue
+            g[nxt] = ng + 1
+            heapq.heappush(heap, (ng + 1 + hh, -(ng + 1), nxt))
+    return False
+
+
+def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
+    """Pushes from every anchor to the nearest goal, ignoring the robot's region (only its
+    contact cell must be free): a lower bound of the true pushing cost in this world and
+    in any world with more obstacles.  Anchors missing from the map cannot reach a goal."""
+    dist = {g: 0 for g in goals if sp.can_place(g)}
+    frontier = list(dist)
+    free = sp.free.ravel()
+    while frontier:
+        nxt = []
+        for a2 in frontier:
+            ar, ac = divmod(a2, sp.W)
+            for name, step in sp.step.items():
+                dr, dc = DIRECTIONS[name]
+                if not (0 <= ar - dr < sp.H and 0 <= ac - dc < sp.W):
+                    continue
+                a = a2 - step
+                if a in dist or not sp.fits[a]:
+                    continue
+                if any((p := sp.contact_cell(a, off)) is not None and free[p]
+                       for off in sp.contacts[name]):
+                    dist[a] = dist[a2] + 1
+                    nxt.append(a)
+        frontier = nxt
+    return dist
 
 
 def sweep_in(sp: PushSpace, a0: int, goals: list[int]) -> set[int] | None:

@@ -1,0 +1,126 @@
+"""Time and memory of the push planner against the number of movables (issue: scale).
+
+For n in 10, 20, 32, 50, 100 it generates maze worlds sized to keep the paper's density
+(16x24 cells per 10 movables), and measures, each in a fresh process (so peak memory is
+the process's own): MPG construction with --jobs 1 and --jobs 2, the whole plan (ELPLAN),
+and n^2 single-body IsPushable searches as the baseline that MPG time is compared with.
+
+    python benchmarks/scale.py                      # n = 10 20 32 50 100, 2 worlds each
+    python benchmarks/scale.py --sizes 10 20 --per-size 1
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import multiprocessing as mp
+import resource
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def spec_for(n):
+    from rearrange.geometry.maze import MazeSpec
+
+    f = math.sqrt(n / 10)
+    return MazeSpec(rows=max(10, round(16 * f)), cols=max(12, round(24 * f)), movables=n)
+
+
+def _measure(kind, n, k, seed, time_limit, q):
+    from rearrange.solver.push.generate import generate_maze
+    from rearrange.solver.push.planners import solve_elplan
+    from rearrange.solver.push.precedence import maximal_precedence_graph
+    from rearrange.solver.push.pushing import pushable_in
+    from rearrange.solver.push.space import PushSpace, frozen_blocked
+
+    worlds = list(generate_maze(spec_for(n), k + 1, seed=seed, keep_trivial=True))
+    w = worlds[k]
+    t = time.perf_counter()
+    out = {}
+    if kind.startswith("mpg"):
+        st = {}
+        g = maximal_precedence_graph(w, jobs=int(kind[-1]), stats=st)
+        out = {"edges": g.number_of_edges(), "searches": st.get("ispushable_calls", 0)}
+    elif kind == "baseline":
+        # n^2 single-body searches: every body with one other frozen at its start
+        for j in range(w.n):
+            for i in range(w.n):
+                if i == j:
+                    continue
+                anchors = [None] * w.n
+                anchors[i] = w.bodies[i].start
+                sp = PushSpace(frozen_blocked(w, anchors, j), w.bodies[j])
+                pushable_in(sp, sp.flat(w.bodies[j].start), [sp.flat(w.bodies[j].goal)])
+    else:
+        r = solve_elplan(w, time_limit=time_limit)
+        out = {"status": r.status.value, "class": r.plan["class"],
+               "plan_calls": r.stats.get("plan_calls"), "moves": r.plan.get("n_moves")}
+    out["seconds"] = time.perf_counter() - t
+    out["peak_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    q.put(out)
+
+
+def measure(kind, n, k, seed, time_limit):
+    ctx = mp.get_context("spawn")
+    q = ctx.Queue()
+    p = ctx.Process(target=_measure, args=(kind, n, k, seed, time_limit, q))
+    p.start()
+    out = q.get()
+    p.join()
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 32, 50, 100])
+    ap.add_argument("--per-size", type=int, default=2)
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--time-limit", type=float, default=120.0)
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
+    a = ap.parse_args(argv)
+    rows = []
+    for n in a.sizes:
+        for k in range(a.per_size):
+            row = {"n": n, "world": k, "size": "x".join(map(str, (spec_for(n).rows,
+                                                                  spec_for(n).cols)))}
+            for kind in ("baseline", "mpg1", "mpg2", "plan"):
+                m = measure(kind, n, k, a.seed, a.time_limit)
+                row[f"{kind}_s"] = round(m["seconds"], 3)
+                row[f"{kind}_mib"] = round(m["peak_mib"], 1)
+                for key in ("edges", "searches", "status", "class", "plan_calls", "moves"):
+                    if key in m:
+                        row[key] = m[key]
+            rows.append(row)
+            print(row, flush=True)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "scale.csv", "w", newline="") as fh:
+        keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0]).index(k)
+                      if k in rows[0] else 99)
+        wr = csv.DictWriter(fh, fieldnames=keys)
+        wr.writeheader()
+        wr.writerows(rows)
+    cmd = "python benchmarks/scale.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    lines = [f"# Scale\n\nCommand: `{cmd}`. Whole-process peak memory; times in seconds "
+             "(median over the worlds of a size).\n",
+             "| n | grid | n² searches (baseline) | MPG jobs=1 | MPG jobs=2 | MPG/baseline | "
+             "whole plan | solved | peak MiB (plan) |", "|---" * 9 + "|"]
+    for n in a.sizes:
+        rs = [r for r in rows if r["n"] == n]
+        med = lambda k: statistics.median(r[k] for r in rs)  # noqa: E731
+        solved = sum(r.get("status") == "solved" for r in rs)
+        lines.append(f"| {n} | {rs[0]['size']} | {med('baseline_s'):.2f} | {med('mpg1_s'):.2f} "
+                     f"| {med('mpg2_s'):.2f} | {med('mpg1_s') / max(1e-9, med('baseline_s')):.2f} "
+                     f"| {med('plan_s'):.2f} | {solved}/{len(rs)} | {med('plan_mib'):.0f} |")
+    md = "\n".join(lines) + "\n"
+    (out / "scale.md").write_text(md)
+    print(md)
+
+
+if __name__ == "__main__":
+    main()
