@@ -79,7 +79,8 @@ def configs_after(world, moves: str):
 def _expected_param(name):
     marks = []
     if name in KNOWN_ISSUES:
-        marks.append(pytest.mark.xfail(strict=True, reason=KNOWN_ISSUES[name]))
+        marks.append(pytest.mark.xfail(strict=True, raises=AssertionError,
+                                       reason=KNOWN_ISSUES[name]))
     return pytest.param(name, marks=marks, id=name)
 
 
@@ -119,6 +120,48 @@ def test_cli_solve_then_check(name, tmp_path):
         assert "valid" in check.stdout
     else:
         assert solve.returncode == 1
+
+
+def _redraw(data: dict, how: str) -> dict:
+    """The same problem drawn mirrored left-right ('lr'), upside down ('ud') or transposed
+    ('tr'): walls, bodies, goals, centres of friction and explicit cell lists alike."""
+    H, W = len(data["map"]), len(data["map"][0])
+    cell = {"lr": lambda r, c: (r, W - 1 - c), "ud": lambda r, c: (H - 1 - r, c),
+            "tr": lambda r, c: (c, r)}[how]
+    hh, ww = (W, H) if how == "tr" else (H, W)
+
+    def grid(rows):
+        out = [[" "] * ww for _ in range(hh)]
+        for r, row in enumerate(rows):
+            for c, ch in enumerate(row):
+                rr, cc = cell(r, c)
+                out[rr][cc] = ch
+        return ["".join(row) for row in out]
+
+    def point(r, c):  # a centre of friction is a point, not a cell: mirror exactly
+        return {"lr": [r, W - 1 - c], "ud": [H - 1 - r, c], "tr": [c, r]}[how]
+
+    out = dict(data, map=grid(data["map"]), goal=grid(data["goal"]))
+    for key in ("bodies", "goal_bodies"):
+        if key in data:
+            out[key] = {k: [list(cell(*x)) for x in v] for k, v in data[key].items()}
+    if "cof" in data:
+        out["cof"] = {k: point(*v) for k, v in data["cof"].items()}
+    return out
+
+
+@pytest.mark.parametrize("how", ["lr", "ud", "tr"])
+@pytest.mark.parametrize("name", [n for n in FILES if n not in KNOWN_ISSUES])
+def test_class_does_not_depend_on_the_drawing(name, how):
+    """A problem's class is a property of the problem: the mirrored and transposed
+    drawings are solved by the same method into the same class, with valid plans."""
+    method, status, cls = EXPECTED[name]
+    data = json.loads((DIR / name).read_text())
+    world = load_grid_push(_redraw(data, how), f"{name} ({how})")
+    result = rearrange.solve(world, method)
+    assert (result.status.value, result.plan["class"]) == (status, cls)
+    if result:
+        assert rearrange.check(world, result).valid
 
 
 # -- P1: flat ---------------------------------------------------------------------------
