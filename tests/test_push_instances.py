@@ -19,6 +19,8 @@ from pathlib import Path
 
 import networkx as nx
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import rearrange
 from rearrange.geometry.grid import apply_move, parse_moves
@@ -158,6 +160,35 @@ def test_class_does_not_depend_on_the_drawing(name, how):
     method, status, cls = EXPECTED[name]
     data = json.loads((DIR / name).read_text())
     world = load_grid_push(_redraw(data, how), f"{name} ({how})")
+    result = rearrange.solve(world, method)
+    assert (result.status.value, result.plan["class"]) == (status, cls)
+    if result:
+        assert rearrange.check(world, result).valid
+
+
+def _rename(data: dict, mapping: dict) -> dict:
+    """The same problem with its bodies renamed (so listed, and tie-broken, in another order)."""
+    def grid(rows):
+        return ["".join(mapping.get(ch, ch) for ch in row) for row in rows]
+
+    out = dict(data, map=grid(data["map"]), goal=grid(data["goal"]))
+    for key in ("contacts", "cof"):
+        if key in data:
+            out[key] = {mapping[k]: v for k, v in data[key].items()}
+    return out
+
+
+@pytest.mark.parametrize("name", [n for n in FILES if n not in KNOWN_ISSUES])
+@settings(max_examples=3, deadline=None, derandomize=True)
+@given(data=st.data())
+def test_class_does_not_depend_on_the_names(name, data):
+    """Bodies are listed (and ties broken) by name; renaming them must not change what the
+    planner establishes."""
+    method, status, cls = EXPECTED[name]
+    raw = json.loads((DIR / name).read_text())
+    names = sorted({ch for row in raw["map"] for ch in row} - set("# @.-_"))
+    perm = data.draw(st.permutations(names), label="new names")
+    world = load_grid_push(_rename(raw, dict(zip(names, perm))), f"{name} renamed")
     result = rearrange.solve(world, method)
     assert (result.status.value, result.plan["class"]) == (status, cls)
     if result:
@@ -336,6 +367,16 @@ def test_fig13_eight_multicell_cof_bodies_no_perturbation():
     assert sizes[0] >= 2 and 4 in sizes and 3 in sizes  # dominoes, L-shapes/bars, squares
     assert nx.is_directed_acyclic_graph(maximal_precedence_graph(w))
     assert r.plan["perturbations"] == [] and r.plan["order"][0] == "U"
+    # the paper's run: "Plan() was called nine times ... it backtracked only once"; here
+    # the backtrack is E's first final contact, which leaves the robot right of the
+    # passage E plugs, while F waits in the left room
+    assert (r.stats["plan_calls"], r.stats["backtracks"]) == (9, 1)
+    assert r.plan["order"][-2:] == ["E", "F"]
+    segs = {g["body"]: g for g in r.plan["segments"]}
+    before_e = "".join(g["moves"] for g in r.plan["segments"][:r.plan["order"].index("E")])
+    robot = configs_after(w, before_e + segs["E"]["moves"])[-1].robot
+    e = w.bodies[w.index["E"]]
+    assert robot[1] < e.goal[1]  # left of E: the second contact
 
 
 def test_chain_double_push_needs_two_bodies_in_one_push():
