@@ -26,7 +26,8 @@ import rearrange
 from rearrange.geometry.grid import apply_move, parse_moves
 from rearrange.io.grid_push import load_grid_push, to_dict
 from rearrange.solver.push.pushing import push_c_path
-from rearrange.solver.push.precedence import (initial_precedence_graph,
+from rearrange.solver.push.precedence import (goal_precedence_graph,
+                                              initial_precedence_graph,
                                               maximal_precedence_graph)
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,6 +42,7 @@ EXPECTED = {
     "p4_eps_linear.json": ("elplan", "solved", "ε-linear"),
     "p5_eps_linear.json": ("elplan", "solved", "ε-linear"),
     "p6_eps_linear.json": ("elplan", "solved", "ε-linear"),
+    "eps_linear_two_perturbations.json": ("elplan", "solved", "ε-linear"),
     "fig8_contact_mode.json": ("elplan", "solved", "linear"),
     "fig13_eight_linear.json": ("elplan", "solved", "linear"),
     "chain_double_push.json": ("basic", "optimal", "2-sequential"),
@@ -237,14 +239,10 @@ def test_p3_dead_end_corridor_forces_one_order():
     assert blind and blind.stats["backtracks"] > 0
 
 
-def test_p3_is_solvable_by_the_basic_planner():
-    w, r = solved("p3_linear.json", "basic")
-    assert r.status.value == "optimal" and rearrange.check(w, r).valid
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["p1_flat.json", "p2_linear.json"])
+@pytest.mark.parametrize("name", ["p1_flat.json", "p2_linear.json", "p3_linear.json"])
 def test_linear_ones_are_solvable_by_the_basic_planner(name):
+    """The composite search (complete) agrees that they are solvable; 5-10 s each."""
     w, r = solved(name, "basic")
     assert r.status.value == "optimal" and rearrange.check(w, r).valid
 
@@ -275,6 +273,18 @@ def test_p5_all_beta_one_and_one_perturbation_is_enough():
     assert {v: ipg.out_degree(v) for v in ipg} == {"A": 1, "B": 1, "C": 1, "D": 1}
     assert _not_linear(w)
     assert len(r.plan["perturbations"]) == 1
+
+
+def test_two_perturbations_when_the_first_closes_a_goal_edge():
+    w, r = solved("eps_linear_two_perturbations.json")
+    assert _not_linear(w)
+    assert [p["body"] for p in r.plan["perturbations"]] == ["A", "B"]
+    # why a second one: where A was put, it cannot get home while D stands at its goal
+    first = r.plan["segments"][0]
+    assert first["kind"] == "perturb" and first["body"] == "A"
+    after = configs_after(w, first["moves"])[-1]
+    assert goal_precedence_graph(w, after.anchors).has_edge("A", "D")
+    assert r.stats["backtracks"] == 0
 
 
 def test_p6_c_is_not_perturbed_to_the_right():
