@@ -1,9 +1,11 @@
 """The problem types of Ben-Shahar & Rivlin (1998) as instance files: every file in
 instances/push/ is solved with the method of the table below, its class (Sec. V) is
 asserted, and its plan is replayed by the independent checker, in Python and through the
-CLI.  Then each file's own property (the reason it exists) is checked: the precedence
-edges of P2/P3, β of P4/P5 (Table I), the direction of P6's perturbation (Sec. VIII-B),
-the contact-mode trap of Fig. 8, the double push, the trap point.
+CLI, and again mirrored, transposed and with its bodies renamed.  Then each file's own
+property (the reason it exists) is checked: P1's flatness, the precedence edges of P2/P3,
+β of P4/P5 (Table I), the direction of P6's perturbation (Sec. VIII-B), Perturb-
+Configuration's second round, the contact-mode trap of Fig. 8, Fig. 13's one backtrack,
+the double push, the trap point.
 
 The figures are not in the paper's text, so the layouts were designed to have the
 properties the text describes; each file's ``note`` says how.
@@ -121,7 +123,7 @@ def test_cli_solve_then_check(name, tmp_path):
         check = subprocess.run(run + ["check", str(DIR / name), str(plan)],
                                capture_output=True, text=True, cwd=ROOT)
         assert check.returncode == 0, check.stdout + check.stderr
-        assert "valid" in check.stdout
+        assert check.stdout.strip() == "valid"
     else:
         assert solve.returncode == 1
 
@@ -293,7 +295,7 @@ def test_p6_c_is_not_perturbed_to_the_right():
     (pert,) = [p for p in r.plan["perturbations"] if p["body"] == "C"]
     assert pert["to"][1] <= pert["from"][1], pert  # not to the right
     # ... although the robot starts left of C, where a push to the right is cheapest
-    c, i = w.bodies[w.index["C"]], w.index["C"]
+    c = w.bodies[w.index["C"]]
     right = (c.start[0], c.start[1] + 1)
     cheap = push_c_path(w, "C", (w.robot, c.start), right)
     assert cheap is not None and cheap.pushes == 1 < pert["pushes"]
@@ -391,7 +393,8 @@ def test_fig13_eight_multicell_cof_bodies_no_perturbation():
 
 def test_chain_double_push_needs_two_bodies_in_one_push():
     w, r = solved("chain_double_push.json")
-    moved_two = [k for k, (a, b) in enumerate(itertools.pairwise(configs_after(w, r.plan["moves"])))
+    steps = itertools.pairwise(configs_after(w, r.plan["moves"]))
+    moved_two = [k for k, (a, b) in enumerate(steps)
                  if sum(p != q for p, q in zip(a.anchors, b.anchors)) == 2]
     assert moved_two, "the optimal plan pushes the touching pair together"
     for method in ("elplan", "lplan"):  # 1-sequential planners cannot
