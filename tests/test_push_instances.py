@@ -199,6 +199,20 @@ def test_class_does_not_depend_on_the_names(name, data):
         assert rearrange.check(world, result).valid
 
 
+@pytest.mark.parametrize("name", [n for n in FILES if n not in KNOWN_ISSUES
+                                  and EXPECTED[n][0] == "elplan" and EXPECTED[n][1] == "solved"])
+def test_lplan_alone_solves_exactly_the_linear_ones(name):
+    """LPLAN is ELPLAN without Perturb-Configuration: it establishes the same class on the
+    flat and linear files and gives up on the ε-linear ones, whose MPG has a cycle."""
+    _, cls = EXPECTED[name][1:]
+    w, r = solved(name, "lplan")
+    if cls in ("flat", "linear"):
+        assert r.plan["class"] == cls and rearrange.check(w, r).valid
+    else:
+        assert (r.status.value, r.plan["class"]) == ("unknown", "not shown")
+        assert any("Lemma 2" in e for e in r.plan["evidence"])
+
+
 # -- P1: flat ---------------------------------------------------------------------------
 
 
