@@ -49,14 +49,11 @@ EXPECTED = {
     "fig13_eight_linear.json": ("elplan", "solved", "linear"),
     "chain_double_push.json": ("basic", "optimal", "2-sequential"),
     "infeasible.json": ("elplan", "infeasible", "infeasible"),
-    # the reproduction of a planner issue (docs/push_instances.md, "Planner issues
-    # found"): what ELPLAN should report once Perturb()'s trap test knows the robot
-    "issue_trap_pocket.json": ("elplan", "solved", "ε-linear"),
+    # a pocket that seals the robot off once the body is pushed in: Perturb()'s trap
+    # test must take the robot's side into account (docs/push_instances.md)
+    "trap_pocket.json": ("elplan", "solved", "ε-linear"),
 }
-KNOWN_ISSUES = {
-    "issue_trap_pocket.json": "Perturb() condition 4 ignores the robot's region and accepts "
-                              "a trap point (docs/push_instances.md)",
-}
+KNOWN_ISSUES: dict[str, str] = {}
 
 
 def world_of(name: str):
@@ -428,5 +425,5 @@ def test_infeasible_proved_by_both_planners():
 
 def test_issue_trap_pocket_is_feasible():
     """The reproduction instance is solvable (so ELPLAN's failure on it is the planner's)."""
-    w, r = solved("issue_trap_pocket.json", "basic")
+    w, r = solved("trap_pocket.json", "basic")
     assert r.status.value == "optimal" and rearrange.check(w, r).valid

@@ -161,8 +161,10 @@ class PerturbConfiguration:
 
         return min(cands, key=lambda i: (d(i), w.bodies[i].name))
 
-    def _not_trap(self, cand: int, q) -> bool:
-        """Condition 4: from q the body can still be pushed to a goal (alone)."""
+    def _not_trap(self, cand: int, q, robot: int) -> bool:
+        """Condition 4: from q, with the robot where the perturbing push leaves it, the body
+        can still be pushed to a goal (alone).  The robot's side matters: a body pushed
+        into a pocket may seal off the only cell it could be pushed back from."""
         w = self.world
         goals = w.goal_anchors(cand)
         if q in goals:
@@ -173,7 +175,7 @@ class PerturbConfiguration:
             sp = PushSpace(frozen_blocked(w, [None] * w.n, cand), b)
             cm = CostMap(sp, [sp.flat(g) for g in goals])
             self._trap_maps[cand] = cm
-        return cm.cost_from(q[0] * w.shape[1] + q[1]) is not None
+        return cm.cost_from(q[0] * w.shape[1] + q[1], robot) is not None
 
     def perturb(self, cand: int, handled: set):
         """Perturb(): the nearest admissible placement of the ε-neighbourhood, pushed to."""
@@ -196,7 +198,7 @@ class PerturbConfiguration:
             if self.budget.expired():
                 return None
             q = sp.cell(node[0])
-            if not self._not_trap(cand, q):
+            if not self._not_trap(cand, q, fs.robot_cell(node, r0)):
                 continue
             anchors = list(cfg.anchors)
             anchors[cand] = q
