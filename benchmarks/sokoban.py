@@ -1,0 +1,140 @@
+"""The push planner on Sokoban levels: how many it solves, and how it fails on the rest.
+
+Each level is imported as a grid-push instance (one interchangeable group: unlabelled), and,
+with ``--labelled``, also as a labelled variant (each box to the goal assigned in row-major
+order).  Every level is solved with ELPLAN (the default method) under a per-level time
+limit, each level in its own process; a failure is reported with its reason: the class is
+not covered (the precedence graph has cycles ELPLAN's perturbation does not break, or LPLAN
+exhausts the permutation net), a budget ran out, or infeasibility was proved.  With
+``--basic`` the composite search is run on the levels ELPLAN does not solve, to tell
+sequential levels from ones beyond our reach.
+
+    python benchmarks/sokoban.py ../shared/data/sokoban/Microban.xsb --time-limit 10
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import multiprocessing as mp
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def reason(plan: dict, status: str) -> str:
+    ev = " ".join(plan.get("evidence", []))
+    if status in ("solved", "optimal"):
+        return "solved"
+    if status == "infeasible":
+        return "infeasible (proved)"
+    if status == "limit":
+        return "budget (Plan() calls or time)"
+    if "MPG has cycles" in ev:
+        return "not ε-linear: cycles the perturbation cannot break"
+    if "exhausted" in ev:
+        return "not linear: LPLAN exhausted the net"
+    return "not shown"
+
+
+def _run(args, q):
+    data, method, time_limit = args
+    import rearrange
+    from rearrange.io.grid_push import load_grid_push
+
+    world = load_grid_push(data)
+    t = time.perf_counter()
+    r = rearrange.solve(world, method, time_limit=time_limit)
+    out = {"status": r.status.value, "class": r.plan.get("class"), "seconds":
+           time.perf_counter() - t, "reason": reason(r.plan, r.status.value),
+           "moves": r.plan.get("n_moves"), "pushes": r.plan.get("n_pushes"),
+           "valid": bool(rearrange.check(world, r)) if r else None}
+    q.put(out)
+
+
+def run(data, method, time_limit):
+    """One level in a fresh process, killed at twice the time limit (a hard stop)."""
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=_run, args=((data, method, time_limit), q))
+    t = time.perf_counter()
+    p.start()
+    p.join(2 * time_limit + 10)
+    if p.is_alive():
+        p.kill()
+        p.join()
+        return {"status": "limit", "class": None, "seconds": time.perf_counter() - t,
+                "reason": "budget (hard stop)", "moves": None, "pushes": None, "valid": None}
+    return q.get()
+
+
+def main(argv=None):
+    from rearrange.io.xsb import level_to_instance, read_levels
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("levels")
+    ap.add_argument("--time-limit", type=float, default=10.0)
+    ap.add_argument("--labelled", action="store_true", help="also the labelled variants")
+    ap.add_argument("--basic", action="store_true",
+                    help="composite search on the levels ELPLAN does not solve")
+    ap.add_argument("--first", type=int, default=None, help="only the first N levels")
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
+    a = ap.parse_args(argv)
+    levels = read_levels(a.levels)[: a.first]
+    rows = []
+    variants = [False, True] if a.labelled else [False]
+    for k, (title, board) in enumerate(levels):
+        for labelled in variants:
+            data = level_to_instance(board, title, labelled=labelled)
+            row = {"level": k + 1, "title": title, "variant": "labelled" if labelled else
+                   "unlabelled", "boxes": len(data.get("bodies", {}))}
+            res = run(data, "elplan", a.time_limit)
+            row.update({f"elplan_{key}": v for key, v in res.items()})
+            if a.basic and res["status"] not in ("solved", "optimal", "infeasible"):
+                b = run(data, "basic", a.time_limit)
+                row.update({f"basic_{key}": v for key, v in b.items()})
+            rows.append(row)
+            print(f"{k + 1:4d} {row['variant']:10s} boxes={row['boxes']:2d} "
+                  f"{res['status']:10s} {res['seconds']:6.2f}s {res['reason']}"
+                  + (f" | basic: {row['basic_status']}" if "basic_status" in row else ""),
+                  flush=True)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = Path(a.levels).stem.lower()
+    with open(out / f"sokoban_{stem}.csv", "w", newline="") as fh:
+        keys = []
+        for r in rows:
+            keys += [k for k in r if k not in keys]
+        wr = csv.DictWriter(fh, fieldnames=keys)
+        wr.writeheader()
+        wr.writerows(rows)
+    cmd = "python benchmarks/sokoban.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    lines = [f"# Sokoban: {Path(a.levels).name}\n", f"Command: `{cmd}`\n",
+             "| variant | levels | solved by ELPLAN | solved by basic (of the rest) | "
+             "median time solved (s) |", "|---|---|---|---|---|"]
+    for v in ("unlabelled", "labelled"):
+        rs = [r for r in rows if r["variant"] == v]
+        if not rs:
+            continue
+        solved = [r for r in rs if r["elplan_status"] == "solved"]
+        basic = sum(r.get("basic_status") in ("optimal", "solved") for r in rs)
+        times = sorted(r["elplan_seconds"] for r in solved)
+        med = f"{times[len(times) // 2]:.2f}" if times else "-"
+        lines.append(f"| {v} | {len(rs)} | {len(solved)} | {basic if a.basic else '-'} | {med} |")
+    lines += ["", "Why ELPLAN did not solve the rest:", "",
+              "| variant | reason | levels |", "|---|---|---|"]
+    for v in ("unlabelled", "labelled"):
+        c = Counter(r["elplan_reason"] for r in rows if r["variant"] == v and
+                    r["elplan_status"] != "solved")
+        for why, cnt in c.most_common():
+            lines.append(f"| {v} | {why} | {cnt} |")
+    md = "\n".join(lines) + "\n"
+    (out / f"sokoban_{stem}.md").write_text(md)
+    print(md)
+
+
+if __name__ == "__main__":
+    main()
