@@ -13,6 +13,13 @@ the time limit.
 
 Beyond the paper (``prune=True``, the default; ``prune=False`` is the paper's Plan()):
 
+* restarts: a chronological DFS that took a wrong turn early (a body pushed home that
+  walls in three others, say) backtracks through every order of the bodies after it.  The
+  search is restarted on the Luby schedule (in units of n Plan() calls), the first run in
+  the paper's order, later runs with the robot distances that order CURRENT jittered by a
+  seeded random number generator; nodes proved failed stay failed across restarts, so the
+  search stays complete within the overall budget;
+
 * a node of the permutation net together with the robot's region fixes the whole rest of
   the problem (the bodies pushed are on their goals, the others where they started), so a
   node that failed once is never searched again (memoized nogoods);
@@ -28,19 +35,36 @@ group must still be able to reach a distinct free goal (alone, in the static wor
 """
 from __future__ import annotations
 
+import random
 from dataclasses import dataclass, field
 
 import networkx as nx
 
 from rearrange.budget import Budget
 from rearrange.geometry.grid import Config, GridWorld
-from rearrange.solver.push.pushing import pushable_in
-from rearrange.solver.push.search import CostMap, ForwardSearch, walk_distances, walk_moves
+from rearrange.solver.push.pushing import push_heuristic, sweep_in
+from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, walk_distances,
+                                          walk_moves)
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
 
 class BudgetExhausted(Exception):
     """Raised inside the DFS when the Plan() budget or the time limit runs out."""
+
+
+class _Restart(Exception):
+    """Raised inside the DFS when a restart's share of the Plan() budget is spent."""
+
+
+def luby(i: int) -> int:
+    """The Luby sequence 1 1 2 1 1 2 4 1 1 2 ... (i >= 1): restart lengths with a
+    logarithmic overhead against the best fixed length."""
+    k = 1
+    while (1 << k) - 1 < i:
+        k += 1
+    if i == (1 << k) - 1:
+        return 1 << (k - 1)
+    return luby(i - (1 << (k - 1)) + 1)
 
 
 @dataclass
@@ -91,7 +115,7 @@ class LPlan:
 
     def __init__(self, world: GridWorld, config: Config, graph: nx.DiGraph | None,
                  budget: Budget, max_plan_calls: int | None = None, stats: SearchStats = None,
-                 prune: bool = True, first_contact: bool = False):
+                 prune: bool = True, first_contact: bool = False, seed: int = 0):
         self.world = world
         self.config = config
         self.graph = graph if graph is not None else nx.DiGraph()
@@ -105,11 +129,29 @@ class LPlan:
         self.H, self.W = world.shape
         self._static_maps: dict = {}
         self._failed: set = set()
-        self._fc_cache: dict = {}
+        self.seed = seed
+        self._rng = None          # None: the paper's order; a Random: a restart's jitter
+        self._restart_at = None   # plan_calls at which the current run restarts
+        self._h: dict = {}
+        self._depth: dict = {}      # push distance of each decided goal node
+        self._fc_cache: dict = {}   # (body, goals, home) -> False: proved stuck
+        self._fc_paths: dict = {}   # (body, anchor, goals) -> cells of a witness path
 
     # -- helpers -----------------------------------------------------------------------
     def _flat(self, cell):
         return cell[0] * self.W + cell[1]
+
+    def _heuristic(self, i: int, goal) -> dict:
+        """Static push distances of body i to a goal anchor, or to the nearest of a tuple
+        of them (walls only), for A*."""
+        b = self.world.bodies[i]
+        goals = goal if isinstance(goal[0], tuple) else (goal,)
+        key = (b.shape, b.contact, b.cof, goals)
+        h = self._h.get(key)
+        if h is None:
+            sp = PushSpace(frozen_blocked(self.world, [None] * self.world.n, i), b)
+            h = self._h[key] = push_heuristic(sp, [sp.flat(g) for g in goals])
+        return h
 
     def _static_reach(self, i: int, anchor, goal) -> bool:
         """Can body i be pushed alone (static world) from anchor to goal?  (cached maps)"""
@@ -135,22 +177,31 @@ class LPlan:
 
     def _forward_ok(self, remaining: set, anchors, free_goals) -> bool:
         """Forward checking: each body still to push can get home past the bodies that are
-        home already (those never move again)."""
+        home already (those never move again).  A pushing path found once is kept as a
+        witness and reused while no body home touches its cells."""
         w = self.world
         home = [None if i in remaining else anchors[i] for i in range(w.n)]
+        home_cells = {r * self.W + c for i, a in enumerate(home) if a is not None
+                      for r, c in w.bodies[i].cells(a)}
         for j in sorted(remaining):
             gi = w.group_of[j]
             goals = (w.bodies[j].goal,) if gi is None else tuple(sorted(free_goals[gi]))
-            key = (j, anchors[j], goals, tuple(home))
-            ok = self._fc_cache.get(key)
-            if ok is None:
-                frozen = list(home)
-                frozen[j] = None
-                sp = PushSpace(frozen_blocked(w, frozen, j), w.bodies[j])
-                ok = pushable_in(sp, sp.flat(anchors[j]), [sp.flat(g) for g in goals])
-                self._fc_cache[key] = ok
-            if not ok:
+            wkey = (j, anchors[j], goals)
+            witness = self._fc_paths.get(wkey)
+            if witness is not None and witness.isdisjoint(home_cells):
+                continue
+            key = (wkey, tuple(home))
+            if key in self._fc_cache:
                 return False
+            frozen = list(home)
+            frozen[j] = None
+            sp = PushSpace(frozen_blocked(w, frozen, j), w.bodies[j])
+            cells = sweep_in(sp, sp.flat(anchors[j]), [sp.flat(g) for g in goals],
+                             self._heuristic(j, goals))
+            if cells is None:
+                self._fc_cache[key] = False
+                return False
+            self._fc_paths[wkey] = cells
         return True
 
     def _robot_view(self, anchors, robot):
@@ -172,7 +223,11 @@ class LPlan:
                         best = min(best, dist.get(self._flat(q), far))
             return best
 
-        return sorted(candidates, key=lambda i: (d(i), w.bodies[i].name))
+        if self._rng is None:
+            return sorted(candidates, key=lambda i: (d(i), w.bodies[i].name))
+        jitter = {i: self._rng.random() for i in sorted(candidates)}
+        return sorted(candidates, key=lambda i: ((d(i) + 1) * (0.25 + 2 * jitter[i]),
+                                                 w.bodies[i].name))
 
     # -- the search ----------------------------------------------------------------------
     def run(self) -> list[Segment] | None:
@@ -183,8 +238,18 @@ class LPlan:
             return self._final_walk(list(self.config.anchors), self.config.robot, [])
         if not self._group_ok(remaining, self.config.anchors, free_goals):
             return None
-        decisions = self._plan(remaining, list(self.config.anchors), self.config.robot,
-                               self.graph.copy(), free_goals, 1)
+        run = 0
+        while True:
+            if self.prune:
+                run += 1
+                self._restart_at = self.stats.plan_calls + max(1, w.n) * 4 * luby(run)
+                self._rng = None if run == 1 else random.Random(f"{self.seed}/{run}")
+            try:
+                decisions = self._plan(remaining, list(self.config.anchors), self.config.robot,
+                                       self.graph.copy(), free_goals, 1)
+                break
+            except _Restart:
+                self.stats.extra["restarts"] = self.stats.extra.get("restarts", 0) + 1
         return None if decisions is None else self._realize(decisions)
 
     def _final_walk(self, anchors, robot, tail):
@@ -206,7 +271,9 @@ class LPlan:
         for k, (i, goal, node) in enumerate(decisions):
             sp = PushSpace(frozen_blocked(w, anchors, i), w.bodies[i])
             a0, r0 = sp.flat(anchors[i]), sp.flat(robot)
-            fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))])
+            # the DFS found the node at push distance g: breadth-first to that depth only
+            g = self._depth.get((tuple(anchors), i, node))
+            fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))], max_pushes=g)
             final = None
             if k == len(decisions) - 1 and w.robot_goal is not None:
                 final = sp.flat(w.robot_goal)
@@ -224,6 +291,8 @@ class LPlan:
         st.plan_calls += 1
         if st.plan_calls > self.max_calls or self.budget.expired():
             raise BudgetExhausted()
+        if self._restart_at is not None and st.plan_calls > self._restart_at:
+            raise _Restart()
         w = self.world
         dist, canon = self._robot_view(anchors, robot)
         key = (frozenset((i, anchors[i]) for i in range(w.n) if i not in remaining), canon)
@@ -246,8 +315,7 @@ class LPlan:
             goals = [body.goal] if gi is None else sorted(free_goals[gi])
             sp = PushSpace(frozen_blocked(w, anchors, i), body)
             a0, r0 = sp.flat(anchors[i]), sp.flat(robot)
-            st.pushcpath_calls += 1
-            fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))])
+            k0 = int(sp.labels(a0)[r0])
             g2 = graph.copy()
             g2.remove_node(body.name)
             for goal in goals:
@@ -259,23 +327,27 @@ class LPlan:
                 else:
                     free2 = free_goals
                 ag = sp.flat(goal)
-                targets = sorted(fs.nodes_at(ag), key=lambda n: (fs.dist[n], n))
+                kg = None
                 if last and w.robot_goal is not None:
                     kg = int(sp.labels(ag)[sp.flat(w.robot_goal)]) if sp.can_place(ag) else -1
-                    targets = [n for n in targets if n[1] == kg]
-                elif last or self.first_contact:
-                    targets = targets[:1]  # nothing follows: any contact will do
-                for node in targets:
+                st.pushcpath_calls += 1
+                gs = GoalSearch(sp, (a0, k0), ag, self._heuristic(i, goal))
+                while (node := gs.next_goal()) is not None:
+                    if kg is not None and node[1] != kg:
+                        continue
                     st.contacts_tried += 1
+                    self._depth[(tuple(anchors), i, node)] = gs.g[node]
                     if last:
                         return [(i, goal, node)]
                     new_anchors = list(anchors)
                     new_anchors[i] = goal
-                    new_robot = sp.cell(fs.robot_cell(node, r0))
+                    new_robot = sp.cell(gs.robot_cell(node, r0))
                     rest = self._plan(remaining - {i}, new_anchors, new_robot, g2, free2,
                                       level + 1)
                     if rest is not None:
                         return [(i, goal, node)] + rest
+                    if self.first_contact:
+                        break  # the careless planner of Fig. 8 tries one contact only
         st.backtracks += 1
         self._failed.add(key)
         return None
@@ -283,10 +355,11 @@ class LPlan:
 
 def lplan_from(world: GridWorld, config: Config, graph, budget: Budget,
                max_plan_calls=None, stats: SearchStats | None = None, prune: bool = True,
-               first_contact: bool = False):
+               first_contact: bool = False, seed: int = 0):
     """Run LPLAN; returns (segments or None, exhausted?).  ``first_contact`` tries only the
     first final contact after each push (the careless planner of Fig. 8)."""
-    lp = LPlan(world, config, graph, budget, max_plan_calls, stats, prune, first_contact)
+    lp = LPlan(world, config, graph, budget, max_plan_calls, stats, prune, first_contact,
+               seed)
     try:
         segs = lp.run()
     except BudgetExhausted:

@@ -154,7 +154,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
             graph = mpg if precedence else nx.DiGraph()
             ts = time.perf_counter()
             segs, exhausted = lplan_from(world, config, graph.copy(), budget, max_plan_calls, st,
-                                         prune)
+                                         prune, seed=seed)
             extra["time_search"] += time.perf_counter() - ts
             if segs is not None:
                 segments += segs

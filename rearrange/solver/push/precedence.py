@@ -51,7 +51,8 @@ class PrecedenceContext:
         if key not in self._sweeps:
             w = self.world
             sp = PushSpace(frozen_blocked(w, [None] * w.n, j), w.bodies[j])
-            cells = sweep_in(sp, sp.flat(self.anchors[j]), [sp.flat(g) for g in self.goals(j)])
+            cells = sweep_in(sp, sp.flat(self.anchors[j]), [sp.flat(g) for g in self.goals(j)],
+                             self.heuristic(j))
             self._sweeps[key] = None if cells is None else {divmod(c, sp.W) for c in cells}
         return self._sweeps[key]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import heapq
 
 from rearrange.geometry.grid import DIRECTIONS, Cell, GridWorld
-from rearrange.solver.push.search import CostMap, ForwardSearch, PushPath
+from rearrange.solver.push.search import CostMap, ForwardSearch, PushPath, walk_moves
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
 
@@ -119,31 +119,72 @@ def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
     return dist
 
 
-def sweep_in(sp: PushSpace, a0: int, goals: list[int]) -> set[int] | None:
-    """The cells one unconstrained pushing path from a0 to a goal touches (body cells at
-    every placement, robot cells of every walk and push), or None when there is none.
+def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) -> set[int] | None:
+    """The cells one pushing path from a0 to a goal touches (body cells at every
+    placement, robot cells of every walk and push), or None when there is none.
 
-    Used to skip precedence tests: a frozen body that touches none of these cells cannot
-    block that path."""
+    A frozen body that touches none of these cells cannot block that path: the
+    precedence tests and LPLAN's forward checking skip their searches on that ground.
+    With ``h`` (see :func:`push_heuristic`) the path is found by A*.
+    """
     if not sp.can_place(a0):
         return None
     if a0 in goals:
         return set()
+    if h is None:
+        h = push_heuristic(sp, goals)
+    goals = set(goals)
     sources = [(a0, k) for k in sp.regions_touching(a0)]
-    fs = ForwardSearch(sp, sources, goal_anchors=goals, first_goal=True)
-    if not fs.reached_goal:
+    g, parent, heap = {}, {}, []
+    for node in sources:
+        if node[0] in h:
+            g[node] = 0
+            parent[node] = None
+            heapq.heappush(heap, (h[node[0]], 0, node))
+    end = None
+    while heap and end is None:
+        _, ng, node = heapq.heappop(heap)
+        ng = -ng
+        if g.get(node) != ng:
+            continue
+        for name, p, a2, k2, q in sp.successors(*node):
+            nxt = (a2, k2)
+            hh = h.get(a2)
+            if hh is None or g.get(nxt, 1 << 30) <= ng + 1:
+                continue
+            g[nxt] = ng + 1
+            parent[nxt] = (node, p, q)
+            if a2 in goals:
+                end = nxt
+                break
+            heapq.heappush(heap, (ng + 1 + hh, -(ng + 1), nxt))
+    if end is None:
         return None
-    target = min((n for n in fs.dist if n[0] in goals), key=lambda n: (fs.dist[n], n))
-    # start the walk from some contact cell of the chosen source region
-    from rearrange.solver.push.search import _distance_to
-
-    togo = _distance_to(fs, target)
-    src = next(n for n in sorted(sources) if n in togo)
-    lab = sp.labels(a0)
-    robot = next(p for name in sp.contacts for off in sp.contacts[name]
-                 if (p := sp.contact_cell(a0, off)) is not None and lab[p] == src[1])
-    path = fs.path_to(a0, robot, target)
-    cells = set(path.robot_cells)
-    for a in path.anchors:
+    steps = []
+    node = end
+    while parent[node] is not None:
+        prev, p, q = parent[node]
+        steps.append((prev[0], p, q, node[0]))
+        node = prev
+    steps.reverse()
+    cells: set[int] = set()
+    robot = None
+    for a, p, q, a2 in steps:
+        if robot is not None and robot != p:
+            walk = walk_moves(sp.labels(a) > 0, sp.W, robot, p)
+            cells.update(_walk_cells(robot, walk, sp.W))
+        cells.add(p)
         cells.update(sp.body_cells(a).tolist())
+        cells.update(sp.body_cells(a2).tolist())
+        robot = q
     return cells
+
+
+def _walk_cells(p: int, walk: str, W: int) -> list[int]:
+    out = [p]
+    for ch in walk:
+        p += {"u": -W, "d": W, "l": -1, "r": 1}[ch]
+        out.append(p)
+    return out
+
+

@@ -40,14 +40,18 @@ class PushPath:
         return len(self.moves) - self.pushes
 
 
-def walk_distances(free_flat: np.ndarray, W: int, src: int) -> dict[int, int]:
-    """BFS distances from src over free cells (4-connected), layer by layer."""
+def walk_distances(free_flat: np.ndarray, W: int, src: int, targets=None) -> dict[int, int]:
+    """BFS distances from src over free cells (4-connected), layer by layer; with
+    ``targets``, it stops once all of them are reached."""
     free = free_flat.tolist()
     n = len(free)
     dist = {src: 0}
     frontier = [src]
     d = 0
+    left = set(targets) - {src} if targets is not None else None
     while frontier:
+        if left is not None and not left:
+            break
         d += 1
         nxt = []
         for p in frontier:
@@ -57,6 +61,8 @@ def walk_distances(free_flat: np.ndarray, W: int, src: int) -> dict[int, int]:
                 if q >= 0 and free[q] and q not in dist:
                     dist[q] = d
                     nxt.append(q)
+                    if left is not None:
+                        left.discard(q)
         frontier = nxt
     return dist
 
@@ -158,12 +164,12 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
                 extra = dist[final_robot]
             done = (m + extra, a, r)
             break  # Dijkstra: the first goal state popped is the cheapest in moves
-        dist = None
-        for name, p, a2, k2, q in space.successors(a, k):
-            if togo((a2, k2)) != left - 1:
-                continue
-            if dist is None:
-                dist = walk_distances(lab == k, W, r)
+        moves_on = [(name, p, a2, k2, q) for name, p, a2, k2, q in space.successors(a, k)
+                    if togo((a2, k2)) == left - 1]
+        if not moves_on:
+            continue
+        dist = walk_distances(lab == k, W, r, {p for _, p, _, _, _ in moves_on})
+        for name, p, a2, k2, q in moves_on:
             nm = m + dist[p] + 1
             if nm < best.get((a2, q), 1 << 60):
                 best[(a2, q)] = nm
@@ -292,3 +298,52 @@ def _distance_to(fs: ForwardSearch, target) -> dict:
                 togo[p] = togo[node] + 1
                 dq.append(p)
     return togo
+
+
+class GoalSearch:
+    """A* in pushes from one start node towards one goal anchor, resumable.
+
+    :meth:`next_goal` returns the goal nodes ``(goal anchor, region)`` one at a time in
+    order of push distance (with a consistent heuristic, goal nodes, whose bound is 0,
+    leave the queue in order of their true cost), so LPLAN pays for a second final contact
+    only when the first one failed.  ``h`` maps anchors to a lower bound of the pushes to
+    the goal (:func:`~rearrange.solver.push.pushing.push_heuristic`); anchors missing from
+    it cannot reach the goal and are not expanded.
+    """
+
+    def __init__(self, space: PushSpace, source: tuple[int, int], goal: int, h: dict):
+        self.space, self.goal, self.h = space, goal, h
+        self.g = {source: 0}
+        self.cells: dict[tuple[int, int], int] = {}
+        self.heap = [(h.get(source[0], 0), 0, source)] if source[0] in h else []
+        self.closed: set = set()
+        self._pending = None
+
+    def robot_cell(self, node, start_robot: int) -> int:
+        return self.cells.get(node, start_robot)
+
+    def _expand(self, node, ng):
+        for _, _, a2, k2, q in self.space.successors(*node):
+            hh = self.h.get(a2)
+            nxt = (a2, k2)
+            if hh is None or self.g.get(nxt, 1 << 30) <= ng + 1:
+                continue
+            self.g[nxt] = ng + 1
+            self.cells[nxt] = q
+            heapq.heappush(self.heap, (ng + 1 + hh, -(ng + 1), nxt))
+
+    def next_goal(self):
+        if self._pending is not None:
+            self._expand(*self._pending)
+            self._pending = None
+        while self.heap:
+            _, ng, node = heapq.heappop(self.heap)
+            ng = -ng
+            if node in self.closed or self.g.get(node) != ng:
+                continue
+            self.closed.add(node)
+            if node[0] == self.goal:
+                self._pending = (node, ng)  # a body at its goal may still be pushed on
+                return node
+            self._expand(node, ng)
+        return None
