@@ -1,0 +1,173 @@
+"""Propagating robot assignments through the FTG (Lindzey et al. 2014, Sec. 5).
+
+An *assignment* at a node is the tuple of robot counts m_k per component of Q_R^free.  Along
+an FTG edge it changes as the paper prescribes: one robot of a pushing component pushes
+(manipulation constraint m_b >= 1) and ends in the component its contact position lies in;
+every other robot moves into a related component of the next node (conservation of
+robots).  Where relations are more than 1-1 we enumerate the integer flows, which reduces to
+the paper's forms: identity, merge, split, and m = 0 for a component with no counterpart.
+
+The *occupancy abstraction* replaces counts by "empty / occupied by enough robots": a
+0/1 vector.  A walk exists in it iff one exists for some number of robots (extra robots can
+always shadow a robot that is already there, so more robots never hurt), which decides P1
+and bounds P3 without fixing the team size.
+"""
+from __future__ import annotations
+
+import heapq
+import itertools
+from collections import deque
+
+
+def compositions(n: int, parts: int):
+    """All ways to write ``n`` as an ordered sum of ``parts`` non-negative integers."""
+    if parts == 1:
+        yield (n,)
+        return
+    for first in range(n, -1, -1):
+        for rest in compositions(n - first, parts - 1):
+            yield (first,) + rest
+
+
+def successors(edge, nv: int, counts: tuple) -> dict:
+    """Assignments reachable over ``edge`` from ``counts``: ``{new_counts: (pusher, flow)}``
+    where ``pusher`` is (b, c) and ``flow`` a tuple of (k, c, how_many) for the others."""
+    rights = edge.rights
+    out: dict = {}
+    for b, c in edge.pushers:
+        if counts[b] < 1:
+            continue
+        rest = list(counts)
+        rest[b] -= 1
+        if any(rest[k] and k not in rights for k in range(len(rest))):
+            continue  # a component with robots but no counterpart (m = 0 violated)
+        movers = [k for k in range(len(rest)) if rest[k]]
+        choices = [[(k, split) for split in compositions(rest[k], len(rights[k]))]
+                   for k in movers]
+        for combo in itertools.product(*choices):
+            new = [0] * nv
+            new[c] += 1
+            flow = []
+            for k, split in combo:
+                for target, n in zip(rights[k], split):
+                    if n:
+                        new[target] += n
+                        flow.append((k, target, n))
+            key = tuple(new)
+            if key not in out:
+                out[key] = ((b, c), tuple(flow))
+    return out
+
+
+def abstract_successors(edge, nv: int, occ: tuple) -> dict:
+    """Successors in the occupancy abstraction (0/1 per component)."""
+    rights = edge.rights
+    out: dict = {}
+    for b, c in edge.pushers:
+        if not occ[b]:
+            continue
+        if any(occ[k] and k not in rights for k in range(len(occ)) if k != b):
+            continue
+        movers = [k for k in range(len(occ)) if occ[k]]
+        choices = []
+        for k in movers:
+            opts = [s for r in range(0 if k == b else 1, len(rights.get(k, [])) + 1)
+                    for s in itertools.combinations(rights.get(k, []), r)]
+            choices.append([(k, s) for s in opts])
+        for combo in itertools.product(*choices):
+            new = [0] * nv
+            new[c] = 1
+            for _, s in combo:
+                for t in s:
+                    new[t] = 1
+            out.setdefault(tuple(new), ((b, c), ()))
+    return out
+
+
+def initial_assignments(ncomp: int, n: int | None):
+    """Every assignment of ``n`` robots to ``ncomp`` components (``None``: every non-empty
+    occupancy pattern of the abstraction)."""
+    if n is None:
+        return [p for p in itertools.product((0, 1), repeat=ncomp) if any(p)] or [()]
+    if ncomp == 0:
+        return [()] if n == 0 else []
+    return list(compositions(n, ncomp))
+
+
+def step(ftg, dec, state, n):
+    """(edge, new_state, pusher, flow) for every FTG edge out of ``state``."""
+    node, counts = state
+    for v in sorted(ftg.successors(node)):
+        edge = ftg.edges[node, v]["edge"]
+        nv = dec.strata[v].ncomp
+        succ = abstract_successors(edge, nv, counts) if n is None else \
+            successors(edge, nv, counts)
+        for new in sorted(succ, reverse=True):
+            pusher, flow = succ[new]
+            yield edge, (v, new), pusher, flow
+
+
+def search(ftg, dec, sources, goal: int, n, budget, shortest: bool = False):
+    """Forward propagation of assignments (P2) from ``sources`` (states) to any state at
+    node ``goal``.  Breadth first (fewest pushes), or by object path length when
+    ``shortest``.  Returns ("found", walk) with walk = [(state, edge, pusher, flow), ...,
+    (goal_state, None, None, None)], ("none", None) or ("limit", None)."""
+    parent = {}
+    order = itertools.count()
+    frontier = []
+    for s in sources:
+        if s not in parent:
+            parent[s] = None
+            frontier.append((0, next(order), s))
+    dist = {s: 0 for _, _, s in frontier}
+    if not shortest:
+        frontier = deque(frontier)
+    expanded = 0
+    while frontier:
+        d, _, state = heapq.heappop(frontier) if shortest else frontier.popleft()
+        if shortest and d > dist[state]:
+            continue
+        if state[0] == goal:
+            return "found", _walk(parent, state)
+        expanded += 1
+        if expanded % 256 == 0 and budget.expired():
+            return "limit", None
+        for edge, new, pusher, flow in step(ftg, dec, state, n):
+            nd = d + edge.length
+            if shortest:
+                if new not in dist or nd < dist[new]:
+                    dist[new] = nd
+                    parent[new] = (state, edge, pusher, flow)
+                    heapq.heappush(frontier, (nd, next(order), new))
+            elif new not in parent:
+                parent[new] = (state, edge, pusher, flow)
+                frontier.append((nd, next(order), new))
+    return "none", None
+
+
+def _walk(parent, state):
+    out = [(state, None, None, None)]
+    while parent[state] is not None:
+        prev, edge, pusher, flow = parent[state]
+        out.append((prev, edge, pusher, flow))
+        state = prev
+    return out[::-1]
+
+
+def walk_robot_count(ftg, dec, nodes: list, budget, start_counts=None) -> int | None:
+    """The fewest robots that can execute the fixed node sequence ``nodes`` (P3's robot
+    count of a given object path): forward sets of assignments along the walk.  Robots
+    that never push are useless, so at most one robot per push is ever needed."""
+    for n in range(1 if len(nodes) > 1 else 0, len(nodes)):
+        layer = set(initial_assignments(dec.strata[nodes[0]].ncomp, n))
+        for u, v in zip(nodes, nodes[1:]):
+            edge = ftg.edges[u, v]["edge"]
+            nxt = set()
+            for counts in layer:
+                nxt.update(successors(edge, dec.strata[v].ncomp, counts))
+            layer = nxt
+            if budget.expired():
+                return None
+        if layer:
+            return n
+    return None
