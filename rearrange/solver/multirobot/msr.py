@@ -1,0 +1,127 @@
+"""P4, the minimum sufficient robots (Lindzey et al. 2014, Sec. 6).
+
+MSR = the least number of robots that suffices for every feasible point-to-point object
+motion: the maximum over (start, goal) pairs joined by some feasible path of the fewest
+robots any path between them needs.  Constraints are propagated from every node, not just
+from a goal, and joined over all outgoing edges, over the FTG condensed into its strongly
+connected components so that one pass over the acyclic condensation makes it consistent:
+
+* for a team size n, the state graph (node, assignment) is condensed (scipy's strong
+  components); in reverse topological order each condensed node gets the set of FTG nodes
+  reachable from it, the union of its own and of all its successors' (the conjunction of
+  what every outgoing edge allows, kept as a bitset);
+* R_n(s), the goals reachable from s with n robots, is the union over assignments at s;
+  the same pass on the occupancy abstraction gives R(s) for "some number of robots";
+* more robots never hurt, so R_n grows with n; the MSR is the first n with R_n(s) = R(s)
+  for every s, and the pair that needs it is one that first appears at that n.
+
+The bound is finally obtained as a CP-SAT integer minimisation of sum_k m_k over the
+start node's assignments that reach the goal (``encodings.multirobot``), which must and
+does agree with the propagation.
+"""
+from __future__ import annotations
+
+import numpy as np
+from ortools.sat.python import cp_model
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
+
+from rearrange.budget import Budget, cp_sat_parameters
+from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
+from rearrange.result import Result, Status
+from rearrange.solver.multirobot import search as S
+from rearrange.solver.multirobot.planner import Prepared
+
+
+def reach_sets(prep, n, budget):
+    """{state: bitset of FTG nodes reachable from it} for team size ``n`` (``None``: the
+    occupancy abstraction), or ``None`` when the budget runs out."""
+    dec, ftg = prep.dec, prep.ftg
+    states, index, rows, cols = [], {}, [], []
+    for s in dec.strata:
+        for c in S.initial_assignments(s.ncomp, n):
+            index[(s.sid, c)] = len(states)
+            states.append((s.sid, c))
+    for k, st in enumerate(states):
+        for _, new, _, _ in S.step(ftg, dec, st, n):
+            rows.append(k)
+            cols.append(index[new])
+        if k % 512 == 0 and budget.expired():
+            return None
+    m = len(states)
+    graph = csr_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(m, m))
+    ncomp, label = connected_components(graph, directed=True, connection="strong")
+    bits = [0] * ncomp
+    for k, (sid, _) in enumerate(states):
+        bits[label[k]] |= 1 << sid
+    succ = [set() for _ in range(ncomp)]
+    indeg = [0] * ncomp
+    for a, b in zip(rows, cols):
+        la, lb = label[a], label[b]
+        if la != lb and lb not in succ[la]:
+            succ[la].add(lb)
+            indeg[lb] += 1
+    order = [c for c in range(ncomp) if indeg[c] == 0]
+    for c in order:  # Kahn: a topological order of the condensation
+        for d in succ[c]:
+            indeg[d] -= 1
+            if indeg[d] == 0:
+                order.append(d)
+    for c in reversed(order):
+        for d in succ[c]:
+            bits[c] |= bits[d]
+    return {st: bits[label[k]] for k, st in enumerate(states)}
+
+
+def _per_node(prep, reach, n):
+    out = {}
+    for (sid, c), b in reach.items():
+        if n is None and not any(c):
+            continue  # the abstraction's placements are non-empty
+        out[sid] = out.get(sid, 0) | b
+    return out
+
+
+def minimum_sufficient_robots(world, *, time_limit=None, seed=0, **_) -> Result:
+    """P4: the MSR bound of the world and a (start, goal) pair that needs it."""
+    budget = Budget(time_limit)
+    prep = Prepared(world, ())
+    stats = prep.stats()
+    full = reach_sets(prep, None, budget)
+    if full is None:
+        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+    target = _per_node(prep, full, None)
+    sids = [s.sid for s in prep.dec.strata]
+    layers, prev, n = [], {sid: 1 << sid for sid in sids}, 0
+    if all(target.get(sid, 1 << sid) == 1 << sid for sid in sids):
+        stats["time"] = budget.elapsed()
+        return Result(Status.OPTIMAL, {"msr": 0, "pair": None, "stats": stats}, stats)
+    while True:
+        n += 1
+        reach = reach_sets(prep, n, budget)
+        if reach is None:
+            return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        now = _per_node(prep, reach, n)
+        layers.append(reach)
+        if all(now.get(sid, 0) | (1 << sid) == target.get(sid, 0) | (1 << sid)
+               for sid in sids):
+            break
+        prev = now
+    start = next(sid for sid in sids if now.get(sid, 0) & ~prev.get(sid, 0) & ~(1 << sid))
+    new = now[start] & ~prev.get(start, 0) & ~(1 << start)
+    goal = (new & -new).bit_length() - 1
+    bound = _cp_sat_bound(prep, layers, start, goal, seed, budget)
+    stats.update(time=budget.elapsed(), msr_team_sizes_tried=n)
+    uw = prep.uw
+    pair = [uw.world(prep.dec.strata[start].rep), uw.world(prep.dec.strata[goal].rep)]
+    return Result(Status.OPTIMAL, {"msr": bound, "pair": pair, "stats": stats}, stats)
+
+
+def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
+    """min sum_k m_k over assignments at ``start`` that reach ``goal`` (CP-SAT)."""
+    allowed = sorted({c for reach in layers for (sid, c), b in reach.items()
+                      if sid == start and b >> goal & 1})
+    model, vm = build_assignment_model(prep.dec.strata[start].ncomp, allowed, minimize=True)
+    solver = cp_sat_parameters(cp_model.CpSolver(), budget.remaining(), seed)
+    solver.solve(model)
+    return int(sum(decode_assignment(solver, vm)))

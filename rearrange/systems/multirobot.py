@@ -1,0 +1,84 @@
+"""Adapter of the multirobot FTG planner (Lindzey et al. 2014) to the package interface.
+
+Methods: ``ftg`` (default: P2 synthesis from the instance's robot starts, P1 existence
+when it gives none), ``p1`` (existence for some placement, of ``robots.count`` robots or
+any number), ``min-robots`` and ``shortest`` (P3), ``msr`` (P4).
+"""
+from __future__ import annotations
+
+from rearrange.result import CheckReport, Result
+
+KIND = "multirobot-boxes"
+METHODS = {
+    "ftg": "rearrange.solver.multirobot.planner:synthesize",
+    "p1": "rearrange.solver.multirobot.planner:exist",
+    "min-robots": "rearrange.solver.multirobot.optimize:min_robots",
+    "shortest": "rearrange.solver.multirobot.optimize:shortest_path",
+    "msr": "rearrange.solver.multirobot.msr:minimum_sufficient_robots",
+}
+DEFAULT_METHOD = "ftg"
+
+
+def load(data: dict, source: str | None = None):
+    from rearrange.io.multirobot import parse
+
+    return parse(data, source)
+
+
+def check(instance, plan: dict, source=None) -> CheckReport:
+    from rearrange.geometry.boxes_check import check_plan
+
+    if plan.get("status") not in ("solved", "optimal") or "steps" not in plan:
+        return CheckReport(False, None, f"plan has no trajectories (status "
+                                        f"{plan.get('status')!r})")
+    return check_plan(instance, plan)
+
+
+def plan_to_dict(instance, result: Result) -> dict:
+    out = {"status": result.status.value, "kind": KIND}
+    if isinstance(result.plan, dict):
+        out.update(result.plan)
+    out.setdefault("stats", {})
+    out["stats"] = {k: (round(v, 4) if isinstance(v, float) else v)
+                    for k, v in dict(out["stats"], **result.stats).items()}
+    return out
+
+
+def report(instance, result: Result) -> str:
+    plan = result.plan or {}
+    st = result.stats
+    lines = [f"status: {result.status.value}"]
+    if "tiles" in st:
+        lines.append(f"decomposition: {st['tiles']} tiles, {st['strata']} strata, "
+                     f"{st['ecs']} equivalence classes; FTG {st['ftg_nodes']} nodes, "
+                     f"{st['ftg_edges']} edges")
+    if "msr" in plan:
+        lines.append(f"minimum sufficient robots: {plan['msr']}"
+                     + (f" (needed from {plan['pair'][0]} to {plan['pair'][1]})"
+                        if plan.get("pair") else ""))
+    if "min_robots" in plan:
+        lines.append(f"minimum robots: {plan['min_robots']}")
+    if "steps" in plan:
+        pushes = sum(1 for s in plan["steps"] if s["type"] == "push")
+        lines.append(f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
+                     f"pushes, {len(plan['steps']) - pushes} transit moves")
+        if "length" in plan:
+            lines.append(f"object path length: {plan['length']:g}")
+        ecs = " -> ".join(a["ec"] for a in plan["assignments"])
+        lines.append(f"ECs traversed: {ecs}")
+        for a in plan["assignments"]:
+            counts = ", ".join(f"m_{k}={v}" for k, v in a["counts"].items())
+            lines.append(f"  {a['ec']}: {counts}")
+    lines.append(f"time: {st.get('time', 0):.3f}s")
+    return "\n".join(lines) + "\n"
+
+
+def render(instance, plan, out, view=None, **options):
+    from rearrange.render.multirobot import render as _render
+
+    return _render(instance, plan, out, view=view, **options)
+
+
+def solve_options(args) -> dict:
+    n = getattr(args, "team_size", None)
+    return {} if n is None else {"robots": n}
