@@ -154,3 +154,53 @@ def to_dict(world: BoxWorld) -> dict:
         if getattr(world, f):
             out[f] = getattr(world, f)
     return out
+
+
+def from_ascii(rows, name: str = "", note: str = "", object_size=(1, 1)) -> dict:
+    """An instance dict from a character map of unit cells (row 0 at the top, y up):
+    ``#`` obstacle, ``.`` or space free, ``S`` the object's start cell (lower-left),
+    ``G`` its goal cell, ``r`` a robot start.  Runs of ``#`` in a row become one box.
+
+    >>> d = from_ascii(["#####", "#S.G#", "#####"])
+    >>> d["object"], len(d["obstacles"])
+    ({'size': [1, 1], 'start': [1, 1], 'goal': [3, 1]}, 4)
+    """
+    h, w = len(rows), max(len(r) for r in rows)
+    obstacles, start, goal, robots = [], None, None, []
+    for r, row in enumerate(rows):
+        y = h - 1 - r
+        x = 0
+        while x < w:
+            ch = row[x] if x < len(row) else " "
+            if ch == "#":
+                x1 = x
+                while x1 < w and (row[x1] if x1 < len(row) else " ") == "#":
+                    x1 += 1
+                obstacles.append([x, y, x1, y + 1])
+                x = x1
+                continue
+            if ch == "S":
+                start = [x, y]
+            elif ch == "G":
+                goal = [x, y]
+            elif ch == "r":
+                robots.append([x, y])
+            x += 1
+    # merge vertically stacked runs of the same extent (fewer, larger boxes)
+    merged = []
+    for b in sorted(obstacles, key=lambda b: (b[0], b[2], b[1])):
+        if merged and merged[-1][0] == b[0] and merged[-1][2] == b[2] and merged[-1][3] == b[1]:
+            merged[-1][3] = b[3]
+        else:
+            merged.append(list(b))
+    out = {"kind": "multirobot-boxes", "workspace": [0, 0, w, h], "obstacles": merged,
+           "object": {"size": list(object_size), "start": start}, "robots": {"size": [1, 1]}}
+    if goal is not None:
+        out["object"]["goal"] = goal
+    if robots:
+        out["robots"]["start"] = robots
+    if name:
+        out["name"] = name
+    if note:
+        out["note"] = note
+    return out
