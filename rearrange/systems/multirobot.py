@@ -74,8 +74,17 @@ def report(instance, result: Result) -> str:
 
 
 def render(instance, plan, out, view=None, **options):
+    import rearrange
+
+    api_render = rearrange.__dict__.get("render")
     from rearrange.render.multirobot import render as _render
 
+    # Importing the subpackage rearrange.render rebinds the attribute ``rearrange.render``
+    # from the public function to the package (Python sets submodules on their parent);
+    # put the function back so that rearrange.render(...) keeps working.  Reported to the
+    # lead: the skeleton's function and subpackage share one name.
+    if callable(api_render):
+        rearrange.render = api_render
     return _render(instance, plan, out, view=view, **options)
 
 
