@@ -10,12 +10,12 @@ integers only: two coordinates closer than the tolerance are the same coordinate
 is 4 so that midpoints of critical coordinates (tile centroids) and points one unit beside a
 critical coordinate (``q + eps``, used to look across a tile boundary) are integers too.
 
->>> w = BoxWorld(workspace=(0, 0, 4, 2), obstacles=((2, 1, 3, 2),), object_size=(1, 1),
-...              object_start=(0, 0), object_goal=(3, 0), robot_size=(1, 1))
+>>> w = BoxWorld(workspace=(0, 0, 6, 3), obstacles=((3, 1, 4, 3),), object_size=(1, 1),
+...              object_start=(0, 0), object_goal=(5, 0), robot_size=(1, 1))
 >>> round(object_free_space(w).area, 6)
-4.0
->>> len(robot_free_space(w, (0, 0)).geoms)
-1
+6.0
+>>> len(robot_free_space(w, (0, 0)).geoms)   # left and right of the obstacle
+2
 """
 from __future__ import annotations
 

@@ -102,6 +102,20 @@ class RobotGrid:
         i, j = self.cell_of(p)
         return int(self.labels(k)[i, j])
 
+    def trailing_line(self, q, direction) -> int:
+        """Doubled index of the line of robot positions touching the trailing face of the
+        object at ``q`` for a push in ``direction`` (x index for x pushes, else y)."""
+        uw = self.uw
+        if direction[0]:
+            return self.xi(q[0] - uw.wr if direction[0] > 0 else q[0] + uw.wm)
+        return self.yi(q[1] - uw.hr if direction[1] > 0 else q[1] + uw.hm)
+
+    def on_trailing_line(self, cell, q, direction) -> tuple:
+        """``cell`` moved onto the trailing line of the object at ``q`` (same position
+        across the push)."""
+        line = self.trailing_line(q, direction)
+        return (line, cell[1]) if direction[0] else (cell[0], line)
+
     def contact_cells(self, k: int, direction) -> list:
         """Free robot positions on the object's trailing face for a push in ``direction``
         whose faces overlap the object's with non-zero length (Sec. 7.2): the strata of
@@ -112,13 +126,11 @@ class RobotGrid:
         Returns doubled-grid cells on the trailing line."""
         q = self.positions[k]
         uw = self.uw
-        dx, dy = direction
-        if dx:
-            line = self.xi(q[0] - uw.wr if dx > 0 else q[0] + uw.wm)
+        line = self.trailing_line(q, direction)
+        if direction[0]:
             lo, hi = self.yi(q[1] - uw.hr), self.yi(q[1] + uw.hm)
             cells = [(line, j) for j in range(lo + 1, hi)]
         else:
-            line = self.yi(q[1] - uw.hr if dy > 0 else q[1] + uw.hm)
             lo, hi = self.xi(q[0] - uw.wr), self.xi(q[0] + uw.wm)
             cells = [(i, line) for i in range(lo + 1, hi)]
         lab = self.labels(k)
@@ -160,6 +172,16 @@ class RobotGrid:
 
 def robot_grid(uw, positions, blocked_extra=()) -> RobotGrid:
     return RobotGrid(uw, positions, blocked_extra)
+
+
+def locate(coords, v) -> int:
+    """Doubled index of ``v`` among sorted ``coords`` (2k on coords[k], odd between)."""
+    return _locate(coords, v)
+
+
+def midpoint(coords, i):
+    """Coordinate of doubled index ``i`` (the middle of an open interval)."""
+    return _coord(coords, i)
 
 
 def _locate(coords, v) -> int:

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from rearrange.geometry.boxes_arrangement import refine_map, robot_grid
+from rearrange.geometry.boxes_arrangement import locate, midpoint, refine_map, robot_grid
 
 DIRECTIONS = ((1, 0), (-1, 0), (0, 1), (0, -1))
 
@@ -126,7 +126,7 @@ class Decomposition:
 
     def locate(self, q) -> int | None:
         """The stratum containing object position ``q`` (units), or None if not free."""
-        i, j = _loc(self.qx, q[0]), _loc(self.qy, q[1])
+        i, j = locate(self.qx, q[0]), locate(self.qy, q[1])
         return self.by_index.get((i, j))
 
     @property
@@ -140,17 +140,16 @@ class Decomposition:
         q_low = low.rep
         q_side = (q_low[0] + e[0], q_low[1] + e[1])  # eps-inside ``high``
         both = robot_grid(self.uw, [q_low, q_side])
-        lab_low = _canonical(both, 0, self.grid(q_low))
-        lab_high = _canonical(both, 1, robot_grid(self.uw, [q_side]))
+        lab_low = canonical_labels(both, 0, self.grid(q_low))
+        lab_high = canonical_labels(both, 1, robot_grid(self.uw, [q_side]))
         free = (lab_low > 0) & (lab_high > 0)
         relation = set(zip((lab_low[free] - 1).tolist(), (lab_high[free] - 1).tolist()))
         inc = Incidence(low.sid, high.sid, e, frozenset())
         for d, sign in ((e, 1), ((-e[0], -e[1]), -1)):
             pairs = set()
             for cell in both.contact_cells(1, d):
-                # the pusher's cell with the object at q_low: the same line, shifted by -d*eps
-                # when leaving low (d = e) and by +d*eps... i.e. at the low side's trailing line
-                other = _shift(both, cell, d, q_low)
+                # the pusher's cell with the object at q_low: the low side's trailing line
+                other = both.on_trailing_line(cell, q_low, d)
                 a, b = int(lab_high[cell]) - 1, int(lab_low[other]) - 1
                 if b < 0:
                     continue
@@ -214,21 +213,10 @@ class Decomposition:
 
 
 def _mid(coords, i):
-    if i % 2 == 0:
-        return coords[i // 2]
-    return (coords[i // 2] + coords[i // 2 + 1]) // 2  # even: critical coords are multiples of 4
+    return int(midpoint(coords, i))  # exact: critical coordinates are multiples of 4
 
 
-def _loc(coords, v):
-    import bisect
-
-    k = bisect.bisect_left(coords, v)
-    if k < len(coords) and coords[k] == v:
-        return 2 * k
-    return 2 * k - 1
-
-
-def _canonical(both, k, single):
+def canonical_labels(both, k, single):
     """Labels of the combined grid's position ``k`` renumbered as in ``single``'s grid,
     which is canonical for the stratum (same coordinate order anywhere in it)."""
     lab = both.labels(k)
@@ -236,14 +224,3 @@ def _canonical(both, k, single):
     my = refine_map(both.ys, single.ys)
     canon = single.labels(0)[mx[:, None], my[None, :]]
     return canon * (lab > 0)
-
-
-def _shift(both, cell, d, q_low):
-    """The cell on the trailing line of the object at ``q_low`` beside ``cell`` (which is
-    on the trailing line of the eps-shifted object)."""
-    uw = both.uw
-    if d[0]:
-        line = both.xi(q_low[0] - uw.wr if d[0] > 0 else q_low[0] + uw.wm)
-        return (line, cell[1])
-    line = both.yi(q_low[1] - uw.hr if d[1] > 0 else q_low[1] + uw.hm)
-    return (cell[0], line)

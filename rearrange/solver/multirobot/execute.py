@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from rearrange.geometry.boxes_arrangement import robot_grid
-from rearrange.geometry.boxes_decomposition import _canonical
+from rearrange.geometry.boxes_decomposition import canonical_labels
 
 MAX_DEPTH = 12
 
@@ -62,8 +62,8 @@ def execute(dec, walk, robots: list) -> tuple[list, list]:
 def _push(dec, q1, q2, d, r_push, pusher_comps, targets, robots, steps, depth):
     uw = dec.uw
     both = robot_grid(uw, [q1, q2])
-    lab1 = _canonical(both, 0, robot_grid(uw, [q1]))
-    lab2 = _canonical(both, 1, robot_grid(uw, [q2]))
+    lab1 = canonical_labels(both, 0, robot_grid(uw, [q1]))
+    lab2 = canonical_labels(both, 1, robot_grid(uw, [q2]))
     safe = (lab1 > 0) & (lab2 > 0)
     lo = (min(q1[0], q2[0]), min(q1[1], q2[1]))
     hi = (max(q1[0], q2[0]), max(q1[1], q2[1]))
@@ -108,25 +108,17 @@ def _push(dec, q1, q2, d, r_push, pusher_comps, targets, robots, steps, depth):
 def _contact(dec, both, q1, q2, d, lab1, lab2, pusher_comps):
     """Cells on the trailing line at q1 from which a robot of component b pushes to q2 and
     ends in component c (the contact interval is read in the open part of the segment)."""
-    uw = dec.uw
     b, c = pusher_comps
     open_k = 1 if dec.strata[dec.locate(q2)].dim > dec.strata[dec.locate(q1)].dim else 0
     line = []
     for cell in both.contact_cells(open_k, d):
-        starts = _on_line(both, cell, d, q1)
-        ends = _on_line(both, cell, d, q2)
+        starts = both.on_trailing_line(cell, q1, d)
+        ends = both.on_trailing_line(cell, q2, d)
         if lab1[starts] == b + 1 and lab2[ends] == c + 1:
             line.append(starts)
     if not line:
         raise ExecutionError(f"no contact position pushing {q1} -> {q2} in {d}")
     return line
-
-
-def _on_line(grid, cell, d, q):
-    uw = grid.uw
-    if d[0]:
-        return (grid.xi(q[0] - uw.wr if d[0] > 0 else q[0] + uw.wm), cell[1])
-    return (cell[0], grid.yi(q[1] - uw.hr if d[1] > 0 else q[1] + uw.hm))
 
 
 def _transit(grid, r, cells, robots, steps):
