@@ -6,6 +6,7 @@ same question as the continuous model of Sec. 7).  P1 (for a given team and for 
 placement), P2 (from given starts) and P3 (minimum robots) must agree, and every plan the
 FTG planner returns must replay in the independent checker.
 """
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -75,9 +76,7 @@ SETTINGS = dict(max_examples=40, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 
-@settings(**SETTINGS)
-@given(st.one_of(integer_worlds(), corridor_worlds()))
-def test_min_robots_matches_brute_force(world):
+def check_min_robots(world):
     if not _usable(world):
         return
     expected = Oracle(world).min_robots(CAP)
@@ -88,6 +87,19 @@ def test_min_robots_matches_brute_force(world):
     else:
         assert got == expected
         assert check_plan(world, result.plan)
+
+
+@settings(**dict(SETTINGS, max_examples=25))
+@given(st.one_of(integer_worlds(), corridor_worlds()))
+def test_min_robots_matches_brute_force(world):
+    check_min_robots(world)
+
+
+@pytest.mark.slow
+@settings(**dict(SETTINGS, max_examples=400))
+@given(st.one_of(integer_worlds(), corridor_worlds()))
+def test_min_robots_matches_brute_force_many(world):
+    check_min_robots(world)
 
 
 @settings(**SETTINGS)
@@ -115,3 +127,40 @@ def test_synthesis_from_given_starts_matches_brute_force(world):
     if result:
         report = check_plan(world, result.plan)
         assert report, report
+
+
+@settings(**dict(SETTINGS, max_examples=8))
+@given(st.one_of(integer_worlds(), corridor_worlds()))
+def test_msr_over_lattice_pairs_matches_brute_force(world):
+    check_msr(world, 10)
+
+
+@pytest.mark.slow
+@settings(**dict(SETTINGS, max_examples=100))
+@given(st.one_of(integer_worlds(), corridor_worlds()))
+def test_msr_over_lattice_pairs_matches_brute_force_many(world):
+    check_msr(world, 16)
+
+
+def check_msr(world, most):
+    """P4 against the maximum over all lattice (start, goal) pairs of the oracle's minimum.
+    Restricted to lattice positions: the FTG's default MSR also counts positions between
+    lattice points, and those can need more robots (a goal half-way along a slot must be
+    reached and left by pushes from both sides), which the lattice oracle cannot see."""
+    import dataclasses
+
+    from rearrange.solver.multirobot.msr import minimum_sufficient_robots
+
+    spots = sorted(Oracle(world).objects)
+    if len(spots) > most:
+        return
+    best = 0
+    for s in spots:
+        for g in spots:
+            if s != g:
+                m = Oracle(dataclasses.replace(world, object_start=s, object_goal=g)) \
+                    .min_robots(CAP, max_states=50000)
+                assert m is not None
+                best = max(best, m) if m != "more" else best
+    got = minimum_sufficient_robots(world, points=spots).plan["msr"]
+    assert got == best

@@ -18,6 +18,7 @@ def register(sub, modules) -> None:
     p.add_argument("--json", action="store_true")
     p.add_argument("--time-limit", type=float, default=None, metavar="S")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_robots)
 
 
@@ -36,7 +37,8 @@ def cmd_robots(args) -> int:
         raise InstanceError(args.instance, "field 'kind'",
                             "`rearrange robots` needs a multirobot-boxes instance")
     method = "msr" if args.msr else "min-robots"
-    result = rearrange.solve(inst, method, time_limit=args.time_limit, seed=args.seed)
+    result = rearrange.solve(inst, method, time_limit=args.time_limit, seed=args.seed,
+                             quiet=args.quiet)
     plan = result.plan or {}
     if result.status.value == "limit":
         out = {"status": "limit"}

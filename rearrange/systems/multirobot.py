@@ -90,4 +90,7 @@ def render(instance, plan, out, view=None, **options):
 
 def solve_options(args) -> dict:
     n = getattr(args, "team_size", None)
-    return {} if n is None else {"robots": n}
+    out = {"quiet": bool(getattr(args, "quiet", False))}
+    if n is not None:
+        out["robots"] = n
+    return out

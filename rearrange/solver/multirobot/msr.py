@@ -33,21 +33,27 @@ from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.planner import Prepared
 
 
-def reach_sets(prep, n, budget):
+def reach_sets(prep, n, budget, quiet=True):
     """{state: bitset of FTG nodes reachable from it} for team size ``n`` (``None``: the
     occupancy abstraction), or ``None`` when the budget runs out."""
+    from rearrange.progress import Progress
+
     dec, ftg = prep.dec, prep.ftg
     states, index, rows, cols = [], {}, [], []
     for s in dec.strata:
         for c in S.initial_assignments(s.ncomp, n):
             index[(s.sid, c)] = len(states)
             states.append((s.sid, c))
-    for k, st in enumerate(states):
-        for _, new, _, _ in S.step(ftg, dec, st, n):
-            rows.append(k)
-            cols.append(index[new])
-        if k % 512 == 0 and budget.expired():
-            return None
+    label = "P4 any team" if n is None else f"P4 team of {n}"
+    with Progress(len(states), label, quiet=quiet) as bar:
+        for k, st in enumerate(states):
+            for _, new, _, _ in S.step(ftg, dec, st, n):
+                rows.append(k)
+                cols.append(index[new])
+            if k % 512 == 0:
+                bar.update(min(512, len(states) - k))
+                if budget.expired():
+                    return None
     m = len(states)
     graph = csr_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(m, m))
     ncomp, label = connected_components(graph, directed=True, connection="strong")
@@ -82,26 +88,34 @@ def _per_node(prep, reach, n):
     return out
 
 
-def minimum_sufficient_robots(world, *, time_limit=None, seed=0, **_) -> Result:
-    """P4: the MSR bound of the world and a (start, goal) pair that needs it."""
+def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, quiet=True,
+                              **_) -> Result:
+    """P4: the MSR bound of the world and a (start, goal) pair that needs it.
+
+    ``points``: optionally, object positions to restrict starts and goals to (the strata
+    containing them); by default every position of Q_M^free counts."""
     budget = Budget(time_limit)
     prep = Prepared(world, ())
     stats = prep.stats()
-    full = reach_sets(prep, None, budget)
+    full = reach_sets(prep, None, budget, quiet)
     if full is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
-    target = _per_node(prep, full, None)
-    sids = [s.sid for s in prep.dec.strata]
+    if points is None:
+        sids = [s.sid for s in prep.dec.strata]
+    else:
+        sids = sorted({prep.dec.locate(prep.uw.point(p)) for p in points} - {None})
+    mask = sum(1 << sid for sid in sids)
+    target = {sid: b & mask for sid, b in _per_node(prep, full, None).items()}
     layers, prev, n = [], {sid: 1 << sid for sid in sids}, 0
-    if all(target.get(sid, 1 << sid) == 1 << sid for sid in sids):
+    if all(target.get(sid, 1 << sid) | (1 << sid) == 1 << sid for sid in sids):
         stats["time"] = budget.elapsed()
         return Result(Status.OPTIMAL, {"msr": 0, "pair": None, "stats": stats}, stats)
     while True:
         n += 1
-        reach = reach_sets(prep, n, budget)
+        reach = reach_sets(prep, n, budget, quiet)
         if reach is None:
             return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
-        now = _per_node(prep, reach, n)
+        now = {sid: b & mask for sid, b in _per_node(prep, reach, n).items()}
         layers.append(reach)
         if all(now.get(sid, 0) | (1 << sid) == target.get(sid, 0) | (1 << sid)
                for sid in sids):

@@ -121,10 +121,10 @@ def _need_goal(world):
         raise InstanceError(None, "field 'object.goal'", "this question needs a goal")
 
 
-def synthesize(world, *, time_limit=None, seed=0, **_) -> Result:
+def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
     """P2: a plan from the given robot starts (P1 when the instance gives none)."""
     if world.robot_starts is None:
-        return exist(world, time_limit=time_limit, seed=seed)
+        return exist(world, time_limit=time_limit, seed=seed, **options)
     _need_goal(world)
     budget = Budget(time_limit)
     prep = prepare(world)
