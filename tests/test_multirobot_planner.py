@@ -58,6 +58,12 @@ def test_checker_rejects_tampered_plans():
     bad = copy.deepcopy(plan)
     bad["steps"] = bad["steps"][:-1]
     assert "not at the goal" in str(rearrange.check(world, bad))
+    bad = copy.deepcopy(plan)
+    del bad["steps"][pushes[0]]["object_to"]
+    assert "malformed step" in str(rearrange.check(world, bad))
+    bad = copy.deepcopy(plan)
+    bad["steps"][pushes[0]]["object_to"] = [3.0, 4.0]  # diagonal
+    assert "one axis" in str(rearrange.check(world, bad))
 
 
 def test_p1_for_a_team_and_for_any_number():
@@ -80,9 +86,10 @@ def test_infeasible_and_trivial_questions():
     assert rearrange.solve(same, "min-robots").plan["min_robots"] == 0
 
 
-def test_budget_gives_limit_not_a_crash():
+@pytest.mark.parametrize("method", ["ftg", "p1", "min-robots", "shortest", "msr"])
+def test_budget_gives_limit_not_a_crash(method):
     world = rearrange.load(FIG5)
-    assert rearrange.solve(world, "msr", time_limit=0).status is Status.LIMIT
+    assert rearrange.solve(world, method, time_limit=0).status is Status.LIMIT
 
 
 def test_same_instance_same_plan():

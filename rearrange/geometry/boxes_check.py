@@ -69,43 +69,53 @@ def check_plan(world, plan: dict) -> CheckReport:
             return CheckReport(False, None, f"robot {r} starts in collision")
     for n, st in enumerate(steps):
         try:
-            kind, r = st["type"], int(st["robot"])
-            if not 0 <= r < len(robots):
-                raise ValueError
-        except (KeyError, TypeError, ValueError):
-            return CheckReport(False, n, "step needs 'type' and a valid 'robot'")
-        if kind == "transit":
-            path = [(float(a), float(b)) for a, b in st.get("path", [])]
-            if not path or max(abs(path[0][0] - robots[r][0]),
-                               abs(path[0][1] - robots[r][1])) > tol:
-                return CheckReport(False, n, f"robot {r}'s path does not start where it is")
-            for a, b in zip(path, path[1:]):
-                if not clear(_swept(rbox(a), (b[0] - a[0], b[1] - a[1]), tol),
-                             [box(*obox(q))]):
-                    return CheckReport(False, n, f"robot {r} collides moving {a} -> {b}")
-            robots[r] = path[-1]
-        elif kind == "push":
-            to = tuple(float(v) for v in st["object_to"])
-            delta = (to[0] - q[0], to[1] - q[1])
-            if (abs(delta[0]) > tol) == (abs(delta[1]) > tol):
-                return CheckReport(False, n, "a push moves the object along exactly one axis")
-            message = _contact(robots[r], q, delta, world, tol)
-            if message:
-                return CheckReport(False, n, f"robot {r} cannot push: {message}")
-            others = [box(*rbox(p)).buffer(-tol, join_style=2)
-                      for k, p in enumerate(robots) if k != r]
-            if not clear(_swept(obox(q), delta, tol), [o for o in others if not o.is_empty]):
-                return CheckReport(False, n, "the object collides while pushed")
-            if not clear(_swept(rbox(robots[r]), delta, tol)):
-                return CheckReport(False, n, f"pushing robot {r} collides")
-            q = to
-            robots[r] = (robots[r][0] + delta[0], robots[r][1] + delta[1])
-        else:
-            return CheckReport(False, n, f"unknown step type {kind!r}")
+            report = _step(st, n, robots, q, world, tol, clear, rbox, obox)
+        except (KeyError, TypeError, ValueError, IndexError, AttributeError):
+            return CheckReport(False, n, "malformed step (needs 'type', a valid 'robot', and "
+                                         "'path' for a transit or 'object_to' for a push)")
+        if isinstance(report, CheckReport):
+            return report
+        q = report
     goal = world.object_goal
     if goal is not None and max(abs(q[0] - goal[0]), abs(q[1] - goal[1])) > tol:
         return CheckReport(False, len(steps), f"object ends at {list(q)}, not at the goal")
     return CheckReport(True)
+
+
+def _step(st, n, robots, q, world, tol, clear, rbox, obox):
+    """Replay one step in place; returns the object's new position or a failing report."""
+    kind, r = st["type"], int(st["robot"])
+    if not 0 <= r < len(robots):
+        raise ValueError(r)
+    if kind == "transit":
+        path = [(float(a), float(b)) for a, b in st.get("path", [])]
+        if not path or max(abs(path[0][0] - robots[r][0]),
+                           abs(path[0][1] - robots[r][1])) > tol:
+            return CheckReport(False, n, f"robot {r}'s path does not start where it is")
+        for a, b in zip(path, path[1:]):
+            if not clear(_swept(rbox(a), (b[0] - a[0], b[1] - a[1]), tol),
+                         [box(*obox(q))]):
+                return CheckReport(False, n, f"robot {r} collides moving {a} -> {b}")
+        robots[r] = path[-1]
+        return q
+    elif kind == "push":
+        to = tuple(float(v) for v in st["object_to"])
+        delta = (to[0] - q[0], to[1] - q[1])
+        if (abs(delta[0]) > tol) == (abs(delta[1]) > tol):
+            return CheckReport(False, n, "a push moves the object along exactly one axis")
+        message = _contact(robots[r], q, delta, world, tol)
+        if message:
+            return CheckReport(False, n, f"robot {r} cannot push: {message}")
+        others = [box(*rbox(p)).buffer(-tol, join_style=2)
+                  for k, p in enumerate(robots) if k != r]
+        if not clear(_swept(obox(q), delta, tol), [o for o in others if not o.is_empty]):
+            return CheckReport(False, n, "the object collides while pushed")
+        if not clear(_swept(rbox(robots[r]), delta, tol)):
+            return CheckReport(False, n, f"pushing robot {r} collides")
+        robots[r] = (robots[r][0] + delta[0], robots[r][1] + delta[1])
+        return to
+    else:
+        return CheckReport(False, n, f"unknown step type {kind!r}")
 
 
 def _contact(p, q, delta, world, tol) -> str:

@@ -86,10 +86,16 @@ def critical_coordinates(uw, axis: int, extra=()) -> list:
     return sorted(c for c in out if lo <= c <= hi)
 
 
-class Decomposition:
-    """Strata of Q_M^free, their components, the incidences between them and the ECs."""
+class DecompositionLimit(RuntimeError):
+    """The budget ran out while decomposing (the caller reports ``Status.LIMIT``)."""
 
-    def __init__(self, uw, extra_points=()):
+
+class Decomposition:
+    """Strata of Q_M^free, their components, the incidences between them and the ECs.
+
+    ``budget`` (anything with ``expired()``) is polled once per column of strata."""
+
+    def __init__(self, uw, extra_points=(), budget=None):
         self.uw = uw
         self.qx = critical_coordinates(uw, 0, [p[0] for p in extra_points])
         self.qy = critical_coordinates(uw, 1, [p[1] for p in extra_points])
@@ -98,6 +104,8 @@ class Decomposition:
         self._grids: dict = {}
         nx, ny = 2 * len(self.qx) - 1, 2 * len(self.qy) - 1
         for i in range(nx):
+            if budget is not None and budget.expired():
+                raise DecompositionLimit("time limit reached while decomposing Q_M^free")
             for j in range(ny):
                 rep = (_mid(self.qx, i), _mid(self.qy, j))
                 if not uw.object_free(rep):
@@ -108,6 +116,8 @@ class Decomposition:
                 self.by_index[(i, j)] = s.sid
         self.incidences: list[Incidence] = []
         for s in self.strata:
+            if budget is not None and s.sid % 64 == 0 and budget.expired():
+                raise DecompositionLimit("time limit reached while tracking components")
             i, j = s.index
             if i % 2:
                 for di in (-1, 1):

@@ -13,7 +13,8 @@ from __future__ import annotations
 from rearrange.budget import Budget
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import _need_goal, place_robots, plan_dict, prepare
+from rearrange.solver.multirobot.planner import (_need_goal, limited, place_robots, plan_dict,
+                                                 prepare)
 
 
 def _sources(prep, node, n):
@@ -40,11 +41,12 @@ def min_robots_prepared(prep, start, goal, budget):
     return "found", bound
 
 
+@limited
 def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
     """P3: the fewest robots that can push the object from start to goal, with a plan."""
     _need_goal(world)
     budget = Budget(time_limit)
-    prep = prepare(world)
+    prep = prepare(world, budget=budget)
     start, goal = prep.nodes
     status, k = min_robots_prepared(prep, start, goal, budget)
     stats = dict(prep.stats(), time=budget.elapsed())
@@ -60,11 +62,12 @@ def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
     return Result(Status.OPTIMAL, plan, stats)
 
 
+@limited
 def shortest_path(world, *, time_limit=None, seed=0, **_) -> Result:
     """P3: the shortest feasible object path over the FTG, and the robots it needs."""
     _need_goal(world)
     budget = Budget(time_limit)
-    prep = prepare(world)
+    prep = prepare(world, budget=budget)
     start, goal = prep.nodes
     stats = prep.stats()
     found, walk = S.search(prep.ftg, prep.dec, _sources(prep, start, None), goal, None,

@@ -16,7 +16,10 @@ from ortools.sat.python import cp_model
 
 from rearrange.budget import Budget, cp_sat_parameters
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
-from rearrange.geometry.boxes_decomposition import Decomposition
+import functools
+import time
+
+from rearrange.geometry.boxes_decomposition import Decomposition, DecompositionLimit
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.eg import component_name, ec_name
@@ -27,11 +30,11 @@ from rearrange.solver.multirobot.ftg import feasible_transition_graph
 class Prepared:
     """Decomposition and FTG cut through the query's start and goal (Sec. 7.3)."""
 
-    def __init__(self, world, points=()):
+    def __init__(self, world, points=(), budget=None):
         self.world = world
         self.uw = world.units
         pts = [self.uw.point(p) for p in points]
-        self.dec = Decomposition(self.uw, pts)
+        self.dec = Decomposition(self.uw, pts, budget)
         self.ftg = feasible_transition_graph(self.dec)
         self.nodes = [self.dec.locate(p) for p in pts]
 
@@ -42,18 +45,40 @@ class Prepared:
                 "ftg_edges": self.ftg.number_of_edges()}
 
 
-def prepare(world, with_goal: bool = True) -> Prepared:
+def prepare(world, with_goal: bool = True, budget=None) -> Prepared:
     pts = [world.object_start] + ([world.object_goal] if with_goal else [])
-    return Prepared(world, pts)
+    return Prepared(world, pts, budget)
 
 
-def backpropagate(prep: Prepared, goal: int, n, budget) -> set | None:
+def limited(query):
+    """A query whose decomposition ran out of time returns ``Status.LIMIT``."""
+    @functools.wraps(query)
+    def wrapper(world, *args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return query(world, *args, **kwargs)
+        except DecompositionLimit:
+            return Result(Status.LIMIT, None, {"time": time.perf_counter() - t0})
+    return wrapper
+
+
+def backpropagate(prep: Prepared, goal: int, n, budget, start: int | None = None):
     """C(v) for every node, extensionally: the states (v, m) from which the goal node is
     reachable (``None`` when the budget runs out).  ``n`` robots, or the occupancy
-    abstraction for ``n=None``."""
+    abstraction for ``n=None``.  Given ``start``, only nodes on some FTG path from start
+    to goal are propagated through (the paper's "preferentially propagating constraints
+    along edges known to lie on a path connecting the start and goal", made exact: other
+    nodes cannot matter)."""
+    import networkx as nx
+
     dec, ftg = prep.dec, prep.ftg
+    nodes = range(len(dec.strata))
+    if start is not None:
+        nodes = sorted(({start} | nx.descendants(ftg, start)) &
+                       ({goal} | nx.ancestors(ftg, goal)))
     preds: dict = {}
-    for s in dec.strata:
+    for sid in nodes:
+        s = dec.strata[sid]
         for counts in S.initial_assignments(s.ncomp, n):
             for _, new, _, _ in S.step(ftg, dec, (s.sid, counts), n):
                 preds.setdefault(new, []).append((s.sid, counts))
@@ -121,13 +146,14 @@ def _need_goal(world):
         raise InstanceError(None, "field 'object.goal'", "this question needs a goal")
 
 
+@limited
 def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
     """P2: a plan from the given robot starts (P1 when the instance gives none)."""
     if world.robot_starts is None:
         return exist(world, time_limit=time_limit, seed=seed, **options)
     _need_goal(world)
     budget = Budget(time_limit)
-    prep = prepare(world)
+    prep = prepare(world, budget=budget)
     start, goal = prep.nodes
     robots = [prep.uw.point(p) for p in world.robot_starts]
     grid = prep.dec.grid(prep.dec.strata[start].rep)
@@ -144,6 +170,7 @@ def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
     return Result(Status.SOLVED, plan_dict(prep, walk, robots, "P2", stats), stats)
 
 
+@limited
 def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
     """P1: does a feasible object path exist for some placement of ``robots`` robots (the
     instance's count, or any number when neither is given)?  The plan found uses the
@@ -151,10 +178,10 @@ def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
     _need_goal(world)
     budget = Budget(time_limit)
     n = robots if robots is not None else world.robot_count
-    prep = prepare(world)
+    prep = prepare(world, budget=budget)
     start, goal = prep.nodes
     stats = prep.stats()
-    good = backpropagate(prep, goal, n, budget)
+    good = backpropagate(prep, goal, n, budget, start)
     if good is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
     verdict, counts = decide_start(prep, good, start, n, seed, budget.remaining())
