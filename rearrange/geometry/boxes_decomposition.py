@@ -139,6 +139,16 @@ class Decomposition:
         i, j = locate(self.qx, q[0]), locate(self.qy, q[1])
         return self.by_index.get((i, j))
 
+    def candidate_boundaries(self):
+        """The candidate EC boundaries as shapely lines in world coordinates (Fig. 6a):
+        every critical coordinate, across the object's position range."""
+        from shapely.geometry import LineString
+
+        x0, y0, x1, y1 = self.uw.object_range()
+        w = self.uw.world
+        return ([LineString([w((x, y0)), w((x, y1))]) for x in self.qx] +
+                [LineString([w((x0, y)), w((x1, y))]) for y in self.qy])
+
     @property
     def tiles(self) -> list:
         return [s for s in self.strata if s.dim == 2]

@@ -43,6 +43,9 @@ def render(world, plan, out, view=None, fps: int = 8, **_):
         ax.plot(xs, ys, "-", color="tab:red", lw=2, label="object path")
         ax.legend(loc="upper right")
     ax.set_title(f"{world.name or 'multirobot world'}: {view}")
+    if view != "eg":
+        ax.set_xlabel("object x (lower-left corner)")
+        ax.set_ylabel("object y")
     with atomic_output(out) as tmp:
         fig.savefig(tmp, format=out.rsplit(".", 1)[-1], bbox_inches="tight")
     plt.close(fig)
@@ -79,6 +82,10 @@ def _tiling(ax, prep, light=False):
             ax.plot([lo[0], hi[0]], [lo[1], hi[1]], color=colour, lw=2.5)
         else:
             ax.plot([lo[0]], [lo[1]], "s", color=colour, ms=3)
+    if not light:
+        for line in dec.candidate_boundaries():
+            xs, ys = line.xy
+            ax.plot(xs, ys, ":", color="tab:orange", lw=0.6)
     for sid, label in zip(prep.nodes, ("start", "goal")):
         p = uw.world(dec.strata[sid].rep)
         ax.plot(*p, "o" if label == "start" else "*", color="tab:blue", ms=10, label=label)
