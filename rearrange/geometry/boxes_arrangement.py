@@ -47,13 +47,15 @@ class RobotGrid:
             ys.update((b[1], b[3]))
         self.xs = sorted(xs)
         self.ys = sorted(ys)
+        self._xpos = {v: k for k, v in enumerate(self.xs)}
+        self._ypos = {v: k for k, v in enumerate(self.ys)}
         nx, ny = 2 * len(self.xs) - 1, 2 * len(self.ys) - 1
         base = np.zeros((nx, ny), dtype=bool)
         # outside the workspace's robot range is blocked (the boundary is an obstacle)
-        base[:2 * self.xs.index(rx0), :] = True
-        base[2 * self.xs.index(rx1) + 1:, :] = True
-        base[:, :2 * self.ys.index(ry0)] = True
-        base[:, 2 * self.ys.index(ry1) + 1:] = True
+        base[:2 * self._xpos[rx0], :] = True
+        base[2 * self._xpos[rx1] + 1:, :] = True
+        base[:, :2 * self._ypos[ry0]] = True
+        base[:, 2 * self._ypos[ry1] + 1:] = True
         for b in fixed:
             self._block(base, b)
         for b in blocked_extra:
@@ -63,8 +65,8 @@ class RobotGrid:
         self._labels = {}
 
     def _block(self, mask, b):
-        i0, i1 = 2 * self.xs.index(b[0]) + 1, 2 * self.xs.index(b[2])
-        j0, j1 = 2 * self.ys.index(b[1]) + 1, 2 * self.ys.index(b[3])
+        i0, i1 = 2 * self._xpos[b[0]] + 1, 2 * self._xpos[b[2]]
+        j0, j1 = 2 * self._ypos[b[1]] + 1, 2 * self._ypos[b[3]]
         if i0 < i1 and j0 < j1:  # an open box of positive extent in both axes
             mask[i0:i1, j0:j1] = True
 
@@ -200,8 +202,13 @@ def _coord(coords, i):
 def refine_map(fine, coarse) -> np.ndarray:
     """Doubled index in ``coarse`` of every doubled index of ``fine`` (``coarse`` a subset
     of ``fine``): lets labels of one grid be read on a refinement of it."""
-    out = np.empty(2 * len(fine) - 1, dtype=np.int64)
-    for i in range(len(out)):
-        out[i] = _locate(coarse, _coord(fine, i))
+    f = np.asarray(fine, dtype=np.float64)
+    c = np.asarray(coarse, dtype=np.float64)
+    coords = np.empty(2 * len(f) - 1)
+    coords[0::2] = f
+    coords[1::2] = (f[:-1] + f[1:]) / 2
+    k = np.searchsorted(c, coords, side="left")
+    exact = (k < len(c)) & (c[np.minimum(k, len(c) - 1)] == coords)
+    out = np.where(exact, 2 * k, 2 * k - 1)
     # beyond the coarse grid's ends lies only blocked space (outside the robots' range)
-    return np.clip(out, 0, 2 * len(coarse) - 2)
+    return np.clip(out, 0, 2 * len(c) - 2)
