@@ -57,7 +57,9 @@ def report(instance, result: Result) -> str:
                      + (f" (needed from {plan['pair'][0]} to {plan['pair'][1]})"
                         if plan.get("pair") else ""))
     if "min_robots" in plan:
-        lines.append(f"minimum robots: {plan['min_robots']}")
+        k = plan["min_robots"]
+        lines.append(f"minimum robots: {k}" if k is not None else
+                     "minimum robots: none (no number of robots can push it there)")
     if "steps" in plan:
         pushes = sum(1 for s in plan["steps"] if s["type"] == "push")
         lines.append(f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
