@@ -88,7 +88,10 @@ def test_infeasible_and_trivial_questions():
 
 @pytest.mark.parametrize("method", ["ftg", "p1", "min-robots", "shortest", "msr"])
 def test_budget_gives_limit_not_a_crash(method):
-    world = rearrange.load(FIG5)
+    import dataclasses
+
+    # a world no other test has decomposed: the decomposition cache must not help
+    world = dataclasses.replace(rearrange.load(FIG5), name=f"budget-{method}")
     assert rearrange.solve(world, method, time_limit=0).status is Status.LIMIT
 
 

@@ -30,7 +30,7 @@ from rearrange.budget import Budget, cp_sat_parameters
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import Prepared, limited
+from rearrange.solver.multirobot.planner import limited, prepared
 
 
 def reach_sets(prep, n, budget, quiet=True):
@@ -96,7 +96,7 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     ``points``: optionally, object positions to restrict starts and goals to (the strata
     containing them); by default every position of Q_M^free counts."""
     budget = Budget(time_limit)
-    prep = Prepared(world, (), budget)
+    prep = prepared(world, (), budget)
     stats = prep.stats()
     full = reach_sets(prep, None, budget, quiet)
     if full is None:

@@ -45,9 +45,26 @@ class Prepared:
                 "ftg_edges": self.ftg.number_of_edges()}
 
 
+_CACHE: dict = {}
+_CACHE_SIZE = 8
+
+
+def prepared(world, points=(), budget=None) -> Prepared:
+    """The decomposition and FTG of ``world`` cut through ``points``, remembered for the
+    last few worlds (instances are immutable), so that several questions about one world
+    share one decomposition."""
+    key = (world, tuple(tuple(p) for p in points))
+    if key not in _CACHE:
+        prep = Prepared(world, points, budget)
+        if len(_CACHE) >= _CACHE_SIZE:
+            _CACHE.pop(next(iter(_CACHE)))
+        _CACHE[key] = prep
+    return _CACHE[key]
+
+
 def prepare(world, with_goal: bool = True, budget=None) -> Prepared:
     pts = [world.object_start] + ([world.object_goal] if with_goal else [])
-    return Prepared(world, pts, budget)
+    return prepared(world, pts, budget)
 
 
 def limited(query):
