@@ -23,7 +23,8 @@ from rearrange.solver.multirobot.bruteforce import Oracle  # noqa: E402
 from rearrange.solver.multirobot.ftg import feasible_transition_graph  # noqa: E402
 from rearrange.solver.multirobot.msr import minimum_sufficient_robots  # noqa: E402
 from rearrange.solver.multirobot.optimize import min_robots  # noqa: E402
-from rearrange.solver.multirobot.planner import exist, prepare, prepared, synthesize  # noqa: E402,E501
+from rearrange.solver.multirobot.planner import (exist, prepare, prepared,  # noqa: E402
+                                                 synthesize)
 
 
 def random_world(rng, k, w=12, h=8):
@@ -81,6 +82,15 @@ def run(quick=False, seed=0, limit=30.0):
     worlds = [("lattice", k, random_world(rng, k)) for k in sizes for _ in range(per)]
     if not quick:
         worlds += [("float", k, float_world(rng, k)) for k in (2, 4, 6)]
+        import glob
+
+        import rearrange
+
+        here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "instances",
+                            "multirobot")
+        for path in sorted(glob.glob(os.path.join(here, "*.json"))):
+            w = rearrange.load(path)
+            worlds.append((w.name, len(w.obstacles), w))
     for family, k, w in worlds:
         uw = w.units
         pts = [uw.point(w.object_start), uw.point(w.object_goal)]
@@ -91,7 +101,7 @@ def run(quick=False, seed=0, limit=30.0):
         p2, t_p2 = timed(synthesize, w, time_limit=limit)
         p3, t_p3 = timed(min_robots, w, time_limit=limit)
         p4, t_p4 = timed(minimum_sufficient_robots, w, time_limit=limit)
-        if family == "lattice":
+        if family != "float":
             oracle, t_or = timed(Oracle(w).min_robots, 2, max_states=150000)
         else:
             oracle, t_or = "n/a", 0.0
@@ -101,7 +111,8 @@ def run(quick=False, seed=0, limit=30.0):
             agree = ftg_min == oracle or (oracle == "more" and (ftg_min is None
                                                                  or ftg_min > 2))
         rows.append({"family": family, "obstacles": k, "tiles": len(dec.tiles),
-                     "strata": len(dec.strata), "ecs": len(dec.ecs), "ftg_edges": ftg.number_of_edges(),
+                     "strata": len(dec.strata), "ecs": len(dec.ecs),
+                     "ftg_edges": ftg.number_of_edges(),
                      "t_decomposition": t_dec, "t_ftg": t_ftg, "t_p1": t_p1,
                      "t_p2": t_p2, "t_p3": t_p3, "t_p4": t_p4, "t_bruteforce": t_or,
                      "p1": p1.status.value, "p2": p2.status.value, "min_robots": ftg_min,
@@ -114,14 +125,15 @@ def run(quick=False, seed=0, limit=30.0):
 def table(rows):
     head = ("world", "obs", "tiles", "strata", "ECs", "edges", "dec s", "ftg s", "P1 s", "P2 s",
             "P3 s", "P4 s", "brute s", "min", "brute", "msr")
-    lines = [" ".join(f"{h:>7}" for h in head)]
+    lines = [" ".join(f"{h:>7}" if n else f"{h:>16}" for n, h in enumerate(head))]
     for r in rows:
         vals = (r["family"], r["obstacles"], r["tiles"], r["strata"], r["ecs"], r["ftg_edges"],
                 f"{r['t_decomposition']:.3f}", f"{r['t_ftg']:.3f}", f"{r['t_p1']:.3f}",
                 f"{r['t_p2']:.3f}", f"{r['t_p3']:.3f}", f"{r['t_p4']:.3f}",
                 f"{r['t_bruteforce']:.3f}", str(r["min_robots"]), str(r["bruteforce_min"]),
                 str(r["msr"]))
-        lines.append(" ".join(f"{v:>7}" for v in vals))
+        lines.append(" ".join(f"{v:>7}" if n else f"{v:>16}"
+                              for n, v in enumerate(vals)))
     return "\n".join(lines)
 
 

@@ -1,4 +1,7 @@
-"""Regenerate the designed multirobot instances (``python instances/multirobot/make_instances.py``).
+"""Regenerate the designed multirobot instances.
+
+    python instances/multirobot/make_instances.py
+
 
 The paper's Figs. 2-5 are not in the text we have, so these worlds are designed to have
 the properties the text describes; each file's ``note`` says what it shows.  Worlds are
