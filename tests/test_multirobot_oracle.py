@@ -1,7 +1,7 @@
 """The FTG planner against an independent brute-force search (hypothesis).
 
-On integer worlds with unit robots the oracle searches (object cell, multiset of robot
-cells) by unit moves and pushes (``solver.multirobot.bruteforce`` documents why that is the
+On integer worlds (unit robots as the issue asks, and other integer robot sizes too) the
+oracle searches (object cell, multiset of robot cells) by unit moves and pushes (``solver.multirobot.bruteforce`` documents why that is the
 same question as the continuous model of Sec. 7).  P1 (for a given team and for the best
 placement), P2 (from given starts) and P3 (minimum robots) must agree, and every plan the
 FTG planner returns must replay in the independent checker.
@@ -24,11 +24,12 @@ CAP = 3
 def integer_worlds(draw, with_starts=False):
     w, h = draw(st.integers(4, 7)), draw(st.integers(3, 6))
     size = draw(st.sampled_from([(1, 1), (1, 1), (2, 1), (1, 2), (2, 2)]))
+    robot = draw(st.sampled_from([(1, 1), (1, 1), (1, 1), (2, 1), (1, 2), (2, 2)]))
     obs = []
     for _ in range(draw(st.integers(0, 4))):
         x, y = draw(st.integers(0, w - 1)), draw(st.integers(0, h - 1))
         obs.append((x, y, x + draw(st.integers(1, 2)), y + draw(st.integers(1, 2))))
-    base = BoxWorld((0, 0, w, h), tuple(obs), size, (0, 0), None, (1, 1))
+    base = BoxWorld((0, 0, w, h), tuple(obs), size, (0, 0), None, robot)
     spots = sorted(Oracle(base).objects)
     if len(spots) < 2:
         spots = spots * 2 or [(0, 0), (0, 0)]
@@ -36,11 +37,11 @@ def integer_worlds(draw, with_starts=False):
     goal = draw(st.sampled_from([g for g in spots if g != start] or spots))
     starts = None
     if with_starts:
-        o = Oracle(BoxWorld((0, 0, w, h), tuple(obs), size, start, goal, (1, 1)))
+        o = Oracle(BoxWorld((0, 0, w, h), tuple(obs), size, start, goal, robot))
         cells = sorted(o.free(start)) if spots[0] in o.objects else []
         n = draw(st.integers(1, 2))
         starts = tuple(draw(st.sampled_from(cells)) for _ in range(n)) if cells else None
-    return BoxWorld((0, 0, w, h), tuple(obs), size, start, goal, (1, 1),
+    return BoxWorld((0, 0, w, h), tuple(obs), size, start, goal, robot,
                     robot_count=len(starts) if starts else None, robot_starts=starts)
 
 

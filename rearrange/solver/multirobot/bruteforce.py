@@ -1,12 +1,13 @@
-"""Brute-force oracle for integer box worlds with unit robots (used to test the FTG).
+"""Brute-force oracle for integer box worlds (used to test the FTG).
 
-Model.  The object, the obstacles and the workspace have integer coordinates and sizes,
-robots are 1 x 1.  A state is (object cell, multiset of robot cells); robots may share a
-cell (the paper's interchangeable robots with packing density not limiting, Sec. 3).  Moves:
-one robot steps to a 4-neighbour cell that is free with the object where it is, or one
-robot in face-to-face contact with the object's trailing face (overlap of length >= 1)
-pushes it one cell along the inward normal; the robot follows, and no other robot may be in
-the cells the object enters.  Nothing of the decomposition is used.
+Model.  The object, the obstacles, the workspace and the robots have integer coordinates
+and sizes (unit robots in the tests of the issue; any integer size works).  A state is
+(object position, multiset of robot positions), all on the integer lattice; robots may
+share a position (the paper's interchangeable robots with packing density not limiting,
+Sec. 3).  Moves: one robot steps by one unit to a position that is free with the object
+where it is, or one robot in face-to-face contact with the object's trailing face (overlap
+of length >= 1) pushes it one unit along the inward normal; the robot follows, and no other
+robot may overlap the object's new place.  Nothing of the decomposition is used.
 
 Correspondence with the continuous model of Sec. 7, on such worlds.  (1) With integer
 boxes, Q_R^free(q_M) for integer q_M is a union of closed unit cells, edges and vertices of
@@ -33,9 +34,13 @@ class Oracle:
         self.ws = (x0, y0, x1, y1)
         self.obs = [tuple(int(v) for v in o) for o in world.obstacles]
         self.wm, self.hm = (int(v) for v in world.object_size)
-        assert tuple(world.robot_size) == (1, 1), "the oracle's robots are unit squares"
-        self.cells = [(x, y) for x in range(x0, x1) for y in range(y0, y1)
-                      if not any(_hit((x, y, x + 1, y + 1), o) for o in self.obs)]
+        self.wr, self.hr = (int(v) for v in world.robot_size)
+        assert all(float(v).is_integer() for v in world.workspace + world.robot_size +
+                   world.object_size + tuple(c for o in world.obstacles for c in o)), \
+            "the oracle needs an integer world"
+        self.cells = [(x, y) for x in range(x0, x1 - self.wr + 1)
+                      for y in range(y0, y1 - self.hr + 1)
+                      if not any(_hit(self._rbox((x, y)), o) for o in self.obs)]
         self.objects = {(x, y) for x in range(x0, x1 - self.wm + 1)
                         for y in range(y0, y1 - self.hm + 1)
                         if not any(_hit((x, y, x + self.wm, y + self.hm), o) for o in self.obs)}
@@ -45,8 +50,7 @@ class Oracle:
         """Robot cells free with the object at ``q``."""
         if q not in self._free:
             box = (q[0], q[1], q[0] + self.wm, q[1] + self.hm)
-            self._free[q] = frozenset(c for c in self.cells
-                                      if not _hit((c[0], c[1], c[0] + 1, c[1] + 1), box))
+            self._free[q] = frozenset(c for c in self.cells if not _hit(self._rbox(c), box))
         return self._free[q]
 
     def successors(self, state):
@@ -62,18 +66,25 @@ class Oracle:
                     yield (q, tuple(sorted(rest + (c,))))
                 if self._pushes(q, r, d):
                     q2 = (q[0] + d[0], q[1] + d[1])
-                    if q2 in self.objects and not any(self._inside(o, q2) for o in rest):
+                    # the pusher follows; a robot wider than the object's face sweeps
+                    # cells beside the object's old place, which must be free too
+                    if q2 in self.objects and c in self.free(q2) and \
+                            not any(self._inside(o, q2) for o in rest):
                         yield (q2, tuple(sorted(rest + (c,))))
+
+    def _rbox(self, c):
+        return (c[0], c[1], c[0] + self.wr, c[1] + self.hr)
 
     def _pushes(self, q, r, d) -> bool:
         if d[0]:
-            face = q[0] - 1 if d[0] > 0 else q[0] + self.wm
-            return r[0] == face and q[1] <= r[1] < q[1] + self.hm
-        face = q[1] - 1 if d[1] > 0 else q[1] + self.hm
-        return r[1] == face and q[0] <= r[0] < q[0] + self.wm
+            face = q[0] - self.wr if d[0] > 0 else q[0] + self.wm
+            return r[0] == face and q[1] - self.hr < r[1] < q[1] + self.hm
+        face = q[1] - self.hr if d[1] > 0 else q[1] + self.hm
+        return r[1] == face and q[0] - self.wr < r[0] < q[0] + self.wm
 
     def _inside(self, r, q) -> bool:
-        return q[0] <= r[0] < q[0] + self.wm and q[1] <= r[1] < q[1] + self.hm
+        """Does a robot at ``r`` overlap the object at ``q``?"""
+        return _hit(self._rbox(r), (q[0], q[1], q[0] + self.wm, q[1] + self.hm))
 
     def reachable(self, n: int, starts=None, max_states: int = 200000):
         """Can the object reach the goal with ``n`` robots (from ``starts``, or from any
