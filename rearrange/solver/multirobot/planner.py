@@ -10,15 +10,14 @@ returned is complete: a robot placement and trajectories that ``check`` replays.
 """
 from __future__ import annotations
 
+import functools
+import time
 from collections import deque
 
 from ortools.sat.python import cp_model
 
 from rearrange.budget import Budget, cp_sat_parameters
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
-import functools
-import time
-
 from rearrange.geometry.boxes_decomposition import Decomposition, DecompositionLimit
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
