@@ -46,7 +46,7 @@ def integer_worlds(draw, with_starts=False):
 
 
 @st.composite
-def corridor_worlds(draw):
+def corridor_worlds(draw, with_starts=False):
     """Mazes of unit corridors carved by a random walk: turning a corner in a corridor
     needs a robot already waiting in the other branch, so these need several robots."""
     w, h = draw(st.integers(4, 6)), draw(st.integers(4, 6))
@@ -65,7 +65,12 @@ def corridor_worlds(draw):
     spots = sorted(carved)
     start = draw(st.sampled_from(spots))
     goal = draw(st.sampled_from([g for g in spots if g != start] or spots))
-    return BoxWorld((0, 0, w, h), obs, (1, 1), start, goal, (1, 1))
+    starts = None
+    cells = [c for c in spots if c != start]
+    if with_starts and cells:
+        starts = tuple(draw(st.lists(st.sampled_from(cells), min_size=1, max_size=3)))
+    return BoxWorld((0, 0, w, h), obs, (1, 1), start, goal, (1, 1),
+                    robot_count=len(starts) if starts else None, robot_starts=starts)
 
 
 def _usable(world):
@@ -118,7 +123,7 @@ def test_existence_for_a_team_matches_brute_force(world, n):
 
 
 @settings(**SETTINGS)
-@given(integer_worlds(with_starts=True))
+@given(st.one_of(integer_worlds(with_starts=True), corridor_worlds(with_starts=True)))
 def test_synthesis_from_given_starts_matches_brute_force(world):
     if not _usable(world) or world.robot_starts is None:
         return
