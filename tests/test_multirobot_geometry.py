@@ -100,3 +100,24 @@ def test_tolerance_snaps_nearly_equal_coordinates():
     w1 = world((0, 0, 3, 1))
     w2 = world((0, 0, 3 + 1e-9, 1))
     assert len(Decomposition(w1.units).strata) == len(Decomposition(w2.units).strata)
+
+
+def test_bump_world_hand_derived():
+    """Workspace 4 x 3, unit object and robot, an obstacle [2, 0, 3, 1] on the floor.
+    By hand: critical x {0, 1, 2, 3}, critical y {0, 1, 2}; the object's C-obstacle
+    (1, 3) x (-1, 1) blocks 6 of the 35 strata; 4 tiles with N = 1, 2, 2, 2 at the
+    centroids below: with the object at (0.5, 1.5) a robot is shut in the pocket under
+    it; at (1.5, 1.5) the object walls the left side off from the right; at (2.5, 1.5)
+    the slot right of the obstacle (exactly one robot wide, x = 3) is cut off below the
+    object: a zero-width component that a polygon library would drop.  The three N = 2
+    tiles are one EC: across x = 1 and x = 2 the left and right components persist."""
+    dec = Decomposition(world((0, 0, 4, 3), [(2, 0, 3, 1)]).units)
+    u = dec.uw.u
+    assert dec.qx == [u(v) for v in (0, 1, 2, 3)] and dec.qy == [u(v) for v in (0, 1, 2)]
+    assert len(dec.strata) == 29 and len(dec.tiles) == 4
+    expected = {(0.5, 0.5): 1, (0.5, 1.5): 2, (1.5, 1.5): 2, (2.5, 1.5): 2}
+    assert {tuple(dec.uw.world(t.rep)): t.ncomp for t in dec.tiles} == expected
+    ec = {p: dec.strata[dec.locate(dec.uw.point(p))].ec for p in expected}
+    assert ec[(0.5, 1.5)] == ec[(1.5, 1.5)] == ec[(2.5, 1.5)] != ec[(0.5, 0.5)]
+    # shapely sees only the component of positive area
+    assert len(robot_free_space(world((0, 0, 4, 3), [(2, 0, 3, 1)]), (2.5, 1.5)).geoms) == 1
