@@ -140,3 +140,14 @@ def test_cli_solve_check_robots(tmp_path):
     assert msr["msr"] == 9 and len(msr["pair"]) == 2
     out = cli("solve", DOORWAY, "--method", "p1", "--team-size", "2", "--json")
     assert json.loads(out.stdout)["robot_count"] == 2
+
+
+def test_without_a_goal_only_p4_is_asked(tmp_path):
+    d = doorway()
+    del d["object"]["goal"]
+    path = tmp_path / "nogoal.json"
+    path.write_text(json.dumps(d))
+    world = rearrange.load(str(path))
+    with pytest.raises(InstanceError, match="nogoal.json: field 'object.goal'"):
+        synthesize(world)
+    assert rearrange.solve(world, "msr").plan["msr"] >= 1

@@ -19,7 +19,7 @@ critical coordinate (``q + eps``, used to look across a tile boundary) are integ
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 SCALE = 4
 
@@ -40,6 +40,7 @@ class BoxWorld:
     name: str = ""
     note: str = ""
     kind: str = "multirobot-boxes"
+    source: str | None = field(default=None, compare=False)  # the file it came from
 
     @property
     def units(self) -> "UnitWorld":

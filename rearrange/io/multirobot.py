@@ -112,7 +112,7 @@ def parse(data: dict, source: str | None = None) -> BoxWorld:
     world = BoxWorld(workspace=ws, obstacles=obs, object_size=msize, object_start=start,
                      object_goal=goal, robot_size=rsize, robot_count=count,
                      robot_starts=starts, tolerance=tol, name=data.get("name", ""),
-                     note=data.get("note", ""))
+                     note=data.get("note", ""), source=source)
     _validate(world, source)
     return world
 

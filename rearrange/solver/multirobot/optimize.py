@@ -10,22 +10,17 @@ walk's robot count returns a plan of the same length.
 """
 from __future__ import annotations
 
-from rearrange.budget import Budget
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import (_need_goal, limited, place_robots, plan_dict,
-                                                 prepare)
-
-
-def _sources(prep, node, n):
-    return [(node, c) for c in S.initial_assignments(prep.dec.strata[node].ncomp, n)]
+from rearrange.solver.multirobot.planner import (limited, plan_for_team, setup,
+                                                 start_states)
 
 
 def min_robots_prepared(prep, start, goal, budget):
     """("found", k), ("none", None) or ("limit", None)."""
     if start == goal:
         return "found", 0
-    found, walk = S.search(prep.ftg, prep.dec, _sources(prep, start, None), goal, None,
+    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
         return found, None
@@ -33,7 +28,7 @@ def min_robots_prepared(prep, start, goal, budget):
     if bound is None:
         return "limit", None
     for n in range(1, bound):
-        found, _ = S.search(prep.ftg, prep.dec, _sources(prep, start, n), goal, n, budget)
+        found, _ = S.search(prep.ftg, prep.dec, start_states(prep, start, n), goal, n, budget)
         if found == "limit":
             return "limit", None
         if found == "found":
@@ -44,20 +39,16 @@ def min_robots_prepared(prep, start, goal, budget):
 @limited
 def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
     """P3: the fewest robots that can push the object from start to goal, with a plan."""
-    _need_goal(world)
-    budget = Budget(time_limit)
-    prep = prepare(world, budget=budget)
-    start, goal = prep.nodes
+    budget, prep, start, goal = setup(world, time_limit)
     status, k = min_robots_prepared(prep, start, goal, budget)
     stats = dict(prep.stats(), time=budget.elapsed())
     if status == "limit":
         return Result(Status.LIMIT, None, stats)
     if status == "none":
         return Result(Status.INFEASIBLE, {"min_robots": None}, stats)
-    found, walk = S.search(prep.ftg, prep.dec, _sources(prep, start, k), goal, k, budget)
-    if found != "found":
+    plan = plan_for_team(prep, start, goal, k, budget, "P3-min", stats)
+    if plan is None:
         return Result(Status.LIMIT, None, stats)
-    plan = plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), "P3-min", stats)
     plan["min_robots"] = k
     return Result(Status.OPTIMAL, plan, stats)
 
@@ -65,12 +56,9 @@ def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
 @limited
 def shortest_path(world, *, time_limit=None, seed=0, **_) -> Result:
     """P3: the shortest feasible object path over the FTG, and the robots it needs."""
-    _need_goal(world)
-    budget = Budget(time_limit)
-    prep = prepare(world, budget=budget)
-    start, goal = prep.nodes
+    budget, prep, start, goal = setup(world, time_limit)
     stats = prep.stats()
-    found, walk = S.search(prep.ftg, prep.dec, _sources(prep, start, None), goal, None,
+    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
         stats["time"] = budget.elapsed()
@@ -78,13 +66,9 @@ def shortest_path(world, *, time_limit=None, seed=0, **_) -> Result:
     k = S.walk_robot_count(prep.ftg, prep.dec, [s[0][0] for s in walk], budget)
     if k is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
-    found, walk = S.search(prep.ftg, prep.dec, _sources(prep, start, k), goal, k, budget,
-                           shortest=True)
-    stats["time"] = budget.elapsed()
-    if found != "found":
-        return Result(Status.LIMIT, None, stats)
-    plan = plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), "P3-shortest",
-                     stats)
+    plan = plan_for_team(prep, start, goal, k, budget, "P3-shortest", stats, shortest=True)
+    if plan is None:
+        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
     plan["length"] = sum(abs(a[0] - b[0]) + abs(a[1] - b[1])
                          for a, b in zip(plan["object_path"], plan["object_path"][1:]))
     plan["robot_count"] = k

@@ -155,11 +155,32 @@ def plan_dict(prep, walk, robots, question, stats) -> dict:
             "assignments": assignments, "steps": steps, "stats": stats}
 
 
-def _need_goal(world):
+def setup(world, time_limit):
+    """(budget, prepared world, start node, goal node) for a start-to-goal question."""
     if world.object_goal is None:
         from rearrange.errors import InstanceError
 
-        raise InstanceError(None, "field 'object.goal'", "this question needs a goal")
+        raise InstanceError(world.source, "field 'object.goal'", "this question needs a goal")
+    budget = Budget(time_limit)
+    prep = prepare(world, budget=budget)
+    start, goal = prep.nodes
+    return budget, prep, start, goal
+
+
+def start_states(prep, node, n):
+    """Every state at ``node`` with ``n`` robots (``None``: every occupancy pattern)."""
+    return [(node, c) for c in S.initial_assignments(prep.dec.strata[node].ncomp, n)]
+
+
+def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False):
+    """A plan for ``n`` robots placed as the search finds best (every assignment at the
+    start node is a source), or ``None`` when the budget runs out."""
+    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, n), goal, n, budget,
+                           shortest=shortest)
+    if found != "found":
+        return None
+    stats["time"] = budget.elapsed()
+    return plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), question, stats)
 
 
 @limited
@@ -167,10 +188,7 @@ def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
     """P2: a plan from the given robot starts (P1 when the instance gives none)."""
     if world.robot_starts is None:
         return exist(world, time_limit=time_limit, seed=seed, **options)
-    _need_goal(world)
-    budget = Budget(time_limit)
-    prep = prepare(world, budget=budget)
-    start, goal = prep.nodes
+    budget, prep, start, goal = setup(world, time_limit)
     robots = [prep.uw.point(p) for p in world.robot_starts]
     grid = prep.dec.grid(prep.dec.strata[start].rep)
     counts = [0] * prep.dec.strata[start].ncomp
@@ -191,11 +209,8 @@ def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
     """P1: does a feasible object path exist for some placement of ``robots`` robots (the
     instance's count, or any number when neither is given)?  The plan found uses the
     fewest robots that the decision needed: the given count, else the minimum (P3)."""
-    _need_goal(world)
-    budget = Budget(time_limit)
     n = robots if robots is not None else world.robot_count
-    prep = prepare(world, budget=budget)
-    start, goal = prep.nodes
+    budget, prep, start, goal = setup(world, time_limit)
     stats = prep.stats()
     good = backpropagate(prep, goal, n, budget, start)
     if good is None:
@@ -210,12 +225,12 @@ def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
         status, n = min_robots_prepared(prep, start, goal, budget)
         if status != "found":
             return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
-        sources = [(start, c) for c in S.initial_assignments(prep.dec.strata[start].ncomp, n)]
+        plan = plan_for_team(prep, start, goal, n, budget, "P1", stats)
     else:
-        sources = [(start, counts)]
-    found, walk = S.search(prep.ftg, prep.dec, sources, goal, n, budget)
+        found, walk = S.search(prep.ftg, prep.dec, [(start, counts)], goal, n, budget)
+        plan = None if found != "found" else plan_dict(
+            prep, walk, place_robots(prep, start, counts), "P1", stats)
     stats["time"] = budget.elapsed()
-    if found != "found":
+    if plan is None:
         return Result(Status.LIMIT, None, stats)
-    robots_at = place_robots(prep, start, walk[0][0][1])
-    return Result(Status.SOLVED, plan_dict(prep, walk, robots_at, "P1", stats), stats)
+    return Result(Status.SOLVED, plan, stats)
