@@ -18,6 +18,18 @@ METHODS = {
 }
 DEFAULT_METHOD = "ftg"
 
+#: What each method guarantees (cf. OMPL's PlannerSpecs), within the model of Sec. 7
+#: (robots free in their components, packing not limiting).  ``shortest`` is optimal over
+#: walks of the FTG, whose nodes are the strata's representatives, not over all paths.
+GUARANTEES = {
+    "ftg": {"complete": True, "proves_infeasibility": True, "optimal": False},
+    "p1": {"complete": True, "proves_infeasibility": True, "optimal": False},
+    "min-robots": {"complete": True, "proves_infeasibility": True, "optimal": "robots"},
+    "shortest": {"complete": True, "proves_infeasibility": True,
+                 "optimal": "path length over FTG walks"},
+    "msr": {"complete": True, "proves_infeasibility": True, "optimal": "exact bound"},
+}
+
 
 def load(data: dict, source: str | None = None):
     from rearrange.io.multirobot import parse
