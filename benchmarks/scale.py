@@ -40,27 +40,31 @@ def _measure(kind, n, k, seed, time_limit, q):
 
     worlds = list(generate_maze(spec_for(n), k + 1, seed=seed, keep_trivial=True))
     w = worlds[k]
-    t = time.perf_counter()
     out = {}
+    t = time.perf_counter()
     if kind.startswith("mpg"):
         st = {}
         g = maximal_precedence_graph(w, jobs=int(kind[-1]), stats=st)
         out = {"edges": g.number_of_edges(), "searches": st.get("ispushable_calls", 0)}
     elif kind == "baseline":
-        # n^2 single-body searches: every body with one other frozen at its start
-        for j in range(w.n):
-            for i in range(w.n):
-                if i == j:
-                    continue
-                anchors = [None] * w.n
-                anchors[i] = w.bodies[i].start
-                sp = PushSpace(frozen_blocked(w, anchors, j), w.bodies[j])
-                pushable_in(sp, sp.flat(w.bodies[j].start), [sp.flat(w.bodies[j].goal)])
+        # n(n-1) single-body searches (every body with one other frozen at its start), no
+        # skipping and no heuristic: timed on a seeded sample of at most 150 pairs and
+        # scaled up to all pairs
+        import random
+
+        pairs = [(i, j) for j in range(w.n) for i in range(w.n) if i != j]
+        sample = random.Random(seed).sample(pairs, min(150, len(pairs)))
+        for i, j in sample:
+            anchors = [None] * w.n
+            anchors[i] = w.bodies[i].start
+            sp = PushSpace(frozen_blocked(w, anchors, j), w.bodies[j])
+            pushable_in(sp, sp.flat(w.bodies[j].start), [sp.flat(w.bodies[j].goal)])
+        out["scale"] = len(pairs) / len(sample)
     else:
         r = solve_elplan(w, time_limit=time_limit)
         out = {"status": r.status.value, "class": r.plan["class"],
                "plan_calls": r.stats.get("plan_calls"), "moves": r.plan.get("n_moves")}
-    out["seconds"] = time.perf_counter() - t
+    out["seconds"] = (time.perf_counter() - t) * out.pop("scale", 1.0)
     out["peak_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     q.put(out)
 
@@ -108,7 +112,7 @@ def main(argv=None):
     cmd = "python benchmarks/scale.py " + " ".join(argv if argv is not None else sys.argv[1:])
     lines = [f"# Scale\n\nCommand: `{cmd}`. Whole-process peak memory; times in seconds "
              "(median over the worlds of a size).\n",
-             "| n | grid | n² searches (baseline) | MPG jobs=1 | MPG jobs=2 | MPG/baseline | "
+             "| n | grid | n(n-1) searches (baseline, sampled) | MPG jobs=1 | MPG jobs=2 | MPG/baseline | "
              "whole plan | solved | peak MiB (plan) |", "|---" * 9 + "|"]
     for n in a.sizes:
         rs = [r for r in rows if r["n"] == n]

@@ -142,7 +142,12 @@ def random_maze_world(spec: MazeSpec, seed, movable=None) -> GridWorld | None:
         centre = (float(np.mean([r for r, _ in shape])), float(np.mean([c for _, c in shape])))
         # letters as in the paper's figures while they last, then M01, M02, ...
         name = chr(ord("A") + k) if spec.movables <= 26 else f"M{k + 1:0{width}d}"
-        for _ in range(20):
+        # a shape that cannot get home through the doors of its region is redrawn, and
+        # after 20 draws replaced by a single cell (a 2x2 block cannot pass a 1-cell door)
+        for attempt in range(40):
+            if attempt == 20:
+                shape = SHAPES["1"]
+                centre = (0.0, 0.0)
             start, cells = _place(shape, walls, taken, weights, rng)
             goal, gcells = _place(shape, walls, gtaken, weights, rng)
             if start is None or goal is None:
