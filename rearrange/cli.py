@@ -16,6 +16,7 @@ import sys
 COMMAND_MODULES = [
     "rearrange.commands.core",
     "rearrange.commands.push",
+    "rearrange.commands.pebble",
 ]
 
 

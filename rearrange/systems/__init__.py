@@ -19,6 +19,7 @@ import importlib
 
 SYSTEMS: dict[str, str] = {
     "grid-push": "rearrange.systems.push",
+    "pebble-shelf": "rearrange.systems.pebble",
 }
 
 
