@@ -80,10 +80,10 @@ class ShelfWorld:
 
     @cached_property
     def pose_overlap(self) -> np.ndarray:
-        """``(P, P)`` bool: the discs on two poses would collide (a pumped arrangement may not
-        hold both)."""
+        """``(P, P)`` bool: the discs on two poses would collide, counting the planner's margin
+        (a pumped arrangement may not hold both)."""
         d = np.linalg.norm(self.pose_array[:, None] - self.pose_array[None], axis=-1)
-        over = d < 2 * self.radius - 1e-9
+        over = d < 2 * self.radius + self.margin + 1e-9
         np.fill_diagonal(over, False)
         return over
 
@@ -92,11 +92,13 @@ class ShelfWorld:
         """Why a disc cannot rest at ``point`` (outside the shelf, in an obstacle), or None."""
         x, y = point
         x0, y0, x1, y1 = self.shelf.interior
-        r = self.radius + margin
-        if not (x0 + r - 1e-9 <= x <= x1 - r + 1e-9 and y0 + r - 1e-9 <= y <= y1 - r + 1e-9):
+        # touching is allowed for the exact geometry (Sec. III); with a margin the planner's own
+        # strict test (distance < radius + margin) must pass, so keep a hair more clearance
+        r = self.radius + margin + (1e-9 if margin > 0 else -1e-9)
+        if not (x0 + r <= x <= x1 - r and y0 + r <= y <= y1 - r):
             return "disc not inside the shelf"
         p = np.asarray(point, dtype=float)
-        if self.static.capsule_hits(p, p, np.asarray(self.radius + margin - 1e-9)):
+        if self.static.capsule_hits(p, p, np.asarray(r)):
             return "disc overlaps an obstacle"
         return None
 
@@ -131,22 +133,29 @@ class ShelfWorld:
         move = float(np.abs(np.asarray(q1) - np.asarray(q0)) @ self.arm.sweep_bound(held))
         return max(1, int(math.ceil(move / step)))
 
-    def grasps(self, point) -> list:
-        """Transition states of a pose (Sec. VI, Fig. 6): ``(q_grasp, q_retract)`` pairs, one per
-        approach angle and IK branch, with both configurations collision-free (the disc at
-        ``point`` included) and the retraction backed off by ``retract`` along the approach."""
+    def grasps(self, point, levels: int = 2) -> list:
+        """Transition states of a pose (Sec. VI, Fig. 6): ``(q_grasp, [q_retract, ...])``, one
+        per approach angle and IK branch, with every configuration collision-free (the disc at
+        ``point`` included).  The retractions back the gripper off by ``retract``, ``2 retract``,
+        ... along the approach (``levels`` of them, at least the first), so that the roadmap
+        can leave deep, narrow places along a straight line."""
         point = np.asarray(point, dtype=float)
         out = []
         for phi in self.approach_angles:
             u = np.array([math.cos(phi), math.sin(phi)])
-            back = point - self.retract * u
             for q in self.arm.ik_grasp(point, phi):
                 if not self._grasp_free(q, point):
                     continue
-                rets = [r for r in self.arm.ik_grasp(back, phi) if self._grasp_free(r, point)]
-                if rets:
-                    qr = min(rets, key=lambda r: float(np.abs(r - q).sum()))
-                    out.append((q, qr))
+                chain, prev = [], q
+                for level in range(1, levels + 1):
+                    back = point - level * self.retract * u
+                    rets = [r for r in self.arm.ik_grasp(back, phi) if self._grasp_free(r, point)]
+                    if not rets:
+                        break
+                    prev = min(rets, key=lambda r: float(np.abs(r - prev).sum()))
+                    chain.append(prev)
+                if chain:
+                    out.append((q, chain))
         return out
 
     def _grasp_free(self, q, point) -> bool:

@@ -94,9 +94,10 @@ def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
         fail("field 'safe'", "the safe configuration collides with the shelf or an obstacle")
 
     def check_disc(p, where):
-        problem = proto.disc_problem(p)
+        problem = proto.disc_problem(p, margin=proto.margin)
         if problem:
-            fail(where, f"{problem} at ({p[0]:g}, {p[1]:g})")
+            fail(where, f"{problem} at ({p[0]:g}, {p[1]:g}) (stable poses keep the "
+                        f"collision margin {proto.margin:g} from walls and obstacles)")
         if _safe_hits(proto, safe, p):
             fail(where, f"the safe configuration touches the disc at ({p[0]:g}, {p[1]:g})")
         if not proto.grasps(p):
@@ -111,8 +112,9 @@ def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
         for i, p in enumerate(pts):
             check_disc(p, f"field '{name}[{i}]'")
             for j in range(i):
-                if math.dist(p, pts[j]) < 2 * radius - 1e-9:
-                    fail(f"field '{name}[{i}]'", f"disc overlaps {name}[{j}]")
+                if math.dist(p, pts[j]) < 2 * radius + margin + 1e-9:
+                    fail(f"field '{name}[{i}]'", f"disc overlaps {name}[{j}] (or is closer "
+                                                 f"than the collision margin {margin:g})")
         arrangements[name] = pts
     if len(arrangements["start"]) != len(arrangements["goal"]):
         fail("field 'goal'", f"{len(arrangements['goal'])} poses but start has "
@@ -151,7 +153,7 @@ def _safe_hits(world, safe, p) -> bool:
 
 def _sample_poses(world, safe, count, seed):
     """``count`` stable poses, uniform in the shelf, free of obstacles, graspable, not hit by
-    q_s, and at least one radius apart (so no two are near duplicates)."""
+    q_s, and at least 0.75 radius apart (so no two are near duplicates)."""
     rng = np.random.default_rng(seed)
     x0, y0, x1, y1 = world.shelf.interior
     r = world.radius
@@ -160,7 +162,7 @@ def _sample_poses(world, safe, count, seed):
         if len(out) == count:
             break
         p = (round(float(rng.uniform(x0 + r, x1 - r)), 4), round(float(rng.uniform(y0 + r, y1 - r)), 4))
-        if any(math.dist(p, o) < r for o in out) or world.disc_problem(p):
+        if any(math.dist(p, o) < 0.75 * r for o in out) or world.disc_problem(p, margin=world.margin):
             continue
         if _safe_hits(world, safe, p) or not world.grasps(p):
             continue

@@ -14,7 +14,7 @@ import numpy as np
 
 from rearrange.solver.pebble.roadmap import Roadmap, build_roadmap
 
-FORMAT = 1          # bump when the roadmap's construction changes
+FORMAT = 2          # bump when the roadmap's construction changes
 
 
 def roadmap_params(world) -> dict:

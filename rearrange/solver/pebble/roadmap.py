@@ -3,9 +3,10 @@ Sec. VI), built once per world and cached.
 
 Vertices are single-object states ``(q, type)``: ``q_s``; for every stable pose and every
 grasping configuration from IK a *transit* and a *transfer* state with the same ``q`` joined
-by a mode-switch edge; a transit *retraction* state (gripper backed off along the approach)
-and, the planar counterpart of the paper's "raised" state, a transfer retraction state (the
-held disc drawn back along the approach).  The transit and transfer subsets are then explored
+by a mode-switch edge; transit *retraction* states (gripper backed off along the approach, a
+short chain of them so that deep narrow places are left in a straight line) and, the planar
+counterpart of the paper's "raised" state, transfer retraction states (the held disc drawn
+back along the approach).  The transit and transfer subsets are then explored
 PRM*-style: free samples, each joined to its ``k = ceil(e (1 + 1/d) log n)`` nearest
 neighbours (Karaman & Frazzoli's k-nearest PRM* rule) by straight joint-space edges checked at
 the model's resolution.  Offline, every edge gets its *conflict set*: the stable poses whose
@@ -94,12 +95,15 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
         return len(qs) - 1
 
     for p, point in enumerate(model.pose_array):
-        for qg, qr in model.grasps(point):
+        for qg, chain in model.grasps(point):
             t = add(qg, TRANSIT, GRASP, p)
             f = add(qg, TRANSFER, GRASP, p)
-            r = add(qr, TRANSIT, RETRACT, p)
-            fr = add(qr, TRANSFER, RETRACT, p)
-            fixed += [(t, f, SWITCH), (t, r, MOVE), (f, fr, MOVE)]
+            fixed.append((t, f, SWITCH))
+            for qr in chain:
+                r = add(qr, TRANSIT, RETRACT, p)
+                fr = add(qr, TRANSFER, RETRACT, p)
+                fixed += [(t, r, MOVE), (f, fr, MOVE)]
+                t, f = r, fr
     for mode, count in ((TRANSIT, transit_samples), (TRANSFER, transfer_samples)):
         for q in model.sample_configs(rng, count, held=mode == TRANSFER):
             add(q, mode, SAMPLE, -1)
