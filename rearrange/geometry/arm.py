@@ -163,7 +163,9 @@ class PlanarArm:
 
         sols = []
         rng = np.random.default_rng(12345)
-        for start in lo + (hi - lo) * rng.random((12, self.dof)):
+        starts = np.vstack([np.clip(np.zeros(self.dof), lo, hi),
+                            lo + (hi - lo) * rng.random((16, self.dof))])
+        for start in starts:
             res = least_squares(residual, start, bounds=(lo, hi))
             if np.linalg.norm(res.fun) < 1e-7:
                 sols.append(res.x)

@@ -56,6 +56,7 @@ class ShelfWorld:
     approach_angles: tuple      # radians
     retract: float              # how far the gripper backs off along the approach
     margin: float = 0.004
+    retract_levels: int = 2     # retraction states per grasp (a straight way out, Sec. VI)
     roadmap: dict = field(default_factory=dict)   # PRM* parameters
     source: str | None = None
     data: dict = field(default_factory=dict, repr=False)
@@ -133,13 +134,14 @@ class ShelfWorld:
         move = float(np.abs(np.asarray(q1) - np.asarray(q0)) @ self.arm.sweep_bound(held))
         return max(1, int(math.ceil(move / step)))
 
-    def grasps(self, point, levels: int = 2) -> list:
+    def grasps(self, point, levels: int | None = None) -> list:
         """Transition states of a pose (Sec. VI, Fig. 6): ``(q_grasp, [q_retract, ...])``, one
         per approach angle and IK branch, with every configuration collision-free (the disc at
         ``point`` included).  The retractions back the gripper off by ``retract``, ``2 retract``,
         ... along the approach (``levels`` of them, at least the first), so that the roadmap
         can leave deep, narrow places along a straight line."""
         point = np.asarray(point, dtype=float)
+        levels = self.retract_levels if levels is None else levels
         out = []
         for phi in self.approach_angles:
             u = np.array([math.cos(phi), math.sin(phi)])

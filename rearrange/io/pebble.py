@@ -87,8 +87,11 @@ def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
     if not isinstance(roadmap, dict):
         fail("field 'roadmap'", "expected an object")
 
+    levels = data.get("retract_levels", 2)
+    if not isinstance(levels, int) or isinstance(levels, bool) or levels < 1:
+        fail("field 'retract_levels'", "expected a positive integer")
     proto = ShelfWorld(shelf, obstacles, radius, arm, tuple(safe), (), (), (), angles,
-                       number(data, "retract", "retract", 0.08), margin, dict(roadmap),
+                       number(data, "retract", "retract", 0.08), margin, levels, dict(roadmap),
                        source, dict(data))
     if not proto.config_free(np.asarray(safe), held=False):
         fail("field 'safe'", "the safe configuration collides with the shelf or an obstacle")
@@ -140,7 +143,7 @@ def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
     start = tuple(sorted(index[(round(x, 9), round(y, 9))] for x, y in arrangements["start"]))
     goal = tuple(sorted(index[(round(x, 9), round(y, 9))] for x, y in arrangements["goal"]))
     return ShelfWorld(shelf, obstacles, radius, arm, tuple(safe), allp, start, goal, angles,
-                      proto.retract, margin, dict(roadmap), source, dict(data))
+                      proto.retract, margin, levels, dict(roadmap), source, dict(data))
 
 
 def _safe_hits(world, safe, p) -> bool:
