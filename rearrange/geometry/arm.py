@@ -166,7 +166,8 @@ class PlanarArm:
         starts = np.vstack([np.clip(np.zeros(self.dof), lo, hi),
                             lo + (hi - lo) * rng.random((16, self.dof))])
         for start in starts:
-            res = least_squares(residual, start, bounds=(lo, hi))
+            res = least_squares(residual, start, bounds=(lo, hi), xtol=1e-15, ftol=1e-15,
+                                gtol=1e-15, max_nfev=400)
             if np.linalg.norm(res.fun) < 1e-7:
                 sols.append(res.x)
         return sols
