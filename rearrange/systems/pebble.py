@@ -3,7 +3,7 @@ from __future__ import annotations
 
 KIND = "pebble-shelf"
 METHODS = {
-    "rpg": "rearrange.solver.pebble.hypergraph:solve_rpg",
+    "rpg": "rearrange.solver.pebble.planner:solve_rpg",
     "search": "rearrange.solver.pebble.baseline:solve_baseline",
 }
 DEFAULT_METHOD = "rpg"

@@ -1,0 +1,180 @@
+"""The hyper-graph of (RPG, signature) nodes and its growth and query (Krontiris et al. 2014,
+Sec. IV-B to IV-E, Alg. 2).
+
+Each hyper-node stands for every arrangement with one signature on one RPG.  CONNECT_NODE joins
+nodes of different RPGs that can both hold the ``k`` objects on ``k`` common poses (a CP-SAT
+model in :mod:`rearrange.encodings.pebble_connect`; the edge records that arrangement).
+CONNECT_SIBLINGS joins nodes of one RPG through a constrained edge whose blocking poses and
+target can be emptied and whose source can be filled under the signature (the edge records
+the arrangement before and after the move).  The graph grows like a bidirectional EST from the
+start and goal nodes, seeding each new RPG with an arrangement of an existing node, until the
+two are connected; the query then solves one pebble-motion problem per RPG along the path.
+"""
+from __future__ import annotations
+
+from collections import defaultdict, deque
+from dataclasses import dataclass
+
+from rearrange.solver.pebble.pebble_motion import unlabelled_moves
+from rearrange.solver.pebble.rpg import RPG, create_rpg, sample_pumped_arrangement
+from rearrange.solver.pebble.signatures import arrangement_with, signature_of
+
+
+@dataclass(frozen=True)
+class HyperNode:
+    rpg: int
+    signature: tuple
+
+
+class HyperGraph:
+    def __init__(self, search, overlap, k: int):
+        self.search, self.overlap, self.k = search, overlap, k
+        self.rpgs: list[RPG] = []
+        self.nodes: list[HyperNode] = []
+        self.index = {}                          # (rpg, signature) -> node id
+        self.adj = defaultdict(dict)             # u -> {v: edge data oriented u -> v}
+        self.parent = []                         # union-find over nodes
+        self.cache = {}                          # minimum-conflict paths already searched
+        self.connect_calls = 0
+
+    # ------------------------------------------------------------------ union-find
+    def find(self, u):
+        while self.parent[u] != u:
+            self.parent[u] = self.parent[self.parent[u]]
+            u = self.parent[u]
+        return u
+
+    def connected(self, u, v) -> bool:
+        return self.find(u) == self.find(v)
+
+    def _edge(self, u, v, data, back):
+        if v in self.adj[u] or u == v:
+            return
+        self.adj[u][v], self.adj[v][u] = data, back
+        self.parent[self.find(u)] = self.find(v)
+
+    # ------------------------------------------------------------------ Alg. 2
+    def create_hypernodes(self, rpg: RPG) -> list:
+        """CREATE_HYPERNODES: a node per signature, CONNECT_NODE each, CONNECT_SIBLINGS."""
+        r = len(self.rpgs)
+        self.rpgs.append(rpg)
+        siblings = []
+        for sig in rpg.signatures(self.k):
+            v = len(self.nodes)
+            self.nodes.append(HyperNode(r, sig))
+            self.index[(r, sig)] = v
+            self.parent.append(v)
+            siblings.append(v)
+            self.connect_node(v)
+        self.connect_siblings(r, siblings)
+        return siblings
+
+    def connect_node(self, v: int) -> None:
+        """CONNECT_NODE (Sec. IV-C, Fig. 3)."""
+        from ortools.sat.python import cp_model
+
+        from rearrange.budget import cp_sat_parameters
+        from rearrange.encodings.pebble_connect import build_connect_node, decode_connect_node
+
+        nv = self.nodes[v]
+        gv = self.rpgs[nv.rpg]
+        for u, nu in enumerate(self.nodes):
+            if nu.rpg == nv.rpg or u in self.adj[v]:
+                continue
+            gu = self.rpgs[nu.rpg]
+            common = set(gu.poses) & set(gv.poses)
+            if len(common) < self.k or not _counts_fit(gu, nu.signature, common) \
+                    or not _counts_fit(gv, nv.signature, common):
+                continue
+            self.connect_calls += 1
+            model, varmap = build_connect_node(common, gu.component_of, nu.signature,
+                                               gv.component_of, nv.signature, self.k)
+            solver = cp_sat_parameters(cp_model.CpSolver(), 5.0, 0)
+            if solver.solve(model) in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+                arr = decode_connect_node(solver, varmap)
+                self._edge(u, v, ("node", arr), ("node", arr))
+
+    def connect_siblings(self, r: int, siblings) -> None:
+        """CONNECT_SIBLINGS (Sec. IV-C, Fig. 4): a constrained edge ``p -> p2`` between two
+        components changes the signature when its conflicts and ``p2`` can be emptied and ``p``
+        filled."""
+        rpg = self.rpgs[r]
+        for v in siblings:
+            sig = self.nodes[v].signature
+            for cpath in rpg.constrained:
+                for path in (cpath, cpath.reversed()):
+                    a, b = rpg.component_of[path.pick], rpg.component_of[path.place]
+                    if a == b:
+                        continue
+                    pre = arrangement_with(rpg.components, sig, must={path.pick},
+                                           avoid=set(path.conflicts) | {path.place})
+                    if pre is None:
+                        continue
+                    post = tuple(sorted(set(pre) - {path.pick} | {path.place}))
+                    w = self.index[(r, signature_of(rpg.components, post))]
+                    self._edge(v, w, ("sibling", pre, path, post),
+                               ("sibling", post, path.reversed(), pre))
+
+    # ------------------------------------------------------------------ Sec. IV-D
+    def grow(self, rng, b: int, start_node: int, goal_node: int, candidates, budget,
+             max_rpgs: int) -> bool:
+        """Bidirectional EST-like growth until start and goal nodes are connected."""
+        side = 0
+        while not self.connected(start_node, goal_node):
+            if budget.expired() or len(self.rpgs) >= max_rpgs:
+                return False
+            root = self.find((start_node, goal_node)[side])
+            side ^= 1
+            tree = [u for u in range(len(self.nodes)) if self.find(u) == root]
+            weights = [1.0 / (1 + len(self.adj[u])) for u in tree]
+            total = sum(weights)
+            u = tree[int(rng.choice(len(tree), p=[w / total for w in weights]))]
+            nu = self.nodes[u]
+            seed = arrangement_with(self.rpgs[nu.rpg].components, nu.signature, rng)
+            poses = sample_pumped_arrangement(self.overlap, self.k + b, rng, seed=seed,
+                                              candidates=candidates)
+            if poses is None:
+                continue
+            self.create_hypernodes(create_rpg(self.search, poses, self.cache))
+        return True
+
+    # ------------------------------------------------------------------ Sec. IV-E
+    def query(self, start_node: int, goal_node: int) -> list:
+        """Hyper-node path (BFS, fewest hyper-edges)."""
+        prev = {start_node: None}
+        queue = deque([start_node])
+        while queue:
+            u = queue.popleft()
+            if u == goal_node:
+                break
+            for v in sorted(self.adj[u]):
+                if v not in prev:
+                    prev[v] = u
+                    queue.append(v)
+        path, u = [], goal_node
+        while u is not None:
+            path.append(u)
+            u = prev[u]
+        return path[::-1]
+
+    def extract(self, node_path, start) -> list:
+        """The object moves (ConflictPaths) along a hyper-node path: pebble motion inside each
+        RPG to the arrangement the next hyper-edge needs, then the edge's own move."""
+        alpha = tuple(sorted(start))
+        moves = []
+        for u, v in zip(node_path[:-1], node_path[1:]):
+            data = self.adj[u][v]
+            rpg = self.rpgs[self.nodes[u].rpg]
+            target = data[1]
+            for slide in unlabelled_moves(rpg.graph, alpha, target):
+                moves += [rpg.path(x, y) for x, y in zip(slide[:-1], slide[1:])]
+            alpha = target
+            if data[0] == "sibling":
+                moves.append(data[2])
+                alpha = data[3]
+        return moves
+
+
+def _counts_fit(rpg: RPG, signature, common) -> bool:
+    """Necessary for CONNECT_NODE: each component holds its objects on common poses."""
+    return all(count <= len(comp & common) for comp, count in zip(rpg.components, signature))

@@ -1,0 +1,153 @@
+"""Pebble motion on graphs (Krontiris et al. 2014, Sec. IV-E, after Auletta et al. 1999,
+Kornhauser et al. 1984, Calinescu et al. 2008).
+
+*Unlabelled* pebbles (identical objects): a move slides one pebble along a path of empty
+vertices.  An arrangement ``S`` can be turned into ``T`` exactly when every connected component
+holds as many pebbles in both.  On a tree the moves come from the unique net flow of pebbles
+across each edge: repeatedly take an occupied vertex with outgoing flow and follow flow edges
+through empty vertices until an empty vertex with no further outflow (a target that still
+needs a pebble); if the walk meets an occupied vertex first, start again from there.  Every
+pebble moves at most once and exactly those pebbles move that must (those on ``S \\ T`` and
+those on ``S & T`` that flow passes through), so the number of moves is optimal on trees.  On a
+general graph we use a BFS spanning tree of each component (valid, not always optimal).
+
+*Labelled* feasibility (distinct pebbles): :func:`labelled_feasible` decides whether one
+assignment can reach another, by Kornhauser, Miller and Spirakis's characterisation where it
+applies in closed form (no empty vertex; cycles; 2-connected graphs with at least two empty
+vertices, or one with Wilson's parity rule) and by exhaustive search otherwise (trees and
+graphs with cut vertices, small instances only; see its docstring).
+"""
+from __future__ import annotations
+
+from collections import deque
+
+import networkx as nx
+
+
+class PebbleError(ValueError):
+    """The two arrangements cannot be connected (counts differ in some component)."""
+
+
+def components_agree(graph: nx.Graph, start, goal) -> bool:
+    """Unlabelled feasibility: equal pebble counts in every connected component."""
+    start, goal = set(start), set(goal)
+    return all(len(start & c) == len(goal & c) for c in nx.connected_components(graph))
+
+
+def unlabelled_moves(graph: nx.Graph, start, goal) -> list:
+    """Moves (each a vertex path, pebble at its first vertex, every later vertex empty) that
+    take arrangement ``start`` to ``goal``.  Raises :class:`PebbleError` if infeasible.
+
+    >>> g = nx.path_graph(3)
+    >>> unlabelled_moves(g, {0, 1}, {1, 2})
+    [[1, 2], [0, 1]]
+    """
+    start, goal = set(start), set(goal)
+    if len(start) != len(goal) or not start <= set(graph) or not goal <= set(graph):
+        raise PebbleError("arrangements differ in size or leave the graph")
+    if not components_agree(graph, start, goal):
+        raise PebbleError("pebble counts differ in some connected component")
+    moves = []
+    for comp in sorted(nx.connected_components(graph), key=min):
+        s, t = start & comp, goal & comp
+        if s == t:
+            continue
+        root = min(comp)
+        tree = nx.bfs_tree(graph.subgraph(comp), root)
+        moves += tree_moves(tree, root, s, t)
+    return moves
+
+
+def tree_moves(tree: nx.DiGraph, root, start: set, goal: set) -> list:
+    """Optimal unlabelled moves on a tree (``tree`` directed away from ``root``)."""
+    flow = {}                                   # (u, v) -> pebbles that must cross u -> v
+
+    def subtree_excess(v):
+        # iterative post-order: excess = pebbles - targets in the subtree below v
+        order, stack = [], [v]
+        while stack:
+            x = stack.pop()
+            order.append(x)
+            stack.extend(tree.successors(x))
+        excess = {}
+        for x in reversed(order):
+            e = (x in start) - (x in goal) + sum(excess[c] for c in tree.successors(x))
+            excess[x] = e
+            for c in tree.successors(x):
+                if excess[c] > 0:
+                    flow[(c, x)] = excess[c]
+                elif excess[c] < 0:
+                    flow[(x, c)] = -excess[c]
+        return excess
+
+    subtree_excess(root)
+    out_edges = {}
+    for (u, v), f in flow.items():
+        out_edges.setdefault(u, []).append(v)
+
+    def outflow(u):
+        return [v for v in out_edges.get(u, []) if flow.get((u, v), 0) > 0]
+
+    occupied = set(start)
+    moves = []
+    while True:
+        src = next((u for u in sorted(occupied, key=str) if outflow(u)), None)
+        if src is None:
+            break
+        path = [src]
+        while True:
+            nxt = outflow(path[-1])[0]
+            if nxt in occupied:
+                path = [nxt]                    # blocked: that pebble moves first
+                continue
+            path.append(nxt)
+            if not outflow(nxt):
+                break
+        for u, v in zip(path[:-1], path[1:]):
+            flow[(u, v)] -= 1
+        occupied.discard(path[0])
+        occupied.add(path[-1])
+        moves.append(path)
+    assert occupied == set(goal), "tree flow left pebbles off target"
+    return moves
+
+
+def apply_moves(graph: nx.Graph, start, moves) -> set:
+    """Replay moves, checking each slides along edges through empty vertices."""
+    occ = set(start)
+    for path in moves:
+        if path[0] not in occ:
+            raise PebbleError(f"no pebble at {path[0]}")
+        for u, v in zip(path[:-1], path[1:]):
+            if not graph.has_edge(u, v):
+                raise PebbleError(f"{u}-{v} is not an edge")
+            if v in occ:
+                raise PebbleError(f"{v} is occupied")
+        occ.discard(path[0])
+        occ.add(path[-1])
+    return occ
+
+
+def min_moves_bfs(graph: nx.Graph, start, goal):
+    """Fewest unlabelled sliding moves by breadth-first search over arrangements (for tests on
+    small graphs); ``None`` when unreachable."""
+    start, goal = frozenset(start), frozenset(goal)
+    dist = {start: 0}
+    queue = deque([start])
+    while queue:
+        s = queue.popleft()
+        if s == goal:
+            return dist[s]
+        for u in s:
+            seen, stack = {u}, [u]
+            while stack:                         # empty vertices reachable from u
+                x = stack.pop()
+                for y in graph[x]:
+                    if y not in seen and y not in s:
+                        seen.add(y)
+                        stack.append(y)
+                        nxt = (s - {u}) | {y}
+                        if nxt not in dist:
+                            dist[nxt] = dist[s] + 1
+                            queue.append(nxt)
+    return None

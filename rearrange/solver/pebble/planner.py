@@ -1,0 +1,55 @@
+"""Similar-part rearrangement with pebble graphs: the whole planner (Krontiris et al. 2014).
+
+Offline: the manipulation roadmap (cached).  Online: the start and goal hyper-nodes (RPGs on
+exactly the start and goal poses), bidirectional growth of the hyper-graph with RPGs of
+``k + b`` poses, the query, pebble motion within each RPG, and smoothing (Sec. IV-F).
+
+Guarantees: probabilistically complete within the problems whose every grasped pose is
+reachable from q_s (Sec. V) and within the roadmap; not optimal; cannot prove infeasibility
+(a budget that runs out gives ``LIMIT``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from rearrange.budget import Budget
+from rearrange.result import Result, Status
+from rearrange.solver.pebble.plan import action_from_path, plan_length
+
+
+def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True,
+              max_rpgs: int = 5000, roadmap=None, cache_dir=None, **_):
+    from rearrange.solver.pebble.cache import roadmap_for
+    from rearrange.solver.pebble.hypergraph import HyperGraph
+    from rearrange.solver.pebble.mcp import ConflictSearch
+    from rearrange.solver.pebble.reach import reachable_poses
+    from rearrange.solver.pebble.rpg import create_rpg
+
+    budget = Budget(time_limit)
+    rm = roadmap if roadmap is not None else roadmap_for(world, cache_dir)[0]
+    search = ConflictSearch(rm)
+    rng = np.random.default_rng(seed)
+    k = world.k
+    hg = HyperGraph(search, world.pose_overlap, k)
+    start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
+    goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
+    candidates = reachable_poses(search)
+    ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs)
+    stats = {"time": budget.elapsed(), "hyper_nodes": len(hg.nodes),
+             "hyper_edges": sum(len(a) for a in hg.adj.values()) // 2, "rpgs": len(hg.rpgs),
+             "connect_node_models": hg.connect_calls, "b": int(b), "seed": int(seed),
+             **{f"roadmap_{key}": v for key, v in rm.summary().items()}}
+    if not ok:
+        status = Status.LIMIT if budget.expired() else Status.UNKNOWN
+        return Result(status, None, stats)
+    node_path = hg.query(start_node, goal_node)
+    moves = hg.extract(node_path, world.start)
+    actions = [action_from_path(world, rm, m) for m in moves]
+    stats.update(hyper_path=len(node_path), length_before_smoothing=plan_length(actions),
+                 actions_before_smoothing=len(actions))
+    if smooth:
+        from rearrange.solver.pebble.smoothing import smooth_plan
+
+        actions = smooth_plan(world, search, actions)
+    stats.update(actions=len(actions), length=plan_length(actions), time=budget.elapsed())
+    return Result(Status.SOLVED, {"actions": actions, "method": "rpg"}, stats)

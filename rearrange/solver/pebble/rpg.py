@@ -1,0 +1,81 @@
+"""Rearrangement pebble graphs (Krontiris et al. 2014, Sec. IV-A, Alg. 1, Fig. 7).
+
+An RPG's nodes are a *pumped arrangement*: ``k + b`` stable poses no two of which overlap.  An
+edge ``(p, p2)`` is added when the minimum-conflict path between them hits no other pose of
+the RPG, i.e. the arm can move an object along it whatever the other poses hold; otherwise the
+pair is a *constrained edge* kept in ``E_c`` with its conflict set (the poses that must be
+empty to use it).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import networkx as nx
+
+from rearrange.solver.pebble.signatures import generate_signatures
+
+
+@dataclass
+class RPG:
+    poses: tuple                                    # the pumped arrangement (sorted)
+    edges: dict = field(default_factory=dict)       # (p, p2) with p < p2 -> ConflictPath
+    constrained: list = field(default_factory=list)  # ConflictPaths with non-empty conflicts
+
+    def __post_init__(self):
+        self.graph = nx.Graph()
+        self.graph.add_nodes_from(self.poses)
+        self.graph.add_edges_from(self.edges)
+        comps = sorted((frozenset(c) for c in nx.connected_components(self.graph)), key=min)
+        self.components = comps
+        self.component_of = {p: i for i, c in enumerate(comps) for p in c}
+
+    def signatures(self, k: int) -> list:
+        return generate_signatures([len(c) for c in self.components], k)
+
+    def path(self, u, v):
+        """The stored three-segment path that moves an object from ``u`` to ``v``."""
+        if u < v:
+            return self.edges[(u, v)]
+        return self.edges[(v, u)].reversed()
+
+
+def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tries: int = 50):
+    """``n`` poses, pairwise non-overlapping, containing ``seed`` (Alg. 1, line 1), or None."""
+    P = overlap.shape[0]
+    pool = list(range(P)) if candidates is None else list(candidates)
+    for _ in range(tries):
+        chosen = list(seed)
+        for p in rng.permutation(pool):
+            p = int(p)
+            if len(chosen) == n:
+                break
+            if p not in chosen and not any(overlap[p, q] for q in chosen):
+                chosen.append(p)
+        if len(chosen) == n:
+            return tuple(sorted(chosen))
+    return None
+
+
+def create_rpg(search, poses, cache=None) -> RPG:
+    """CREATE_RPG (Alg. 1) on a given pumped arrangement: every pair's minimum-conflict path
+    with every other pose of the RPG occupied.  ``cache`` maps ``(p, p2, others)`` to paths so
+    that RPGs sharing poses do not search twice."""
+    poses = tuple(sorted(poses))
+    edges, constrained = {}, []
+    for i, p in enumerate(poses):
+        for p2 in poses[i + 1:]:
+            others = frozenset(poses) - {p, p2}
+            key = (p, p2, others)
+            if cache is not None and key in cache:
+                path = cache[key]
+            else:
+                path = search.minimum_conflict_path(p, p2, others)
+                if cache is not None:
+                    cache[key] = path
+            if path is None:
+                continue
+            if path.conflicts:
+                constrained.append(path)
+            else:
+                edges[(p, p2)] = path
+    return RPG(poses, edges, constrained)
