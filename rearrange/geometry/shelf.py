@@ -67,8 +67,12 @@ class ShelfWorld:
 
     @cached_property
     def key(self) -> str:
-        """Hash of everything that determines the roadmap (the cache key)."""
-        d = {k: v for k, v in self.data.items() if k not in ("name", "comment", "solver")}
+        """Hash of everything that determines the roadmap (the cache key): the geometry, the
+        arm, the roadmap parameters and the final list of stable poses; not which of them are
+        the start and goal, so that queries on one pose set share a roadmap."""
+        d = {k: v for k, v in self.data.items()
+             if k not in ("name", "comment", "solver", "start", "goal", "poses")}
+        d["stable_poses"] = [list(p) for p in self.poses]
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     @cached_property
