@@ -1,0 +1,214 @@
+"""Benchmarks of the pebble-graph planner (Krontiris et al. 2014, Sec. VII).
+
+    python benchmarks/pebble.py                      # the reduced sweep committed in results/
+    python benchmarks/pebble.py --k 2 3 4 6 8 10 12 --b 1 2 3 4 --trials 10 --time-limit 600
+                                                     # the paper's sweep (hours)
+
+* randomized grid: a random start drawn from the pose set, the goal fills the 4 x 3 grid of
+  ``instances/pebble/grid.json`` from the back row; success ratio, mean time, trajectory length
+  before and after smoothing, hyper-nodes;
+* non-monotone benchmark 1 (``platform4``, shelf without sides, k = 4) and 2 (``cavity30``, two
+  obstacles forming a narrow cavity, k = 3), over ``b``;
+* the baseline: complete breadth-first search over unlabelled arrangements of the pose set on
+  the same roadmap (``--baseline-time-limit``), with the ratios of times and plan lengths.
+
+Writes ``benchmarks/results/pebble.json``, ``pebble.md`` and ``pebble.png``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+
+def grid_world(k: int, trial: int, base):
+    """A trial world: the grid world's pose set, a random start, the first k grid poses."""
+    import numpy as np
+
+    from rearrange.io.pebble import load_pebble
+
+    data = json.loads((ROOT / "instances/pebble/grid.json").read_text())
+    grid = [tuple(g) for g in data["grid"]][:k]
+    poses = sorted(set(tuple(p) for p in base.poses) | set(tuple(g) for g in data["grid"]))
+    rng = np.random.default_rng(1000 * k + trial)
+    world = load_pebble({**data, "poses": [list(p) for p in poses], "start": [list(g) for g in grid],
+                         "goal": [list(g) for g in grid]}, "grid")
+    for _ in range(1000):
+        start, order = [], rng.permutation(len(world.poses))
+        for i in order:
+            if not any(world.pose_overlap[i, j] for j in start):
+                start.append(int(i))
+            if len(start) == k:
+                break
+        if len(start) == k:
+            break
+    data.update(poses=[list(p) for p in poses], start=[list(world.poses[i]) for i in start],
+                goal=[list(g) for g in grid], name=f"grid-k{k}-t{trial}")
+    return load_pebble(data, f"grid k={k} trial={trial}")
+
+
+def run(world, method, time_limit, seed, **opts):
+    """One solve; the roadmap is built (or loaded) first: it is offline work (Sec. VI)."""
+    import rearrange
+    from rearrange.solver.pebble.cache import roadmap_for
+
+    roadmap = roadmap_for(world)[0]
+    t = time.perf_counter()
+    r = rearrange.solve(world, method, time_limit=time_limit, seed=seed, roadmap=roadmap,
+                        **opts)
+    row = {"status": r.status.value, "time": time.perf_counter() - t,
+           **{k: r.stats.get(k) for k in ("hyper_nodes", "rpgs", "actions", "length",
+                                          "length_before_smoothing", "states")}}
+    if r:
+        row["valid"] = bool(rearrange.check(world, r))
+        row["max_moves_of_one_object"] = max_moves_per_object(world, r.plan["actions"])
+    return row
+
+
+def max_moves_per_object(world, actions) -> int:
+    """Follow each object through the plan: the most pick-and-places any one object gets
+    (more than one: the plan is non-monotone)."""
+    at = {p: i for i, p in enumerate(world.start)}
+    count = [0] * world.k
+    for a in actions:
+        obj = at.pop(a["pick_pose"])
+        at[a["place_pose"]] = obj
+        count[obj] += 1
+    return max(count, default=0)
+
+
+def summarise(rows):
+    ok = [r for r in rows if r["status"] in ("solved", "optimal")]
+    mean = lambda key: round(statistics.mean(r[key] for r in ok), 3) if ok else None
+    out = {"trials": len(rows), "success": len(ok) / max(1, len(rows)),
+           "mean_time": mean("time"), "all_valid": all(r.get("valid") for r in ok)}
+    if ok and ok[0].get("length_before_smoothing") is not None:
+        out.update(length_before=mean("length_before_smoothing"), length_after=mean("length"),
+                   hyper_nodes=mean("hyper_nodes"), actions=mean("actions"),
+                   max_moves_of_one_object=max(r["max_moves_of_one_object"] for r in ok))
+        out["reduction"] = round(1 - out["length_after"] / out["length_before"], 3) \
+            if out["length_before"] else 0.0
+    elif ok:
+        out.update(length_after=mean("length"), actions=mean("actions"))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--k", type=int, nargs="+", default=[2, 3, 4, 6])
+    ap.add_argument("--b", type=int, nargs="+", default=[1, 2, 4])
+    ap.add_argument("--trials", type=int, default=2)
+    ap.add_argument("--time-limit", type=float, default=20.0)
+    ap.add_argument("--baseline-time-limit", type=float, default=20.0)
+    ap.add_argument("--skip", nargs="*", default=[], choices=["grid", "nonmonotone", "baseline"])
+    ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
+    args = ap.parse_args(argv)
+
+    import rearrange
+    from rearrange.io import write_json_atomic, write_text_atomic
+
+    command = "python benchmarks/pebble.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    base = rearrange.load(ROOT / "instances/pebble/grid.json")
+    results = {"command": command.strip(), "grid": {}, "nonmonotone": {}, "baseline": {}}
+    if "grid" not in args.skip:
+        for k in args.k:
+            for b in args.b:
+                rows = [run(grid_world(k, t, base), "rpg", args.time_limit, t, b=b)
+                        for t in range(args.trials)]
+                results["grid"][f"k={k} b={b}"] = {"k": k, "b": b, **summarise(rows), "rows": rows}
+                print(f"grid k={k} b={b}: {summarise(rows)}", flush=True)
+    if "nonmonotone" not in args.skip:
+        for name, bs in (("platform4", args.b), ("cavity30", [b for b in args.b if b <= 3])):
+            w = rearrange.load(ROOT / f"instances/pebble/{name}.json")
+            for b in bs:
+                rows = [run(w, "rpg", args.time_limit, t, b=b) for t in range(args.trials)]
+                results["nonmonotone"][f"{name} b={b}"] = {"b": b, **summarise(rows), "rows": rows}
+                print(f"{name} b={b}: {summarise(rows)}", flush=True)
+    if "baseline" not in args.skip:
+        cases = [(f"grid k={k}", grid_world(k, 0, base)) for k in args.k] + \
+            [(n, rearrange.load(ROOT / f"instances/pebble/{n}.json"))
+             for n in ("platform4", "cavity30")]
+        for name, w in cases:
+            rpg = run(w, "rpg", args.time_limit, 0, b=2)
+            bfs = run(w, "search", args.baseline_time_limit, 0)
+            row = {"rpg": rpg, "search": bfs}
+            if rpg["status"] == "solved" and bfs["status"] == "optimal":
+                row["time_ratio_search_over_rpg"] = round(bfs["time"] / rpg["time"], 3)
+                row["length_ratio_rpg_over_search"] = round(rpg["length"] / bfs["length"], 3)
+                row["actions_rpg_vs_search"] = [rpg["actions"], bfs["actions"]]
+            results["baseline"][name] = row
+            print(f"baseline {name}: {json.dumps(row)}", flush=True)
+    out = Path(args.out)
+    write_json_atomic(out / "pebble.json", results)
+    write_text_atomic(out / "pebble.md", to_markdown(results, args))
+    plot(results, out / "pebble.png")
+
+
+def to_markdown(res, args) -> str:
+    lines = [f"Command: `{res['command']}`", "",
+             f"Reduced sweep: k in {args.k}, b in {args.b}, {args.trials} trials, "
+             f"{args.time_limit:g} s limit per trial (the paper: k up to 8, b = 1..4, 10 trials, "
+             "600 s).", "", "## Randomized grid", "",
+             "| k | b | success | mean time s | length before | after | reduction | hyper-nodes |",
+             "|---|---|---|---|---|---|---|---|"]
+    for s in res["grid"].values():
+        lines.append(f"| {s['k']} | {s['b']} | {s['success']:.2f} | {s['mean_time']} | "
+                     f"{s.get('length_before')} | {s.get('length_after')} | {s.get('reduction')} | "
+                     f"{s.get('hyper_nodes')} |")
+    lines += ["", "## Non-monotone benchmarks", "",
+              "| case | success | mean time s | length before | after | actions | "
+              "most moves of one object |", "|---|---|---|---|---|---|---|"]
+    for name, s in res["nonmonotone"].items():
+        lines.append(f"| {name} | {s['success']:.2f} | {s['mean_time']} | "
+                     f"{s.get('length_before')} | {s.get('length_after')} | {s.get('actions')} | "
+                     f"{s.get('max_moves_of_one_object')} |")
+    lines += ["", "## Baseline (complete BFS over arrangements, same roadmap)", "",
+              "| case | rpg status, s | search status, s | search/rpg time | rpg/search length "
+              "| actions rpg, search |", "|---|---|---|---|---|---|"]
+    for name, r in res["baseline"].items():
+        lines.append(f"| {name} | {r['rpg']['status']}, {r['rpg']['time']:.2f} | "
+                     f"{r['search']['status']}, {r['search']['time']:.2f} | "
+                     f"{r.get('time_ratio_search_over_rpg')} | "
+                     f"{r.get('length_ratio_rpg_over_search')} | {r.get('actions_rpg_vs_search')} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(res, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rearrange.io.files import atomic_output
+
+    if not res["grid"]:
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.5))
+    bs = sorted({s["b"] for s in res["grid"].values()})
+    for b in bs:
+        rows = sorted((s for s in res["grid"].values() if s["b"] == b), key=lambda s: s["k"])
+        ks = [s["k"] for s in rows]
+        axes[0].plot(ks, [s["success"] for s in rows], "o-", label=f"b={b}")
+        axes[1].plot(ks, [s["mean_time"] or float("nan") for s in rows], "o-", label=f"b={b}")
+        axes[2].plot(ks, [s.get("length_before") or float("nan") for s in rows], "o--",
+                     label=f"b={b} before")
+        axes[2].plot(ks, [s.get("length_after") or float("nan") for s in rows], "o-",
+                     label=f"b={b} after")
+    for ax, t in zip(axes, ("success ratio", "mean time (s)", "trajectory length (rad)")):
+        ax.set_xlabel("k")
+        ax.set_title(t)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    with atomic_output(path) as tmp:
+        fig.savefig(str(tmp), format="png", dpi=100)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
