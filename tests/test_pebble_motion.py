@@ -56,3 +56,43 @@ def test_replay_rejects_illegal_moves():
     g = nx.path_graph(3)
     with pytest.raises(PebbleError):
         apply_moves(g, {0, 1}, [[0, 1, 2]])
+
+
+@st.composite
+def labelled_instances(draw):
+    g, _, _ = draw(instances())
+    n = g.number_of_nodes()
+    k = draw(st.integers(0, n))
+    s = draw(st.permutations(range(n)))[:k]
+    t = draw(st.permutations(range(n)))[:k]
+    return g, dict(enumerate(s)), dict(enumerate(t))
+
+
+@st.composite
+def biconnected_instances(draw):
+    """Cycles with chords (2-connected), to exercise the closed-form cases."""
+    n = draw(st.integers(3, 7))
+    g = nx.cycle_graph(n)
+    chords = [(u, v) for u in range(n) for v in range(u + 2, n) if (u, v) != (0, n - 1)]
+    if chords:
+        g.add_edges_from(draw(st.lists(st.sampled_from(chords), max_size=3)))
+    k = draw(st.integers(0, n))
+    s = draw(st.permutations(range(n)))[:k]
+    t = draw(st.permutations(range(n)))[:k]
+    return g, dict(enumerate(s)), dict(enumerate(t))
+
+
+def _truth(g, s, t):
+    """Breadth-first search over labelled configurations of the whole graph."""
+    from rearrange.solver.pebble.pebble_motion import _bfs_labelled
+
+    return _bfs_labelled(g, s, t, 10 ** 7)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(labelled_instances(), biconnected_instances()))
+def test_labelled_feasibility_matches_bfs(inst):
+    from rearrange.solver.pebble.pebble_motion import labelled_feasible
+
+    g, s, t = inst
+    assert labelled_feasible(g, s, t) == _truth(g, s, t)

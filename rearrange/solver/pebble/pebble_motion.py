@@ -151,3 +151,130 @@ def min_moves_bfs(graph: nx.Graph, start, goal):
                             dist[nxt] = dist[s] + 1
                             queue.append(nxt)
     return None
+
+
+# ---------------------------------------------------------------------- labelled feasibility
+def labelled_feasible(graph: nx.Graph, start: dict, goal: dict, max_states: int = 200_000):
+    """Can distinct pebbles (``start``/``goal``: pebble -> vertex) reach ``goal``, moving one
+    pebble at a time to an adjacent empty vertex?  Decided per connected component:
+
+    * no empty vertex: only if nothing has to move;
+    * a path: the pebbles' order along it is invariant;
+    * a cycle: their cyclic order is invariant (Kornhauser, Miller & Spirakis 1984);
+    * 2-connected and not a cycle: with two or more empty vertices always (Kornhauser et al.);
+      with one, Wilson's theorem: a bipartite graph allows exactly the permutations whose sign
+      matches the parity of the empty vertex's displacement, any other graph all of them
+      (Wilson's exceptional graph theta_0 is searched);
+    * otherwise (trees that branch, graphs with cut vertices: the cases of Auletta et al. 1999
+      and the full Kornhauser et al. decomposition, not implemented in closed form here):
+      breadth-first search over configurations, ``None`` if it exceeds ``max_states``.
+    """
+    if set(start) != set(goal):
+        return False
+    answers = []
+    for comp in nx.connected_components(graph):
+        s = {p: v for p, v in start.items() if v in comp}
+        t = {p: v for p, v in goal.items() if v in comp}
+        if set(s) != set(t):
+            return False
+        answers.append(_component_feasible(graph.subgraph(comp), s, t, max_states))
+    if False in answers:
+        return False
+    return None if None in answers else True
+
+
+def _component_feasible(g, s, t, max_states):
+    n, k = g.number_of_nodes(), len(s)
+    if s == t:
+        return True
+    holes = n - k
+    if holes == 0:
+        return False
+    degrees = [d for _, d in g.degree()]
+    if nx.is_tree(g) and max(degrees) <= 2:
+        order = list(nx.dfs_preorder_nodes(g, next(v for v in g if g.degree(v) <= 1)))
+        return _sequence(order, s) == _sequence(order, t)
+    if all(d == 2 for d in degrees):
+        order = _cycle_order(g)
+        a, b = _sequence(order, s), _sequence(order, t)
+        return len(a) == len(b) and any(a[i:] + a[:i] == b for i in range(max(1, len(a))))
+    if n >= 3 and nx.is_biconnected(g) and not _is_theta0(g):
+        if holes >= 2:
+            return True
+        if not nx.is_bipartite(g):
+            return True
+        return _wilson_parity(g, s, t)
+    return _bfs_labelled(g, s, t, max_states)
+
+
+def _sequence(order, assignment):
+    where = {v: p for p, v in assignment.items()}
+    return [where[v] for v in order if v in where]
+
+
+def _cycle_order(g):
+    start = min(g, key=str)
+    order, prev, cur = [start], None, start
+    while True:
+        nxt = next(v for v in sorted(g[cur], key=str) if v != prev)
+        if nxt == start:
+            return order
+        order.append(nxt)
+        prev, cur = cur, nxt
+
+
+def _is_theta0(g) -> bool:
+    """Wilson's exception: 7 vertices, two of degree 3 joined by paths of 1, 2 and 2 edges...
+    (theta graph with paths of lengths 2, 2, 3 between the branch vertices)."""
+    if g.number_of_nodes() != 7 or g.number_of_edges() != 8:
+        return False
+    branch = [v for v in g if g.degree(v) == 3]
+    return len(branch) == 2 and all(g.degree(v) == 2 for v in g if v not in branch)
+
+
+def _wilson_parity(g, s, t) -> bool:
+    """One empty vertex on a bipartite 2-connected graph: the permutation of all vertices
+    (the hole counted as a token) must have the parity of the hole's colour change."""
+    hole = object()
+    vs = set(g)
+    s_full = dict(s)
+    s_full[hole] = (vs - set(s.values())).pop()
+    t_full = dict(t)
+    t_full[hole] = (vs - set(t.values())).pop()
+    perm = {s_full[p]: t_full[p] for p in s_full}
+    seen, transpositions = set(), 0
+    for v in perm:
+        if v in seen:
+            continue
+        length, x = 0, v
+        while x not in seen:
+            seen.add(x)
+            x = perm[x]
+            length += 1
+        transpositions += length - 1
+    colour = nx.bipartite.color(g)
+    hole_moves = colour[s_full[hole]] != colour[t_full[hole]]
+    return transpositions % 2 == int(hole_moves)
+
+
+def _bfs_labelled(g, s, t, max_states):
+    pebbles = sorted(s, key=str)
+    start = tuple(s[p] for p in pebbles)
+    goal = tuple(t[p] for p in pebbles)
+    seen = {start}
+    queue = deque([start])
+    while queue:
+        cfg = queue.popleft()
+        if cfg == goal:
+            return True
+        occ = set(cfg)
+        for i, v in enumerate(cfg):
+            for w in g[v]:
+                if w not in occ:
+                    nxt = cfg[:i] + (w,) + cfg[i + 1:]
+                    if nxt not in seen:
+                        if len(seen) >= max_states:
+                            return None
+                        seen.add(nxt)
+                        queue.append(nxt)
+    return False
