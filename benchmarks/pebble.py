@@ -27,13 +27,18 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 
+SPACING = 0.13     # start discs this far apart (centres, m), leaving the gripper room
+
+
 def grid_world(k: int, trial: int, base):
-    """A trial world: the grid world's pose set, a random start, the first k grid poses."""
+    """A trial world: the grid world's pose set, a random start (discs at least ``SPACING``
+    apart, as objects are put down with room for a gripper between them), the first k grid
+    poses."""
     import numpy as np
 
     from rearrange.io.pebble import load_pebble
 
-    data = json.loads((ROOT / "instances/pebble/grid.json").read_text())
+    data = json.loads(Path(base.source).read_text())
     grid = [tuple(g) for g in data["grid"]][:k]
     poses = sorted(set(tuple(p) for p in base.poses) | set(tuple(g) for g in data["grid"]))
     rng = np.random.default_rng(1000 * k + trial)
@@ -42,7 +47,8 @@ def grid_world(k: int, trial: int, base):
     for _ in range(1000):
         start, order = [], rng.permutation(len(world.poses))
         for i in order:
-            if not any(world.pose_overlap[i, j] for j in start):
+            if all(np.hypot(*np.subtract(world.poses[i], world.poses[j])) >= SPACING
+                   for j in start):
                 start.append(int(i))
             if len(start) == k:
                 break
@@ -107,6 +113,8 @@ def main(argv=None):
     ap.add_argument("--time-limit", type=float, default=20.0)
     ap.add_argument("--baseline-time-limit", type=float, default=20.0)
     ap.add_argument("--skip", nargs="*", default=[], choices=["grid", "nonmonotone", "baseline"])
+    ap.add_argument("--world", default=str(ROOT / "instances/pebble/grid.json"),
+                    help="the randomized-grid world (its 'grid' field lists the goal poses)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
     args = ap.parse_args(argv)
 
@@ -114,7 +122,7 @@ def main(argv=None):
     from rearrange.io import write_json_atomic, write_text_atomic
 
     command = "python benchmarks/pebble.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    base = rearrange.load(ROOT / "instances/pebble/grid.json")
+    base = rearrange.load(args.world)
     results = {"command": command.strip(), "grid": {}, "nonmonotone": {}, "baseline": {}}
     if "grid" not in args.skip:
         for k in args.k:
@@ -131,9 +139,10 @@ def main(argv=None):
                 results["nonmonotone"][f"{name} b={b}"] = {"b": b, **summarise(rows), "rows": rows}
                 print(f"{name} b={b}: {summarise(rows)}", flush=True)
     if "baseline" not in args.skip:
-        cases = [(f"grid k={k}", grid_world(k, 0, base)) for k in args.k] + \
-            [(n, rearrange.load(ROOT / f"instances/pebble/{n}.json"))
-             for n in ("platform4", "cavity30")]
+        cases = [(f"grid k={k}", grid_world(k, 0, base)) for k in args.k]
+        if "nonmonotone" not in args.skip:
+            cases += [(n, rearrange.load(ROOT / f"instances/pebble/{n}.json"))
+                      for n in ("platform4", "cavity30")]
         for name, w in cases:
             rpg = run(w, "rpg", args.time_limit, 0, b=2)
             bfs = run(w, "search", args.baseline_time_limit, 0)

@@ -96,7 +96,7 @@ def _conflicts_of(search, path, others):
     return out
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(st.data())
 def test_minimum_conflict_path_is_minimum(tiny_world, tiny_search, data):
     P = len(tiny_world.poses)
@@ -120,3 +120,20 @@ def test_bundled_worlds_load(name):
 
     w = rearrange.load(TINY.parent / f"{name}.json")
     assert len(w.poses) == {"shelf20": 20, "cavity30": 30}[name]
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.data())
+def test_contracted_label_setting_is_exact(tiny_world, tiny_search, data):
+    """The exact search itself (without the greedy shortcut) against brute force."""
+    P = len(tiny_world.poses)
+    p, p2 = data.draw(st.lists(st.integers(0, P - 1), min_size=2, max_size=2, unique=True))
+    others = sorted(data.draw(st.sets(st.integers(0, P - 1).filter(lambda x: x not in (p, p2)),
+                                      max_size=6)))
+    best = _brute_min_conflicts(tiny_search, p, p2, others)
+    found = tiny_search._min_conflict_set(p, p2, others, bound=len(others) + 1)
+    if best is None:
+        assert found is None
+    else:
+        assert found is not None and len(found) == best
+        assert tiny_search.free_path(p, p2, set(others) - found) is not None

@@ -32,6 +32,7 @@ class HyperGraph:
         self.rpgs: list[RPG] = []
         self.nodes: list[HyperNode] = []
         self.index = {}                          # (rpg, signature) -> node id
+        self.by_rpg = defaultdict(list)          # rpg -> its nodes (siblings)
         self.adj = defaultdict(dict)             # u -> {v: edge data oriented u -> v}
         self.parent = []                         # union-find over nodes
         self.cache = {}                          # minimum-conflict paths already searched
@@ -63,6 +64,7 @@ class HyperGraph:
             v = len(self.nodes)
             self.nodes.append(HyperNode(r, sig))
             self.index[(r, sig)] = v
+            self.by_rpg[r].append(v)
             self.parent.append(v)
             siblings.append(v)
             self.connect_node(v)
@@ -78,21 +80,26 @@ class HyperGraph:
 
         nv = self.nodes[v]
         gv = self.rpgs[nv.rpg]
-        for u, nu in enumerate(self.nodes):
-            if nu.rpg == nv.rpg or u in self.adj[v]:
+        if not _counts_fit(gv, nv.signature, set(gv.poses)):
+            return
+        for r, gu in enumerate(self.rpgs):
+            if r == nv.rpg:
                 continue
-            gu = self.rpgs[nu.rpg]
             common = set(gu.poses) & set(gv.poses)
-            if len(common) < self.k or not _counts_fit(gu, nu.signature, common) \
-                    or not _counts_fit(gv, nv.signature, common):
+            # the k objects of both nodes must stand on common poses
+            if len(common) < self.k or not _counts_fit(gv, nv.signature, common):
                 continue
-            self.connect_calls += 1
-            model, varmap = build_connect_node(common, gu.component_of, nu.signature,
-                                               gv.component_of, nv.signature, self.k)
-            solver = cp_sat_parameters(cp_model.CpSolver(), 5.0, 0)
-            if solver.solve(model) in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-                arr = decode_connect_node(solver, varmap)
-                self._edge(u, v, ("node", arr), ("node", arr))
+            for u in self.by_rpg[r]:
+                nu = self.nodes[u]
+                if u in self.adj[v] or not _counts_fit(gu, nu.signature, common):
+                    continue
+                self.connect_calls += 1
+                model, varmap = build_connect_node(common, gu.component_of, nu.signature,
+                                                   gv.component_of, nv.signature, self.k)
+                solver = cp_sat_parameters(cp_model.CpSolver(), 5.0, 0)
+                if solver.solve(model) in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+                    arr = decode_connect_node(solver, varmap)
+                    self._edge(u, v, ("node", arr), ("node", arr))
 
     def connect_siblings(self, r: int, siblings) -> None:
         """CONNECT_SIBLINGS (Sec. IV-C, Fig. 4): a constrained edge ``p -> p2`` between two

@@ -14,11 +14,15 @@ the mode-switch edges of ``p`` and ``p2``).  :meth:`ConflictSearch.free_path` an
 common question "is there a path with no conflict?" with one Dijkstra call (scipy) on the
 edges that hit nothing in ``O``; :meth:`ConflictSearch.minimum_conflict_path` is exact:
 label-setting over conflict sets in order of their size, where a label at a vertex is dropped
-when another label there has a subset of its conflicts (dominance).
+when another label there has a subset of its conflicts (dominance), on the graph whose
+conflict-free edges are contracted, bounded by a greedy path's conflict count.
 """
 from __future__ import annotations
 
 import heapq
+import itertools
+import math
+from collections import defaultdict
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,10 +83,12 @@ class ConflictSearch:
         self.transfer_e = np.flatnonzero(move & (umode == TRANSFER))
         self.hit_mask = [mask_of(np.flatnonzero(row)) for row in rm.hits]
         self.adj = [[] for _ in range(V)]
+        self.edge_id = {}
         for e in np.flatnonzero(move):
             u, v = (int(x) for x in rm.edges[e])
             self.adj[u].append((v, int(e)))
             self.adj[v].append((u, int(e)))
+            self.edge_id[(u, v)] = self.edge_id[(v, u)] = int(e)
         self.switch = {}                       # transit grasp vertex -> transfer twin
         for e in np.flatnonzero(rm.kind == SWITCH):
             u, v = (int(x) for x in rm.edges[e])
@@ -96,6 +102,14 @@ class ConflictSearch:
     def free_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
         """The shortest three-segment path hitting no pose of ``occupied`` (nor the moved
         object), or None."""
+        return self._dijkstra(p, p2, occupied, penalty=None)
+
+    def greedy_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
+        """A path minimising the *sum* over edges of their conflicts with ``occupied`` (one
+        Dijkstra call); its conflict set bounds the minimum from above."""
+        return self._dijkstra(p, p2, occupied, penalty=1e3)
+
+    def _dijkstra(self, p, p2, occupied, penalty):
         from scipy.sparse import coo_matrix
         from scipy.sparse.csgraph import dijkstra
 
@@ -103,16 +117,23 @@ class ConflictSearch:
         occ = np.zeros(rm.n_poses, dtype=bool)
         occ[list(set(occupied) - {p, p2})] = True
         h_t, h_f = rm.hits[self.transit_e], rm.hits[self.transfer_e]
-        busy_t = h_t[:, occ].any(axis=1)
-        layers = [(self.transit_e[~busy_t & ~h_t[:, p]], 0),
-                  (self.transfer_e[~h_f[:, occ].any(axis=1)], 1),
-                  (self.transit_e[~busy_t & ~h_t[:, p2]], 2)]
+        cost_t = h_t[:, occ].sum(axis=1)
+        cost_f = h_f[:, occ].sum(axis=1)
+        if penalty is None:           # conflict-free edges only
+            layers = [(self.transit_e, (cost_t == 0) & ~h_t[:, p], cost_t, 0),
+                      (self.transfer_e, cost_f == 0, cost_f, 1),
+                      (self.transit_e, (cost_t == 0) & ~h_t[:, p2], cost_t, 2)]
+        else:                         # every edge, conflicts priced
+            layers = [(self.transit_e, ~h_t[:, p], cost_t, 0),
+                      (self.transfer_e, np.ones(len(cost_f), bool), cost_f, 1),
+                      (self.transit_e, ~h_t[:, p2], cost_t, 2)]
         rows, cols, w = [], [], []
-        for es, layer in layers:
-            uv = rm.edges[es] + layer * V
+        for es, keep, cost, layer in layers:
+            uv = rm.edges[es[keep]] + layer * V
+            weight = rm.length[es[keep]] + _EPS + (penalty or 0.0) * cost[keep]
             rows += [uv[:, 0], uv[:, 1]]
             cols += [uv[:, 1], uv[:, 0]]
-            w += [rm.length[es] + _EPS] * 2
+            w += [weight, weight]
         for t in self.grasps.get(p, []):
             rows.append([t]), cols.append([V + self.switch[t]]), w.append([_EPS])
         for t in self.grasps.get(p2, []):
@@ -126,60 +147,148 @@ class ConflictSearch:
         nodes = [goal]
         while nodes[-1] != rm.safe:
             nodes.append(int(pred[nodes[-1]]))
-        return self._path(p, p2, nodes[::-1], frozenset(), float(dist[goal]))
+        nodes = nodes[::-1]
+        conflicts = frozenset()
+        length = float(dist[goal])
+        if penalty is not None:
+            conflicts, length = self._conflicts_along(nodes, occ)
+        return self._path(p, p2, nodes, conflicts, length)
+
+    def _conflicts_along(self, nodes, occ):
+        V, rm = self.V, self.rm
+        mask, length = 0, 0.0
+        occ_mask = mask_of(np.flatnonzero(occ))
+        for a, b in zip(nodes[:-1], nodes[1:]):
+            la, u = divmod(int(a), V)
+            lb, v = divmod(int(b), V)
+            if la != lb:
+                continue
+            e = self.edge_id[(u, v)]
+            mask |= self.hit_mask[e] & occ_mask
+            length += float(rm.length[e])
+        return poses_of(mask), length
 
     # ------------------------------------------------------------------ exact minimum
     def minimum_conflict_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
-        """The path whose conflict set with ``occupied`` (less ``p``, ``p2``) is smallest
-        (exact label-setting with subset dominance; ties broken by length), or None when the
-        roadmap has no path at all."""
+        """The path whose conflict set with ``occupied`` (less ``p``, ``p2``) is smallest,
+        or None when the roadmap has no path at all.
+
+        Exact: label-setting over conflict sets in order of size with subset dominance, run on
+        the layered graph with every conflict-free edge contracted (so a label only changes
+        where an edge hits an occupied pose), pruned by the greedy path's conflict count.  The
+        minimum set ``C`` found, the shortest path avoiding ``occupied - C`` realises it."""
         fast = self.free_path(p, p2, occupied)
         if fast is not None:
             return fast
+        upper = self.greedy_path(p, p2, occupied)
+        if upper is None:
+            return None
+        if len(upper.conflicts) <= 1:
+            return upper                          # no free path, so one conflict is least
+        best = self._min_conflict_set(p, p2, sorted(set(occupied) - {p, p2}),
+                                      len(upper.conflicts))
+        if best is None:
+            return upper
+        path = self.free_path(p, p2, set(occupied) - best)
+        occ = np.zeros(self.rm.n_poses, dtype=bool)
+        occ[sorted(set(occupied) - {p, p2})] = True
+        nodes = self._nodes(path)
+        conflicts, length = self._conflicts_along(nodes, occ)
+        return self._path(p, p2, nodes, conflicts, length)
+
+    def _nodes(self, path):
+        V = self.V
+        return [v for v in path.reach] + [V + v for v in path.transfer] + \
+            [2 * V + v for v in path.retract]
+
+    def _min_conflict_set(self, p, p2, others, bound):
+        """The smallest conflict set (as poses) below ``bound``, or None."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
         rm, V = self.rm, self.V
-        occ = mask_of(set(occupied) - {p, p2})
-        forbid = (1 << p, 0, 1 << p2)
-        grasps = (set(self.grasps.get(p, [])), set(self.grasps.get(p2, [])))
-        twin = self.switch
-        untwin = {f: t for t, f in twin.items()}
-        settled = {}
-        labels = []                               # (node, mask, parent)
-        heap = [(0, 0.0, 0, rm.safe, 0, -1)]      # (|L|, length, tie, node, mask, parent)
-        tie = 0
-        goal = 2 * V + rm.safe
+        # one bit per counted pose; Python integers beyond 62 poses
+        dtype = np.int64 if len(others) <= 62 else object
+        bits = np.zeros(rm.n_poses, dtype=dtype)
+        for i, o in enumerate(others):
+            bits[o] = 1 << i
+        h_t, h_f = rm.hits[self.transit_e], rm.hits[self.transfer_e]
+        m_t = (h_t * bits).sum(axis=1)
+        m_f = (h_f * bits).sum(axis=1)
+        us, vs, ms = [], [], []
+        for es, keep, masks, layer in ((self.transit_e, ~h_t[:, p], m_t, 0),
+                                       (self.transfer_e, np.ones(len(m_f), bool), m_f, 1),
+                                       (self.transit_e, ~h_t[:, p2], m_t, 2)):
+            uv = rm.edges[es[keep]] + layer * V
+            us.append(uv[:, 0]), vs.append(uv[:, 1]), ms.append(masks[keep])
+        sw0 = np.array([(t, V + self.switch[t]) for t in self.grasps.get(p, [])]).reshape(-1, 2)
+        sw1 = np.array([(V + self.switch[t], 2 * V + t)
+                        for t in self.grasps.get(p2, [])]).reshape(-1, 2)
+        for sw in (sw0, sw1):
+            us.append(sw[:, 0]), vs.append(sw[:, 1]), ms.append(np.zeros(len(sw), dtype))
+        u, v, m = np.concatenate(us), np.concatenate(vs), np.concatenate(ms)
+        zero = m == 0
+        g = coo_matrix((np.ones(zero.sum()), (u[zero], v[zero])), shape=(3 * V, 3 * V))
+        _, comp = connected_components(g, directed=False)
+        cu, cv, cm = comp[u[~zero]], comp[v[~zero]], m[~zero]
+        stacked = np.stack([np.minimum(cu, cv), np.maximum(cu, cv), cm], axis=1)
+        n = len(others)
+        if dtype is np.int64 and n <= 28:
+            # one 1-D sort instead of a row-wise unique: pack (a, b, mask) in one integer
+            span = np.int64(3 * V)
+            key = np.unique(((stacked[:, 0] * span + stacked[:, 1]) << n) | stacked[:, 2])
+            mask_part = key & ((np.int64(1) << n) - 1)
+            ab = key >> n
+            trip = np.stack([ab // span, ab % span, mask_part], axis=1)
+        elif dtype is np.int64:
+            trip = np.unique(stacked, axis=0)
+        else:
+            trip = np.array(sorted(set(map(tuple, stacked.tolist()))), dtype=object).reshape(-1, 3)
+        trip = trip[trip[:, 0] != trip[:, 1]]
+        source, goal = int(comp[rm.safe]), int(comp[2 * V + rm.safe])
+        if source == goal:
+            return frozenset()
+        if sum(math.comb(n, s) for s in range(1, bound)) <= 256 and dtype is np.int64:
+            return self._smallest_subset(trip, source, goal, others, bound)
+        adj = defaultdict(list)
+        for a, b, mask in trip.tolist():
+            if a != b:
+                adj[a].append((b, mask))
+                adj[b].append((a, mask))
+        settled = defaultdict(list)
+        heap = [(0, 0, source)]
         while heap:
-            size, length, _, node, mask, parent = heapq.heappop(heap)
-            done = settled.setdefault(node, [])
-            if any(m & ~mask == 0 for m in done):
+            size, mask, node = heapq.heappop(heap)
+            done = settled[node]
+            if any(d & ~mask == 0 for d in done):
                 continue
             done.append(mask)
-            labels.append((node, mask, parent))
-            me = len(labels) - 1
             if node == goal:
-                nodes = []
-                i = me
-                while i >= 0:
-                    nodes.append(labels[i][0])
-                    i = labels[i][2]
-                return self._path(p, p2, nodes[::-1], poses_of(mask), length)
-            layer, v = divmod(node, V)
-            succ = [(layer * V + w, e) for w, e in self.adj[v]]
-            if layer == 0 and v in grasps[0]:
-                succ.append((V + twin[v], -1))
-            if layer == 1 and v in untwin and untwin[v] in grasps[1]:
-                succ.append((2 * V + untwin[v], -1))
-            for nxt, e in succ:
-                if e >= 0:
-                    h = self.hit_mask[e]
-                    if h & forbid[layer]:
-                        continue
-                    nm, nl = mask | (h & occ), length + float(rm.length[e])
-                else:
-                    nm, nl = mask, length
-                if any(m & ~nm == 0 for m in settled.get(nxt, ())):
-                    continue
-                tie += 1
-                heapq.heappush(heap, (bin(nm).count("1"), nl, tie, nxt, nm, me))
+                return frozenset(others[i] for i in range(len(others)) if mask >> i & 1)
+            for nxt, em in adj[node]:
+                nm = mask | em
+                size = bin(nm).count("1")
+                if size < bound and not any(d & ~nm == 0 for d in settled[nxt]):
+                    heapq.heappush(heap, (size, nm, nxt))
+        return None
+
+    @staticmethod
+    def _smallest_subset(trip, source, goal, others, bound):
+        """Few candidate sets: try them by increasing size, each by one connectivity test on
+        the contracted graph with the edges whose conflicts lie inside the set."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        size_n = int(max(trip[:, :2].max(initial=0), source, goal)) + 1
+        for s in range(1, bound):
+            for subset in itertools.combinations(range(len(others)), s):
+                allowed = sum(1 << i for i in subset)
+                keep = (trip[:, 2] & ~allowed) == 0
+                g = coo_matrix((np.ones(keep.sum()), (trip[keep, 0], trip[keep, 1])),
+                               shape=(size_n, size_n))
+                _, lab = connected_components(g, directed=False)
+                if lab[source] == lab[goal]:
+                    return frozenset(others[i] for i in subset)
         return None
 
     def _path(self, p, p2, nodes, conflicts, length) -> ConflictPath:
