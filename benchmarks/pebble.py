@@ -164,28 +164,31 @@ def to_markdown(res, args) -> str:
              f"Reduced sweep: k in {args.k}, b in {args.b}, {args.trials} trials, "
              f"{args.time_limit:g} s limit per trial (the paper: k up to 8, b = 1..4, 10 trials, "
              "600 s).", "", "## Randomized grid", "",
-             "| k | b | success | mean time s | length before | after | reduction | hyper-nodes |",
-             "|---|---|---|---|---|---|---|---|"]
-    for s in res["grid"].values():
-        lines.append(f"| {s['k']} | {s['b']} | {s['success']:.2f} | {s['mean_time']} | "
-                     f"{s.get('length_before')} | {s.get('length_after')} | {s.get('reduction')} | "
-                     f"{s.get('hyper_nodes')} |")
-    lines += ["", "## Non-monotone benchmarks", "",
-              "| case | success | mean time s | length before | after | actions | "
-              "most moves of one object |", "|---|---|---|---|---|---|---|"]
-    for name, s in res["nonmonotone"].items():
-        lines.append(f"| {name} | {s['success']:.2f} | {s['mean_time']} | "
-                     f"{s.get('length_before')} | {s.get('length_after')} | {s.get('actions')} | "
-                     f"{s.get('max_moves_of_one_object')} |")
-    lines += ["", "## Baseline (complete BFS over arrangements, same roadmap)", "",
-              "| case | rpg status, s | search status, s | search/rpg time | rpg/search length "
-              "| actions rpg, search |", "|---|---|---|---|---|---|"]
-    for name, r in res["baseline"].items():
-        lines.append(f"| {name} | {r['rpg']['status']}, {r['rpg']['time']:.2f} | "
-                     f"{r['search']['status']}, {r['search']['time']:.2f} | "
-                     f"{r.get('time_ratio_search_over_rpg')} | "
-                     f"{r.get('length_ratio_rpg_over_search')} | {r.get('actions_rpg_vs_search')} |")
+             ]
+    lines += _table(["k", "b", "success", "mean time s", "length before", "after",
+                     "reduction", "hyper-nodes"],
+                    [[s["k"], s["b"], f"{s['success']:.2f}", s["mean_time"],
+                      s.get("length_before"), s.get("length_after"), s.get("reduction"),
+                      s.get("hyper_nodes")] for s in res["grid"].values()])
+    lines += ["", "## Non-monotone benchmarks", ""]
+    lines += _table(["case", "success", "mean time s", "length before", "after", "actions",
+                     "most moves of one object"],
+                    [[name, f"{s['success']:.2f}", s["mean_time"], s.get("length_before"),
+                      s.get("length_after"), s.get("actions"), s.get("max_moves_of_one_object")]
+                     for name, s in res["nonmonotone"].items()])
+    lines += ["", "## Baseline (complete BFS over arrangements, same roadmap)", ""]
+    lines += _table(["case", "rpg status, s", "search status, s", "search/rpg time",
+                     "rpg/search length", "actions rpg, search"],
+                    [[name, f"{r['rpg']['status']}, {r['rpg']['time']:.2f}",
+                      f"{r['search']['status']}, {r['search']['time']:.2f}",
+                      r.get("time_ratio_search_over_rpg"), r.get("length_ratio_rpg_over_search"),
+                      r.get("actions_rpg_vs_search")] for name, r in res["baseline"].items()])
     return "\n".join(lines) + "\n"
+
+
+def _table(head, rows) -> list:
+    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)] + \
+        ["| " + " | ".join(str(v) for v in row) + " |" for row in rows]
 
 
 def plot(res, path):

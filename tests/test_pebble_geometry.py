@@ -25,32 +25,29 @@ def _geom(a, b):
     return sg.Point(a) if np.allclose(a, b) else sg.LineString([a, b])
 
 
+def _ik_solutions(arm, q, tol):
+    """IK of a configuration's own grasp point and approach; every solution reaches both."""
+    q = np.asarray(q)
+    g = arm.grasp_point(q)
+    sols = arm.ik_grasp(g, math.atan2(*arm.approach(q)[::-1]))
+    for s in sols:
+        assert np.allclose(arm.grasp_point(s), g, atol=tol)
+        assert np.allclose(arm.approach(s), arm.approach(q), atol=tol)
+    return sols
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.floats(-2.5, 2.5), min_size=3, max_size=3))
 def test_ik3_round_trip(q):
-    """Every configuration is among the IK solutions of its own grasp point and approach."""
-    q = np.asarray(q)
-    g = ARM.grasp_point(q)
-    phi = math.atan2(*ARM.approach(q)[::-1])
-    sols = ARM.ik_grasp(g, phi)
-    assert any(np.allclose(s, q, atol=1e-6) for s in sols)
-    for s in sols:
-        assert np.allclose(ARM.grasp_point(s), g, atol=1e-9)
-        assert np.allclose(ARM.approach(s), ARM.approach(q), atol=1e-9)
+    """Closed form: the configuration itself is among the solutions."""
+    assert any(np.allclose(s, q, atol=1e-6) for s in _ik_solutions(ARM, q, 1e-9))
 
 
 @settings(max_examples=15, deadline=None)
 @given(st.lists(st.floats(-1.5, 1.5), min_size=4, max_size=4))
 def test_ik_numeric_reaches_the_grasp(q):
-    """For four joints (numerical IK) every solution reaches the grasp point and approach."""
-    q = np.asarray(q)
-    g = ARM4.grasp_point(q)
-    phi = math.atan2(*ARM4.approach(q)[::-1])
-    sols = ARM4.ik_grasp(g, phi)
-    assert sols
-    for s in sols:
-        assert np.allclose(ARM4.grasp_point(s), g, atol=1e-5)
-        assert np.allclose(ARM4.approach(s), ARM4.approach(q), atol=1e-5)
+    """Four joints (numerical IK): some solution is found."""
+    assert _ik_solutions(ARM4, q, 1e-5)
 
 
 @settings(max_examples=300, deadline=None)
