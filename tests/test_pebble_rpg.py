@@ -144,10 +144,12 @@ def test_start_equals_goal(tiny_world, tiny_roadmap):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["shelf20", "cavity30"])
-def test_bundled_instances_solve(name):
+@pytest.mark.parametrize("path", sorted(TINY.parent.glob("*.json")), ids=lambda p: p.stem)
+def test_bundled_instances_solve(path):
+    """Every instance file is solved by the planner and the baseline, and both plans replay."""
     import rearrange
 
-    w = rearrange.load(TINY.parent / f"{name}.json")
-    r = rearrange.solve(w, "rpg", time_limit=300)
-    assert r and rearrange.check(w, r)
+    w = rearrange.load(path)
+    for method in ("rpg", "search"):
+        r = rearrange.solve(w, method, time_limit=300)
+        assert r and rearrange.check(w, r), method
