@@ -274,21 +274,26 @@ class ConflictSearch:
 
     @staticmethod
     def _smallest_subset(trip, source, goal, others, bound):
-        """Few candidate sets: try them by increasing size, each by one connectivity test on
-        the contracted graph with the edges whose conflicts lie inside the set."""
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
-
-        size_n = int(max(trip[:, :2].max(initial=0), source, goal)) + 1
+        """Few candidate sets: try them by increasing size, each by a graph search on the
+        contracted graph over the edges whose conflicts lie inside the set (edges with as many
+        conflicts as the bound never help and are dropped first)."""
+        trip = trip[np.bitwise_count(trip[:, 2]) < bound]
+        adj = defaultdict(list)
+        for a, b, mask in trip.tolist():
+            adj[a].append((b, mask))
+            adj[b].append((a, mask))
         for s in range(1, bound):
             for subset in itertools.combinations(range(len(others)), s):
-                allowed = sum(1 << i for i in subset)
-                keep = (trip[:, 2] & ~allowed) == 0
-                g = coo_matrix((np.ones(keep.sum()), (trip[keep, 0], trip[keep, 1])),
-                               shape=(size_n, size_n))
-                _, lab = connected_components(g, directed=False)
-                if lab[source] == lab[goal]:
-                    return frozenset(others[i] for i in subset)
+                outside = ~sum(1 << i for i in subset)
+                seen, stack = {source}, [source]
+                while stack:
+                    x = stack.pop()
+                    for y, mask in adj[x]:
+                        if y not in seen and not mask & outside:
+                            if y == goal:
+                                return frozenset(others[i] for i in subset)
+                            seen.add(y)
+                            stack.append(y)
         return None
 
     def _path(self, p, p2, nodes, conflicts, length) -> ConflictPath:
