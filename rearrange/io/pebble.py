@@ -7,6 +7,24 @@ obstacle, poses the arm cannot grasp, a safe configuration that is not clear.
 
 Stable poses are a list, or ``{"count": n, "seed": s}`` to sample ``n`` collision-free,
 graspable poses; the start and goal poses are always stable poses too.
+
+Schema (defaults in brackets)::
+
+    kind              "pebble-shelf"
+    shelf             {"interior": [xmin, ymin, xmax, ymax], "wall": [0.02], "sides": [true]}
+    obstacles         [boxes [xmin, ymin, xmax, ymax] | [[x, y], ...] | "POLYGON((...))"]  [[]]
+    disc_radius       r
+    arm               {"base": [[0, 0]], "base_angle": [90], "links": [l1, l2, l3, ...],
+                       "widths": [[0.04, ...]], "limits": [[[-180, 180], ...]],
+                       "gripper": {"finger_length": [0.09], "finger_width": [0.02],
+                                   "gap": [0.012]}}
+    safe              q_s, one angle per joint
+    approach_angles   [[60, 75, 90, 105, 120]]
+    retract           [0.08]    retract_levels  [2]    margin  [0.004]
+    poses             [[x, y], ...] | {"count": n, "seed": s}                         [[]]
+    start, goal       [[x, y], ...] (k each)
+    roadmap           {"transit_samples": [120], "transfer_samples": [120], "seed": [0]}
+    name, comment     free text; grid: goal poses of benchmarks/pebble.py (ignored here)
 """
 from __future__ import annotations
 
