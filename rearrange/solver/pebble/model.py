@@ -16,6 +16,10 @@ class ManipulationModel(Protocol):
     key: str                      #: identifies the world (the roadmap cache key)
     safe: tuple                   #: q_s, clear of every stable pose
     margin: float                 #: collision margin of the planner's checks
+    poses: tuple                  #: the stable poses (any hashable description each)
+    start: tuple                  #: indices into ``poses`` of the start arrangement
+    goal: tuple                   #: and of the goal arrangement
+    k: int                        #: number of objects
 
     @property
     def pose_array(self) -> np.ndarray:
