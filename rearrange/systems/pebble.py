@@ -50,6 +50,7 @@ def solve_options(args) -> dict:
         out["b"] = args.blanks
     if getattr(args, "no_smooth", False):
         out["smooth"] = False
+    out["quiet"] = bool(getattr(args, "quiet", False)) or bool(getattr(args, "json", False))
     return out
 
 

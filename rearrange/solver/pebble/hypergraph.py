@@ -124,10 +124,14 @@ class HyperGraph:
 
     # ------------------------------------------------------------------ Sec. IV-D
     def grow(self, rng, b: int, start_node: int, goal_node: int, candidates, budget,
-             max_rpgs: int) -> bool:
+             max_rpgs: int, progress=None) -> bool:
         """Bidirectional EST-like growth until start and goal nodes are connected."""
         side = 0
         while not self.connected(start_node, goal_node):
+            if progress is not None:            # seconds used, or RPGs made without a limit
+                progress.done = (int(budget.elapsed()) if budget.time_limit is not None
+                                 else len(self.rpgs)) - 1
+                progress.update(1)
             if budget.expired() or len(self.rpgs) >= max_rpgs:
                 return False
             root = self.find((start_node, goal_node)[side])

@@ -18,15 +18,20 @@ from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 
 def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True,
-              max_rpgs: int = 5000, roadmap=None, cache_dir=None, **_):
+              max_rpgs: int = 5000, roadmap=None, cache_dir=None, quiet: bool = True, **_):
     from rearrange.solver.pebble.cache import roadmap_for
     from rearrange.solver.pebble.hypergraph import HyperGraph
     from rearrange.solver.pebble.mcp import ConflictSearch
     from rearrange.solver.pebble.reach import reachable_poses
     from rearrange.solver.pebble.rpg import create_rpg
 
+    from rearrange.progress import Progress
+
     budget = Budget(time_limit)
-    rm = roadmap if roadmap is not None else roadmap_for(world, cache_dir)[0]
+    if roadmap is None:
+        with Progress(1, "roadmap edges", quiet=quiet) as bar:
+            roadmap = roadmap_for(world, cache_dir, progress=bar)[0]
+    rm = roadmap
     search = ConflictSearch(rm)
     rng = np.random.default_rng(seed)
     k = world.k
@@ -34,7 +39,10 @@ def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True
     start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
     goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
     candidates = reachable_poses(search)
-    ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs)
+    with Progress(max_rpgs if time_limit is None else int(max(1, time_limit)),
+                  "hyper-graph", quiet=quiet) as bar:
+        ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,
+                     progress=bar)
     stats = {"time": budget.elapsed(), "hyper_nodes": len(hg.nodes),
              "hyper_edges": sum(len(a) for a in hg.adj.values()) // 2, "rpgs": len(hg.rpgs),
              "connect_node_models": hg.connect_calls, "b": int(b), "seed": int(seed),
