@@ -6,7 +6,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pebble_fixtures import TINY, pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
@@ -153,3 +153,31 @@ def test_bundled_instances_solve(path):
     for method in ("rpg", "search"):
         r = rearrange.solve(w, method, time_limit=300)
         assert r and rearrange.check(w, r), method
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.data())
+def test_rpg_agrees_with_complete_baseline(tiny_world, tiny_roadmap, data):
+    """Random start and goal on the tiny shelf: when the complete search finds a plan the RPG
+    planner finds one too, when it proves none the RPG planner claims none; plans replay."""
+    import dataclasses
+
+    import rearrange
+    from rearrange.result import Status
+
+    P = len(tiny_world.poses)
+
+    def arrangement():
+        a = data.draw(st.lists(st.integers(0, P - 1), min_size=2, max_size=2, unique=True))
+        return tuple(sorted(a))
+    start, goal = arrangement(), arrangement()
+    assume(not tiny_world.pose_overlap[start[0], start[1]])
+    assume(not tiny_world.pose_overlap[goal[0], goal[1]])
+    w = dataclasses.replace(tiny_world, start=start, goal=goal)
+    base = rearrange.solve(w, "search", roadmap=tiny_roadmap)
+    rpg = rearrange.solve(w, "rpg", time_limit=20, roadmap=tiny_roadmap, seed=1)
+    if base:
+        assert rpg and rearrange.check(w, base) and rearrange.check(w, rpg)
+        assert rpg.stats["actions"] >= base.stats["actions"]
+    else:
+        assert base.status is Status.INFEASIBLE and not rpg
