@@ -26,12 +26,15 @@ def _draw_world(ax, world, discs, q, held=False, poses=True):
 
 
 def _draw_arm(ax, world, q, held):
-    from matplotlib.patches import Circle
+    """The arm's collision capsules, drawn to scale."""
+    import shapely.geometry as sg
+    from matplotlib.patches import Circle, Polygon
 
     a, b, rad = world.arm.capsules(np.asarray(q, float))
     for s, e, r in zip(a, b, rad):
-        ax.plot([s[0], e[0]], [s[1], e[1]], color="#e65100", lw=max(1.0, r * 400),
-                solid_capstyle="round", alpha=0.85)
+        shape = sg.LineString([s, e]).buffer(float(r), quad_segs=6)
+        ax.add_patch(Polygon(np.asarray(shape.exterior.coords), closed=True, color="#e65100",
+                             alpha=0.85, lw=0))
     if held:
         g = world.arm.grasp_point(np.asarray(q, float))
         ax.add_patch(Circle(g, world.radius, color="#1565c0", alpha=0.8))
