@@ -89,8 +89,18 @@ def _truth(g, s, t):
     return _bfs_labelled(g, s, t, 10 ** 7)
 
 
-@settings(max_examples=300, deadline=None)
-@given(st.one_of(labelled_instances(), biconnected_instances()))
+@st.composite
+def labelled_trees(draw):
+    g, _, _ = draw(instances(tree=True))
+    n = g.number_of_nodes()
+    k = draw(st.integers(0, n))
+    s = draw(st.permutations(range(n)))[:k]
+    t = draw(st.permutations(range(n)))[:k]
+    return g, dict(enumerate(s)), dict(enumerate(t))
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.one_of(labelled_instances(), biconnected_instances(), labelled_trees()))
 def test_labelled_feasibility_matches_bfs(inst):
     from rearrange.solver.pebble.pebble_motion import labelled_feasible
 

@@ -14,8 +14,9 @@ general graph we use a BFS spanning tree of each component (valid, not always op
 *Labelled* feasibility (distinct pebbles): :func:`labelled_feasible` decides whether one
 assignment can reach another, by Kornhauser, Miller and Spirakis's characterisation where it
 applies in closed form (no empty vertex; cycles; 2-connected graphs with at least two empty
-vertices, or one with Wilson's parity rule) and by exhaustive search otherwise (trees and
-graphs with cut vertices, small instances only; see its docstring).
+vertices, or one with Wilson's parity rule), on trees by Auletta et al.'s classes of
+exchangeable pebbles (computed as orbits over unlabelled configurations), and by exhaustive
+search otherwise (graphs with cut vertices that are not trees; small instances only).
 """
 from __future__ import annotations
 
@@ -165,9 +166,13 @@ def labelled_feasible(graph: nx.Graph, start: dict, goal: dict, max_states: int 
       with one, Wilson's theorem: a bipartite graph allows exactly the permutations whose sign
       matches the parity of the empty vertex's displacement, any other graph all of them
       (Wilson's exceptional graph theta_0 is searched);
-    * otherwise (trees that branch, graphs with cut vertices: the cases of Auletta et al. 1999
-      and the full Kornhauser et al. decomposition, not implemented in closed form here):
-      breadth-first search over configurations, ``None`` if it exceeds ``max_states``.
+    * trees (Auletta et al. 1999): the achievable permutations are all permutations within the
+      classes of mutually exchangeable pebbles; the classes are found as orbits from a search
+      over *unlabelled* configurations (see :func:`_tree_orbits_feasible`);
+    * otherwise (graphs with cut vertices that are not trees: the full Kornhauser et al.
+      decomposition is not implemented): breadth-first search over labelled configurations.
+
+    Both searches return ``None`` when they exceed ``max_states``.
     """
     if set(start) != set(goal):
         return False
@@ -204,7 +209,61 @@ def _component_feasible(g, s, t, max_states):
         if not nx.is_bipartite(g):
             return True
         return _wilson_parity(g, s, t)
+    if nx.is_tree(g):
+        return _tree_orbits_feasible(g, s, t, max_states)
     return _bfs_labelled(g, s, t, max_states)
+
+
+def _tree_orbits_feasible(g, s, t, max_states):
+    """Trees (Auletta et al. 1999): the permutations achievable on a fixed set of occupied
+    vertices form the product of the symmetric groups on their orbits (the classes of pebbles
+    that can exchange), so the instance is feasible exactly when, after an unlabelled
+    reconfiguration of the goal onto the start's vertices, every pebble's two positions lie in
+    one orbit.  The orbits are found from Schreier generators of a search over *unlabelled*
+    configurations (``C(n, k)`` states rather than the ``n! / (n - k)!`` of labelled search);
+    ``None`` beyond ``max_states``."""
+    base = frozenset(s.values())
+    # carry the goal onto the start's vertices by label-preserving unlabelled slides
+    where = dict(t)
+    at = {v: p for p, v in where.items()}
+    root = min(g, key=str)
+    for path in tree_moves(nx.bfs_tree(g, root), root, set(t.values()), set(base)):
+        p = at.pop(path[0])
+        at[path[-1]] = p
+    goal_on_base = {p: v for v, p in at.items()}
+    # transport[X]: base vertex -> vertex of configuration X along the search tree
+    order = sorted(base, key=str)
+    transport = {base: {v: v for v in order}}
+    parent = {v: v for v in order}
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    queue = deque([base])
+    while queue:
+        cfg = queue.popleft()
+        phi = transport[cfg]
+        for u in cfg:
+            for w in g[u]:
+                if w in cfg:
+                    continue
+                nxt = (cfg - {u}) | {w}
+                moved = {v: (w if x == u else x) for v, x in phi.items()}
+                if nxt not in transport:
+                    if len(transport) >= max_states:
+                        return None
+                    transport[nxt] = moved
+                    queue.append(nxt)
+                    continue
+                back = {x: v for v, x in transport[nxt].items()}
+                for v in order:                  # generator: v -> back[moved[v]]
+                    a, b = find(v), find(back[moved[v]])
+                    if a != b:
+                        parent[a] = b
+    return all(find(s[p]) == find(goal_on_base[p]) for p in s)
 
 
 def _sequence(order, assignment):
