@@ -4,7 +4,7 @@ from __future__ import annotations
 import importlib.util
 import json
 
-from pebble_fixtures import ROOT, TINY, pebble_cache  # noqa: F401
+from test_pebble_fixtures import ROOT, TINY, pebble_cache  # noqa: F401
 
 
 def _module(name):

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from pebble_fixtures import ROOT, TINY, pebble_cache, tiny_roadmap, tiny_world  # noqa: F401
+from test_pebble_fixtures import ROOT, TINY, pebble_cache, tiny_roadmap, tiny_world  # noqa: F401
 from rearrange.errors import InstanceError
 
 

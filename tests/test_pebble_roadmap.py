@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pebble_fixtures import TINY, pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
+from test_pebble_fixtures import TINY, pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
 from rearrange.solver.pebble.roadmap import GRASP, SWITCH, TRANSFER, TRANSIT, check_edges
 
 

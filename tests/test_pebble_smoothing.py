@@ -5,7 +5,7 @@ import dataclasses
 
 import numpy as np
 
-from pebble_fixtures import pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
+from test_pebble_fixtures import pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
 from rearrange.solver.pebble.plan import action_from_path, plan_length
 from rearrange.solver.pebble.smoothing import (drop_back_and_forth, merge_consecutive_grasps,
                                                remove_intermediate_placements, smooth_plan)
