@@ -126,13 +126,13 @@ class HyperGraph:
     def grow(self, rng, b: int, start_node: int, goal_node: int, candidates, budget,
              max_rpgs: int, progress=None) -> bool:
         """Bidirectional EST-like growth until start and goal nodes are connected."""
-        side = 0
+        side, misses = 0, 0
         while not self.connected(start_node, goal_node):
             if progress is not None:            # seconds used, or RPGs made without a limit
                 progress.done = (int(budget.elapsed()) if budget.time_limit is not None
                                  else len(self.rpgs)) - 1
                 progress.update(1)
-            if budget.expired() or len(self.rpgs) >= max_rpgs:
+            if budget.expired() or len(self.rpgs) >= max_rpgs or misses > 100 * max_rpgs:
                 return False
             root = self.find((start_node, goal_node)[side])
             side ^= 1
@@ -144,7 +144,8 @@ class HyperGraph:
             seed = arrangement_with(self.rpgs[nu.rpg].components, nu.signature, rng)
             poses = sample_pumped_arrangement(self.overlap, self.k + b, rng, seed=seed,
                                               candidates=candidates)
-            if poses is None:
+            if poses is None:                   # no room for k + b poses around this seed
+                misses += 1
                 continue
             self.create_hypernodes(create_rpg(self.search, poses, self.cache))
         return True

@@ -19,13 +19,12 @@ from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True,
               max_rpgs: int = 5000, roadmap=None, cache_dir=None, quiet: bool = True, **_):
+    from rearrange.progress import Progress
     from rearrange.solver.pebble.cache import roadmap_for
     from rearrange.solver.pebble.hypergraph import HyperGraph
     from rearrange.solver.pebble.mcp import ConflictSearch
     from rearrange.solver.pebble.reach import reachable_poses
     from rearrange.solver.pebble.rpg import create_rpg
-
-    from rearrange.progress import Progress
 
     budget = Budget(time_limit)
     if roadmap is None:
