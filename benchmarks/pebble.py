@@ -44,16 +44,24 @@ def grid_world(k: int, trial: int, base):
     rng = np.random.default_rng(1000 * k + trial)
     world = load_pebble({**data, "poses": [list(p) for p in poses], "start": [list(g) for g in grid],
                          "goal": [list(g) for g in grid]}, "grid")
-    for _ in range(1000):
-        start, order = [], rng.permutation(len(world.poses))
-        for i in order:
-            if all(np.hypot(*np.subtract(world.poses[i], world.poses[j])) >= SPACING
-                   for j in start):
-                start.append(int(i))
+    # for large k the shelf may not fit k discs that far apart: relax towards the margin
+    minimum = 2 * world.radius + world.margin + 1e-6
+    start = []
+    for spacing in (SPACING, 0.11, minimum):
+        for _ in range(1000):
+            start, order = [], rng.permutation(len(world.poses))
+            for i in order:
+                if all(np.hypot(*np.subtract(world.poses[i], world.poses[j])) >= spacing
+                       for j in start):
+                    start.append(int(i))
+                if len(start) == k:
+                    break
             if len(start) == k:
                 break
         if len(start) == k:
             break
+    if len(start) < k:
+        raise SystemExit(f"grid world: cannot place {k} start discs on {len(world.poses)} poses")
     data.update(poses=[list(p) for p in poses], start=[list(world.poses[i]) for i in start],
                 goal=[list(g) for g in grid], name=f"grid-k{k}-t{trial}")
     return load_pebble(data, f"grid k={k} trial={trial}")
