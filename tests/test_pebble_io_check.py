@@ -119,3 +119,14 @@ def test_render_animation(tiny_world, tiny_plan, tmp_path):
     out = tmp_path / "plan.gif"
     rearrange.render(tiny_world, tiny_plan, str(out), max_frames=12)
     assert out.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("plan", [{"status": "solved"}, {"actions": [1]},
+                                  {"actions": [{"reach": [[0, 0]], "transfer": [[0, 0, 0]],
+                                                "retract": [[0, 0, 0]]}]}])
+def test_malformed_plans_raise_plan_error(tiny_world, plan):
+    import rearrange
+    from rearrange.errors import PlanError
+
+    with pytest.raises(PlanError):
+        rearrange.check(tiny_world, plan)
