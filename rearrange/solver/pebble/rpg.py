@@ -59,23 +59,39 @@ def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tr
 def create_rpg(search, poses, cache=None) -> RPG:
     """CREATE_RPG (Alg. 1) on a given pumped arrangement: every pair's minimum-conflict path
     with every other pose of the RPG occupied.  ``cache`` maps ``(p, p2, others)`` to paths so
-    that RPGs sharing poses do not search twice."""
+    that RPGs sharing poses do not search twice.
+
+    First every pair gets the cheap conflict-free test (the RPG's edges); the exact minimum
+    conflict set is then computed only for the pairs joining two different components, the
+    only constrained edges CONNECT_SIBLINGS can use (one inside a component does not change the
+    signature), which saves most of the exact searches on crowded shelves."""
     poses = tuple(sorted(poses))
-    edges, constrained = {}, []
+    edges, pending = {}, []
     for i, p in enumerate(poses):
         for p2 in poses[i + 1:]:
             others = frozenset(poses) - {p, p2}
-            key = (p, p2, others)
+            key = ("free", p, p2, others)
             if cache is not None and key in cache:
                 path = cache[key]
             else:
-                path = search.minimum_conflict_path(p, p2, others)
+                path = search.free_path(p, p2, others)
                 if cache is not None:
                     cache[key] = path
-            if path is None:
-                continue
-            if path.conflicts:
-                constrained.append(path)
-            else:
+            if path is not None:
                 edges[(p, p2)] = path
-    return RPG(poses, edges, constrained)
+            else:
+                pending.append((p, p2, others))
+    rpg = RPG(poses, edges, [])
+    for p, p2, others in pending:
+        if rpg.component_of[p] == rpg.component_of[p2]:
+            continue
+        key = (p, p2, others)
+        if cache is not None and key in cache:
+            path = cache[key]
+        else:
+            path = search.minimum_conflict_path(p, p2, others)
+            if cache is not None:
+                cache[key] = path
+        if path is not None:
+            rpg.constrained.append(path)
+    return rpg
