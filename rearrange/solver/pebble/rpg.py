@@ -66,17 +66,19 @@ def create_rpg(search, poses, cache=None) -> RPG:
     only constrained edges CONNECT_SIBLINGS can use (one inside a component does not change the
     signature), which saves most of the exact searches on crowded shelves."""
     poses = tuple(sorted(poses))
+    cache = {} if cache is None else cache
+
+    def cached(kind, search_fn, p, p2, others):
+        key = (kind, p, p2, others)
+        if key not in cache:
+            cache[key] = search_fn(p, p2, others)
+        return cache[key]
+
     edges, pending = {}, []
     for i, p in enumerate(poses):
         for p2 in poses[i + 1:]:
             others = frozenset(poses) - {p, p2}
-            key = ("free", p, p2, others)
-            if cache is not None and key in cache:
-                path = cache[key]
-            else:
-                path = search.free_path(p, p2, others)
-                if cache is not None:
-                    cache[key] = path
+            path = cached("free", search.free_path, p, p2, others)
             if path is not None:
                 edges[(p, p2)] = path
             else:
@@ -85,13 +87,7 @@ def create_rpg(search, poses, cache=None) -> RPG:
     for p, p2, others in pending:
         if rpg.component_of[p] == rpg.component_of[p2]:
             continue
-        key = (p, p2, others)
-        if cache is not None and key in cache:
-            path = cache[key]
-        else:
-            path = search.minimum_conflict_path(p, p2, others)
-            if cache is not None:
-                cache[key] = path
+        path = cached("min", search.minimum_conflict_path, p, p2, others)
         if path is not None:
             rpg.constrained.append(path)
     return rpg
