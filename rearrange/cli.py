@@ -18,6 +18,7 @@ COMMAND_MODULES = [
     "rearrange.commands.push",
     "rearrange.commands.push_tools",
     "rearrange.commands.multirobot",
+    "rearrange.commands.pebble",
 ]
 
 

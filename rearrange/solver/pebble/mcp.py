@@ -1,0 +1,307 @@
+"""Minimum-conflict paths on the manipulation roadmap (Krontiris et al. 2014, Sec. IV-A,
+Fig. 2, Sec. VI).
+
+To move an object from pose ``p`` to ``p2`` the arm follows three segments: reach
+``q_s -> x_p^t`` (transit, the object still on ``p``), transfer ``x_p^t -> x_p2^t`` (carrying
+it) and retract ``x_p2^t -> q_s`` (transit, the object now on ``p2``).  Given the set ``O`` of
+other poses that may be occupied, the *minimum-conflict path* is the three-segment path whose
+roadmap edges together hit the fewest poses of ``O``; its conflict set is that union.  A path
+that would hit the object being moved (on ``p`` while reaching, on ``p2`` while retracting) is
+not a path at all.
+
+The search runs on a three-layer graph (reach layer, transfer layer, retract layer, joined by
+the mode-switch edges of ``p`` and ``p2``).  :meth:`ConflictSearch.free_path` answers the
+common question "is there a path with no conflict?" with one Dijkstra call (scipy) on the
+edges that hit nothing in ``O``; :meth:`ConflictSearch.minimum_conflict_path` is exact:
+label-setting over conflict sets in order of their size, where a label at a vertex is dropped
+when another label there has a subset of its conflicts (dominance), on the graph whose
+conflict-free edges are contracted, bounded by a greedy path's conflict count.
+"""
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+
+from rearrange.solver.pebble.roadmap import MOVE, SWITCH, TRANSFER, TRANSIT
+
+_EPS = 1e-9        # scipy's csgraph drops zero weights; switch edges get this instead
+
+
+@dataclass(frozen=True)
+class ConflictPath:
+    """A three-segment path: roadmap vertex ids of each segment and the conflict set."""
+
+    pick: int
+    place: int
+    reach: tuple
+    transfer: tuple
+    retract: tuple
+    conflicts: frozenset
+    length: float
+
+    def reversed(self) -> "ConflictPath":
+        """The same motion backwards moves an object from ``place`` to ``pick``: the retract
+        reversed is a reach of ``place`` (the object there, ``pick`` empty), and so on, so
+        the conflict set is the same."""
+        return ConflictPath(self.place, self.pick, self.retract[::-1], self.transfer[::-1],
+                            self.reach[::-1], self.conflicts, self.length)
+
+
+def mask_of(poses) -> int:
+    m = 0
+    for p in poses:
+        m |= 1 << int(p)
+    return m
+
+
+def poses_of(mask: int) -> frozenset:
+    out, i = [], 0
+    while mask:
+        if mask & 1:
+            out.append(i)
+        mask >>= 1
+        i += 1
+    return frozenset(out)
+
+
+class ConflictSearch:
+    """Minimum-conflict path queries on one roadmap (no collision checking: only the
+    roadmap's conflict tables)."""
+
+    def __init__(self, roadmap):
+        self.rm = rm = roadmap
+        V = len(rm.q)
+        self.V = V
+        move = rm.kind == MOVE
+        umode = rm.mode[rm.edges[:, 0]]
+        self.transit_e = np.flatnonzero(move & (umode == TRANSIT))
+        self.transfer_e = np.flatnonzero(move & (umode == TRANSFER))
+        self.hit_mask = [mask_of(np.flatnonzero(row)) for row in rm.hits]
+        self.adj = [[] for _ in range(V)]
+        self.edge_id = {}
+        for e in np.flatnonzero(move):
+            u, v = (int(x) for x in rm.edges[e])
+            self.adj[u].append((v, int(e)))
+            self.adj[v].append((u, int(e)))
+            self.edge_id[(u, v)] = self.edge_id[(v, u)] = int(e)
+        self.switch = {}                       # transit grasp vertex -> transfer twin
+        for e in np.flatnonzero(rm.kind == SWITCH):
+            u, v = (int(x) for x in rm.edges[e])
+            t, f = (u, v) if rm.mode[u] == TRANSIT else (v, u)
+            self.switch[t] = f
+        self.grasps = {}
+        for t in self.switch:
+            self.grasps.setdefault(int(rm.pose[t]), []).append(t)
+
+    # ------------------------------------------------------------------ conflict-free
+    def free_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
+        """The shortest three-segment path hitting no pose of ``occupied`` (nor the moved
+        object), or None."""
+        return self._dijkstra(p, p2, occupied, penalty=None)
+
+    def greedy_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
+        """A path minimising the *sum* over edges of their conflicts with ``occupied`` (one
+        Dijkstra call); its conflict set bounds the minimum from above."""
+        return self._dijkstra(p, p2, occupied, penalty=1e3)
+
+    def _dijkstra(self, p, p2, occupied, penalty):
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        rm, V = self.rm, self.V
+        occ = np.zeros(rm.n_poses, dtype=bool)
+        occ[list(set(occupied) - {p, p2})] = True
+        h_t, h_f = rm.hits[self.transit_e], rm.hits[self.transfer_e]
+        cost_t = h_t[:, occ].sum(axis=1)
+        cost_f = h_f[:, occ].sum(axis=1)
+        if penalty is None:           # conflict-free edges only
+            layers = [(self.transit_e, (cost_t == 0) & ~h_t[:, p], cost_t, 0),
+                      (self.transfer_e, cost_f == 0, cost_f, 1),
+                      (self.transit_e, (cost_t == 0) & ~h_t[:, p2], cost_t, 2)]
+        else:                         # every edge, conflicts priced
+            layers = [(self.transit_e, ~h_t[:, p], cost_t, 0),
+                      (self.transfer_e, np.ones(len(cost_f), bool), cost_f, 1),
+                      (self.transit_e, ~h_t[:, p2], cost_t, 2)]
+        rows, cols, w = [], [], []
+        for es, keep, cost, layer in layers:
+            uv = rm.edges[es[keep]] + layer * V
+            weight = rm.length[es[keep]] + _EPS + (penalty or 0.0) * cost[keep]
+            rows += [uv[:, 0], uv[:, 1]]
+            cols += [uv[:, 1], uv[:, 0]]
+            w += [weight, weight]
+        for t in self.grasps.get(p, []):
+            rows.append([t]), cols.append([V + self.switch[t]]), w.append([_EPS])
+        for t in self.grasps.get(p2, []):
+            rows.append([V + self.switch[t]]), cols.append([2 * V + t]), w.append([_EPS])
+        g = coo_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))),
+                       shape=(3 * V, 3 * V)).tocsr()
+        dist, pred = dijkstra(g, indices=rm.safe, return_predecessors=True)
+        goal = 2 * V + rm.safe
+        if not np.isfinite(dist[goal]):
+            return None
+        nodes = [goal]
+        while nodes[-1] != rm.safe:
+            nodes.append(int(pred[nodes[-1]]))
+        nodes = nodes[::-1]
+        conflicts = frozenset()
+        length = float(dist[goal])
+        if penalty is not None:
+            conflicts, length = self._conflicts_along(nodes, occ)
+        return self._path(p, p2, nodes, conflicts, length)
+
+    def _conflicts_along(self, nodes, occ):
+        V, rm = self.V, self.rm
+        mask, length = 0, 0.0
+        occ_mask = mask_of(np.flatnonzero(occ))
+        for a, b in zip(nodes[:-1], nodes[1:]):
+            la, u = divmod(int(a), V)
+            lb, v = divmod(int(b), V)
+            if la != lb:
+                continue
+            e = self.edge_id[(u, v)]
+            mask |= self.hit_mask[e] & occ_mask
+            length += float(rm.length[e])
+        return poses_of(mask), length
+
+    # ------------------------------------------------------------------ exact minimum
+    def minimum_conflict_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
+        """The path whose conflict set with ``occupied`` (less ``p``, ``p2``) is smallest,
+        or None when the roadmap has no path at all.
+
+        Exact: label-setting over conflict sets in order of size with subset dominance, run on
+        the layered graph with every conflict-free edge contracted (so a label only changes
+        where an edge hits an occupied pose), pruned by the greedy path's conflict count.  The
+        minimum set ``C`` found, the shortest path avoiding ``occupied - C`` realises it."""
+        fast = self.free_path(p, p2, occupied)
+        if fast is not None:
+            return fast
+        upper = self.greedy_path(p, p2, occupied)
+        if upper is None:
+            return None
+        if len(upper.conflicts) <= 1:
+            return upper                          # no free path, so one conflict is least
+        best = self._min_conflict_set(p, p2, sorted(set(occupied) - {p, p2}),
+                                      len(upper.conflicts))
+        if best is None:
+            return upper
+        path = self.free_path(p, p2, set(occupied) - best)
+        occ = np.zeros(self.rm.n_poses, dtype=bool)
+        occ[sorted(set(occupied) - {p, p2})] = True
+        nodes = self._nodes(path)
+        conflicts, length = self._conflicts_along(nodes, occ)
+        return self._path(p, p2, nodes, conflicts, length)
+
+    def _nodes(self, path):
+        V = self.V
+        return [v for v in path.reach] + [V + v for v in path.transfer] + \
+            [2 * V + v for v in path.retract]
+
+    def _min_conflict_set(self, p, p2, others, bound):
+        """The smallest conflict set (as poses) below ``bound``, or None."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        rm, V = self.rm, self.V
+        # one bit per counted pose; Python integers beyond 62 poses
+        dtype = np.int64 if len(others) <= 62 else object
+        bits = np.zeros(rm.n_poses, dtype=dtype)
+        for i, o in enumerate(others):
+            bits[o] = 1 << i
+        h_t, h_f = rm.hits[self.transit_e], rm.hits[self.transfer_e]
+        m_t = (h_t * bits).sum(axis=1)
+        m_f = (h_f * bits).sum(axis=1)
+        us, vs, ms = [], [], []
+        for es, keep, masks, layer in ((self.transit_e, ~h_t[:, p], m_t, 0),
+                                       (self.transfer_e, np.ones(len(m_f), bool), m_f, 1),
+                                       (self.transit_e, ~h_t[:, p2], m_t, 2)):
+            uv = rm.edges[es[keep]] + layer * V
+            us.append(uv[:, 0]), vs.append(uv[:, 1]), ms.append(masks[keep])
+        sw0 = np.array([(t, V + self.switch[t]) for t in self.grasps.get(p, [])]).reshape(-1, 2)
+        sw1 = np.array([(V + self.switch[t], 2 * V + t)
+                        for t in self.grasps.get(p2, [])]).reshape(-1, 2)
+        for sw in (sw0, sw1):
+            us.append(sw[:, 0]), vs.append(sw[:, 1]), ms.append(np.zeros(len(sw), dtype))
+        u, v, m = np.concatenate(us), np.concatenate(vs), np.concatenate(ms)
+        zero = m == 0
+        g = coo_matrix((np.ones(zero.sum()), (u[zero], v[zero])), shape=(3 * V, 3 * V))
+        _, comp = connected_components(g, directed=False)
+        cu, cv, cm = comp[u[~zero]], comp[v[~zero]], m[~zero]
+        stacked = np.stack([np.minimum(cu, cv), np.maximum(cu, cv), cm], axis=1)
+        n = len(others)
+        if dtype is np.int64 and n <= 28:
+            # one 1-D sort instead of a row-wise unique: pack (a, b, mask) in one integer
+            span = np.int64(3 * V)
+            key = np.unique(((stacked[:, 0] * span + stacked[:, 1]) << n) | stacked[:, 2])
+            mask_part = key & ((np.int64(1) << n) - 1)
+            ab = key >> n
+            trip = np.stack([ab // span, ab % span, mask_part], axis=1)
+        elif dtype is np.int64:
+            trip = np.unique(stacked, axis=0)
+        else:
+            trip = np.array(sorted(set(map(tuple, stacked.tolist()))), dtype=object).reshape(-1, 3)
+        trip = trip[trip[:, 0] != trip[:, 1]]
+        source, goal = int(comp[rm.safe]), int(comp[2 * V + rm.safe])
+        if source == goal:
+            return frozenset()
+        if sum(math.comb(n, s) for s in range(1, bound)) <= 256 and dtype is np.int64:
+            return self._smallest_subset(trip, source, goal, others, bound)
+        adj = defaultdict(list)
+        for a, b, mask in trip.tolist():
+            if a != b:
+                adj[a].append((b, mask))
+                adj[b].append((a, mask))
+        settled = defaultdict(list)
+        heap = [(0, 0, source)]
+        while heap:
+            size, mask, node = heapq.heappop(heap)
+            done = settled[node]
+            if any(d & ~mask == 0 for d in done):
+                continue
+            done.append(mask)
+            if node == goal:
+                return frozenset(others[i] for i in range(len(others)) if mask >> i & 1)
+            for nxt, em in adj[node]:
+                nm = mask | em
+                size = bin(nm).count("1")
+                if size < bound and not any(d & ~nm == 0 for d in settled[nxt]):
+                    heapq.heappush(heap, (size, nm, nxt))
+        return None
+
+    @staticmethod
+    def _smallest_subset(trip, source, goal, others, bound):
+        """Few candidate sets: try them by increasing size, each by a graph search on the
+        contracted graph over the edges whose conflicts lie inside the set (edges with as many
+        conflicts as the bound never help and are dropped first)."""
+        trip = trip[np.bitwise_count(trip[:, 2]) < bound]
+        adj = defaultdict(list)
+        for a, b, mask in trip.tolist():
+            adj[a].append((b, mask))
+            adj[b].append((a, mask))
+        for s in range(1, bound):
+            for subset in itertools.combinations(range(len(others)), s):
+                outside = ~sum(1 << i for i in subset)
+                seen, stack = {source}, [source]
+                while stack:
+                    x = stack.pop()
+                    for y, mask in adj[x]:
+                        if y not in seen and not mask & outside:
+                            if y == goal:
+                                return frozenset(others[i] for i in subset)
+                            seen.add(y)
+                            stack.append(y)
+        return None
+
+    def _path(self, p, p2, nodes, conflicts, length) -> ConflictPath:
+        V = self.V
+        segs = ([], [], [])
+        for n in nodes:
+            layer, v = divmod(int(n), V)
+            if not segs[layer] or segs[layer][-1] != v:
+                segs[layer].append(v)
+        return ConflictPath(p, p2, tuple(segs[0]), tuple(segs[1]), tuple(segs[2]),
+                            frozenset(conflicts), length)
