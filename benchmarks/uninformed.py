@@ -1,0 +1,66 @@
+"""What the decomposition buys: the basic pushing planner vs. ELPLAN on the same problems.
+
+The basic planner (Sec. IV, ``--method basic``) is a breadth-first search of the composite
+configuration space (every body's anchor and the robot's region): complete and optimal in
+pushes, but exponential in the number of bodies.  ELPLAN (Sec. VII) decomposes the problem
+into single-body pushes ordered by precedence graphs.  Both run as whole processes
+(``python -m rearrange solve F --method M --out P``) on random maze problems with a time
+limit each; every plan is replayed by ``rearrange check``; the table reports solved
+counts, median times, plan lengths and the composite states the basic planner generated.
+
+    python benchmarks/uninformed.py                    # the committed run
+    python benchmarks/uninformed.py --movables 2-8 --per-size 5 --time-limit 120
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from vs_classical import (GRACE, ROOT, machine_note, make_problems, parse_sizes,  # noqa: E402
+                          run_ours, write_results)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--movables", default="2-6", help="sizes, e.g. 2-6")
+    ap.add_argument("--per-size", type=int, default=2)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--rows", type=int, default=16)
+    ap.add_argument("--cols", type=int, default=24)
+    ap.add_argument("--time-limit", type=float, default=30.0, help="per run, seconds")
+    ap.add_argument("--out", default=str(ROOT / "benchmarks/results/uninformed"))
+    ap.add_argument("--workdir", default=None)
+    args = ap.parse_args(argv)
+    work = Path(args.workdir or tempfile.mkdtemp(prefix="uninformed_"))
+    problems = make_problems(parse_sizes(args.movables), args.per_size, args.seed,
+                             args.rows, args.cols, work)
+    rows = []
+    for n, path, _ in problems:
+        for method in ("elplan", "basic"):
+            row = run_ours(path, work, args.time_limit, method)
+            row.update(n=n, instance=path.stem)
+            rows.append(row)
+            print(f"n={n:2d} {path.stem} {row['planner']:12s} {row['status']:10s} "
+                  f"{row['time']:7.2f}s moves={row.get('moves')} pushes={row.get('pushes')} "
+                  f"states={row.get('states')} valid={row.get('valid')}", flush=True)
+    command = "python benchmarks/uninformed.py " + " ".join(argv if argv is not None
+                                                             else sys.argv[1:])
+    notes = [f"Problems: `generate_maze(MazeSpec(rows={args.rows}, cols={args.cols}, "
+             f"movables=n), {args.per_size}, seed={args.seed})` (the same generator and seed "
+             f"as vs_classical.md); time limit {args.time_limit:g} s per run, each process "
+             f"killed {GRACE:g} s after it (wall clock).",
+             "Times: wall clock of the whole `rearrange solve` process, medians over solved "
+             "runs; ratio = elplan / basic per instance solved by both (< 1: ELPLAN is "
+             "faster).  `states`: composite configurations the basic planner stored "
+             "(result.stats['states']; at the limit: how far it got).", machine_note()]
+    print(write_results(rows, ["ours-elplan", "ours-basic"], command, Path(args.out), notes,
+                        extra_cols=("states",)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
