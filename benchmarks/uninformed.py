@@ -20,8 +20,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from vs_classical import (GRACE, ROOT, machine_note, make_problems, parse_sizes,  # noqa: E402
-                          run_ours, write_results)
+from vs_classical import (ROOT, command_line, machine_note, make_problems,  # noqa: E402
+                          parse_sizes, problems_note, record, run_ours, write_results)
 
 
 def main(argv=None) -> int:
@@ -42,17 +42,9 @@ def main(argv=None) -> int:
     for n, path, _ in problems:
         for method in ("elplan", "basic"):
             row = run_ours(path, work, args.time_limit, method)
-            row.update(n=n, instance=path.stem)
-            rows.append(row)
-            print(f"n={n:2d} {path.stem} {row['planner']:12s} {row['status']:10s} "
-                  f"{row['time']:7.2f}s moves={row.get('moves')} pushes={row.get('pushes')} "
-                  f"states={row.get('states')} valid={row.get('valid')}", flush=True)
-    command = "python benchmarks/uninformed.py " + " ".join(argv if argv is not None
-                                                             else sys.argv[1:])
-    notes = [f"Problems: `generate_maze(MazeSpec(rows={args.rows}, cols={args.cols}, "
-             f"movables=n), {args.per_size}, seed={args.seed})` (the same generator and seed "
-             f"as vs_classical.md); time limit {args.time_limit:g} s per run, each process "
-             f"killed {GRACE:g} s after it (wall clock).",
+            record(rows, row, n, path)
+    command = command_line("uninformed.py", argv)
+    notes = [problems_note(args) + " (the generator and seed of vs_classical.md).",
              "Times: wall clock of the whole `rearrange solve` process, medians over solved "
              "runs; ratio = elplan / basic per instance solved by both (< 1: ELPLAN is "
              "faster).  `states`: composite configurations the basic planner stored "

@@ -212,6 +212,27 @@ def write_results(rows, planners, command, out: Path, notes: list[str], extra_co
     return text
 
 
+def record(rows: list, row: dict, n: int, path: Path) -> None:
+    """Keep one run's row and print it as it comes (runs take minutes)."""
+    row.update(n=n, instance=path.stem)
+    rows.append(row)
+    print(f"n={n:2d} {path.stem} {row['planner']:12s} {row['status']:10s} "
+          f"{row['time']:7.2f}s moves={row.get('moves')} pushes={row.get('pushes')} "
+          + (f"states={row['states']} " if row.get("states") is not None else "")
+          + f"valid={row.get('valid')}", flush=True)
+
+
+def command_line(script: str, argv) -> str:
+    return f"python benchmarks/{script} " + " ".join(argv if argv is not None else sys.argv[1:])
+
+
+def problems_note(args) -> str:
+    return (f"Problems: `generate_maze(MazeSpec(rows={args.rows}, cols={args.cols}, "
+            f"movables=n), {args.per_size}, seed={args.seed})`; time limit "
+            f"{args.time_limit:g} s per run, each whole process killed {GRACE:g} s after its "
+            "limit (wall clock)")
+
+
 def machine_note() -> str:
     import platform
 
@@ -254,19 +275,11 @@ def main(argv=None) -> int:
                          args.opt_time_limit if p == "lmcut" else args.time_limit, driver)
                 for p in peers if p != "lmcut" or args.opt_max_movables is None
                 or n <= args.opt_max_movables]:
-            row.update(n=n, instance=path.stem)
-            rows.append(row)
-            print(f"n={n:2d} {path.stem} {row['planner']:11s} {row['status']:10s} "
-                  f"{row['time']:7.2f}s moves={row.get('moves')} pushes={row.get('pushes')}"
-                  f" valid={row.get('valid')}", flush=True)
-    command = "python benchmarks/vs_classical.py " + " ".join(argv if argv is not None
-                                                               else sys.argv[1:])
-    notes = [f"Problems: `generate_maze(MazeSpec(rows={args.rows}, cols={args.cols}, "
-             f"movables=n), {args.per_size}, seed={args.seed})`; time limit "
-             f"{args.time_limit:g} s (optimal configuration {args.opt_time_limit:g} s"
+            record(rows, row, n, path)
+    command = command_line("vs_classical.py", argv)
+    notes = [problems_note(args) + f" (optimal configuration {args.opt_time_limit:g} s"
              + (f", run up to n = {args.opt_max_movables}" if args.opt_max_movables else "")
-             + f"), each whole process killed {GRACE:g} s after its limit (wall clock); "
-             "Fast Downward from up-fast-downward, memory limit 2 GB.",
+             + "); Fast Downward from up-fast-downward, memory limit 2 GB.",
              "Times are wall clock of whole processes (ours: `rearrange solve`; Fast "
              "Downward: export + driver); medians over solved runs; ratio = ours / theirs "
              "per instance solved by both, then the median (< 1: ours is faster). Solved = "

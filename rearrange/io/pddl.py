@@ -270,7 +270,8 @@ def domain_text(model: StripsModel, name: str = "grid-push") -> str:
 def problem_text(model: StripsModel, world: GridWorld, name: str = "world",
                  domain: str = "grid-push") -> str:
     head = [f"; grid-push world {world.name or world.source or ''}".rstrip(),
-            f"; chains of up to {model.chain} bodies per push"] + [f"; {n}" for n in model.notes]
+            f"; a push moves a line of up to {model.chain} "
+            f"bod{'y' if model.chain == 1 else 'ies'}"] + [f"; {n}" for n in model.notes]
     for t in model.tokens:
         names = ", ".join(world.bodies[i].name for i in t.members)
         head.append(f"; token {t.name} = bod{'ies' if len(t.members) > 1 else 'y'} {names}"
