@@ -137,9 +137,12 @@ GROUP = world_from(["########", "#@     #", "#  A B #", "#      #", "########"],
                    ["########", "#      #", "#      #", "#  B A #", "########"],
                    interchangeable=[["A", "B"]])
 
+EMPTY = world_from(["#####", "#@  #", "#####"], ["#####", "#  @#", "#####"])  # no bodies
+AT_GOAL = world_from(["#####", "#@A #", "#####"], ["#####", "# A #", "#####"])
+
 
 def test_export_is_syntactically_sane():
-    for world in (MONO, DOMINO_COF, GROUP):
+    for world in (MONO, DOMINO_COF, GROUP, EMPTY, AT_GOAL):
         model, dom, prob = texts(world)
         d, p = sexp(dom), sexp(prob)
         assert d[0] == "define" and p[0] == "define"
@@ -166,6 +169,11 @@ def test_cof_contacts_become_static_facts():
     cols = {(p.rf[1] - p.moved[0][1][1]) for p in model.pushes if p.rf[1] == p.rt[1]}
     assert cols == {0, 1}
     assert {len(p.entering) for p in model.pushes} == {1, 2}  # along / across the domino
+
+
+def test_degenerate_worlds():
+    assert agrees_with_basic(EMPTY) == 0
+    assert agrees_with_basic(AT_GOAL) == 0
 
 
 def test_group_goal_and_robot_goal():
@@ -253,7 +261,8 @@ def test_cli_export(tmp_path, monkeypatch):
 # --- Fast Downward on tiny exports --------------------------------------------------------
 
 @pytest.mark.skipif(fast_downward_driver() is None, reason="up-fast-downward not installed")
-@pytest.mark.parametrize("world", [MONO, DOMINO_COF, GROUP], ids=["mono", "cof", "group"])
+@pytest.mark.parametrize("world", [MONO, DOMINO_COF, GROUP, EMPTY],
+                         ids=["mono", "cof", "group", "no-bodies"])
 def test_fast_downward_plans_replay(world, tmp_path):
     from rearrange.io.pddl import write_pddl
 

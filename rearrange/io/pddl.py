@@ -276,13 +276,12 @@ def problem_text(model: StripsModel, world: GridWorld, name: str = "world",
         names = ", ".join(world.bodies[i].name for i in t.members)
         head.append(f"; token {t.name} = bod{'ies' if len(t.members) > 1 else 'y'} {names}"
                     + (f" (group {t.group})" if t.group else ""))
-    objs = " ".join(cell_name(c) for c in model.cells)
+    tokens = [t.name for t in model.tokens] + sorted({t.group for t in model.tokens
+                                                       if t.group})
     fact = lambda f: f"({' '.join(f)})"  # noqa: E731
     lines = head + [f"(define (problem {name})", f"  (:domain {domain})",
-                    f"  (:objects {objs} - cell",
-                    f"            {' '.join(t.name for t in model.tokens)}"
-                    + (" " + " ".join(sorted({t.group for t in model.tokens if t.group}))
-                       if any(t.group for t in model.tokens) else "") + " - token)",
+                    f"  (:objects {' '.join(cell_name(c) for c in model.cells)} - cell"
+                    + (f"\n            {' '.join(tokens)} - token)" if tokens else ")"),
                     "  (:init"]
     lines += [f"    {fact(f)}" for f in model.init]
     lines += ["  )", "  (:goal (and " + " ".join(fact(g) for g in model.goal) + "))", ")"]
