@@ -34,7 +34,7 @@ sys.path.insert(0, str(ROOT))
 
 #: Fast Downward's driver exit codes (driver/returncodes.py) -> our words
 FD_CODES = {0: "solved", 10: "infeasible", 11: "infeasible", 12: "unsolved",
-            22: "memory", 23: "time", 24: "time"}
+            20: "memory", 21: "time", 22: "memory", 23: "time", 24: "time"}
 #: every whole process is killed this long after its time limit (wall clock): ours checks
 #: its own budget in wall time, Fast Downward's limit is CPU time, which on a shared
 #: machine runs slower than the clock

@@ -273,3 +273,23 @@ def test_fast_downward_plans_replay(world, tmp_path):
     assert proc.returncode == 0, proc.stdout[-2000:]
     moves = plan_to_moves(world, (tmp_path / "sas_plan").read_text())
     assert rearrange.check(world, {"status": "solved", "moves": moves}), moves
+
+
+def test_benchmark_table_counts_only_replayed_plans(tmp_path):
+    """The comparison's summary: solved means replayed valid; ratios per instance solved by
+    both (the scripts themselves are too slow for the default suite)."""
+    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent.parent / "benchmarks"))
+    from vs_classical import parse_sizes, write_results
+
+    assert parse_sizes("3-5,20") == [3, 4, 5, 20]
+    rows = [dict(n=3, instance="a", planner="ours", status="solved", valid=True, time=1.0,
+                 moves=10, pushes=4),
+            dict(n=3, instance="a", planner="fd", status="solved", valid=True, time=4.0,
+                 moves=20, pushes=6),
+            dict(n=3, instance="b", planner="ours", status="solved", valid=False, time=1.0,
+                 moves=10, pushes=4),
+            dict(n=3, instance="b", planner="fd", status="infeasible", time=2.0)]
+    table = write_results(rows, ["ours", "fd"], "cmd", tmp_path / "r", [])
+    assert "| 3 | 2 | 1 | 1 (+1 infeasible) | 1.00 | 4.00 | 0.25 | 10/4 | 20/6 |" in table
+    assert "INVALID" in (tmp_path / "r.md").read_text()
+    assert (tmp_path / "r.csv").read_text().count("\n") == 5
