@@ -293,3 +293,35 @@ def test_benchmark_table_counts_only_replayed_plans(tmp_path):
     assert "| 3 | 2 | 1 | 1 (+1 infeasible) | 1.00 | 4.00 | 0.25 | 10/4 | 20/6 |" in table
     assert "INVALID" in (tmp_path / "r.md").read_text()
     assert (tmp_path / "r.csv").read_text().count("\n") == 5
+
+
+def push_optimal_worlds(k=3):
+    """The first k tiny random worlds (by seed) whose optimum takes at least 2 pushes."""
+    out, seed = [], 0
+    while len(out) < k:
+        w = random_world(seed, size=6, max_bodies=2, cof=True, groups=seed % 2 == 0)
+        ref = rearrange.solve(w, "basic", time_limit=60)
+        if ref and ref.plan["n_pushes"] >= 2:
+            out.append((w, ref.plan["n_pushes"]))
+        seed += 1
+    return out
+
+
+@pytest.mark.skipif(fast_downward_driver() is None, reason="up-fast-downward not installed")
+def test_fast_downward_optimal_in_pushes_equals_basic(tmp_path):
+    """With ``cost="pushes"`` an optimal configuration (A* with LM-cut) finds as few pushes
+    as the composite planner proves optimal, and its plan replays valid."""
+    from rearrange.io.pddl import write_pddl
+
+    for k, (world, best) in enumerate(push_optimal_worlds()):
+        run = tmp_path / str(k)
+        write_pddl(world, run, cost="pushes")
+        proc = subprocess.run([sys.executable, fast_downward_driver(), "--alias",
+                               "seq-opt-lmcut", "domain.pddl", "problem.pddl"], cwd=run,
+                              capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stdout[-2000:]
+        text = (run / "sas_plan").read_text()
+        assert f"; cost = {best} (general cost)" in text
+        moves = plan_to_moves(world, text)
+        assert sum(ch.isupper() for ch in moves) == best
+        assert rearrange.check(world, {"status": "solved", "moves": moves}), moves

@@ -15,6 +15,9 @@ def register(sub, modules) -> None:
     q.add_argument("instance")
     q.add_argument("outdir", metavar="OUTDIR")
     q.add_argument("--name", default=None, help="problem name (default: the instance's)")
+    q.add_argument("--cost", choices=("moves", "pushes"), default="moves",
+                   help="what an optimal plan minimizes: moves (plain STRIPS, unit costs; "
+                   "default) or pushes (:action-costs, walks free)")
     q.set_defaults(func=cmd_export_pddl)
 
 
@@ -30,7 +33,7 @@ def cmd_export_pddl(args) -> int:
         raise InstanceError(args.instance, "field 'kind'",
                             f"PDDL export is defined for grid-push, not {world.kind}")
     name = args.name or world.name or Path(args.instance).stem
-    model = write_pddl(world, args.outdir, name)
+    model = write_pddl(world, args.outdir, name, args.cost)
     out = Path(args.outdir)
     print(f"written {out / 'domain.pddl'} ({len(model.schemas()) + 1} action schemas) and "
           f"{out / 'problem.pddl'} ({len(model.cells)} cells, {len(model.tokens)} tokens, "

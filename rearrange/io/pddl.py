@@ -28,7 +28,9 @@ STRIPS domain + problem whose ground actions are exactly the legal moves of
   task is still legal, but plans that need longer chains are missed (documented in
   docs/pddl.md and in the problem file's header).
 
-Every action has unit cost, so an optimal configuration minimizes moves (walks + pushes).
+Every action has unit cost, so an optimal configuration minimizes moves (walks + pushes);
+``cost="pushes"`` writes ``:action-costs`` instead (walks free, pushes 1), so that it
+minimizes pushes, the measure of the paper's basic planner.
 """
 from __future__ import annotations
 
@@ -41,6 +43,7 @@ from rearrange.errors import PlanError
 from rearrange.geometry.grid import DIRECTIONS, LETTER, GridWorld
 
 MAX_EXPORTED_CHAIN = 2
+COSTS = ("moves", "pushes")
 _DIRS = tuple(DIRECTIONS.values())
 
 
@@ -94,6 +97,7 @@ class StripsModel:
     pushes: list[GroundPush] = field(default_factory=list)
     chain: int = 1
     notes: list[str] = field(default_factory=list)
+    cost: str = "moves"              # "moves": unit costs; "pushes": walks free, pushes 1
 
     def schemas(self) -> list[str]:
         return sorted({p.schema for p in self.pushes})
@@ -182,8 +186,14 @@ def _second_bodies(world, tokens, places, t, first, old, enter1, rf, rt, d):
     return out
 
 
-def build_model(world: GridWorld) -> StripsModel:
-    """The STRIPS task of ``world`` (see the module docstring for the encoding)."""
+def build_model(world: GridWorld, cost: str = "moves") -> StripsModel:
+    """The STRIPS task of ``world`` (see the module docstring for the encoding).
+
+    ``cost="moves"`` (default) writes plain STRIPS, every action of cost 1; ``"pushes"``
+    adds ``:action-costs`` with free walks and pushes of cost 1, the basic planner's
+    measure (Sec. IV), so that an optimal planner minimizes pushes."""
+    if cost not in COSTS:
+        raise ValueError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})")
     tokens, of = _tokens(world)
     chain = min(world.max_chain, MAX_EXPORTED_CHAIN)
     notes = []
@@ -212,10 +222,10 @@ def build_model(world: GridWorld) -> StripsModel:
         goal.append(("robot-at", cell_name(world.robot_goal)))
     cells = set(free) | {b.start for b in world.bodies} | {b.goal for b in world.bodies}
     cells |= {m[k] for p in pushes for m in p.moved for k in (1, 2)}
-    return StripsModel(tokens, sorted(cells), init, goal, pushes, chain, notes)
+    return StripsModel(tokens, sorted(cells), init, goal, pushes, chain, notes, cost)
 
 
-def _schema_text(key: str) -> str:
+def _schema_text(key: str, cost: str = "moves") -> str:
     """The action schema of one class ``push<m>-<k>[-flags]``."""
     m, k = (int(x) for x in key[4:].split("-")[:2])
     flags = key.split("-")[2] if key.count("-") == 2 else "p" * m
@@ -241,6 +251,8 @@ def _schema_text(key: str) -> str:
         eff.append(f"(clear ?l{j})")
     args += [f"?e{j}" for j in range(1, k + 1)] + [f"?l{j}" for j in range(1, k + 1)]
     pre.insert(0, f"(ok-{key} {' '.join(args)})")
+    if cost == "pushes":
+        eff.append("(increase (total-cost) 1)")
     return (f"  (:action {key}\n    :parameters ({' '.join(params)})\n"
             f"    :precondition (and {' '.join(pre)})\n    :effect (and {' '.join(eff)}))\n")
 
@@ -258,12 +270,15 @@ def domain_text(model: StripsModel, name: str = "grid-push") -> str:
     if any(t.group for t in model.tokens):
         preds.append("(gat ?g - token ?a - cell)")
     preds += [f"(ok-{k} {_signature(k)})" for k in keys]
-    out = [f"(define (domain {name})", "  (:requirements :strips :typing)",
-           "  (:types cell token)", "  (:predicates", *(f"    {p}" for p in preds), "  )",
-           "  (:action walk\n    :parameters (?from - cell ?to - cell)\n"
-           "    :precondition (and (adj ?from ?to) (robot-at ?from) (clear ?to))\n"
-           "    :effect (and (not (robot-at ?from)) (robot-at ?to)))"]
-    out += [_schema_text(k).rstrip("\n") for k in keys]
+    costs = model.cost == "pushes"
+    out = [f"(define (domain {name})",
+           f"  (:requirements :strips :typing{' :action-costs' if costs else ''})",
+           "  (:types cell token)", "  (:predicates", *(f"    {p}" for p in preds), "  )"]
+    out += ["  (:functions (total-cost) - number)"] if costs else []
+    out += ["  (:action walk\n    :parameters (?from - cell ?to - cell)\n"
+            "    :precondition (and (adj ?from ?to) (robot-at ?from) (clear ?to))\n"
+            "    :effect (and (not (robot-at ?from)) (robot-at ?to)))"]
+    out += [_schema_text(k, model.cost).rstrip("\n") for k in keys]
     return "\n".join(out) + "\n)\n"
 
 
@@ -284,15 +299,19 @@ def problem_text(model: StripsModel, world: GridWorld, name: str = "world",
                     + (f"\n            {' '.join(tokens)} - token)" if tokens else ")"),
                     "  (:init"]
     lines += [f"    {fact(f)}" for f in model.init]
-    lines += ["  )", "  (:goal (and " + " ".join(fact(g) for g in model.goal) + "))", ")"]
+    lines += ["    (= (total-cost) 0)"] if model.cost == "pushes" else []
+    lines += ["  )", "  (:goal (and " + " ".join(fact(g) for g in model.goal) + "))"]
+    lines += ["  (:metric minimize (total-cost))"] if model.cost == "pushes" else []
+    lines.append(")")
     return "\n".join(lines) + "\n"
 
 
-def write_pddl(world: GridWorld, outdir, name: str | None = None) -> StripsModel:
+def write_pddl(world: GridWorld, outdir, name: str | None = None,
+               cost: str = "moves") -> StripsModel:
     """Write ``outdir/domain.pddl`` and ``outdir/problem.pddl``; return the model."""
     from rearrange.io.files import write_text_atomic
 
-    model = build_model(world)
+    model = build_model(world, cost)
     pname = re.sub(r"[^a-z0-9-]+", "-", (name or world.name or "world").lower()).strip("-")
     outdir = Path(outdir)
     write_text_atomic(outdir / "domain.pddl", domain_text(model))
