@@ -174,7 +174,8 @@ def write_results(rows, planners, command, out: Path, notes: list[str], extra_co
         cells = [str(n), str(len(insts))]
         for p in planners:  # solved, and proofs that no plan exists
             inf = sum((by.get((i, p)) or {}).get("status") == "infeasible" for i in insts)
-            cells.append(str(sum(ok(by.get((i, p))) for i in insts))
+            ran = any((i, p) in by for i in insts)
+            cells.append("not run" if not ran else str(sum(ok(by.get((i, p))) for i in insts))
                          + (f" (+{inf} infeasible)" if inf else ""))
         # times of solved runs only: an unsolved run's time is the limit, not a measurement
         cells += [fmt(med([by[(i, p)]["time"] for i in insts if ok(by.get((i, p)))]))
