@@ -39,7 +39,12 @@ FD_CODES = {0: "solved", 10: "infeasible", 11: "infeasible", 12: "unsolved",
 #: its own budget in wall time, Fast Downward's limit is CPU time, which on a shared
 #: machine runs slower than the clock
 GRACE = 5.0
-PEERS = {"lama": ["--alias", "lama-first"], "lmcut": ["--alias", "seq-opt-lmcut"]}
+#: Fast Downward configurations: (driver options, export cost); "lmcut-pushes" is A* with
+#: LM-cut on the export with free walks, i.e. optimal in pushes like the basic planner
+PEERS = {"lama": (["--alias", "lama-first"], "moves"),
+         "lmcut": (["--alias", "seq-opt-lmcut"], "moves"),
+         "lmcut-pushes": (["--alias", "seq-opt-lmcut"], "pushes")}
+OPTIMAL = {"lmcut", "lmcut-pushes"}
 
 
 def parse_sizes(text: str) -> list[int]:
@@ -122,10 +127,11 @@ def run_peer(name: str, world, instance: Path, workdir: Path, limit: float, driv
     run = workdir / f"{instance.stem}.{name}"
     run.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    write_pddl(world, run)
+    options, cost = PEERS[name]
+    write_pddl(world, run, cost=cost)
     export = time.perf_counter() - t0
     cmd = [sys.executable, driver, "--overall-time-limit", f"{int(limit)}s",
-           "--overall-memory-limit", "2G"] + PEERS[name] + ["domain.pddl", "problem.pddl"]
+           "--overall-memory-limit", "2G"] + options + ["domain.pddl", "problem.pddl"]
     secs, code, _ = timed(cmd, run, limit + GRACE)
     row = {"planner": f"fd-{name}", "time": export + secs, "export": export,
            "status": "wall-limit" if code is None else FD_CODES.get(code, f"exit {code}")}
@@ -256,7 +262,8 @@ def main(argv=None) -> int:
                     help="per run of the optimal configuration")
     ap.add_argument("--opt-max-movables", type=int, default=None,
                     help="run the optimal configuration only up to this many movables")
-    ap.add_argument("--peers", default="lama,lmcut", help="Fast Downward configurations")
+    ap.add_argument("--peers", default="lama,lmcut",
+                    help=f"Fast Downward configurations, of {', '.join(PEERS)}")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results/vs_classical"))
     ap.add_argument("--workdir", default=None, help="keep instances, PDDL and plans here")
     args = ap.parse_args(argv)
@@ -265,6 +272,8 @@ def main(argv=None) -> int:
         print("Fast Downward not found: pip install up-fast-downward", file=sys.stderr)
         return 2
     peers = [p for p in args.peers.split(",") if p]
+    if any(p not in PEERS for p in peers):
+        ap.error(f"--peers: known configurations are {', '.join(PEERS)}")
     planners = ["ours-elplan"] + [f"fd-{p}" for p in peers]
     work = Path(args.workdir or tempfile.mkdtemp(prefix="vs_classical_"))
     problems = make_problems(parse_sizes(args.movables), args.per_size, args.seed,
@@ -273,8 +282,8 @@ def main(argv=None) -> int:
     for n, path, world in problems:
         for row in [run_ours(path, work, args.time_limit)] + [
                 run_peer(p, world, path, work,
-                         args.opt_time_limit if p == "lmcut" else args.time_limit, driver)
-                for p in peers if p != "lmcut" or args.opt_max_movables is None
+                         args.opt_time_limit if p in OPTIMAL else args.time_limit, driver)
+                for p in peers if p not in OPTIMAL or args.opt_max_movables is None
                 or n <= args.opt_max_movables]:
             record(rows, row, n, path)
     command = command_line("vs_classical.py", argv)
