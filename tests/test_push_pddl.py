@@ -14,6 +14,7 @@ import re
 import subprocess
 import sys
 from collections import deque
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -278,7 +279,7 @@ def test_fast_downward_plans_replay(world, tmp_path):
 def test_benchmark_table_counts_only_replayed_plans(tmp_path):
     """The comparison's summary: solved means replayed valid; ratios per instance solved by
     both (the scripts themselves are too slow for the default suite)."""
-    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent.parent / "benchmarks"))
+    sys.path.insert(0, str(Path(__file__).parent.parent / "benchmarks"))
     from vs_classical import parse_sizes, write_results
 
     assert parse_sizes("3-5,20") == [3, 4, 5, 20]
