@@ -4,15 +4,17 @@ Random maze problems (Sec. IX's generator, 16x24 by default) are solved by
 
 * ours: ``python -m rearrange solve F --out P`` as a whole process (default ELPLAN), and
 * Fast Downward (PyPI ``up-fast-downward``) on ``rearrange export pddl``'s STRIPS task,
-  with ``lama-first`` (satisficing) and an optimal configuration (``seq-opt-lmcut``:
-  A* with LM-cut, optimal in moves since every action costs 1),
+  with ``lama-first`` (satisficing) and optimal configurations: ``lmcut`` (A* with LM-cut,
+  optimal in moves since every action costs 1) and ``lmcut-pushes`` (the same on the
+  ``--cost pushes`` export: optimal in pushes),
 
 every plan is replayed by ``python -m rearrange check`` (Fast Downward's plans after
 :func:`rearrange.io.pddl.plan_to_moves`), and the table reports solved counts, median
 whole-process times, the per-instance time ratio ours/theirs and plan lengths.  A peer's
 time is the export plus its driver process (translate + search), both wall clock.
 
-    python benchmarks/vs_classical.py                      # the committed run
+    python benchmarks/vs_classical.py --peers lama,lmcut,lmcut-pushes --time-limit 30 \
+        --opt-time-limit 30 --opt-max-movables 4           # the committed run
     python benchmarks/vs_classical.py --movables 3-10 --per-size 10 --time-limit 300
 """
 from __future__ import annotations
