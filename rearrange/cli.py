@@ -17,6 +17,7 @@ COMMAND_MODULES = [
     "rearrange.commands.core",
     "rearrange.commands.push",
     "rearrange.commands.push_tools",
+    "rearrange.commands.pddl",
     "rearrange.commands.multirobot",
     "rearrange.commands.pebble",
 ]
