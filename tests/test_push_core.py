@@ -236,3 +236,28 @@ def test_astar_pushability_equals_bfs(seed):
         sp = PushSpace(frozen_blocked(w, w.start.anchors, j), w.bodies[j])
         a0 = sp.flat(w.bodies[j].start)
         assert pushable_in(sp, a0, goals, h) == pushable_in(sp, a0, goals)
+
+
+@FAST
+@given(SEEDS)
+def test_relaxed_infeasibility_is_sound(seed):
+    """A proof from the delete relaxation is never wrong: brute force finds no plan."""
+    from rearrange.solver.push.relaxed import relaxed_infeasibility
+
+    w = random_world(seed, size=5 + seed % 2, max_bodies=3, cof=True, movable=seed % 3 != 0)
+    if relaxed_infeasibility(w):
+        assert min_pushes(w) is None
+
+
+def test_relaxed_world_sees_bodies_walling_each_other_in():
+    # A and B nose to tail in a one-cell corridor: each alone could be pushed right, but
+    # together neither can move (max_chain 1) and the robot never gets between them
+    from rearrange.solver.push.planners import static_infeasibility
+    from rearrange.solver.push.relaxed import relaxed_infeasibility
+
+    w = world_from(["#########", "#@ AB   #", "#########"],
+                   ["#########", "#    AB #", "#########"])
+    assert rearrange.solve(w, "basic").status == rearrange.Status.INFEASIBLE
+    assert relaxed_infeasibility(w)
+    assert "relaxed" in static_infeasibility(w)
+    assert rearrange.solve(w).status == rearrange.Status.INFEASIBLE

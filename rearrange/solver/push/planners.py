@@ -29,6 +29,7 @@ from rearrange.solver.push.elplan import PerturbConfiguration
 from rearrange.solver.push.lplan import SearchStats, _matchable, lplan_from
 from rearrange.solver.push.precedence import maximal_precedence_graph, union
 from rearrange.solver.push.pushing import body_space, pushable_in
+from rearrange.solver.push.relaxed import relaxed_infeasibility
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import frozen_blocked
 
@@ -47,6 +48,8 @@ def static_infeasibility(world: GridWorld) -> str | None:
     With ``max_chain`` 1 every push is made by the robot itself, and removing the other
     bodies only frees space; so a body that cannot be pushed home in the empty world cannot
     be pushed home at all.  Groups: no assignment of distinct reachable goals (Hall).
+    Then the delete relaxation (:mod:`rearrange.solver.push.relaxed`), which sees bodies
+    that wall each other in.
     """
     if world.max_chain != 1:
         return None
@@ -71,7 +74,7 @@ def static_infeasibility(world: GridWorld) -> str | None:
         if walk_moves(~blocked, W, world.robot[0] * W + world.robot[1],
                       world.robot_goal[0] * W + world.robot_goal[1]) is None:
             return "the robot's goal cell is walled off from its start"
-    return None
+    return relaxed_infeasibility(world)
 
 
 def _cycles(g: nx.DiGraph, limit: int = 5) -> list[list[str]]:
