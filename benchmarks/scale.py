@@ -24,21 +24,32 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
-def spec_for(n):
+FAMILIES = {
+    # the experiment's mazes: narrow doors, mixed polyominoes, cof contacts
+    "maze": {},
+    # rooms with wide doors and unit bodies, placed uniformly: mostly linear problems, to
+    # measure how the planner scales when it does solve
+    "open": {"shapes": (("1", 1.0),), "cof": False, "narrow_weight": 1.0,
+             "door_widths": ((2, 0.5), (3, 0.5))},
+}
+
+
+def spec_for(n, family="maze"):
     from rearrange.geometry.maze import MazeSpec
 
     f = math.sqrt(n / 10)
-    return MazeSpec(rows=max(10, round(16 * f)), cols=max(12, round(24 * f)), movables=n)
+    return MazeSpec(rows=max(10, round(16 * f)), cols=max(12, round(24 * f)), movables=n,
+                    **FAMILIES[family])
 
 
-def _measure(kind, n, k, seed, time_limit, q):
+def _measure(kind, n, k, seed, time_limit, family, q):
     from rearrange.solver.push.generate import generate_maze
     from rearrange.solver.push.planners import solve_elplan
     from rearrange.solver.push.precedence import maximal_precedence_graph
     from rearrange.solver.push.pushing import pushable_in
     from rearrange.solver.push.space import PushSpace, frozen_blocked
 
-    worlds = list(generate_maze(spec_for(n), k + 1, seed=seed, keep_trivial=True))
+    worlds = list(generate_maze(spec_for(n, family), k + 1, seed=seed, keep_trivial=True))
     w = worlds[k]
     out = {}
     t = time.perf_counter()
@@ -69,10 +80,10 @@ def _measure(kind, n, k, seed, time_limit, q):
     q.put(out)
 
 
-def measure(kind, n, k, seed, time_limit):
+def measure(kind, n, k, seed, time_limit, family):
     ctx = mp.get_context("spawn")
     q = ctx.Queue()
-    p = ctx.Process(target=_measure, args=(kind, n, k, seed, time_limit, q))
+    p = ctx.Process(target=_measure, args=(kind, n, k, seed, time_limit, family, q))
     p.start()
     out = q.get()
     p.join()
@@ -85,15 +96,16 @@ def main(argv=None):
     ap.add_argument("--per-size", type=int, default=2)
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--time-limit", type=float, default=120.0)
+    ap.add_argument("--family", choices=sorted(FAMILIES), default="maze")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     a = ap.parse_args(argv)
     rows = []
     for n in a.sizes:
         for k in range(a.per_size):
-            row = {"n": n, "world": k, "size": "x".join(map(str, (spec_for(n).rows,
-                                                                  spec_for(n).cols)))}
+            sp = spec_for(n, a.family)
+            row = {"n": n, "world": k, "size": f"{sp.rows}x{sp.cols}"}
             for kind in ("baseline", "mpg1", "mpg2", "plan"):
-                m = measure(kind, n, k, a.seed, a.time_limit)
+                m = measure(kind, n, k, a.seed, a.time_limit, a.family)
                 row[f"{kind}_s"] = round(m["seconds"], 3)
                 row[f"{kind}_mib"] = round(m["peak_mib"], 1)
                 for key in ("edges", "searches", "status", "class", "plan_calls", "moves"):
@@ -103,14 +115,15 @@ def main(argv=None):
             print(row, flush=True)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    with open(out / "scale.csv", "w", newline="") as fh:
+    with open(out / f"scale_{a.family}.csv", "w", newline="") as fh:
         keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0]).index(k)
                       if k in rows[0] else 99)
         wr = csv.DictWriter(fh, fieldnames=keys)
         wr.writeheader()
         wr.writerows(rows)
     cmd = "python benchmarks/scale.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    lines = [f"# Scale\n\nCommand: `{cmd}`. Whole-process peak memory; times in seconds "
+    lines = [f"# Scale ({a.family} worlds)\n\nCommand: `{cmd}`. Whole-process peak memory; "
+             "times in seconds "
              "(median over the worlds of a size).\n",
              "| n | grid | n(n-1) searches (baseline, sampled) | MPG jobs=1 | MPG jobs=2 | MPG/baseline | "
              "whole plan | solved | peak MiB (plan) |", "|---" * 9 + "|"]
@@ -122,7 +135,7 @@ def main(argv=None):
                      f"| {med('mpg2_s'):.2f} | {med('mpg1_s') / max(1e-9, med('baseline_s')):.2f} "
                      f"| {med('plan_s'):.2f} | {solved}/{len(rs)} | {med('plan_mib'):.0f} |")
     md = "\n".join(lines) + "\n"
-    (out / "scale.md").write_text(md)
+    (out / f"scale_{a.family}.md").write_text(md)
     print(md)
 
 
