@@ -10,58 +10,86 @@ relaxed-reachability test.  Cost: a few sweeps over the placements each body can
 """
 from __future__ import annotations
 
+from collections import defaultdict, deque
+
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
 from rearrange.solver.push.space import DIR_ORDER
 
 
-def _flood(world: GridWorld, robot: set, clear: set) -> set:
-    H, W = world.shape
-    stack = list(robot)
-    seen = set(robot)
-    while stack:
-        r, c = stack.pop()
-        for q in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
-            if q in clear and q not in seen:
-                seen.add(q)
-                stack.append(q)
-    return seen
-
-
 def relaxed_reach(world: GridWorld):
-    """The placements each body reaches, and the robot's cells, in the relaxed world."""
+    """The placements each body reaches, and the robot's cells, in the relaxed world.
+
+    Event driven: a push that cannot be made yet waits on the one fact it lacks (a cell to
+    become clear, or the robot to reach a pushing cell) and is looked at again only when
+    that fact appears, so every push is examined a few times at most.
+    """
     occupied = {cell for b in world.bodies for cell in b.cells(b.start)}
     H, W = world.shape
     clear = {(r, c) for r in range(H) for c in range(W)
              if not world.walls[r, c] and (r, c) not in occupied}
-    robot = _flood(world, {world.robot}, clear)
-    at = [{b.start} for b in world.bodies]
-    changed = True
-    while changed:
-        changed = False
-        for i, b in enumerate(world.bodies):
-            for a in list(at[i]):
-                cells = set(b.cells(a))
-                for name in DIR_ORDER:
-                    d = DIRECTIONS[name]
-                    a2 = (a[0] + d[0], a[1] + d[1])
-                    if a2 in at[i]:
-                        continue
-                    new = b.cells(a2)
-                    if not all(world.is_free_static(x) for x in new):
-                        continue
-                    if not all(x in clear for x in new if x not in cells):
-                        continue
-                    pushers = [(s[0] - d[0], s[1] - d[1]) for s in cells
-                               if (s[0] - d[0], s[1] - d[1]) not in cells]
-                    pushers = [p for p in pushers if p in robot and b.allows(p, a, d)]
-                    if not pushers:
-                        continue
-                    at[i].add(a2)
-                    left = cells - set(new)
-                    clear |= left
-                    robot |= {(p[0] + d[0], p[1] + d[1]) for p in pushers}
-                    changed = True
-            robot = _flood(world, robot, clear)
+    robot: set = set()
+    at = [set() for _ in world.bodies]
+    wait_clear: dict = defaultdict(list)
+    wait_robot: dict = defaultdict(list)
+    queue: deque = deque()
+
+    def add_robot(x):
+        stack = [x]
+        while stack:
+            c = stack.pop()
+            if c in robot:
+                continue
+            robot.add(c)
+            queue.extend(wait_robot.pop(c, ()))
+            r, k = c
+            for q in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1)):
+                if q in clear and q not in robot:
+                    stack.append(q)
+
+    def add_clear(x):
+        if x in clear:
+            return
+        clear.add(x)
+        queue.extend(wait_clear.pop(x, ()))
+        r, k = x
+        if any(q in robot for q in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1))):
+            add_robot(x)
+
+    def add_at(i, a):
+        at[i].add(a)
+        queue.extend((i, a, name) for name in DIR_ORDER)
+
+    for i, b in enumerate(world.bodies):
+        add_at(i, b.start)
+    add_robot(world.robot)
+    while queue:
+        i, a, name = att = queue.popleft()
+        b = world.bodies[i]
+        d = DIRECTIONS[name]
+        a2 = (a[0] + d[0], a[1] + d[1])
+        if a2 in at[i]:
+            continue
+        cells = set(b.cells(a))
+        new = b.cells(a2)
+        if not all(world.is_free_static(x) for x in new):
+            continue
+        missing = next((x for x in new if x not in cells and x not in clear), None)
+        if missing is not None:
+            wait_clear[missing].append(att)
+            continue
+        pushers = [(s[0] - d[0], s[1] - d[1]) for s in cells]
+        pushers = [p for p in pushers if p not in cells and world.is_free_static(p)
+                   and b.allows(p, a, d)]
+        ready = [p for p in pushers if p in robot]
+        if not ready:
+            for p in pushers:
+                wait_robot[p].append(att)
+            continue
+        add_at(i, a2)
+        for x in cells - set(new):
+            add_clear(x)
+        for p in ready:
+            add_robot((p[0] + d[0], p[1] + d[1]))
     return at, robot
 
 
