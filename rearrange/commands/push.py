@@ -13,6 +13,11 @@ def solve_arguments(p) -> None:
                    help="k of epsilon^k-linear plans: perturbation rounds + 1 (default 2)")
     g.add_argument("--max-plan-calls", type=int, default=None,
                    help="Plan() call budget (default n^3, as in Sec. IX)")
+    g.add_argument("--perturb-choice", choices=("beta", "fvs"), default=None,
+                   help="bodies to perturb: greedy max beta (Sec. VII-A, default) or a "
+                   "minimum feedback vertex set of the precedence graphs")
+    g.add_argument("--linear-search", choices=("dfs", "sat"), default=None,
+                   help="ELPLAN's linear search: LPLAN's DFS (default) or the SAT order model")
 
 
 def register(sub, modules) -> None:

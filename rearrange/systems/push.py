@@ -7,6 +7,7 @@ KIND = "grid-push"
 METHODS = {
     "elplan": "rearrange.solver.push.planners:solve_elplan",
     "lplan": "rearrange.solver.push.planners:solve_lplan",
+    "sat-linear": "rearrange.solver.push.planners:solve_sat_linear",
     "basic": "rearrange.solver.push.planners:solve_basic",
 }
 DEFAULT_METHOD = "elplan"
@@ -22,10 +23,12 @@ def solve_options(args) -> dict:
     opts = {}
     if getattr(args, "no_precedence", False):
         opts["precedence"] = False
-    for name in ("jobs", "epsilon", "rounds", "max_plan_calls"):
+    for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice"):
         v = getattr(args, name, None)
         if v is not None:
             opts[name] = v
+    if getattr(args, "linear_search", None):
+        opts["linear"] = args.linear_search
     return opts
 
 
@@ -73,7 +76,8 @@ def report(instance, result) -> str:
         lines.append(f"length: {p.get('n_moves')} moves, {p.get('n_pushes')} pushes")
     counters = [f"{k}: {st[k]}" for k in ("plan_calls", "pushcpath_calls", "backtracks",
                                          "ispushable_calls", "ispushable_skipped", "mpg_edges",
-                                         "states") if k in st]
+                                         "states", "solver_calls", "clauses_learned")
+                if k in st]
     if counters:
         lines.append("counters: " + "  ".join(counters))
     times = [f"{k[5:]} {st[k]:.3f}s" for k in ("time_precedence", "time_perturb",

@@ -99,8 +99,9 @@ class PerturbConfiguration:
     """Procedure Perturb-Configuration of Sec. VII-A, with Perturb() of Sec. VII-B."""
 
     def __init__(self, world: GridWorld, config: Config, epsilon: int, budget, stats: dict,
-                 jobs: int = 1, gi=None, gg=None):
+                 jobs: int = 1, gi=None, gg=None, choice: str = "beta"):
         self.world, self.config, self.eps = world, config, epsilon
+        self.choice = choice  # "beta": Sec. VII-A's greedy rule; "fvs": perturb_choice
         self.budget, self.stats, self.jobs = budget, stats, jobs
         self.gi = gi if gi is not None else initial_precedence_graph(
             world, config.anchors, jobs=jobs, stats=stats, budget=budget)
@@ -127,12 +128,18 @@ class PerturbConfiguration:
             if not reach:
                 return PerturbOutcome(False, self.config, segments, perts, self.gi, self.gg,
                                       "no reachable body left to perturb")
-            D = max(self.beta(i) for i in reach)
-            if D == 0:
-                return PerturbOutcome(False, self.config, segments, perts, self.gi, self.gg,
-                                      "every reachable body has β = 0 but cycles remain")
-            cands = [i for i in reach if self.beta(i) == D]
-            cand = self._select(cands)
+            cand = None
+            if self.choice == "fvs":
+                from rearrange.solver.push.perturb_choice import choose_fvs
+
+                cand = choose_fvs(self, reach, handled)
+            if cand is None:
+                D = max(self.beta(i) for i in reach)
+                if D == 0:
+                    return PerturbOutcome(False, self.config, segments, perts, self.gi,
+                                          self.gg, "every reachable body has β = 0 but "
+                                          "cycles remain")
+                cand = self._select([i for i in reach if self.beta(i) == D])
             got = self.perturb(cand, handled)
             if got is None:
                 return PerturbOutcome(False, self.config, segments, perts, self.gi, self.gg,

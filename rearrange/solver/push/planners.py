@@ -8,6 +8,9 @@ elplan     Perturb-Configuration + LPLAN (Sec. VII), the default     opportunist
                                                                       static test below
 lplan      precedence-guided DFS over the permutation net (Sec. VI)   complete for linear
                                                                       problems (resolution)
+sat-linear a SAT model of the push order with lazy clauses     complete for linear
+           (issue 7, :mod:`sat_linear`), no perturbation             problems; proves "not
+                                                                      linear" when UNSAT
 basic      breadth-first search of the composite configuration        complete, optimal in
            space (Sec. IV's basic planner; exponential)               pushes, proves infeasible
 =========  =========================================================  ==========================
@@ -37,6 +40,8 @@ SPECS = {
     "elplan": {"complete": False, "optimal": False, "proves_infeasibility": "static test only"},
     "lplan": {"complete": "for linear problems", "optimal": False,
               "proves_infeasibility": "static test only"},
+    "sat-linear": {"complete": "for linear problems", "optimal": False,
+                   "proves_infeasibility": "static test only; proves non-linearity"},
     "basic": {"complete": True, "optimal": "pushes", "proves_infeasibility": True},
 }
 
@@ -115,18 +120,26 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
 def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, perturb: bool = True,
-                 flat_check: int = 4, prune: bool = True, **_) -> Result:
+                 flat_check: int = 4, prune: bool = True, linear: str = "dfs",
+                 perturb_choice: str = "beta", **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
     ``prune=False`` is the paper's Plan() without nogood memoization and forward checking.
     ``flat_check``: up to this many bodies, a linear problem with an edgeless MPG is
-    called flat only after every one of the n! orders is shown to work (Def. 2)."""
+    called flat only after every one of the n! orders is shown to work (Def. 2).
+    ``linear="sat"`` searches for linear plans with the lazy SAT model of
+    :mod:`~rearrange.solver.push.sat_linear` instead of LPLAN's DFS; ``perturb_choice``
+    "fvs" perturbs a minimum feedback vertex set (:mod:`perturb_choice`), "beta" the
+    paper's greedy maximum-β rule."""
     t0 = time.perf_counter()
     budget = Budget(time_limit)
     st = SearchStats()
     extra: dict = {"time_precedence": 0.0, "time_perturb": 0.0, "time_search": 0.0}
-    method = "elplan" if perturb else "lplan"
+    method = "elplan" if perturb else ("sat-linear" if linear == "sat" else "lplan")
+    search = lplan_from
+    if linear == "sat":
+        from rearrange.solver.push.sat_linear import sat_linear_from as search
     proof = static_infeasibility(world)
     if proof:
         return _finish(world, method, Status.INFEASIBLE, "infeasible", [proof], [], [], st,
@@ -153,8 +166,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
             # a cycle-free MPG (or plain LPLAN): search the reduced permutation net
             graph = mpg if precedence else nx.DiGraph()
             ts = time.perf_counter()
-            segs, exhausted = lplan_from(world, config, graph.copy(), budget, max_plan_calls, st,
-                                         prune, seed=seed)
+            segs, exhausted = search(world, config, graph.copy(), budget, max_plan_calls, st,
+                                     prune, seed=seed)
             extra["time_search"] += time.perf_counter() - ts
             if segs is not None:
                 segments += segs
@@ -177,7 +190,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                 return _finish(world, method, Status.LIMIT, "not shown", evidence, [], perts,
                                st, extra, t0)
             if not perts and not cycles and precedence:
-                evidence.append("not linear: LPLAN exhausted the reduced permutation net")
+                evidence.append("not linear: the order model is unsatisfiable (every order "
+                                "fails)" if linear == "sat" else
+                                "not linear: LPLAN exhausted the reduced permutation net")
             elif perts:
                 evidence.append(f"LPLAN found no linear plan after perturbation round "
                                 f"{rounds_done}")
@@ -188,7 +203,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         # which LPLAN failed forces at least one perturbation
         tq = time.perf_counter()
         try:
-            pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg)
+            pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg,
+                                      choice=perturb_choice)
             out = pc.run(force=not _cycles(mpg, 1))
         except TimeoutError as exc:
             extra["budget_hit"] = True
@@ -239,6 +255,13 @@ def solve_lplan(world: GridWorld, **kw) -> Result:
     """LPLAN alone (Sec. VI-C): no perturbation."""
     kw.pop("perturb", None)
     return solve_elplan(world, perturb=False, **kw)
+
+
+def solve_sat_linear(world: GridWorld, **kw) -> Result:
+    """Linear plans by lazy clause generation (issue 7), no perturbation."""
+    kw.pop("perturb", None)
+    kw.pop("linear", None)
+    return solve_elplan(world, perturb=False, linear="sat", **kw)
 
 
 def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 2_000_000,

@@ -1,0 +1,67 @@
+"""Which bodies to perturb, as an optimization (issue 7; alternative to Sec. VII-A's rule).
+
+Perturb-Configuration (Sec. VII-A) perturbs, greedily, the reachable body with the largest
+β (out-degree in the initial precedence graph) until the union of the initial and goal
+precedence graphs is acyclic.  The bodies whose perturbation can make it acyclic are
+exactly the feedback vertex sets of that union: here a minimum one is computed by MaxSAT
+(RC2) with implicit hitting sets: soft clauses "keep v", and for every cycle of the graph
+left after removing the chosen set, a hard clause "remove one of its bodies"; repeat
+until no cycle is left (the last optimum hits every cycle, so it is a minimum FVS).
+
+Bodies the robot cannot reach now cost more (they can be perturbed only after others
+moved); bodies already handled cannot be chosen again.
+"""
+from __future__ import annotations
+
+import networkx as nx
+from pysat.examples.rc2 import RC2
+from pysat.formula import WCNF
+
+
+def min_feedback_vertex_set(graph: nx.DiGraph, weights: dict | None = None,
+                            forbidden=()) -> list | None:
+    """A minimum-weight set of nodes whose removal leaves ``graph`` acyclic (sorted), or
+    None when no such set avoids ``forbidden``.  Deterministic."""
+    nodes = sorted(graph.nodes)
+    var = {v: k + 1 for k, v in enumerate(nodes)}
+    wcnf = WCNF()
+    for v in nodes:
+        if v in forbidden:
+            wcnf.append([-var[v]])
+        else:
+            wcnf.append([-var[v]], weight=int((weights or {}).get(v, 1)))
+    with RC2(wcnf) as rc2:
+        while True:
+            model = rc2.compute()
+            if model is None:
+                return None
+            chosen = {v for v in nodes if model[var[v] - 1] > 0}
+            rest = graph.subgraph([v for v in nodes if v not in chosen])
+            try:
+                cycle = nx.find_cycle(rest)
+            except nx.NetworkXNoCycle:
+                return sorted(chosen)
+            rc2.add_clause(sorted({var[u] for u, _ in cycle}))
+
+
+def choose_fvs(pc, reach: set, handled: set):
+    """The next body for :class:`~rearrange.solver.push.elplan.PerturbConfiguration` to
+    perturb: a reachable member of a minimum FVS of the union graph (largest β first, then
+    the paper's select()), or None when no reachable body is in one (the caller then falls
+    back to the greedy rule)."""
+    from rearrange.solver.push.precedence import union
+
+    w = pc.world
+    g = union(pc.gi, pc.gg)
+    names = {w.bodies[i].name: i for i in range(w.n)}
+    weights = {v: (1 if names[v] in reach else w.n + 1) for v in g.nodes}
+    fvs = min_feedback_vertex_set(g, weights, {w.bodies[i].name for i in handled})
+    pc.stats["fvs_calls"] = pc.stats.get("fvs_calls", 0) + 1
+    if not fvs:
+        return None
+    pc.stats.setdefault("fvs_size", len(fvs))
+    cands = [names[v] for v in fvs if names[v] in reach]
+    if not cands:
+        return None
+    top = max(pc.beta(i) for i in cands)
+    return pc._select([i for i in cands if pc.beta(i) == top])

@@ -1,0 +1,231 @@
+"""Linear plans by lazy clause generation: a SAT model proposes orders, pushing checks them.
+
+LPLAN (Sec. VI-C) is a depth-first search over the permutation net; when the precedence
+graph has few edges it is, in the paper's words (Sec. VI-D), "no more than a DFS, which is
+expected to backtrack".  Here the order of the nonpreemptive pushes is a SAT model
+(:mod:`rearrange.encodings.push_order`: precedence literals with transitivity, the
+precedence graph's edges as unit clauses, goal choices of interchangeable groups).  The
+solver proposes an order; :class:`OrderCheck` checks it push by push; every failure is
+explained by a clause that forbids every order failing for the same reason.  The loop ends
+with a plan, or with an unsatisfiable model: a proof that no linear plan exists.
+
+Soundness of the learned clauses (each forbids only orders that truly fail):
+
+* geometric clauses.  When body M, pushed after the set S, cannot reach its goal even
+  ignoring the robot (IsPushable, Def. 8) with S at their goals and the others at their
+  starts, a subset B of the other bodies is found such that M is still unpushable with
+  ONLY B frozen (S-members of B at goal, the rest at start) and nothing else present;
+  this is checked by an actual IsPushable search on exactly that world.  In every order
+  that pushes the members of B∩S before M and those of B\\S after M (and gives group
+  bodies the same goals), M meets at least B's placements when its turn comes, and more
+  obstacles never make a push possible (``max_chain`` 1: every push is the robot's own),
+  so M fails there too.  Clause: NOT(b before M for b in B∩S, M before b for b in B\\S).
+* prefix clauses.  When every body is pushable ignoring the robot but the order still
+  fails, the failure depends on where earlier pushes left the robot.  The contact choices
+  along the order are searched exhaustively (LPLAN under the Hamiltonian path of the order,
+  as :func:`~rearrange.solver.push.planners.flatness` does; every final contact region
+  after each push, every free goal of a group); the shortest prefix that no contact
+  sequence can push is forbidden as an exact sequence: a weaker clause, always sound.
+  (The robot's region is not explained geometrically: that is left for later work.)
+
+So an unsatisfiable model proves, within the grid's resolution and LPLAN's contact model
+(every robot region at a goal placement), that no linear plan exists from the start.
+"""
+from __future__ import annotations
+
+import time
+
+import networkx as nx
+import numpy as np
+from pysat.solvers import Solver
+from scipy import ndimage
+
+from rearrange.encodings.push_order import (build_order_model, decode_order, forbid,
+                                            prefix_facts)
+from rearrange.solver.push.lplan import BudgetExhausted, LPlan, SearchStats
+from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
+from rearrange.solver.push.search import ForwardSearch
+from rearrange.solver.push.space import PushSpace, frozen_blocked
+
+
+class _AlongOrder(LPlan):
+    """LPLAN under a Hamiltonian-path precedence graph that records how deep it got."""
+
+    deepest = 0
+
+    def _plan(self, remaining, anchors, robot, graph, free_goals, level):
+        self.deepest = max(self.deepest, level)
+        return super()._plan(remaining, anchors, robot, graph, free_goals, level)
+
+
+class OrderCheck:
+    """Checks proposed orders from one configuration and explains their failures."""
+
+    def __init__(self, world, config, budget, stats: SearchStats, prune: bool = True,
+                 seed: int = 0):
+        self.world, self.config, self.budget, self.st = world, config, budget, stats
+        self.prune, self.seed = prune, seed
+        self.start = tuple(config.anchors)
+        self._h: dict = {}
+        self._witness: dict = {}  # (M, goal) -> cells of a pushing path found last time
+        self._cache: dict = {}
+
+    def _count(self, key):
+        self.st.extra[key] = self.st.extra.get(key, 0) + 1
+
+    def heuristic(self, m: int, goal) -> dict:
+        if (m, goal) not in self._h:
+            w = self.world
+            sp = PushSpace(frozen_blocked(w, [None] * w.n, m), w.bodies[m])
+            self._h[(m, goal)] = push_heuristic(sp, [sp.flat(goal)])
+        return self._h[(m, goal)]
+
+    def _space(self, m: int, frozen: dict) -> PushSpace:
+        w = self.world
+        anchors = [frozen.get(i) for i in range(w.n)]
+        return PushSpace(frozen_blocked(w, anchors, m), w.bodies[m])
+
+    def pushable(self, m: int, goal, frozen: dict) -> bool:
+        """IsPushable of body m from its start to ``goal`` with exactly ``frozen`` (body ->
+        anchor) present.  A witness path that meets no frozen cell answers at once."""
+        w = self.world
+        cells = {r * w.shape[1] + c for i, a in frozen.items() for r, c in w.bodies[i].cells(a)}
+        wit = self._witness.get((m, goal))
+        if wit is not None and wit.isdisjoint(cells):
+            return True
+        key = (m, goal, frozenset(frozen.items()))
+        if key not in self._cache:
+            sp = self._space(m, frozen)
+            self._count("order_ispushable_calls")
+            path = sweep_in(sp, sp.flat(self.start[m]), [sp.flat(goal)], self.heuristic(m, goal))
+            if path is not None:
+                self._witness[(m, goal)] = path
+            self._cache[key] = path is not None
+        return self._cache[key]
+
+    def explain(self, m: int, goal, frozen: dict) -> dict:
+        """A subset of ``frozen`` that alone keeps body m from its goal (checked).
+
+        First keep the bodies next to the part of m's pushing space the failed search
+        explored (the others cannot touch any push it considered), then drop bodies one by
+        one while m stays unpushable (deletion-based shrinking)."""
+        sp = self._space(m, frozen)
+        a0 = sp.flat(self.start[m])
+        seen = np.zeros(sp.H * sp.W, dtype=bool)
+        if sp.can_place(a0):
+            fs = ForwardSearch(sp, [(a0, k) for k in sp.regions_touching(a0)])
+            for a, k in fs.dist:
+                seen |= sp.labels(a) == k
+                seen[sp.body_cells(a)] = True
+        near = ndimage.binary_dilation(seen.reshape(sp.H, sp.W),
+                                       structure=ndimage.generate_binary_structure(2, 1))
+        w = self.world
+        core = {i: a for i, a in frozen.items()
+                if any(near[cell] for cell in w.bodies[i].cells(a))}
+        if self.pushable(m, goal, core):  # cannot happen; keep the sound fallback
+            core = dict(frozen)
+        for i in sorted(core, key=lambda i: w.bodies[i].name):
+            trial = {j: a for j, a in core.items() if j != i}
+            if not self.pushable(m, goal, trial):
+                core = trial
+        return core
+
+    def robot_free_failures(self, order, goals) -> list[list]:
+        """The facts of a geometric clause for every push of the order that fails even
+        ignoring the robot."""
+        out = []
+        for k, m in enumerate(order):
+            if self.budget.expired():
+                raise BudgetExhausted()
+            frozen = {i: self.goal_of(i, goals) for i in order[:k]}
+            frozen.update({i: self.start[i] for i in order[k + 1:]})
+            gm = self.goal_of(m, goals)
+            if self.pushable(m, gm, frozen):
+                continue
+            core = self.explain(m, gm, frozen)
+            home = set(order[:k])
+            facts = [("before", b, m) if b in home else ("before", m, b) for b in sorted(core)]
+            for b in [m] + sorted(core):
+                if b in goals and (b == m or b in home):
+                    facts.append(("goal", b, goals[b]))
+            out.append(facts)
+        return out
+
+    def goal_of(self, i: int, goals):
+        return goals.get(i, self.world.bodies[i].goal)
+
+    def contacts_along(self, order, max_plan_calls):
+        """Every contact choice along the order: (segments, None) or (None, dead prefix)."""
+        w = self.world
+        g = nx.DiGraph()
+        g.add_nodes_from(b.name for b in w.bodies)
+        nx.add_path(g, [w.bodies[i].name for i in order])
+        lp = _AlongOrder(w, self.config, g, self.budget, max_plan_calls, self.st, self.prune,
+                         seed=self.seed)
+        segs = lp.run()
+        if segs is not None:
+            return segs, None
+        return None, list(order[:max(1, min(lp.deepest, w.n))])
+
+
+def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
+                    stats: SearchStats | None = None, prune: bool = True, seed: int = 0,
+                    solver: str = "cd19", max_solver_calls: int | None = None):
+    """Lazy clause generation for a linear plan from ``config``; the interface of
+    :func:`~rearrange.solver.push.lplan.lplan_from`: (segments or None, exhausted?).
+    ``None, False`` is a proof that no linear plan exists (see the module docstring)."""
+    st = stats if stats is not None else SearchStats()
+    w = world
+    if w.n == 0:
+        from rearrange.solver.push.lplan import lplan_from
+
+        return lplan_from(world, config, graph, budget, max_plan_calls, st, prune, seed=seed)
+    idx = w.index
+    edges = [(idx[u], idx[v]) for u, v in (graph.edges if graph is not None else ())]
+    options = {}
+    for members in w.groups:
+        for i in members:
+            sp = PushSpace(frozen_blocked(w, [None] * w.n, i), w.bodies[i])
+            options[i] = [g for g in w.goal_anchors(i)
+                          if pushable_in(sp, sp.flat(config.anchors[i]), [sp.flat(g)])]
+    cnf, vm = build_order_model(w.n, edges, w.groups, options)
+    check = OrderCheck(w, config, budget, st, prune, seed)
+    ex = st.extra
+    for key in ("solver_calls", "clauses_learned", "clauses_geometric", "clauses_prefix"):
+        ex.setdefault(key, 0)
+    ex.setdefault("time_solver", 0.0)
+    ex["order_vars"] = vm.pool.top
+    calls_per_check = max(1, w.n ** 3)
+    with Solver(name=solver, bootstrap_with=cnf.clauses) as sat:
+        while True:
+            if budget.expired() or (max_solver_calls is not None
+                                    and ex["solver_calls"] >= max_solver_calls):
+                return None, True
+            t = time.perf_counter()
+            ok = sat.solve()
+            ex["time_solver"] += time.perf_counter() - t
+            ex["solver_calls"] += 1
+            if not ok:
+                return None, False
+            order, goals = decode_order(sat.get_model(), vm)
+            try:
+                learned = check.robot_free_failures(order, goals)
+                for facts in learned:
+                    sat.add_clause(forbid(vm, facts))
+                ex["clauses_geometric"] += len(learned)
+                if learned:
+                    ex["clauses_learned"] += len(learned)
+                    st.backtracks += 1
+                    continue
+                limit = st.plan_calls + calls_per_check
+                if max_plan_calls is not None:
+                    limit = min(limit, max_plan_calls)
+                segs, dead = check.contacts_along(order, limit)
+            except BudgetExhausted:
+                return None, True
+            if segs is not None:
+                return segs, False
+            sat.add_clause(forbid(vm, prefix_facts(dead, w.n)))
+            ex["clauses_prefix"] += 1
+            ex["clauses_learned"] += 1
+            st.backtracks += 1
