@@ -44,7 +44,7 @@ from rearrange.encodings.push_order import (build_order_model, decode_order, for
                                             prefix_facts)
 from rearrange.solver.push.lplan import BudgetExhausted, LPlan, SearchStats
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
-from rearrange.solver.push.search import ForwardSearch
+from rearrange.solver.push.search import ForwardSearch, walk_distances
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
 
@@ -168,12 +168,28 @@ class OrderCheck:
         return None, list(order[:max(1, min(lp.deepest, w.n))])
 
 
+def _robot_distances(world, config) -> list:
+    """The robot's walking distance to a cell next to each body (far: unreachable)."""
+    H, W = world.shape
+    blocked = frozen_blocked(world, config.anchors, -1).ravel()
+    dist = walk_distances(~blocked, W, config.robot[0] * W + config.robot[1])
+    out = []
+    for b, a in zip(world.bodies, config.anchors):
+        out.append(min((dist.get(r * W + c, 1 << 30) for r0, c0 in b.cells(a)
+                        for r, c in ((r0 - 1, c0), (r0 + 1, c0), (r0, c0 - 1), (r0, c0 + 1))
+                        if 0 <= r < H and 0 <= c < W), default=1 << 30))
+    return out
+
+
 def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                     stats: SearchStats | None = None, prune: bool = True, seed: int = 0,
-                    solver: str = "cd19", max_solver_calls: int | None = None):
+                    solver: str = "cd19", max_solver_calls: int | None = None,
+                    trace: list | None = None):
     """Lazy clause generation for a linear plan from ``config``; the interface of
     :func:`~rearrange.solver.push.lplan.lplan_from`: (segments or None, exhausted?).
-    ``None, False`` is a proof that no linear plan exists (see the module docstring)."""
+    ``None, False`` is a proof that no linear plan exists (see the module docstring).
+    ``trace``, a list, receives ("geometric" | "prefix", facts) for every learned clause
+    (the tests check each against brute force)."""
     st = stats if stats is not None else SearchStats()
     w = world
     if w.n == 0:
@@ -197,6 +213,10 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
     ex["order_vars"] = vm.pool.top
     calls_per_check = max(1, w.n ** 3)
     with Solver(name=solver, bootstrap_with=cnf.clauses) as sat:
+        # the first proposal is LPLAN's order (Sec. VI-D): nearest to the robot first
+        near = _robot_distances(w, config)
+        rank = sorted(range(w.n), key=lambda i: (near[i], w.bodies[i].name))
+        sat.set_phases([vm.before(a, b) for k, a in enumerate(rank) for b in rank[k + 1:]])
         while True:
             if budget.expired() or (max_solver_calls is not None
                                     and ex["solver_calls"] >= max_solver_calls):
@@ -212,6 +232,8 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                 learned = check.robot_free_failures(order, goals)
                 for facts in learned:
                     sat.add_clause(forbid(vm, facts))
+                    if trace is not None:
+                        trace.append(("geometric", facts))
                 ex["clauses_geometric"] += len(learned)
                 if learned:
                     ex["clauses_learned"] += len(learned)
@@ -226,6 +248,8 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
             if segs is not None:
                 return segs, False
             sat.add_clause(forbid(vm, prefix_facts(dead, w.n)))
+            if trace is not None:
+                trace.append(("prefix", prefix_facts(dead, w.n)))
             ex["clauses_prefix"] += 1
             ex["clauses_learned"] += 1
             st.backtracks += 1
