@@ -57,6 +57,7 @@ def cmd_classify(args) -> int:
     print(f"class: {out['class']}")
     for e in out["evidence"]:
         print(f"  evidence: {e}")
+    print("linear: " + {True: "yes", False: "no (proved)", None: "undecided"}[out["linear"]])
     print(f"MPG edges: {out['mpg_edges']}")
     print("beta (IPG out-degree): " + ", ".join(f"{k}={v}" for k, v in out["beta"].items()))
     for q in out["perturbations"]:

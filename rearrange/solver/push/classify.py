@@ -25,6 +25,13 @@ def classify(world: GridWorld, *, time_limit=None, epsilon: int = 3, rounds: int
            "mpg_edges": res.stats.get("mpg_edges"), "perturbations": res.plan["perturbations"]}
     ipg = initial_precedence_graph(world, jobs=jobs)
     out["beta"] = {v: ipg.out_degree(v) for v in sorted(ipg.nodes)}
+    from rearrange.solver.push.sat_linear import decide_linear
+
+    out["linear"], why = decide_linear(world, time_limit=time_limit, jobs=jobs)
+    out["evidence"].append(why)
+    if out["linear"] and out["class"] not in ("flat", "linear"):
+        out.update({"class": "linear", "status": "solved", "method": "sat-linear"})
+        return out
     if res.status in (Status.SOLVED, Status.INFEASIBLE):
         return out
     basic = solve_basic(world, time_limit=time_limit, max_states=max_states)

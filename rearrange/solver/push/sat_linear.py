@@ -253,3 +253,26 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
             ex["clauses_prefix"] += 1
             ex["clauses_learned"] += 1
             st.backtracks += 1
+
+
+def decide_linear(world, *, time_limit=None, jobs: int = 1):
+    """Exactly: is the problem linear (Def. 3)?  (True | False | None on budget, evidence).
+
+    Not only "the MPG has a cycle": an acyclic MPG whose every order fails is shown
+    non-linear too, by the unsatisfiable order model."""
+    from rearrange.solver.push.planners import solve_sat_linear
+    from rearrange.result import Status
+
+    res = solve_sat_linear(world, time_limit=time_limit, jobs=jobs, flat_check=0)
+    st = res.stats
+    tally = (f"{st.get('solver_calls', 0)} solver call(s), "
+             f"{st.get('clauses_learned', 0)} clause(s) learned")
+    if res:
+        return True, f"linear: the order model found {' -> '.join(res.plan['order'])} ({tally})"
+    if res.status == Status.LIMIT:
+        return None, f"linearity undecided: budget ran out ({tally})"
+    if res.status == Status.INFEASIBLE:
+        return False, "not linear: infeasible"
+    why = [e.removeprefix("not linear: ") for e in res.plan["evidence"]
+           if e.startswith("not linear")]
+    return False, "not linear (proved): " + "; ".join(why) + f" ({tally})"
