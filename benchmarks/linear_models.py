@@ -101,7 +101,7 @@ def meadow_family(sizes, per_size, seed=0):
         k = 0
         made = 0
         while made < per_size and k < 50 * per_size:
-            w = meadow_world(n, gaps, seed * 1000 + k)
+            w = meadow_world(n, gaps, seed * 1000 + k, width=max(6, n // 3 + 1))
             k += 1
             if w is not None:
                 out.append(w)
@@ -124,6 +124,7 @@ def run_linear(world, time_limit):
                     f"{tag}_status": r.status.value,
                     f"{tag}_pushcpath": st.get("pushcpath_calls", 0),
                     f"{tag}_plan_calls": st.get("plan_calls", 0),
+                    f"{tag}_order_tests": st.get("order_ispushable_calls", 0),
                     f"{tag}_solver_calls": st.get("solver_calls", 0),
                     f"{tag}_clauses": st.get("clauses_learned", 0),
                     f"{tag}_t_solver": st.get("time_solver", 0.0),
@@ -153,8 +154,9 @@ def _mean(xs):
 
 def linear_table(rows_by_family) -> str:
     out = ["| family | n | problems | MPG edges | method | solved | decided | PushCPath() "
-           "| solver calls | clauses | solver time s | total time s |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "| IsPushable() (order checks) | solver calls | clauses | solver time s "
+           "| total time s |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for fam, rows in rows_by_family.items():
         for n in sorted({r["n"] for r in rows}):
             rs = [r for r in rows if r["n"] == n]
@@ -164,6 +166,7 @@ def linear_table(rows_by_family) -> str:
                     f"| {label} | {sum(r[f'{tag}_solved'] for r in rs)} "
                     f"| {sum(r[f'{tag}_decided'] for r in rs)} "
                     f"| {_mean([r[f'{tag}_pushcpath'] for r in rs])} "
+                    f"| {_mean([r[f'{tag}_order_tests'] for r in rs])} "
                     f"| {_mean([r[f'{tag}_solver_calls'] for r in rs])} "
                     f"| {_mean([r[f'{tag}_clauses'] for r in rs])} "
                     f"| {_mean([r[f'{tag}_t_solver'] for r in rs])} "
@@ -204,12 +207,14 @@ def main(argv=None) -> int:
     per = 1 if args.quick else args.per_size
     tl = min(args.time_limit, 3.0) if args.quick else args.time_limit
     mazes = [w for n in maze_sizes
-             for w in generate_maze(MazeSpec(movables=n), per, args.seed)]
+             for w in generate_maze(MazeSpec(movables=n), per * (1 if args.quick else 3),
+                                    args.seed)]
     meadows = meadow_family(meadow_sizes, per, args.seed)
     t0 = time.perf_counter()
     lin = {"maze": [run_linear(w, tl) for w in mazes],
            "meadows": [run_linear(w, tl) for w in meadows]}
-    eps = [w for w, r in zip(mazes, lin["maze"]) if r["mpg_edges"] and not r["sat_solved"]]
+    # the candidates for ε-linear plans: proved not linear by the order model
+    eps = [w for w, r in zip(mazes, lin["maze"]) if r["sat_decided"] and not r["sat_solved"]]
     pert = [run_perturb(w, tl) for w in eps]
     t1 = linear_table(lin)
     t2 = perturb_table(pert) if pert else "(no problem with a cyclic MPG)"

@@ -184,3 +184,15 @@ def test_cli_sat_linear_plan_replays(tmp_path):
     r = subprocess.run([sys.executable, "-m", "rearrange", "check", inst, str(out)],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_benchmark_smoke(capsys):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import linear_models
+
+    assert linear_models.main(["--quick"]) == 0
+    out = capsys.readouterr().out
+    assert "| meadows | 8 |" in out and "SAT model" in out

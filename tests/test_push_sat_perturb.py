@@ -73,3 +73,14 @@ def test_elplan_with_sat_after_perturbation():
     assert res, res.plan["evidence"]
     assert res.stats["solver_calls"] >= 1
     assert replay(w, res.plan["moves"])
+
+
+def test_docs_python_example_runs(monkeypatch):
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    block = re.search(r"```python\n(.*?)```", (root / "docs" / "push_sat.md").read_text(),
+                      re.S).group(1)
+    monkeypatch.chdir(root)
+    exec(compile(block, "docs/push_sat.md", "exec"), {})
