@@ -101,7 +101,7 @@ def meadow_family(sizes, per_size, seed=0):
         k = 0
         made = 0
         while made < per_size and k < 50 * per_size:
-            w = meadow_world(n, gaps, seed * 1000 + k, width=max(6, n // 3 + 1))
+            w = meadow_world(n, gaps, seed * 1000 + k, width=max(7, n // 3 + 2))
             k += 1
             if w is not None:
                 out.append(w)
@@ -198,7 +198,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a smoke run: tiny sizes")
     ap.add_argument("--time-limit", type=float, default=10.0, help="per problem and method")
-    ap.add_argument("--per-size", type=int, default=4)
+    ap.add_argument("--per-size", type=int, default=6)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "linear_models"))
     args = ap.parse_args(argv)

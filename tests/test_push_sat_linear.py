@@ -160,6 +160,8 @@ def test_edgeless_gaps_are_solved_with_learned_clauses():
     assert replay(w, moves)
     order = [s.body for s in segs if s.kind == "push"]
     assert order.index("C") < max(order.index("A"), order.index("B"))
+    again, _, _ = _sat(w)
+    assert "".join(s.moves for s in again) == moves  # deterministic
     orders = linear_orders(w)
     assert len(orders) < math.factorial(3)  # not flat: some orders fail
     for kind, facts in trace:
