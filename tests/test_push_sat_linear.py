@@ -83,12 +83,25 @@ def _sat(world, precedence=True, trace=None):
     return segs, exhausted, st_
 
 
+def _one_already_home(w):
+    """The world with body 0's goal moved onto its start (when that overlaps no other
+    goal): a body that may get home without a push."""
+    b0 = w.bodies[0]
+    others = {c for b in w.bodies[1:] for c in b.cells(b.goal)}
+    if others & set(b0.cells(b0.start)):
+        return w
+    return dataclasses.replace(w, bodies=(dataclasses.replace(b0, goal=b0.start),)
+                               + w.bodies[1:])
+
+
 @FAST
-@given(SEEDS, st.booleans())
-def test_sat_linear_agrees_with_brute_force_and_clauses_are_sound(seed, precedence):
+@given(SEEDS, st.booleans(), st.booleans())
+def test_sat_linear_agrees_with_brute_force_and_clauses_are_sound(seed, precedence, home):
     """Linear iff brute force finds a linear order; the order found is one of them; the
     plan replays; and no learned clause forbids an order that works."""
     w = random_world(seed, max_bodies=3, cof=True)
+    if home and w.n > 1:
+        w = _one_already_home(w)
     orders = linear_orders(w)
     trace = []
     segs, exhausted, _ = _sat(w, precedence, trace)

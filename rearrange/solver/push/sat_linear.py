@@ -151,6 +151,59 @@ class OrderCheck:
             out.append(facts)
         return out
 
+    def robot_region_failures(self, order, goals) -> list[list]:
+        """Facts of a region clause for every push that fails from every robot region the
+        previous push can leave the robot in.
+
+        Between the push of L = order[k-1] and that of M = order[k] nothing moves, and the
+        push that brought L home left the robot on a cell next to L's goal placement; so
+        if M cannot be pushed home from any robot region next to L's goal (or, for k = 0,
+        from the robot's start; no clause when L starts on its goal, since then it may get
+        home without a push), every order that pushes exactly the set order[:k] first,
+        L last, and then M fails, whatever the order inside the set."""
+        w = self.world
+        out = []
+        for k, m in enumerate(order):
+            if self.budget.expired():
+                raise BudgetExhausted()
+            home = order[:k]
+            if home and self.goal_of(home[-1], goals) == self.start[home[-1]]:
+                continue  # L may be home without a push: the robot need not be next to it
+            key = (m, order[k - 1] if k else None, frozenset(home),
+                   tuple(sorted((i, goals[i]) for i in home + [m] if i in goals)))
+            if key not in self._cache:
+                self._cache[key] = self._region_ok(m, home, goals)
+            if self._cache[key]:
+                continue
+            rest = [x for x in range(w.n) if x != m and x not in set(home)]
+            facts = [("before", s, home[-1]) for s in home[:-1]]
+            facts += [("before", home[-1], m)] if home else []
+            facts += [("before", m, x) for x in rest]
+            facts += [("goal", b, goals[b]) for b in home + [m] if b in goals]
+            out.append(facts)
+        return out
+
+    def _region_ok(self, m: int, home, goals) -> bool:
+        w = self.world
+        frozen = {i: self.goal_of(i, goals) for i in home}
+        frozen.update({i: self.start[i] for i in range(w.n) if i != m and i not in frozen})
+        sp = self._space(m, frozen)
+        a0 = sp.flat(self.start[m])
+        lab = sp.labels(a0)
+        if home:
+            H, W = w.shape
+            cells = [(r + dr, c + dc) for r, c in w.bodies[home[-1]].cells(frozen[home[-1]])
+                     for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))]
+            regions = {int(lab[r * W + c]) for r, c in cells if 0 <= r < H and 0 <= c < W}
+        else:
+            regions = {int(lab[sp.flat(self.config.robot)])}
+        sources = [(a0, k) for k in sp.regions_touching(a0) if k in regions]
+        gm = sp.flat(self.goal_of(m, goals))
+        if not sources:
+            return a0 == gm
+        self._count("order_ispushable_calls")
+        return ForwardSearch(sp, sources, goal_anchors=[gm], first_goal=True).reached_goal
+
     def goal_of(self, i: int, goals):
         return goals.get(i, self.world.bodies[i].goal)
 
@@ -207,7 +260,8 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
     cnf, vm = build_order_model(w.n, edges, w.groups, options)
     check = OrderCheck(w, config, budget, st, prune, seed)
     ex = st.extra
-    for key in ("solver_calls", "clauses_learned", "clauses_geometric", "clauses_prefix"):
+    for key in ("solver_calls", "clauses_learned", "clauses_geometric", "clauses_region",
+                "clauses_prefix"):
         ex.setdefault(key, 0)
     ex.setdefault("time_solver", 0.0)
     ex["order_vars"] = vm.pool.top
@@ -235,6 +289,16 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                     if trace is not None:
                         trace.append(("geometric", facts))
                 ex["clauses_geometric"] += len(learned)
+                if learned:
+                    ex["clauses_learned"] += len(learned)
+                    st.backtracks += 1
+                    continue
+                learned = check.robot_region_failures(order, goals)
+                for facts in learned:
+                    sat.add_clause(forbid(vm, facts))
+                    if trace is not None:
+                        trace.append(("region", facts))
+                ex["clauses_region"] += len(learned)
                 if learned:
                     ex["clauses_learned"] += len(learned)
                     st.backtracks += 1
