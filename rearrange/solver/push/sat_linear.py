@@ -48,6 +48,26 @@ from rearrange.solver.push.search import ForwardSearch, walk_distances
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
 
+def _quickxplain(stuck, background: list, changed: bool, cands: list) -> list:
+    """Junker's QuickXplain: a subset-minimal part of ``cands`` that, with
+    ``background``, keeps ``stuck`` true (stuck is monotone: more obstacles, more stuck).
+    About k log(n / k) tests for an explanation of k bodies among n, where deleting one
+    body at a time needs n."""
+    if changed and stuck(background):
+        return []
+    if len(cands) == 1:
+        return list(cands)
+    half = len(cands) // 2
+    c1, c2 = cands[:half], cands[half:]
+    d2 = _quickxplain(stuck, background + c1, bool(c1), c2)
+    d1 = _quickxplain(stuck, background + d2, bool(d2), c1)
+    return d1 + d2
+
+
+#: geometric clauses learned from one proposed order, at most (each costs IsPushable searches)
+MAX_EXPLAIN = 1 << 30
+
+
 class _AlongOrder(LPlan):
     """LPLAN under a Hamiltonian-path precedence graph that records how deep it got."""
 
@@ -62,9 +82,10 @@ class OrderCheck:
     """Checks proposed orders from one configuration and explains their failures."""
 
     def __init__(self, world, config, budget, stats: SearchStats, prune: bool = True,
-                 seed: int = 0):
+                 seed: int = 0, max_explain: int = 1 << 30):
         self.world, self.config, self.budget, self.st = world, config, budget, stats
         self.prune, self.seed = prune, seed
+        self.max_explain = max_explain  # clauses learned from one proposed order, at most
         self.start = tuple(config.anchors)
         self._h: dict = {}
         self._witness: dict = {}  # (M, goal) -> cells of a pushing path found last time
@@ -107,8 +128,8 @@ class OrderCheck:
         """A subset of ``frozen`` that alone keeps body m from its goal (checked).
 
         First keep the bodies next to the part of m's pushing space the failed search
-        explored (the others cannot touch any push it considered), then drop bodies one by
-        one while m stays unpushable (deletion-based shrinking)."""
+        explored (the others cannot touch any push it considered), then shrink that set to
+        a subset-minimal one by QuickXplain; the result is checked by one more search."""
         sp = self._space(m, frozen)
         a0 = sp.flat(self.start[m])
         seen = np.zeros(sp.H * sp.W, dtype=bool)
@@ -124,11 +145,14 @@ class OrderCheck:
                 if any(near[cell] for cell in w.bodies[i].cells(a))}
         if self.pushable(m, goal, core):  # cannot happen; keep the sound fallback
             core = dict(frozen)
-        for i in sorted(core, key=lambda i: w.bodies[i].name):
-            trial = {j: a for j, a in core.items() if j != i}
-            if not self.pushable(m, goal, trial):
-                core = trial
-        return core
+        # nearest first: QuickXplain keeps, of two explanations, the one of earlier bodies
+        r0, c0 = self.start[m]
+        cands = sorted(core, key=lambda i: (abs(core[i][0] - r0) + abs(core[i][1] - c0),
+                                            w.bodies[i].name))
+        stuck = lambda keep: not self.pushable(m, goal, {i: core[i] for i in keep})  # noqa
+        kept = _quickxplain(stuck, [], False, cands)
+        small = {i: core[i] for i in kept}
+        return small if stuck(kept) else core  # verified by the search itself
 
     def robot_free_failures(self, order, goals) -> list[list]:
         """The facts of a geometric clause for every push of the order that fails even
@@ -142,6 +166,8 @@ class OrderCheck:
             gm = self.goal_of(m, goals)
             if self.pushable(m, gm, frozen):
                 continue
+            if len(out) >= self.max_explain:
+                break
             core = self.explain(m, gm, frozen)
             home = set(order[:k])
             facts = [("before", b, m) if b in home else ("before", m, b) for b in sorted(core)]
@@ -237,7 +263,7 @@ def _robot_distances(world, config) -> list:
 def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                     stats: SearchStats | None = None, prune: bool = True, seed: int = 0,
                     solver: str = "cd19", max_solver_calls: int | None = None,
-                    trace: list | None = None):
+                    trace: list | None = None, max_explain: int | None = None):
     """Lazy clause generation for a linear plan from ``config``; the interface of
     :func:`~rearrange.solver.push.lplan.lplan_from`: (segments or None, exhausted?).
     ``None, False`` is a proof that no linear plan exists (see the module docstring).
@@ -258,7 +284,8 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
             options[i] = [g for g in w.goal_anchors(i)
                           if pushable_in(sp, sp.flat(config.anchors[i]), [sp.flat(g)])]
     cnf, vm = build_order_model(w.n, edges, w.groups, options)
-    check = OrderCheck(w, config, budget, st, prune, seed)
+    check = OrderCheck(w, config, budget, st, prune, seed,
+                       max_explain if max_explain is not None else MAX_EXPLAIN)
     ex = st.extra
     for key in ("solver_calls", "clauses_learned", "clauses_geometric", "clauses_region",
                 "clauses_prefix"):
