@@ -211,3 +211,29 @@ def test_benchmark_smoke(capsys):
     assert linear_models.main(["--quick"]) == 0
     out = capsys.readouterr().out
     assert "| meadows | 8 |" in out and "SAT model" in out
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(SEEDS)
+def test_sat_linear_is_deterministic(seed):
+    w = random_world(seed, max_bodies=3)
+    a = rearrange.solve(w, "sat-linear", precedence=False)
+    b = rearrange.solve(w, "sat-linear", precedence=False)
+    assert (a.status, a.plan["moves"], a.stats["clauses_learned"]) == \
+        (b.status, b.plan["moves"], b.stats["clauses_learned"])
+
+
+def test_budget_gives_limit_not_a_crash():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from linear_models import meadow_family
+
+    w = meadow_family([16], 1)[0]
+    res = rearrange.solve(w, "sat-linear", time_limit=1e-4)
+    assert res.status == rearrange.Status.LIMIT
+    st_ = SearchStats()
+    segs, exhausted = sat_linear_from(w, w.start, nx.DiGraph(), Budget(None), None, st_,
+                                      max_solver_calls=1)
+    assert exhausted or segs is not None
