@@ -8,8 +8,9 @@ exactly the feedback vertex sets of that union: here a minimum one is computed b
 left after removing the chosen set, a hard clause "remove one of its bodies"; repeat
 until no cycle is left (the last optimum hits every cycle, so it is a minimum FVS).
 
-Bodies the robot cannot reach now cost more (they can be perturbed only after others
-moved); bodies already handled cannot be chosen again.
+Bodies the robot cannot reach now cost n + 1 times more (they can be perturbed only after
+others moved); bodies already handled cannot be chosen again.  Among the minimum sets, ties
+go to the bodies the greedy rule would take first.
 """
 from __future__ import annotations
 
@@ -54,7 +55,17 @@ def choose_fvs(pc, reach: set, handled: set):
     w = pc.world
     g = union(pc.gi, pc.gg)
     names = {w.bodies[i].name: i for i in range(w.n)}
-    weights = {v: (1 if names[v] in reach else w.n + 1) for v in g.nodes}
+    # fewest bodies first (K each); among minimum sets, the bodies the greedy rule would
+    # take first (largest β, then select(): nearest the robot), by a rank below K / n
+    order, left = [], sorted(reach)
+    while left:
+        top = max(pc.beta(i) for i in left)
+        pick = pc._select([i for i in left if pc.beta(i) == top])
+        order.append(pick)
+        left.remove(pick)
+    K = w.n * w.n + 1
+    rank = {w.bodies[i].name: r for r, i in enumerate(order)}
+    weights = {v: (K + rank[v] if v in rank else (w.n + 1) * K) for v in g.nodes}
     fvs = min_feedback_vertex_set(g, weights, {w.bodies[i].name for i in handled})
     pc.stats["fvs_calls"] = pc.stats.get("fvs_calls", 0) + 1
     if not fvs:
