@@ -293,6 +293,17 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
     ex.setdefault("time_solver", 0.0)
     ex["order_vars"] = vm.pool.top
     calls_per_check = max(1, w.n ** 3)
+
+    def learn(kind: str, learned: list) -> bool:
+        for facts in learned:
+            sat.add_clause(forbid(vm, facts))
+            if trace is not None:
+                trace.append((kind, facts))
+        ex[f"clauses_{kind}"] += len(learned)
+        ex["clauses_learned"] += len(learned)
+        st.backtracks += bool(learned)
+        return bool(learned)
+
     with Solver(name=solver, bootstrap_with=cnf.clauses) as sat:
         # the first proposal is LPLAN's order (Sec. VI-D): nearest to the robot first
         near = _robot_distances(w, config)
@@ -310,25 +321,10 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                 return None, False
             order, goals = decode_order(sat.get_model(), vm)
             try:
-                learned = check.robot_free_failures(order, goals)
-                for facts in learned:
-                    sat.add_clause(forbid(vm, facts))
-                    if trace is not None:
-                        trace.append(("geometric", facts))
-                ex["clauses_geometric"] += len(learned)
-                if learned:
-                    ex["clauses_learned"] += len(learned)
-                    st.backtracks += 1
+                # cheapest test first; the first kind of test that fails teaches
+                if learn("geometric", check.robot_free_failures(order, goals)):
                     continue
-                learned = check.robot_region_failures(order, goals)
-                for facts in learned:
-                    sat.add_clause(forbid(vm, facts))
-                    if trace is not None:
-                        trace.append(("region", facts))
-                ex["clauses_region"] += len(learned)
-                if learned:
-                    ex["clauses_learned"] += len(learned)
-                    st.backtracks += 1
+                if learn("region", check.robot_region_failures(order, goals)):
                     continue
                 limit = st.plan_calls + calls_per_check
                 if max_plan_calls is not None:
@@ -338,12 +334,7 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                 return None, True
             if segs is not None:
                 return segs, False
-            sat.add_clause(forbid(vm, prefix_facts(dead, w.n)))
-            if trace is not None:
-                trace.append(("prefix", prefix_facts(dead, w.n)))
-            ex["clauses_prefix"] += 1
-            ex["clauses_learned"] += 1
-            st.backtracks += 1
+            learn("prefix", [prefix_facts(dead, w.n)])
 
 
 def decide_linear(world, *, time_limit=None, jobs: int = 1):
