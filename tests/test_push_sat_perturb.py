@@ -84,3 +84,26 @@ def test_docs_python_example_runs(monkeypatch):
                       re.S).group(1)
     monkeypatch.chdir(root)
     exec(compile(block, "docs/push_sat.md", "exec"), {})
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10 ** 9))
+def test_linearity_does_not_depend_on_the_listing_order(seed):
+    import dataclasses
+
+    w = random_world(seed, max_bodies=3)
+    flipped = dataclasses.replace(w, bodies=tuple(reversed(w.bodies)))
+    assert decide_linear(w)[0] == decide_linear(flipped)[0]
+
+
+def test_degenerate_worlds():
+    from rearrange.io.grid_push import load_grid_push
+
+    empty = load_grid_push({"kind": "grid-push", "map": ["#####", "#@  #", "#####"],
+                            "goal": ["#####", "#  @#", "#####"]})
+    res = rearrange.solve(empty, "sat-linear")
+    assert res and replay(empty, res.plan["moves"])
+    home = load_grid_push({"kind": "grid-push", "map": ["######", "#@A  #", "######"],
+                           "goal": ["######", "# A  #", "######"]})
+    res = rearrange.solve(home, "sat-linear")
+    assert res and res.plan["n_pushes"] == 0
