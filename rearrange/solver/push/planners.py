@@ -1,19 +1,19 @@
 """The push planner's methods, as ``rearrange solve --method`` sees them.
 
-=========  =========================================================  ==========================
-method     what it is                                                 guarantees
-=========  =========================================================  ==========================
-elplan     Perturb-Configuration + LPLAN (Sec. VII), the default     opportunistic; proves
-                                                                      infeasibility only by the
-                                                                      static test below
-lplan      precedence-guided DFS over the permutation net (Sec. VI)   complete for linear
-                                                                      problems (resolution)
-sat-linear a SAT model of the push order with lazy clauses     complete for linear
-           (issue 7, :mod:`sat_linear`), no perturbation             problems; proves "not
-                                                                      linear" when UNSAT
-basic      breadth-first search of the composite configuration        complete, optimal in
-           space (Sec. IV's basic planner; exponential)               pushes, proves infeasible
-=========  =========================================================  ==========================
+==========  =========================================================  ==========================
+method      what it is                                                 guarantees
+==========  =========================================================  ==========================
+elplan      Perturb-Configuration + LPLAN (Sec. VII), the default     opportunistic; proves
+                                                                       infeasibility only by the
+                                                                       static test below
+lplan       precedence-guided DFS over the permutation net (Sec. VI)   complete for linear
+                                                                       problems (resolution)
+sat-linear  a SAT model of the push order with lazy clauses            complete for linear
+            (issue 7, :mod:`sat_linear`), no perturbation              problems; proves "not
+                                                                       linear" when UNSAT
+basic       breadth-first search of the composite configuration        complete, optimal in
+            space (Sec. IV's basic planner; exponential)               pushes, proves infeasible
+==========  =========================================================  ==========================
 
 Every method returns a :class:`~rearrange.result.Result` whose plan holds the class the
 planner established (Sec. V) and its evidence, the order of nonpreemptive pushes, the
