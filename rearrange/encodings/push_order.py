@@ -11,6 +11,13 @@ graph's edges as unit clauses, and for each group an exactly-one goal per body a
 at-most-one body per goal (a perfect matching).  A clause learned by the push planner is a
 list of *facts* ``("before", i, j)`` / ``("goal", i, g)`` that may not all hold together:
 :func:`forbid` turns it into a clause.  Nothing here knows about pushing.
+
+>>> from pysat.solvers import Solver
+>>> cnf, vm = build_order_model(3, edges=[(2, 0)])
+>>> with Solver(name="cd19", bootstrap_with=cnf.clauses) as s:
+...     s.add_clause(forbid(vm, [("before", 2, 1)]))  # learned: 2 may not precede 1
+...     s.solve(), decode_order(s.get_model(), vm)
+(True, ([1, 2, 0], {}))
 """
 from __future__ import annotations
 
