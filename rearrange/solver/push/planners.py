@@ -143,6 +143,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     search = lplan_from
     if linear == "sat":
         from rearrange.solver.push.sat_linear import sat_linear_from as search
+
+        # the model's counters are there even when it is never called
+        st.extra.update(solver_calls=0, clauses_learned=0)
     proof = static_infeasibility(world)
     if proof:
         return _finish(world, method, Status.INFEASIBLE, "infeasible", [proof], [], [], st,
