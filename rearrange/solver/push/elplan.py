@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import networkx as nx
 
 from rearrange.geometry.grid import Config, GridWorld
-from rearrange.solver.push.lplan import Segment
+from rearrange.solver.push.lplan import Segment, robot_distance
 from rearrange.solver.push.precedence import (PrecedenceContext, add_reason,
                                               goal_precedence_graph,
                                               initial_precedence_graph, union)
@@ -156,15 +156,9 @@ class PerturbConfiguration:
         H, W = w.shape
         blocked = frozen_blocked(w, self.config.anchors, -1).ravel()
         dist = walk_distances(~blocked, W, self.config.robot[0] * W + self.config.robot[1])
-        far = 1 << 30
 
         def d(i):
-            best = far
-            for r, c in w.bodies[i].cells(self.config.anchors[i]):
-                for q in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
-                    if w.in_bounds(q):
-                        best = min(best, dist.get(q[0] * W + q[1], far))
-            return best
+            return robot_distance(w, self.config.anchors, i, dist)
 
         return min(cands, key=lambda i: (d(i), w.bodies[i].name))
 

@@ -56,6 +56,18 @@ class _Restart(Exception):
     """Raised inside the DFS when a restart's share of the Plan() budget is spent."""
 
 
+def robot_distance(world: GridWorld, anchors, i: int, dist: dict) -> int:
+    """Walking distance from the robot (``dist``: its BFS distances by flat cell) to the
+    nearest cell beside body i; large when it cannot reach the body."""
+    W = world.shape[1]
+    best = 1 << 30
+    for r, c in world.bodies[i].cells(anchors[i]):
+        for q in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
+            if world.in_bounds(q):
+                best = min(best, dist.get(q[0] * W + q[1], best))
+    return best
+
+
 def luby(i: int) -> int:
     """The Luby sequence 1 1 2 1 1 2 4 1 1 2 ... (i >= 1): restart lengths with a
     logarithmic overhead against the best fixed length."""
@@ -213,15 +225,9 @@ class LPlan:
     def _order(self, candidates, anchors, dist):
         """Sort CURRENT by the robot's walking distance to each body (Sec. VI-D)."""
         w = self.world
-        far = 1 << 30
 
         def d(i):
-            best = far
-            for r, c in w.bodies[i].cells(anchors[i]):
-                for q in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
-                    if w.in_bounds(q):
-                        best = min(best, dist.get(self._flat(q), far))
-            return best
+            return robot_distance(w, anchors, i, dist)
 
         if self._rng is None:
             return sorted(candidates, key=lambda i: (d(i), w.bodies[i].name))
