@@ -11,6 +11,9 @@ def solve_arguments(p) -> None:
                    help="radius of the perturbation neighbourhood in cells (default 3)")
     g.add_argument("--rounds", type=int, default=None,
                    help="k of epsilon^k-linear plans: perturbation rounds + 1 (default 2)")
+    g.add_argument("--persist", action="store_true",
+                   help="Perturb-Configuration goes on with the next candidate when one has "
+                        "no admissible perturbation (the paper gives up)")
     g.add_argument("--max-plan-calls", type=int, default=None,
                    help="Plan() call budget (default n^3, as in Sec. IX)")
     g.add_argument("--perturb-choice", choices=("beta", "fvs"), default=None,

@@ -23,6 +23,8 @@ def solve_options(args) -> dict:
     opts = {}
     if getattr(args, "no_precedence", False):
         opts["precedence"] = False
+    if getattr(args, "persist", False):
+        opts["persist"] = True
     for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice"):
         v = getattr(args, name, None)
         if v is not None:

@@ -99,8 +99,12 @@ class PerturbConfiguration:
     """Procedure Perturb-Configuration of Sec. VII-A, with Perturb() of Sec. VII-B."""
 
     def __init__(self, world: GridWorld, config: Config, epsilon: int, budget, stats: dict,
-                 jobs: int = 1, gi=None, gg=None, choice: str = "beta"):
+                 jobs: int = 1, gi=None, gg=None, choice: str = "beta",
+                 persist: bool = False):
         self.world, self.config, self.eps = world, config, epsilon
+        # persist: when Perturb() finds no admissible placement for a candidate, try the
+        # next one instead of giving up (the paper returns FAILURE)
+        self.persist = persist
         self.choice = choice  # "beta": Sec. VII-A's greedy rule; "fvs": perturb_choice
         self.budget, self.stats, self.jobs = budget, stats, jobs
         self.gi = gi if gi is not None else initial_precedence_graph(
@@ -115,6 +119,7 @@ class PerturbConfiguration:
     def run(self, force: bool = False) -> PerturbOutcome:
         w = self.world
         handled: set[int] = set()
+        tried: set[int] = set()  # with persist: bodies Perturb() found no placement for
         segments, perts = [], []
         first = True
         while True:
@@ -124,7 +129,7 @@ class PerturbConfiguration:
             if nx.is_directed_acyclic_graph(union(self.gi, self.gg)) and not (force and first):
                 return PerturbOutcome(True, self.config, segments, perts, self.gi, self.gg)
             first = False
-            reach = reachable(w, self.config.anchors, self.config.robot) - handled
+            reach = reachable(w, self.config.anchors, self.config.robot) - handled - tried
             if not reach:
                 return PerturbOutcome(False, self.config, segments, perts, self.gi, self.gg,
                                       "no reachable body left to perturb")
@@ -141,6 +146,9 @@ class PerturbConfiguration:
                                           "cycles remain")
                 cand = self._select([i for i in reach if self.beta(i) == D])
             got = self.perturb(cand, handled)
+            if got is None and self.persist:
+                tried.add(cand)  # beyond the paper: go on with the next candidate
+                continue
             if got is None:
                 return PerturbOutcome(False, self.config, segments, perts, self.gi, self.gg,
                                       f"no admissible perturbation of {w.bodies[cand].name} "

@@ -124,7 +124,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, perturb: bool = True,
                  flat_check: int = 4, prune: bool = True, linear: str = "dfs",
-                 perturb_choice: str = "beta", **_) -> Result:
+                 perturb_choice: str = "beta", persist: bool = False, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -210,7 +210,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         tq = time.perf_counter()
         try:
             pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg,
-                                      choice=perturb_choice)
+                                      choice=perturb_choice, persist=persist)
             out = pc.run(force=not _cycles(mpg, 1))
         except TimeoutError as exc:
             extra["budget_hit"] = True
