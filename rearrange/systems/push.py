@@ -25,6 +25,9 @@ def solve_options(args) -> dict:
         opts["precedence"] = False
     if getattr(args, "persist", False):
         opts["persist"] = True
+    if not getattr(args, "quiet", True) and args.method in (None, "elplan", "lplan",
+                                                             "sat-linear"):
+        opts["progress"] = True  # shown only on a terminal
     for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice"):
         v = getattr(args, name, None)
         if v is not None:

@@ -124,7 +124,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, perturb: bool = True,
                  flat_check: int = 4, prune: bool = True, linear: str = "dfs",
-                 perturb_choice: str = "beta", persist: bool = False, **_) -> Result:
+                 perturb_choice: str = "beta", persist: bool = False,
+                 progress: bool = False, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -152,7 +153,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                        extra, t0)
     tp = time.perf_counter()
     try:
-        mpg = maximal_precedence_graph(world, jobs=jobs, stats=extra, budget=budget)
+        mpg = maximal_precedence_graph(world, jobs=jobs, stats=extra, budget=budget,
+                                       progress=progress)
     except TimeoutError as exc:
         extra["budget_hit"] = True
         return _finish(world, method, Status.LIMIT, "not shown", [str(exc)], [], [], st,

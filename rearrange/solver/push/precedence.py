@@ -20,6 +20,7 @@ from __future__ import annotations
 import networkx as nx
 
 from rearrange.geometry.grid import GridWorld
+from rearrange.progress import Progress
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
@@ -97,7 +98,8 @@ def _run_chunk(args):
     return out, ctx.stats
 
 
-def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None, budget=None):
+def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None, budget=None,
+           progress: bool = False):
     stats = stats if stats is not None else {}
     tests = list(_tests(world, which))
     if budget is not None and budget.expired():
@@ -123,10 +125,15 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
     else:
         ctx = PrecedenceContext(world, anchors, stats)
         answers = []
+        bar = Progress(len(tests), "precedence tests", quiet=not progress)
         for t in tests:
             if budget is not None and budget.expired():
+                bar.close()
                 raise TimeoutError("time limit reached while building the precedence graph")
             answers.append(_run(ctx, t))
+            if len(answers) % 16 == 0:
+                bar.update(16)
+        bar.close()
     g = nx.DiGraph()
     g.add_nodes_from(b.name for b in world.bodies)
     for (kind, i, j), blocked in zip(tests, answers):
@@ -160,12 +167,15 @@ def goal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
 
 
 def maximal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
-                             stats: dict | None = None, budget=None) -> nx.DiGraph:
+                             stats: dict | None = None, budget=None,
+                             progress: bool = False) -> nx.DiGraph:
     """MPG (Sec. VI-B): both freeze tests for each ordered pair; the union of IPG and GPG.
 
-    ``budget`` (a :class:`~rearrange.budget.Budget`) stops construction with TimeoutError.
+    ``budget`` (a :class:`~rearrange.budget.Budget`) stops construction with TimeoutError;
+    ``progress`` shows a bar on a terminal.
     """
-    return _graph(world, anchors or world.start.anchors, "both", jobs, stats, budget)
+    return _graph(world, anchors or world.start.anchors, "both", jobs, stats, budget,
+                  progress)
 
 
 def union(*graphs: nx.DiGraph) -> nx.DiGraph:
