@@ -66,6 +66,13 @@ def _explicit(data, key, source, shape, walls):
     return out
 
 
+def _natural(name: str):
+    """Sort key that puts B2 before B10."""
+    import re
+
+    return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.split(r"(\d+)", name) if t]
+
+
 def _normalize(cells):
     r0 = min(r for r, _ in cells)
     c0 = min(c for _, c in cells)
@@ -132,7 +139,7 @@ def load_grid_push(data: dict, source: str | None = None) -> GridWorld:
             if name not in cells:
                 raise InstanceError(source, f"{key}.{name}", "unknown body name")
     bodies = []
-    for name in sorted(cells):
+    for name in sorted(cells, key=_natural):
         if name not in gcells:
             raise InstanceError(source, f"body {name}", "has no goal placement in 'goal'")
         start, shape = _normalize(cells[name])
