@@ -24,18 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
-FAMILIES = {
-    # the experiment's mazes: narrow doors, mixed polyominoes, cof contacts
-    "maze": {},
-    # rooms with wide doors and unit bodies, placed uniformly: mostly linear problems, to
-    # measure how the planner scales when it does solve
-    "open": {"shapes": (("1", 1.0),), "cof": False, "narrow_weight": 1.0,
-             "door_widths": ((2, 0.5), (3, 0.5))},
-}
-
-
 def spec_for(n, family="maze"):
-    from rearrange.geometry.maze import MazeSpec
+    from rearrange.geometry.maze import FAMILIES, MazeSpec
 
     f = math.sqrt(n / 10)
     return MazeSpec(rows=max(10, round(16 * f)), cols=max(12, round(24 * f)), movables=n,
@@ -96,7 +86,7 @@ def main(argv=None):
     ap.add_argument("--per-size", type=int, default=2)
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--time-limit", type=float, default=120.0)
-    ap.add_argument("--family", choices=sorted(FAMILIES), default="maze")
+    ap.add_argument("--family", choices=["maze", "open"], default="maze")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     a = ap.parse_args(argv)
     rows = []

@@ -58,17 +58,18 @@ def parse_sizes(text: str) -> list[int]:
     return out
 
 
-def make_problems(sizes, per_size, seed, rows, cols, outdir: Path) -> list[tuple]:
+def make_problems(sizes, per_size, seed, rows, cols, outdir: Path,
+                  family: str = "maze") -> list[tuple]:
     """Generate (and write) the problems: [(n, path, world), ...], deterministic."""
-    from rearrange.geometry.maze import MazeSpec
+    from rearrange.geometry.maze import FAMILIES, MazeSpec
     from rearrange.io.files import write_json_atomic
     from rearrange.io.grid_push import load_grid_push, to_dict
     from rearrange.solver.push.generate import generate_maze
 
     out = []
     for n in sizes:
-        for k, world in enumerate(generate_maze(MazeSpec(rows=rows, cols=cols, movables=n),
-                                                per_size, seed)):
+        spec = MazeSpec(rows=rows, cols=cols, movables=n, **FAMILIES[family])
+        for k, world in enumerate(generate_maze(spec, per_size, seed)):
             d = to_dict(world)
             d["name"] = f"maze n={n} seed={seed} #{k}"
             path = outdir / f"maze_n{n:02d}_s{seed}_{k:03d}.json"
@@ -237,7 +238,9 @@ def command_line(script: str, argv) -> str:
 
 def problems_note(args) -> str:
     return (f"Problems: `generate_maze(MazeSpec(rows={args.rows}, cols={args.cols}, "
-            f"movables=n), {args.per_size}, seed={args.seed})`; time limit "
+            f"movables=n, **FAMILIES[{getattr(args, 'family', 'maze')!r}]), {args.per_size}, "
+            f"seed={args.seed})`; "
+            "time limit "
             f"{args.time_limit:g} s per run, each whole process killed {GRACE:g} s after its "
             "limit (wall clock)")
 
@@ -257,6 +260,8 @@ def main(argv=None) -> int:
     ap.add_argument("--movables", default="3-10,20,30", help="sizes, e.g. 3-10,20,30")
     ap.add_argument("--per-size", type=int, default=2, help="problems per size")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--family", choices=["maze", "open"], default="maze",
+                    help="generator parameters (rearrange.geometry.maze.FAMILIES)")
     ap.add_argument("--rows", type=int, default=16)
     ap.add_argument("--cols", type=int, default=24)
     ap.add_argument("--time-limit", type=float, default=60.0, help="per run, seconds")
@@ -279,7 +284,7 @@ def main(argv=None) -> int:
     planners = ["ours-elplan"] + [f"fd-{p}" for p in peers]
     work = Path(args.workdir or tempfile.mkdtemp(prefix="vs_classical_"))
     problems = make_problems(parse_sizes(args.movables), args.per_size, args.seed,
-                             args.rows, args.cols, work)
+                             args.rows, args.cols, work, args.family)
     rows = []
     for n, path, world in problems:
         for row in [run_ours(path, work, args.time_limit)] + [

@@ -39,6 +39,16 @@ class MazeSpec:
     door_widths: tuple = ((1, 0.5), (2, 0.35), (3, 0.15))  # (cells, probability)
 
 
+#: named parameter sets of :class:`MazeSpec` (the benchmarks' ``--family``)
+FAMILIES = {
+    # the experiment's mazes: narrow doors, mixed polyominoes, cof contacts
+    "maze": {},
+    # rooms with wide doors and unit bodies, placed uniformly: mostly linear problems
+    "open": {"shapes": (("1", 1.0),), "cof": False, "narrow_weight": 1.0,
+             "door_widths": ((2, 0.5), (3, 0.5))},
+}
+
+
 def _door(rng, lo, hi, spec):
     """Cells of one door of random width in the span lo..hi."""
     widths, probs = zip(*spec.door_widths)
