@@ -115,3 +115,17 @@ def test_unsolved_exit_code_and_plan_file(tmp_path):
     assert json.loads(out.read_text())["status"] == "infeasible"
     r = run("check", inst, out)
     assert r.returncode == 1 and "no moves" in r.stdout
+
+
+def test_plan_file_json_error_names_line_and_column(tmp_path):
+    inst = write(tmp_path, GOOD)
+    plan = write(tmp_path, '{"status": "solved",\n "moves": }', "plan.json")
+    r = run("check", inst, plan)
+    assert r.returncode == 2
+    assert f"{plan}: line 2 column 11: invalid JSON" in r.stderr
+
+
+def test_time_limit_must_be_positive(tmp_path):
+    inst = write(tmp_path, GOOD)
+    r = run("solve", inst, "--time-limit", "-1")
+    assert r.returncode == 2 and "option --time-limit: must be a positive" in r.stderr

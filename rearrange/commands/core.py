@@ -41,11 +41,14 @@ def cmd_solve(args) -> int:
     from rearrange.io import write_json_atomic
     from rearrange.systems import adapter
 
+    from rearrange.errors import InstanceError
+
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise InstanceError(None, "option --time-limit",
+                            f"must be a positive number of seconds, not {args.time_limit:g}")
     inst = rearrange.load(args.instance)
     ad = adapter(inst.kind)
     if args.method and args.method not in ad.METHODS:
-        from rearrange.errors import InstanceError
-
         raise InstanceError(args.instance, "option --method",
                             f"unknown method {args.method!r} for {inst.kind} "
                             f"(known: {', '.join(ad.METHODS)})")

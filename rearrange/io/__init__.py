@@ -33,7 +33,8 @@ def load_plan(path) -> dict:
     try:
         data = read_json(path)
     except Exception as exc:  # an InstanceError about a plan file is a PlanError
-        raise PlanError(str(path), None, getattr(exc, "problem", str(exc))) from None
+        raise PlanError(str(path), getattr(exc, "where", None),
+                        getattr(exc, "problem", str(exc))) from None
     if not isinstance(data, dict):
         raise PlanError(str(path), "top level", "expected a JSON object")
     return data
