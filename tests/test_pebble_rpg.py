@@ -122,6 +122,8 @@ def test_rpg_is_deterministic(tiny_world, tiny_roadmap):
     a = rearrange.solve(tiny_world, "rpg", seed=3, roadmap=tiny_roadmap)
     b = rearrange.solve(tiny_world, "rpg", seed=3, roadmap=tiny_roadmap)
     assert a.plan == b.plan
+    if a:
+        assert rearrange.check(tiny_world, a)
 
 
 def test_budget_gives_limit(tiny_world, tiny_roadmap):

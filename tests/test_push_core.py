@@ -140,6 +140,8 @@ def test_results_do_not_depend_on_listing_order(seed, perm):
     assert a.status == b.status
     assert a.plan["moves"] == b.plan["moves"]
     assert a.plan["class"] == b.plan["class"]
+    if a:
+        assert rearrange.check(w, a) and rearrange.check(permuted, b)
 
 
 def test_interchangeable_group_takes_any_free_goal():
@@ -196,6 +198,8 @@ def test_same_seed_same_plan():
     a = rearrange.solve(w, seed=3)
     b = rearrange.solve(w, seed=3)
     assert a.plan == {**b.plan, "stats": a.plan["stats"]}
+    if a:
+        assert rearrange.check(w, a)
 
 
 @pytest.mark.parametrize("jobs", [2])
