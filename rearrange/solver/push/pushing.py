@@ -69,28 +69,36 @@ def pushable_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None)
     sources = [(a0, k) for k in sp.regions_touching(a0)]
     if h is None:
         return ForwardSearch(sp, sources, goal_anchors=goals, first_goal=True).reached_goal
-    goals = set(goals)
-    g = {}
-    heap = []
+    return _astar(sp, sources, set(goals), h)[0] is not None
+
+
+def _astar(sp: PushSpace, sources, goals: set, h: dict):
+    """A* in pushes from the source nodes to the first node on a goal anchor.
+
+    Returns ``(end node or None, parent)`` where ``parent[node] = (prev, contact cell,
+    robot cell after the push)`` (None for a source)."""
+    g, parent, heap = {}, {}, []
     for node in sources:
         if node[0] in h:
             g[node] = 0
+            parent[node] = None
             heapq.heappush(heap, (h[node[0]], 0, node))
     while heap:
         _, ng, node = heapq.heappop(heap)
         ng = -ng
         if g.get(node) != ng:
             continue
-        for _, _, a2, k2, _ in sp.successors(*node):
-            if a2 in goals:
-                return True
-            hh = h.get(a2)
+        for _, p, a2, k2, q in sp.successors(*node):
             nxt = (a2, k2)
+            hh = h.get(a2)
             if hh is None or g.get(nxt, 1 << 30) <= ng + 1:
                 continue
             g[nxt] = ng + 1
+            parent[nxt] = (node, p, q)
+            if a2 in goals:
+                return nxt, parent
             heapq.heappush(heap, (ng + 1 + hh, -(ng + 1), nxt))
-    return False
+    return None, parent
 
 
 def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
@@ -125,7 +133,7 @@ def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) ->
 
     A frozen body that touches none of these cells cannot block that path: the
     precedence tests and LPLAN's forward checking skip their searches on that ground.
-    With ``h`` (see :func:`push_heuristic`) the path is found by A*.
+    The path is found by A* with ``h`` (by default :func:`push_heuristic` of this space).
     """
     if not sp.can_place(a0):
         return None
@@ -133,31 +141,8 @@ def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) ->
         return set()
     if h is None:
         h = push_heuristic(sp, goals)
-    goals = set(goals)
     sources = [(a0, k) for k in sp.regions_touching(a0)]
-    g, parent, heap = {}, {}, []
-    for node in sources:
-        if node[0] in h:
-            g[node] = 0
-            parent[node] = None
-            heapq.heappush(heap, (h[node[0]], 0, node))
-    end = None
-    while heap and end is None:
-        _, ng, node = heapq.heappop(heap)
-        ng = -ng
-        if g.get(node) != ng:
-            continue
-        for name, p, a2, k2, q in sp.successors(*node):
-            nxt = (a2, k2)
-            hh = h.get(a2)
-            if hh is None or g.get(nxt, 1 << 30) <= ng + 1:
-                continue
-            g[nxt] = ng + 1
-            parent[nxt] = (node, p, q)
-            if a2 in goals:
-                end = nxt
-                break
-            heapq.heappush(heap, (ng + 1 + hh, -(ng + 1), nxt))
+    end, parent = _astar(sp, sources, set(goals), h)
     if end is None:
         return None
     steps = []
