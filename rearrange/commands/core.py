@@ -36,6 +36,15 @@ def register(sub, modules) -> None:
     p.set_defaults(func=cmd_render)
 
 
+def check_time_limit(seconds) -> None:
+    """A budget option must be a positive number of seconds (or absent)."""
+    from rearrange.errors import InstanceError
+
+    if seconds is not None and not seconds > 0:
+        raise InstanceError(None, "option --time-limit",
+                            f"must be a positive number of seconds, not {seconds:g}")
+
+
 def cmd_solve(args) -> int:
     import rearrange
     from rearrange.io import write_json_atomic
@@ -43,9 +52,7 @@ def cmd_solve(args) -> int:
 
     from rearrange.errors import InstanceError
 
-    if args.time_limit is not None and not args.time_limit > 0:
-        raise InstanceError(None, "option --time-limit",
-                            f"must be a positive number of seconds, not {args.time_limit:g}")
+    check_time_limit(args.time_limit)
     inst = rearrange.load(args.instance)
     ad = adapter(inst.kind)
     if args.method and args.method not in ad.METHODS:

@@ -51,6 +51,9 @@ def cmd_classify(args) -> int:
 
     from rearrange.solver.push.classify import classify
 
+    from rearrange.commands.core import check_time_limit
+
+    check_time_limit(args.time_limit)
     world = _grid_world(args.instance)
     out = classify(world, time_limit=args.time_limit, epsilon=args.epsilon,
                    rounds=args.rounds, jobs=args.jobs)
