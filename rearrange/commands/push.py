@@ -21,6 +21,29 @@ def solve_arguments(p) -> None:
                    "minimum feedback vertex set of the precedence graphs")
     g.add_argument("--linear-search", choices=("dfs", "sat"), default=None,
                    help="ELPLAN's linear search: LPLAN's DFS (default) or the SAT order model")
+    g.add_argument("--no-fallback", action="store_true",
+                   help="ELPLAN as the paper has it: no composite A* when the problem is not "
+                        "shown epsilon^k-linear")
+    g.add_argument("--weight", type=_weight, default=None, metavar="W",
+                   help="weight of the composite A* (method astar: default 1, optimal in "
+                        "pushes; ELPLAN's fallback: default 2); 'greedy' for best-first")
+    g.add_argument("--max-states", type=int, default=None, metavar="N",
+                   help="states the composite search may close (default 2000000)")
+
+
+def _weight(text: str):
+    """``--weight``: a number >= 1, or ``greedy`` (best-first on the bound alone)."""
+    import argparse
+
+    if text == "greedy":
+        return text
+    try:
+        w = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number >= 1 or 'greedy', got {text!r}")
+    if not w >= 1:
+        raise argparse.ArgumentTypeError(f"a weight below 1 is not allowed, got {text!r}")
+    return w
 
 
 def register(sub, modules) -> None:

@@ -9,6 +9,7 @@ METHODS = {
     "lplan": "rearrange.solver.push.planners:solve_lplan",
     "sat-linear": "rearrange.solver.push.planners:solve_sat_linear",
     "basic": "rearrange.solver.push.planners:solve_basic",
+    "astar": "rearrange.solver.push.planners:solve_astar",
 }
 DEFAULT_METHOD = "elplan"
 
@@ -28,10 +29,16 @@ def solve_options(args) -> dict:
     if not getattr(args, "quiet", True) and args.method in (None, "elplan", "lplan",
                                                              "sat-linear"):
         opts["progress"] = True  # shown only on a terminal
-    for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice"):
+    for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice",
+                 "max_states"):
         v = getattr(args, name, None)
         if v is not None:
             opts[name] = v
+    if getattr(args, "no_fallback", False):
+        opts["fallback"] = False
+    weight = getattr(args, "weight", None)
+    if weight is not None:
+        opts["weight"] = None if weight == "greedy" else weight
     if getattr(args, "linear_search", None):
         opts["linear"] = args.linear_search
     return opts

@@ -1,132 +1,249 @@
 """Search of the composite configuration space CCS (Sec. II, IV): the basic planner.
 
-Breadth-first in pushes over states ``(anchors of every body, robot region)``: the robot
-region is canonicalized to its smallest cell, since the robot walks freely inside it.
-Pushes may move a line of up to ``max_chain`` touching bodies (m-sequential plans,
-Def. 3).  Complete and optimal in the number of pushes; exponential in the number of
-bodies, so it is the planner of last resort, the uninformed baseline of the benchmarks
-and the brute-force oracle of the tests.
+States are ``(anchors of every body, robot region)``: the robot region is canonicalized
+to its smallest cell, since the robot walks freely inside it.  Pushes may move a line of
+up to ``max_chain`` touching bodies (m-sequential plans, Def. 3).
+
+Uninformed (``heuristic=None``), the search is breadth-first in pushes: complete and
+optimal in the number of pushes, exponential in the number of bodies -- the paper's basic
+planner, the uninformed baseline of the benchmarks and the brute-force oracle of the
+tests.  With the lower bound of :mod:`~rearrange.solver.push.ccs_heuristic` it is A*
+(``weight`` 1: still optimal in pushes, and dead ends are cut) or weighted A*
+(``weight`` > 1: plans at most ``weight`` times the fewest pushes, found much sooner);
+``weight=None`` is greedy best-first.  Beyond the paper: this is what solves the problems
+outside the ε^k-linear classes.
 """
 from __future__ import annotations
 
-from collections import deque
+import heapq
 
 import numpy as np
 from scipy import ndimage
 
-from rearrange.geometry.grid import DIRECTIONS, Config, GridWorld, is_goal
+from rearrange.geometry.grid import DIRECTIONS, GridWorld
 from rearrange.result import Status
 from rearrange.solver.push.lplan import Segment
 from rearrange.solver.push.search import walk_moves
-from rearrange.solver.push.space import DIR_ORDER, frozen_blocked
+from rearrange.solver.push.space import DIR_ORDER
 
 _FOUR = ndimage.generate_binary_structure(2, 1)
 
 
-def _chain(world: GridWorld, occ: dict, anchors, first: int, d):
-    """Bodies moved by pushing ``first`` in direction d, or None if the push is illegal."""
-    chain, frontier = [first], [first]
-    while frontier:
-        nxt = []
-        for i in frontier:
-            for r, c in world.bodies[i].cells(anchors[i]):
-                dest = (r + d[0], c + d[1])
-                if not world.is_free_static(dest):
-                    return None
-                j = occ.get(dest)
-                if j is not None and j not in chain:
-                    chain.append(j)
-                    nxt.append(j)
-                    if len(chain) > world.max_chain:
+class _CCS:
+    """The composite world on flat indices: occupancy, robot regions and pushes."""
+
+    def __init__(self, world: GridWorld):
+        self.world = world
+        self.H, self.W = world.shape
+        self.free0 = ~np.asarray(world.walls, dtype=bool).ravel()
+        self.shapes = [[dr * self.W + dc for dr, dc in b.shape] for b in world.bodies]
+        self.step = {n: DIRECTIONS[n][0] * self.W + DIRECTIONS[n][1] for n in DIR_ORDER}
+        # contact offsets per body and direction, relative to the anchor, as (dr, dc)
+        self.contacts = []
+        for b in world.bodies:
+            cs = set(b.shape)
+            per = {}
+            for n in DIR_ORDER:
+                d = DIRECTIONS[n]
+                per[n] = sorted({(s[0] - d[0], s[1] - d[1]) for s in b.shape
+                                 if (s[0] - d[0], s[1] - d[1]) not in cs
+                                 and (b.contact == "any" or b.allows((s[0] - d[0], s[1] - d[1]),
+                                                                     (0, 0), d))})
+            self.contacts.append(per)
+
+    def occupancy(self, anchors) -> list:
+        occ = [-1] * (self.H * self.W)
+        for i, a in enumerate(anchors):
+            for s in self.shapes[i]:
+                occ[a + s] = i
+        return occ
+
+    def free(self, anchors) -> np.ndarray:
+        free = self.free0.copy()
+        free[[a + s for i, a in enumerate(anchors) for s in self.shapes[i]]] = False
+        return free
+
+    def labels(self, anchors) -> np.ndarray:
+        lab, _ = ndimage.label(self.free(anchors).reshape(self.H, self.W), structure=_FOUR)
+        return lab.ravel()
+
+    def chain(self, occ, anchors, first: int, name: str):
+        """Bodies moved by pushing ``first`` in direction ``name``, or None if illegal."""
+        dr, dc = DIRECTIONS[name]
+        step = self.step[name]
+        H, W = self.H, self.W
+        chain, frontier = [first], [first]
+        while frontier:
+            nxt = []
+            for i in frontier:
+                for s in self.shapes[i]:
+                    r, c = divmod(anchors[i] + s, W)
+                    if not (0 <= r + dr < H and 0 <= c + dc < W):
                         return None
-        frontier = nxt
-    return chain
+                    dest = anchors[i] + s + step
+                    if not self.free0[dest]:
+                        return None
+                    j = occ[dest]
+                    if j >= 0 and j not in chain:
+                        chain.append(j)
+                        nxt.append(j)
+                        if len(chain) > self.world.max_chain:
+                            return None
+            frontier = nxt
+        return chain
+
+    def pushes(self, anchors, occ, lab, k):
+        """Yield ``(contact cell, direction, new anchors, robot after)`` of every legal push
+        the robot can make from region k."""
+        H, W = self.H, self.W
+        for i in range(len(anchors)):
+            ar, ac = divmod(anchors[i], W)
+            for name in DIR_ORDER:
+                cells = [r * W + c for r, c in ((ar + o[0], ac + o[1])
+                                                for o in self.contacts[i][name])
+                         if 0 <= r < H and 0 <= c < W and lab[r * W + c] == k]
+                if not cells:
+                    continue
+                ch = self.chain(occ, anchors, i, name)
+                if ch is None:
+                    continue
+                new = list(anchors)
+                for j in ch:
+                    new[j] += self.step[name]
+                new = tuple(new)
+                # the robot ends in the cell it pushed into; with a polyomino that cell
+                # (and so its region) depends on the contact
+                for p in cells:
+                    yield p, name, new, p + self.step[name]
+
+    def solved(self, anchors, lab, k) -> bool:
+        w = self.world
+        if w.robot_goal is not None and lab[w.robot_goal[0] * self.W + w.robot_goal[1]] != k:
+            return False
+        for i, b in enumerate(w.bodies):
+            if w.group_of[i] is None and anchors[i] != b.goal[0] * self.W + b.goal[1]:
+                return False
+        for members in w.groups:
+            want = sorted(w.bodies[j].goal[0] * self.W + w.bodies[j].goal[1] for j in members)
+            if want != sorted(anchors[j] for j in members):
+                return False
+        return True
 
 
-def composite_search(world: GridWorld, budget, max_states: int = 2_000_000):
-    """Returns ``(status, segments, stats)``; status OPTIMAL, INFEASIBLE or LIMIT."""
-    H, W = world.shape
+def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
+                     heuristic=None, weight: float | None = 1.0):
+    """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT.
 
-    def region(anchors, robot):
-        free = ~frozen_blocked(world, anchors, -1)
-        lab, _ = ndimage.label(free, structure=_FOUR)
-        k = lab[robot]
-        return lab, k, int(np.flatnonzero(lab.ravel() == k)[0])
+    ``heuristic(anchors, robot) -> int | None`` (None: a dead end) guides the search;
+    without one it is breadth-first.  OPTIMAL is claimed only when the search is
+    uninformed or A* with weight 1 (the heuristic must then be consistent).
+    """
+    ccs = _CCS(world)
+    W = ccs.W
+    start = tuple(a[0] * W + a[1] for a in world.start.anchors)
+    robot0 = world.robot[0] * W + world.robot[1]
 
-    start = world.start
-    lab0, k0, canon0 = region(start.anchors, start.robot)
-    key0 = (start.anchors, canon0)
-    parent = {key0: None}
-    # store, per state, a concrete robot cell (the one the last push left it on)
-    robot_at = {key0: start.robot}
-    dq = deque([key0])
-    expanded = 0
+    if heuristic is None:
+        order = _breadth_first
+    elif weight == "novelty":
+        order = Novelty()
+    else:
+        def order(g, anchors, h):
+            return ((h if weight is None else g + weight * h), h)
+
+    def priority(g, anchors, robot, old=None, moved=()):
+        """(priority, heuristic terms), or None for a dead end."""
+        if heuristic is None:
+            return order(g, anchors, 0), None
+        terms = heuristic.terms(anchors, robot, old, moved)
+        if terms is None:
+            return None
+        return order(g, anchors, sum(terms)), terms
+
+    pr0 = priority(0, start, robot0)
+    stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
+    if pr0 is None:
+        stats["dead_ends"] = 1
+        return Status.INFEASIBLE, [], stats
+    # heap entries: (priority, tie, g, anchors, robot cell, heuristic terms, parent key,
+    # contact, direction)
+    heap = [(pr0[0], 0, 0, start, robot0, pr0[1], None, None, None)]
+    closed: dict = {}
+    touched: set = set()
+    tie = 0
     goal_key = None
-    while dq:
-        if budget.expired() or len(parent) > max_states:
-            return Status.LIMIT, [], {"states": len(parent), "expanded": expanded}
-        key = dq.popleft()
-        anchors, _ = key
-        robot = robot_at[key]
-        lab, k, _ = region(anchors, robot)
-        if _solved(world, anchors, lab, k):
+    while heap:
+        if budget.expired() or len(closed) > max_states:
+            stats["states"] = len(closed)
+            return Status.LIMIT, [], stats
+        _, _, g, anchors, robot, terms, parent, p, name = heapq.heappop(heap)
+        if (anchors, robot) in touched:
+            continue  # the same push reached again: its region is known to be closed
+        touched.add((anchors, robot))
+        occ = ccs.occupancy(anchors)
+        lab = ccs.labels(anchors)
+        k = lab[robot]
+        key = (anchors, int(np.argmax(lab == k)))
+        if key in closed:
+            continue
+        closed[key] = (parent, p, name, robot)
+        if ccs.solved(anchors, lab, k):
             goal_key = key
             break
-        expanded += 1
-        occ = {}
-        for i, (b, a) in enumerate(zip(world.bodies, anchors)):
-            for cell in b.cells(a):
-                occ[cell] = i
-        for i, b in enumerate(world.bodies):
-            for name in DIR_ORDER:
-                d = DIRECTIONS[name]
-                for s in b.shape:
-                    cell = (anchors[i][0] + s[0], anchors[i][1] + s[1])
-                    p = (cell[0] - d[0], cell[1] - d[1])
-                    if not (0 <= p[0] < H and 0 <= p[1] < W) or lab[p] != k:
-                        continue
-                    if not b.allows(p, anchors[i], d):
-                        continue
-                    chain = _chain(world, occ, anchors, i, d)
-                    if chain is None:
-                        continue
-                    new = list(anchors)
-                    for j in chain:
-                        new[j] = (new[j][0] + d[0], new[j][1] + d[1])
-                    new = tuple(new)
-                    _, _, canon = region(new, cell)
-                    nkey = (new, canon)
-                    if nkey in parent:
-                        continue
-                    parent[nkey] = (key, p, name)
-                    robot_at[nkey] = cell
-                    dq.append(nkey)
-    stats = {"states": len(parent), "expanded": expanded}
+        stats["expanded"] += 1
+        for p2, name2, new, q in ccs.pushes(anchors, occ, lab, k):
+            moved = [i for i in range(len(new)) if new[i] != anchors[i]]
+            pr = priority(g + 1, new, q, terms, moved)
+            if pr is None:
+                stats["dead_ends"] += 1
+                continue
+            tie += 1
+            stats["generated"] += 1
+            heapq.heappush(heap, (pr[0], tie, g + 1, new, q, pr[1], key, p2, name2))
+    stats["states"] = len(closed)
     if goal_key is None:
         return Status.INFEASIBLE, [], stats
-    # rebuild: walk to each contact, push
+    optimal = heuristic is None or weight == 1
+    return (Status.OPTIMAL if optimal else Status.SOLVED), [_rebuild(ccs, closed, goal_key)], \
+        stats
+
+
+def _breadth_first(g, anchors, h):
+    return (g, 0)
+
+
+class Novelty:
+    """Best-first width search's order (Lipovetzky & Geffner 2017, BFWS(f5)-like): among
+    the states of equal bound h, those that place some body on a cell where no state of
+    that h had it come first (novelty 1), then the rest; ties by h."""
+
+    def __init__(self):
+        self.seen: dict = {}
+
+    def __call__(self, g, anchors, h):
+        seen = self.seen.setdefault(h, set())
+        new = [(i, a) for i, a in enumerate(anchors) if (i, a) not in seen]
+        seen.update(new)
+        return (1 if new else 2, h)
+
+
+def _rebuild(ccs: _CCS, closed: dict, goal_key) -> Segment:
+    """The moves of the path to ``goal_key``: walk to each contact, push; walk home."""
     steps = []
     key = goal_key
-    while parent[key] is not None:
-        prev, p, name = parent[key]
-        steps.append((prev, p, name))
-        key = prev
+    while closed[key][0] is not None:
+        parent, p, name, _ = closed[key]
+        steps.append((parent[0], p, name))
+        key = parent
     steps.reverse()
+    world, W = ccs.world, ccs.W
     moves = []
-    robot = start.robot
-    for (anchors, _), p, name in steps:
-        free = ~frozen_blocked(world, anchors, -1).ravel()
-        moves.append(walk_moves(free, W, robot[0] * W + robot[1], p[0] * W + p[1]))
+    robot = world.robot[0] * W + world.robot[1]
+    for anchors, p, name in steps:
+        moves.append(walk_moves(ccs.free(anchors), W, robot, p))
         moves.append(name.upper())
-        robot = (p[0] + DIRECTIONS[name][0], p[1] + DIRECTIONS[name][1])
-    if world.robot_goal is not None and robot != world.robot_goal:
-        free = ~frozen_blocked(world, goal_key[0], -1).ravel()
-        rg = world.robot_goal
-        moves.append(walk_moves(free, W, robot[0] * W + robot[1], rg[0] * W + rg[1]))
-    return Status.OPTIMAL, [Segment(None, "".join(moves), len(steps), kind="composite")], stats
-
-
-def _solved(world: GridWorld, anchors, lab, k) -> bool:
-    if world.robot_goal is not None and lab[world.robot_goal] != k:
-        return False
-    return is_goal(world, Config(world.robot_goal, anchors))
+        robot = p + ccs.step[name]
+    if world.robot_goal is not None:
+        moves.append(walk_moves(ccs.free(goal_key[0]), W, robot,
+                                world.robot_goal[0] * W + world.robot_goal[1]))
+    return Segment(None, "".join(moves), len(steps), kind="composite")

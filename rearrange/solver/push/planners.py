@@ -13,7 +13,13 @@ sat-linear  a SAT model of the push order with lazy clauses            complete 
                                                                        linear" when UNSAT
 basic       breadth-first search of the composite configuration        complete, optimal in
             space (Sec. IV's basic planner; exponential)               pushes, proves infeasible
+astar       the same space searched by (weighted) A* under a lower     complete; optimal in
+            bound on the pushes left (:mod:`ccs_heuristic`), dead      pushes at weight 1, at
+            ends cut; beyond the paper                                 most weight x otherwise
 ==========  =========================================================  ==========================
+
+ELPLAN falls back to ``astar`` (``fallback=True``, the default) when the problem turns out
+not to be ε^k-linear: the paper's planner stops there with "not shown".
 
 Every method returns a :class:`~rearrange.result.Result` whose plan holds the class the
 planner established (Sec. V) and its evidence, the order of nonpreemptive pushes, the
@@ -44,6 +50,8 @@ SPECS = {
     "sat-linear": {"complete": "for linear problems", "optimal": False,
                    "proves_infeasibility": "static test only; proves non-linearity"},
     "basic": {"complete": True, "optimal": "pushes", "proves_infeasibility": True},
+    "astar": {"complete": True, "optimal": "pushes at weight 1; within the weight otherwise",
+              "proves_infeasibility": True},
 }
 
 
@@ -125,7 +133,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  max_plan_calls: int | None = None, perturb: bool = True,
                  flat_check: int = 4, prune: bool = True, linear: str = "dfs",
                  perturb_choice: str = "beta", persist: bool = False,
-                 progress: bool = False, **_) -> Result:
+                 progress: bool = False, fallback: bool = True, weight: float | None = 2.0,
+                 max_states: int = 2_000_000, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -135,9 +144,37 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     ``linear="sat"`` searches for linear plans with the lazy SAT model of
     :mod:`~rearrange.solver.push.sat_linear` instead of LPLAN's DFS; ``perturb_choice``
     "fvs" perturbs a minimum feedback vertex set (:mod:`perturb_choice`), "beta" the
-    paper's greedy maximum-β rule."""
+    paper's greedy maximum-β rule.
+
+    ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
+    Plan() budget ran out with time left), search the composite space by weighted A*
+    (:func:`solve_astar` with ``weight`` and ``max_states``) in the time that is left;
+    ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
     t0 = time.perf_counter()
     budget = Budget(time_limit)
+    res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
+                  perturb, flat_check, prune, linear, perturb_choice, persist, progress, t0)
+    if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
+            or budget.expired():
+        return res
+    remaining = budget.remaining()
+    alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states)
+    stats = dict(res.stats)
+    stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
+    stats["time_astar"] = alt.stats["time_total"]
+    stats["time_total"] = round(time.perf_counter() - t0, 6)
+    evidence = res.plan["evidence"] + alt.plan["evidence"]
+    if alt.status == Status.LIMIT:
+        plan = dict(res.plan, evidence=evidence, stats=stats, fallback="astar")
+        return Result(res.status, plan, stats)
+    status = Status.SOLVED if alt.status == Status.OPTIMAL else alt.status
+    plan = dict(alt.plan, method="elplan", fallback="astar", evidence=evidence, stats=stats)
+    return Result(status, plan if status else dict(plan, moves=None), stats)
+
+
+def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls, perturb,
+            flat_check, prune, linear, perturb_choice, persist, progress, t0) -> Result:
+    """ELPLAN proper, as the paper has it (Sec. VII-C); see :func:`solve_elplan`."""
     st = SearchStats()
     extra: dict = {"time_precedence": 0.0, "time_perturb": 0.0, "time_search": 0.0}
     method = "elplan" if perturb else ("sat-linear" if linear == "sat" else "lplan")
@@ -262,14 +299,14 @@ def flatness(world: GridWorld, budget: Budget, max_n: int, prune: bool = True):
 def solve_lplan(world: GridWorld, **kw) -> Result:
     """LPLAN alone (Sec. VI-C): no perturbation."""
     kw.pop("perturb", None)
-    return solve_elplan(world, perturb=False, **kw)
+    return solve_elplan(world, perturb=False, fallback=False, **kw)
 
 
 def solve_sat_linear(world: GridWorld, **kw) -> Result:
     """Linear plans by lazy clause generation (issue 7), no perturbation."""
     kw.pop("perturb", None)
     kw.pop("linear", None)
-    return solve_elplan(world, perturb=False, linear="sat", **kw)
+    return solve_elplan(world, perturb=False, fallback=False, linear="sat", **kw)
 
 
 def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 2_000_000,
@@ -286,4 +323,38 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
                 Status.INFEASIBLE: ["composite search exhausted every reachable state"]
                 }.get(status, ["composite search budget ran out"])
     return _finish(world, "basic", status, cls, evidence, segments, [], SearchStats(), extra,
+                   t0)
+
+
+def solve_astar(world: GridWorld, *, time_limit=None, seed=0, weight: float | None = 1.0,
+                max_states: int = 2_000_000, **_) -> Result:
+    """Composite-space A* under the relaxation's lower bound (beyond the paper).
+
+    ``weight`` 1 is optimal in pushes (status ``optimal``); a larger weight trades that for
+    speed (plans within ``weight`` times the fewest pushes, status ``solved``); ``None`` is
+    greedy best-first.  An exhausted search proves the problem infeasible."""
+    from rearrange.solver.push.ccs_heuristic import PushLowerBound
+    from rearrange.solver.push.composite import composite_search
+
+    t0 = time.perf_counter()
+    budget = Budget(time_limit)
+    proof = static_infeasibility(world)
+    if proof:
+        return _finish(world, "astar", Status.INFEASIBLE, "infeasible", [proof], [], [],
+                       SearchStats(), {}, t0)
+    h = PushLowerBound(world)
+    extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
+    status, segments, out = composite_search(world, budget, max_states, heuristic=h,
+                                             weight=weight)
+    extra.update(out)
+    seq = f"{world.max_chain}-sequential"
+    cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
+        status, "not shown")
+    how = "fewest pushes" if status == Status.OPTIMAL else (
+        "greedy best-first" if weight is None else f"weighted A* (w = {weight})")
+    evidence = {Status.OPTIMAL: [f"composite A*: {how}"],
+                Status.SOLVED: [f"composite search, {how}: a plan"],
+                Status.INFEASIBLE: ["composite A* exhausted every reachable live state"]
+                }.get(status, ["composite A* budget ran out (time or states)"])
+    return _finish(world, "astar", status, cls, evidence, segments, [], SearchStats(), extra,
                    t0)

@@ -1,0 +1,140 @@
+"""A lower bound on the pushes still needed, for informed search of the CCS.
+
+Each body alone in the empty world (walls only) is the relaxation: removing the other
+bodies only frees space, so the fewest pushes that bring body ``i`` from its placement to
+a goal in its own pushing space (Sec. IV, :class:`PushSpace`) bound the pushes it needs
+in the composite world from below.  The distance is computed once per (shape, goal) by a
+reverse breadth-first search over the nodes ``(anchor, robot region)`` -- the cost-mapping
+phase of PushCPath run from the goal, with the robot region taken in the empty world
+(the robot's real region is a subset of that one, so the bound holds).
+
+With ``max_chain`` 1 every push moves one body by one cell, so the sum over bodies is a
+lower bound, and a body whose placement has no finite distance can never reach its goal:
+that state is a dead end (the "dead squares" of Sokoban solvers, here for polyominoes and
+the robot's side).  Interchangeable groups take the cheapest assignment of members to the
+group's goals (the Hungarian method), a lower bound again.  With longer chains a body may
+be pushed from a cell the robot cannot reach, so the bound drops the robot's region.
+
+A push changes the moved body's term by at most one and leaves the region of every other
+body's term unchanged (the robot only steps into the cell the body left), so the bound
+is consistent: A* with it stays optimal in pushes.
+"""
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from rearrange.geometry.grid import GridWorld
+from rearrange.solver.push.space import DIR_ORDER, PushSpace, frozen_blocked
+
+INF = 1 << 30
+
+
+def _reverse_distances(sp: PushSpace, goal: int, regions: bool) -> dict:
+    """Fewest pushes from each node to ``goal`` (any robot region at the goal)."""
+    dist: dict = {}
+    dq: deque = deque()
+    if regions:
+        for k in sp.regions_touching(goal):
+            dist[(goal, k)] = 0
+            dq.append((goal, k))
+        while dq:
+            node = dq.popleft()
+            d = dist[node] + 1
+            for a, k, _, _ in sp.predecessors(*node):
+                if (a, k) not in dist:
+                    dist[(a, k)] = d
+                    dq.append((a, k))
+        return dist
+    dist[goal] = 0
+    dq.append(goal)
+    while dq:
+        a2 = dq.popleft()
+        d = dist[a2] + 1
+        r2, c2 = divmod(a2, sp.W)
+        for name in DIR_ORDER:
+            a = a2 - sp.step[name]
+            r, c = divmod(a, sp.W)
+            if abs(r - r2) + abs(c - c2) != 1 or not sp.can_place(a) or a in dist:
+                continue
+            # some cell behind the body must be free for whatever pushes it
+            if any(p is not None and sp.free.flat[p]
+                   for p in (sp.contact_cell(a, off) for off in sp.contacts[name])):
+                dist[a] = d
+                dq.append(a)
+    return dist
+
+
+class PushLowerBound:
+    """``h(anchors, robot)``: the relaxation's pushes, or None for a dead end."""
+
+    def __init__(self, world: GridWorld):
+        self.world = world
+        self.regions = world.max_chain == 1
+        self.W = world.shape[1]
+        empty = [None] * world.n
+        blocked = frozen_blocked(world, empty, -1)
+        spaces: dict = {}
+        tables: dict = {}
+        self.space = []
+        for b in world.bodies:
+            # chains may push from any side, whatever the contact rule of the first body
+            body = b if self.regions else type(b)(b.name, b.shape, b.start, b.goal)
+            key = (b.shape, body.contact, body.cof)
+            if key not in spaces:
+                spaces[key] = PushSpace(blocked, body)
+            self.space.append(spaces[key])
+        # table[i][j]: distances of body i to the j-th goal anchor it may end on
+        self.goals = [tuple(g[0] * self.W + g[1] for g in world.goal_anchors(i))
+                      for i in range(world.n)]
+        self.table = []
+        for i, b in enumerate(world.bodies):
+            row = []
+            for g in self.goals[i]:
+                key = (id(self.space[i]), g)
+                if key not in tables:
+                    tables[key] = _reverse_distances(self.space[i], g, self.regions)
+                row.append(tables[key])
+            self.table.append(row)
+        self.singles = [i for i in range(world.n) if world.group_of[i] is None]
+
+    def term(self, i: int, a: int, robot: int, j: int = 0) -> int:
+        """Pushes body i needs from anchor a to its j-th goal anchor."""
+        if a == self.goals[i][j]:
+            return 0
+        t = self.table[i][j]
+        if self.regions:
+            k = int(self.space[i].labels(a)[robot])
+            return t.get((a, k), INF)
+        return t.get(a, INF)
+
+    def terms(self, anchors, robot: int, old=None, moved=()) -> tuple | None:
+        """Per-body pushes left (group members: their share of the cheapest assignment is
+        not separable, so a group contributes one term), or None for a dead end.  With
+        ``old`` the terms of the state before a push of the bodies ``moved``: only those
+        change, since the others' robot regions do not (see the module docstring)."""
+        n_single = len(self.singles)
+        out = list(old) if old is not None else [0] * (n_single + len(self.world.groups))
+        for pos, i in enumerate(self.singles):
+            if old is None or i in moved:
+                t = self.term(i, anchors[i], robot)
+                if t >= INF:
+                    return None
+                out[pos] = t
+        for gi, members in enumerate(self.world.groups):
+            if old is not None and not any(i in moved for i in members):
+                continue
+            cost = np.array([[self.term(i, anchors[i], robot, j)
+                              for j in range(len(self.goals[i]))] for i in members])
+            rows, cols = linear_sum_assignment(cost)
+            c = int(cost[rows, cols].sum())
+            if c >= INF:
+                return None
+            out[n_single + gi] = c
+        return tuple(out)
+
+    def __call__(self, anchors, robot: int) -> int | None:
+        t = self.terms(anchors, robot)
+        return None if t is None else sum(t)

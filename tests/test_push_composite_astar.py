@@ -1,0 +1,108 @@
+"""The composite A* (method ``astar``) and ELPLAN's fallback to it, against brute force.
+
+What must always hold: the lower bound never exceeds the true fewest pushes and calls a
+state dead only when no plan exists; A* at weight 1 is optimal in pushes; every plan any
+order returns replays in the checker; an exhausted search agrees with brute force.
+"""
+import dataclasses
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from push_oracles import min_pushes, random_world
+
+import rearrange
+from rearrange.io.grid_push import load_grid_push
+from rearrange.solver.push.ccs_heuristic import PushLowerBound
+
+SEEDS = st.integers(0, 10 ** 9)
+FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+ORDERS = [1.0, 2.0, None, "novelty"]
+
+
+def _world(seed, kind):
+    if kind == "groups":
+        return random_world(seed, size=6, max_bodies=3, groups=True)
+    w = random_world(seed, size=5 if kind == "chain" else 6, max_bodies=3, cof=kind == "cof")
+    return dataclasses.replace(w, max_chain=2) if kind == "chain" else w
+
+
+@FAST
+@given(SEEDS, st.sampled_from(["plain", "cof", "groups", "chain"]))
+def test_lower_bound_is_admissible_and_dead_ends_are_sound(seed, kind):
+    w = _world(seed, kind)
+    truth = min_pushes(w)
+    W = w.shape[1]
+    h = PushLowerBound(w)(tuple(a[0] * W + a[1] for a in w.start.anchors),
+                          w.robot[0] * W + w.robot[1])
+    if h is None:
+        assert truth is None
+    elif truth is not None:
+        assert h <= truth
+
+
+@FAST
+@given(SEEDS, st.sampled_from(["plain", "cof", "groups", "chain"]))
+def test_astar_at_weight_one_is_push_optimal(seed, kind):
+    w = _world(seed, kind)
+    truth = min_pushes(w)
+    res = rearrange.solve(w, "astar")
+    if truth is None:
+        assert res.status == rearrange.Status.INFEASIBLE
+    else:
+        assert res.status == rearrange.Status.OPTIMAL, res.plan["evidence"]
+        assert res.plan["n_pushes"] == truth
+        assert rearrange.check(w, res)
+
+
+@FAST
+@given(SEEDS, st.sampled_from(ORDERS[1:]), st.sampled_from(["plain", "groups", "chain"]))
+def test_every_search_order_finds_a_plan_iff_one_exists(seed, weight, kind):
+    w = _world(seed, kind)
+    truth = min_pushes(w)
+    res = rearrange.solve(w, "astar", weight=weight)
+    assert bool(res) == (truth is not None)
+    if res:
+        assert rearrange.check(w, res), res.plan["moves"]
+        assert res.status == rearrange.Status.SOLVED
+        if isinstance(weight, float):  # weighted A* with a consistent bound
+            assert res.plan["n_pushes"] <= weight * truth
+
+
+@pytest.mark.parametrize("weight", ORDERS)
+def test_same_options_same_plan(weight):
+    w = random_world(12345, size=7, max_bodies=3)
+    a = rearrange.solve(w, "astar", weight=weight)
+    b = rearrange.solve(w, "astar", weight=weight)
+    assert a.status == b.status and a.plan["moves"] == b.plan["moves"]
+    if a:
+        assert rearrange.check(w, a)
+
+
+def _not_eps_linear():
+    """B (a domino) must move right into A's column, and A down and left; ELPLAN finds no
+    perturbation after which nonpreemptive pushes work (found by search of random worlds,
+    4 pushes by brute force)."""
+    return load_grid_push({"kind": "grid-push",
+                           "map": ["######", "# B  #", "# BA #", "#    #", "#  @##", "######"],
+                           "goal": ["######", "#  B #", "#  B #", "#A   #", "#   ##", "######"]},
+                          "beyond")
+
+
+def test_elplan_falls_back_to_the_composite_search():
+    w = _not_eps_linear()
+    paper = rearrange.solve(w, "elplan", fallback=False)
+    assert paper.status == rearrange.Status.UNKNOWN
+    assert min_pushes(w) == 4
+    res = rearrange.solve(w, "elplan")
+    assert res.status == rearrange.Status.SOLVED
+    assert res.plan["fallback"] == "astar" and res.plan["method"] == "elplan"
+    assert any("composite" in e for e in res.plan["evidence"])
+    assert rearrange.check(w, res)
+    assert res.stats["astar_expanded"] > 0 and res.plan["n_pushes"] <= 2 * 4
+
+
+def test_a_spent_budget_is_a_status():
+    w = _not_eps_linear()
+    res = rearrange.solve(w, "astar", max_states=1)
+    assert res.status == rearrange.Status.LIMIT and res.plan["moves"] is None
