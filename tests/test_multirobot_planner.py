@@ -8,7 +8,7 @@ import sys
 import pytest
 
 import rearrange
-from rearrange.errors import InstanceError
+from rearrange.errors import InstanceError, PlanError
 from rearrange.io.multirobot import from_ascii, parse
 from rearrange.result import Status
 from rearrange.solver.multirobot.ftg import edge_label
@@ -59,8 +59,9 @@ def test_checker_rejects_tampered_plans():
     bad["steps"] = bad["steps"][:-1]
     assert "not at the goal" in str(rearrange.check(world, bad))
     bad = copy.deepcopy(plan)
-    del bad["steps"][pushes[0]]["object_to"]
-    assert "malformed step" in str(rearrange.check(world, bad))
+    del bad["steps"][pushes[0]]["object_to"]  # not well formed: an error, not 'invalid'
+    with pytest.raises(PlanError, match="needs field 'object_to'"):
+        rearrange.check(world, bad)
     bad = copy.deepcopy(plan)
     bad["steps"][pushes[0]]["object_to"] = [3.0, 4.0]  # diagonal
     assert "one axis" in str(rearrange.check(world, bad))

@@ -27,16 +27,14 @@ def _swept(b, delta, shrink):
     return MultiPoint(pts).convex_hull
 
 
-def check_plan(world, plan: dict) -> CheckReport:
+def check_plan(world, plan: dict, source=None) -> CheckReport:
+    """Replay ``plan``'s steps in ``world``: valid, or the first illegal step.  A plan that
+    is not well formed raises :class:`~rearrange.errors.PlanError` (see
+    :func:`rearrange.io.multirobot.parse_plan`)."""
+    from rearrange.io.multirobot import parse_plan
+
+    robots, steps = parse_plan(plan, source)
     tol = world.tolerance * 10
-    steps = plan.get("steps")
-    starts = plan.get("robots_start")
-    if not isinstance(steps, list) or not isinstance(starts, list):
-        return CheckReport(False, None, "plan needs 'robots_start' and 'steps' lists")
-    try:
-        robots = [(float(p[0]), float(p[1])) for p in starts]
-    except (TypeError, ValueError, IndexError):
-        return CheckReport(False, None, "bad 'robots_start'")
     chosen = plan.get("placement") == "chosen"  # P1/P3 plans pick the robots' starts
     if world.robot_starts is not None and not chosen:
         if len(robots) != len(world.robot_starts) or any(
@@ -68,11 +66,7 @@ def check_plan(world, plan: dict) -> CheckReport:
         if not clear(_swept(rbox(p), (0, 0), tol), [box(*obox(q))]):
             return CheckReport(False, None, f"robot {r} starts in collision")
     for n, st in enumerate(steps):
-        try:
-            report = _step(st, n, robots, q, world, tol, clear, rbox, obox)
-        except (KeyError, TypeError, ValueError, IndexError, AttributeError):
-            return CheckReport(False, n, "malformed step (needs 'type', a valid 'robot', and "
-                                         "'path' for a transit or 'object_to' for a push)")
+        report = _step(st, n, robots, q, world, tol, clear, rbox, obox)
         if isinstance(report, CheckReport):
             return report
         q = report
@@ -83,13 +77,12 @@ def check_plan(world, plan: dict) -> CheckReport:
 
 
 def _step(st, n, robots, q, world, tol, clear, rbox, obox):
-    """Replay one step in place; returns the object's new position or a failing report."""
-    kind, r = st["type"], int(st["robot"])
-    if not 0 <= r < len(robots):
-        raise ValueError(r)
+    """Replay one parsed step in place; returns the object's new position or a failing
+    report."""
+    kind, r, arg = st
     if kind == "transit":
-        path = [(float(a), float(b)) for a, b in st.get("path", [])]
-        if not path or max(abs(path[0][0] - robots[r][0]),
+        path = arg
+        if max(abs(path[0][0] - robots[r][0]),
                            abs(path[0][1] - robots[r][1])) > tol:
             return CheckReport(False, n, f"robot {r}'s path does not start where it is")
         for a, b in zip(path, path[1:]):
@@ -98,8 +91,8 @@ def _step(st, n, robots, q, world, tol, clear, rbox, obox):
                 return CheckReport(False, n, f"robot {r} collides moving {a} -> {b}")
         robots[r] = path[-1]
         return q
-    elif kind == "push":
-        to = tuple(float(v) for v in st["object_to"])
+    else:
+        to = arg
         delta = (to[0] - q[0], to[1] - q[1])
         if (abs(delta[0]) > tol) == (abs(delta[1]) > tol):
             return CheckReport(False, n, "a push moves the object along exactly one axis")
@@ -114,8 +107,6 @@ def _step(st, n, robots, q, world, tol, clear, rbox, obox):
             return CheckReport(False, n, f"pushing robot {r} collides")
         robots[r] = (robots[r][0] + delta[0], robots[r][1] + delta[1])
         return to
-    else:
-        return CheckReport(False, n, f"unknown step type {kind!r}")
 
 
 def _contact(p, q, delta, world, tol) -> str:

@@ -14,27 +14,36 @@ lower-left corners)::
     }
 
 Every problem raises :class:`InstanceError` naming the file, the field and what is wrong.
+Plan files (``rearrange solve --out``) are read by :func:`parse_plan`, which raises
+:class:`PlanError` the same way for a plan that is not well formed.
 """
 from __future__ import annotations
 
 from numbers import Real
 
-from rearrange.errors import InstanceError
+from rearrange.errors import InstanceError, PlanError
 from rearrange.geometry.boxes import BoxWorld, unit_world
 
 KNOWN = {"kind", "workspace", "obstacles", "object", "robots", "tolerance", "name", "note"}
 
 
-def _num(source, where, v):
+def _num(source, where, v, error=InstanceError):
     if isinstance(v, bool) or not isinstance(v, Real):
-        raise InstanceError(source, where, f"expected a number, got {v!r}")
+        raise error(source, where, f"expected a number, got {v!r}")
     return float(v)
 
 
-def _vec(source, where, v, n):
+def _vec(source, where, v, n, error=InstanceError):
+    """A list of ``n`` numbers as a float tuple; ``error`` is the class to raise (the
+    same checks serve instance and plan files)."""
     if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise InstanceError(source, where, f"expected a list of {n} numbers, got {v!r}")
-    return tuple(_num(source, f"{where}[{i}]", x) for i, x in enumerate(v))
+        raise error(source, where, f"expected a list of {n} numbers, got {v!r}")
+    return tuple(_num(source, _item(where, i), x, error) for i, x in enumerate(v))
+
+
+def _item(where, i):
+    """The place of item ``i`` of ``where``: ``field 'a[0]'`` -> ``field 'a[0][1]'``."""
+    return f"{where[:-1]}[{i}]'" if where.endswith("'") else f"{where}[{i}]"
 
 
 def _box(source, where, v):
@@ -134,6 +143,72 @@ def _validate(world: BoxWorld, source):
             raise InstanceError(source, f"field 'robots.start[{i}]'",
                                 "robot overlaps an obstacle or the object, or leaves the "
                                 "workspace")
+
+
+STEP_FIELDS = {"transit": ("path",), "push": ("object_to",)}
+
+
+def parse_plan(plan: dict, source: str | None = None):
+    """A plan's replayable part -> ``(robots_start, steps)``.
+
+    ``robots_start`` is a list of ``(x, y)``; each step is ``("transit", robot, path)``
+    with ``path`` a non-empty list of ``(x, y)``, or ``("push", robot, object_to)``.
+    Anything not well formed raises :class:`PlanError` naming the file, the field (a JSON
+    path such as ``steps[2].path[0]``) and the problem, so that ``rearrange check`` says
+    *invalid* only for a plan it could replay.  Whether the plan is legal in the world
+    (its starts, collisions, contacts, the goal) is the checker's business, not this one's.
+
+    >>> parse_plan({"robots_start": [[0, 1]],
+    ...             "steps": [{"type": "push", "robot": 0, "object_to": [2, 1]}]})
+    ([(0.0, 1.0)], [('push', 0, (2.0, 1.0))])
+    >>> parse_plan({"robots_start": [[0, 1]],
+    ...             "steps": [{"type": "push", "robot": 1, "object_to": [2, 1]}]}, "p.json")
+    Traceback (most recent call last):
+    ...
+    rearrange.errors.PlanError: p.json: field 'steps[0].robot': unknown robot 1 (robots_start lists 1)
+    """
+    for f in ("placement", "question"):
+        if f in plan and not isinstance(plan[f], str):
+            raise PlanError(source, f"field {f!r}", f"expected a string, got {plan[f]!r}")
+    for f in ("robots_start", "steps"):
+        if f not in plan:
+            raise PlanError(source, "top level", f"missing field {f!r}")
+        if not isinstance(plan[f], list):
+            raise PlanError(source, f"field {f!r}", f"expected a list, got {plan[f]!r}")
+    starts = [_vec(source, f"field 'robots_start[{i}]'", p, 2, PlanError)
+              for i, p in enumerate(plan["robots_start"])]
+    return starts, [_step(source, f"steps[{n}]", st, len(starts))
+                    for n, st in enumerate(plan["steps"])]
+
+
+def _step(source, where, st, robots):
+    if not isinstance(st, dict):
+        raise PlanError(source, f"field {where!r}", f"expected an object, got {st!r}")
+    kind = st.get("type")
+    if kind not in STEP_FIELDS:
+        raise PlanError(source, f"field '{where}.type'",
+                        f"expected 'transit' or 'push', got {kind!r}")
+    extra = sorted(set(st) - {"type", "robot", *STEP_FIELDS[kind]})
+    if extra:
+        raise PlanError(source, f"field '{where}.{extra[0]}'", f"unknown field of a {kind}")
+    for f in ("robot", *STEP_FIELDS[kind]):
+        if f not in st:
+            raise PlanError(source, f"field {where!r}", f"a {kind} needs field {f!r}")
+    r = st["robot"]
+    if isinstance(r, bool) or not isinstance(r, int):
+        raise PlanError(source, f"field '{where}.robot'", f"expected a robot index, got {r!r}")
+    if not 0 <= r < robots:
+        raise PlanError(source, f"field '{where}.robot'",
+                        f"unknown robot {r} (robots_start lists {robots})")
+    if kind == "push":
+        return kind, r, _vec(source, f"field '{where}.object_to'", st["object_to"], 2,
+                             PlanError)
+    path = st["path"]
+    if not isinstance(path, list) or not path:
+        raise PlanError(source, f"field '{where}.path'",
+                        f"expected a non-empty list of [x, y] points, got {path!r}")
+    return kind, r, [_vec(source, f"field '{where}.path[{i}]'", p, 2, PlanError)
+                     for i, p in enumerate(path)]
 
 
 def to_dict(world: BoxWorld) -> dict:

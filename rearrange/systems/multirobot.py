@@ -6,6 +6,7 @@ any number), ``min-robots`` and ``shortest`` (P3), ``msr`` (P4).
 """
 from __future__ import annotations
 
+from rearrange.errors import PlanError
 from rearrange.result import CheckReport, Result
 
 KIND = "multirobot-boxes"
@@ -40,10 +41,12 @@ def load(data: dict, source: str | None = None):
 def check(instance, plan: dict, source=None) -> CheckReport:
     from rearrange.geometry.boxes_check import check_plan
 
-    if plan.get("status") not in ("solved", "optimal") or "steps" not in plan:
-        return CheckReport(False, None, f"plan has no trajectories (status "
-                                        f"{plan.get('status')!r})")
-    return check_plan(instance, plan)
+    status = plan.get("status")
+    if not isinstance(status, str):
+        raise PlanError(source, "field 'status'", f"expected a status string, got {status!r}")
+    if status not in ("solved", "optimal"):  # a search that failed has nothing to replay
+        return CheckReport(False, None, f"plan has no trajectories (status {status!r})")
+    return check_plan(instance, plan, source)
 
 
 def plan_to_dict(instance, result: Result) -> dict:
