@@ -24,9 +24,14 @@ def solve_arguments(p) -> None:
 
 
 def register(sub, modules) -> None:
+    from rearrange.solver.push.classify import DEFAULT_TIME_LIMIT
+
     p = sub.add_parser("classify", help="place a grid-push problem in the classes of Sec. V")
     p.add_argument("instance")
-    p.add_argument("--time-limit", type=float, default=None, metavar="S")
+    p.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="S",
+                   help="wall-clock budget in seconds for the whole classification "
+                        f"(default {DEFAULT_TIME_LIMIT:g}); when it runs out the class is "
+                        "'not shown' and linearity 'undecided'")
     p.add_argument("--epsilon", type=int, default=3)
     p.add_argument("--rounds", type=int, default=2, help="k of epsilon^k-linear (default 2)")
     p.add_argument("--jobs", type=int, default=1)
@@ -57,18 +62,23 @@ def cmd_classify(args) -> int:
     world = _grid_world(args.instance)
     out = classify(world, time_limit=args.time_limit, epsilon=args.epsilon,
                    rounds=args.rounds, jobs=args.jobs)
+    code = 1 if out["status"] == "limit" else 0  # a search that did not finish: exit 1
     if args.json:
         print(json.dumps(out, indent=2))
-        return 0
+        return code
     print(f"class: {out['class']}")
+    if out["status"] == "limit":
+        print(f"status: limit (the {args.time_limit:g} s budget ran out; see --time-limit)")
     for e in out["evidence"]:
         print(f"  evidence: {e}")
     print("linear: " + {True: "yes", False: "no (proved)", None: "undecided"}[out["linear"]])
     print(f"MPG edges: {out['mpg_edges']}")
-    print("beta (IPG out-degree): " + ", ".join(f"{k}={v}" for k, v in out["beta"].items()))
+    print("beta (IPG out-degree): " + (", ".join(f"{k}={v}" for k, v in out["beta"].items())
+                                       if out["beta"] is not None else "not computed (time "
+                                       "limit)"))
     for q in out["perturbations"]:
         print(f"perturbation: {q['body']} {tuple(q['from'])} -> {tuple(q['to'])}")
-    return 0
+    return code
 
 
 def register_generate(sub) -> None:

@@ -9,32 +9,50 @@ was exhausted.
 """
 from __future__ import annotations
 
-from rearrange.geometry.grid import GridWorld
+from typing import TYPE_CHECKING
+
+from rearrange.budget import Budget
 from rearrange.result import Status
 
+if TYPE_CHECKING:  # the CLI reads DEFAULT_TIME_LIMIT at start-up: keep this import light
+    from rearrange.geometry.grid import GridWorld
 
-def classify(world: GridWorld, *, time_limit=None, epsilon: int = 3, rounds: int = 2,
-             jobs: int = 1, flat_check: int = 5, max_states: int = 300_000) -> dict:
+#: Seconds ``classify`` spends in all, unless told otherwise: its stages (ELPLAN, the IPG,
+#: the SAT order model, the composite search) are each exponential in the worst case, and
+#: a classification that runs out says "not shown" / "undecided" instead of hanging.
+DEFAULT_TIME_LIMIT = 60.0
+
+
+def classify(world: GridWorld, *, time_limit: float | None = DEFAULT_TIME_LIMIT,
+             epsilon: int = 3, rounds: int = 2, jobs: int = 1, flat_check: int = 5,
+             max_states: int = 300_000) -> dict:
+    """The class of ``world`` with its evidence, within ``time_limit`` seconds in all
+    (``None``: unlimited).  One budget is shared by the stages, each getting what the
+    ones before it left, so a limit that runs out gives a status (``limit``, class
+    ``not shown``, ``linear`` None), never an exception."""
     from rearrange.solver.push.planners import solve_basic, solve_elplan
     from rearrange.solver.push.precedence import initial_precedence_graph
+    from rearrange.solver.push.sat_linear import decide_linear
 
-    res = solve_elplan(world, time_limit=time_limit, epsilon=epsilon, rounds=rounds,
+    budget = Budget(time_limit)
+    res = solve_elplan(world, time_limit=budget.remaining(), epsilon=epsilon, rounds=rounds,
                        jobs=jobs, flat_check=flat_check)
     out = {"class": res.plan["class"], "status": res.status.value,
            "evidence": list(res.plan["evidence"]), "method": "elplan",
            "mpg_edges": res.stats.get("mpg_edges"), "perturbations": res.plan["perturbations"]}
-    ipg = initial_precedence_graph(world, jobs=jobs)
-    out["beta"] = {v: ipg.out_degree(v) for v in sorted(ipg.nodes)}
-    from rearrange.solver.push.sat_linear import decide_linear
-
-    out["linear"], why = decide_linear(world, time_limit=time_limit, jobs=jobs)
+    try:
+        ipg = initial_precedence_graph(world, jobs=jobs, budget=budget)
+        out["beta"] = {v: ipg.out_degree(v) for v in sorted(ipg.nodes)}
+    except TimeoutError:
+        out["beta"] = None  # not needed for the class; only reported
+    out["linear"], why = decide_linear(world, time_limit=budget.remaining(), jobs=jobs)
     out["evidence"].append(why)
     if out["linear"] and out["class"] not in ("flat", "linear"):
         out.update({"class": "linear", "status": "solved", "method": "sat-linear"})
         return out
     if res.status in (Status.SOLVED, Status.INFEASIBLE):
         return out
-    basic = solve_basic(world, time_limit=time_limit, max_states=max_states)
+    basic = solve_basic(world, time_limit=budget.remaining(), max_states=max_states)
     if basic.status == Status.OPTIMAL:
         out["class"] = basic.plan["class"]
         out["evidence"].append(f"composite search found a {basic.plan['n_pushes']}-push plan "
@@ -44,8 +62,11 @@ def classify(world: GridWorld, *, time_limit=None, epsilon: int = 3, rounds: int
         out["class"] = "infeasible"
         out["evidence"].append("composite search exhausted every reachable state: no plan")
         out["method"] = "basic"
-    else:
+    elif basic.stats.get("states", 0) > max_states:
         out["evidence"].append(f"composite search stopped at its budget ({max_states} states)")
-    out["status"] = basic.status.value if basic.status != Status.LIMIT else res.status.value
+    else:
+        out["evidence"].append(f"composite search stopped at the time limit "
+                               f"({basic.stats.get('states', 0)} states)")
+    # the composite search is complete: if it did not conclude, a budget ran out
+    out["status"] = basic.status.value
     return out
-
