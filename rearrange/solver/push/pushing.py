@@ -10,10 +10,9 @@ False
 """
 from __future__ import annotations
 
-import heapq
-
 from rearrange.geometry.grid import DIRECTIONS, Cell, GridWorld
-from rearrange.solver.push.search import CostMap, ForwardSearch, PushPath, walk_moves
+from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, PushPath,
+                                         walk_moves)
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
 
@@ -69,36 +68,7 @@ def pushable_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None)
     sources = [(a0, k) for k in sp.regions_touching(a0)]
     if h is None:
         return ForwardSearch(sp, sources, goal_anchors=goals, first_goal=True).reached_goal
-    return _astar(sp, sources, set(goals), h)[0] is not None
-
-
-def _astar(sp: PushSpace, sources, goals: set, h: dict):
-    """A* in pushes from the source nodes to the first node on a goal anchor.
-
-    Returns ``(end node or None, parent)`` where ``parent[node] = (prev, contact cell,
-    robot cell after the push)`` (None for a source)."""
-    g, parent, heap = {}, {}, []
-    for node in sources:
-        if node[0] in h:
-            g[node] = 0
-            parent[node] = None
-            heapq.heappush(heap, (h[node[0]], 0, node))
-    while heap:
-        _, ng, node = heapq.heappop(heap)
-        ng = -ng
-        if g.get(node) != ng:
-            continue
-        for _, p, a2, k2, q in sp.successors(*node):
-            nxt = (a2, k2)
-            hh = h.get(a2)
-            if hh is None or g.get(nxt, 1 << 30) <= ng + 1:
-                continue
-            g[nxt] = ng + 1
-            parent[nxt] = (node, p, q)
-            if a2 in goals:
-                return nxt, parent
-            heapq.heappush(heap, (ng + 1 + hh, -(ng + 1), nxt))
-    return None, parent
+    return GoalSearch(sp, sources, goals, h).first_goal() is not None
 
 
 def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
@@ -142,7 +112,8 @@ def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) ->
     if h is None:
         h = push_heuristic(sp, goals)
     sources = [(a0, k) for k in sp.regions_touching(a0)]
-    end, parent = _astar(sp, sources, set(goals), h)
+    search = GoalSearch(sp, sources, goals, h)
+    end, parent = search.first_goal(), search.parent
     if end is None:
         return None
     steps = []

@@ -301,49 +301,89 @@ def _distance_to(fs: ForwardSearch, target) -> dict:
 
 
 class GoalSearch:
-    """A* in pushes from one start node towards one goal anchor, resumable.
+    """A* in pushes over ``(anchor, region)`` nodes from source nodes towards goal anchors:
+    the one A* of the push planner.
 
-    :meth:`next_goal` returns the goal nodes ``(goal anchor, region)`` one at a time in
-    order of push distance (with a consistent heuristic, goal nodes, whose bound is 0,
-    leave the queue in order of their true cost), so LPLAN pays for a second final contact
-    only when the first one failed.  ``h`` maps anchors to a lower bound of the pushes to
-    the goal (:func:`~rearrange.solver.push.pushing.push_heuristic`); anchors missing from
-    it cannot reach the goal and are not expanded.
+    ``source`` is a node or a list of nodes, ``goal`` an anchor or a collection of anchors;
+    ``h`` maps anchors to a lower bound of the pushes to a goal
+    (:func:`~rearrange.solver.push.pushing.push_heuristic`, a relaxation, hence
+    consistent); anchors missing from it cannot reach a goal and are not expanded.
+    ``parent[node] = (previous node, contact cell, robot cell after the push)`` (None for
+    a source) holds the pushes found.  Two ways to stop:
+
+    * :meth:`next_goal`, resumable, returns the goal nodes one at a time in order of push
+      distance (with a consistent heuristic, goal nodes, whose bound is 0, leave the queue
+      in order of their true cost), so LPLAN pays for a second final contact only when the
+      first one failed;
+    * :meth:`first_goal` returns the first goal node generated, one expansion sooner
+      (IsPushable and the sweep witness need only one).
     """
 
-    def __init__(self, space: PushSpace, source: tuple[int, int], goal: int, h: dict):
-        self.space, self.goal, self.h = space, goal, h
-        self.g = {source: 0}
-        self.cells: dict[tuple[int, int], int] = {}
-        self.heap = [(h.get(source[0], 0), 0, source)] if source[0] in h else []
+    def __init__(self, space: PushSpace, source, goal, h: dict):
+        self.space, self.h = space, h
+        self.goals = set(goal) if isinstance(goal, (set, frozenset, list, tuple)) else {goal}
+        sources = [source] if isinstance(source, tuple) else list(source)
+        self.g: dict[tuple[int, int], int] = {}
+        self.parent: dict = {}
+        self.heap: list = []
+        for node in sources:
+            if node[0] in h and node not in self.g:
+                self.g[node] = 0
+                self.parent[node] = None
+                heapq.heappush(self.heap, (h[node[0]], 0, node))
         self.closed: set = set()
         self._pending = None
 
     def robot_cell(self, node, start_robot: int) -> int:
-        return self.cells.get(node, start_robot)
+        """Where the push that reached ``node`` left the robot (``start_robot`` for a
+        source)."""
+        step = self.parent.get(node)
+        return start_robot if step is None else step[2]
 
-    def _expand(self, node, ng):
-        for _, _, a2, k2, q in self.space.successors(*node):
+    def _expand(self, node, ng, stop: bool = False):
+        """Relax the pushes from ``node``; with ``stop``, return the first improved
+        successor on a goal anchor instead of queueing it."""
+        for _, p, a2, k2, q in self.space.successors(*node):
             hh = self.h.get(a2)
             nxt = (a2, k2)
             if hh is None or self.g.get(nxt, 1 << 30) <= ng + 1:
                 continue
             self.g[nxt] = ng + 1
-            self.cells[nxt] = q
+            self.parent[nxt] = (node, p, q)
+            if stop and a2 in self.goals:
+                return nxt
             heapq.heappush(self.heap, (ng + 1 + hh, -(ng + 1), nxt))
+        return None
 
-    def next_goal(self):
-        if self._pending is not None:
-            self._expand(*self._pending)
-            self._pending = None
+    def _pop(self):
+        """The open node of least bound (ties: the deeper), or None when none is left."""
         while self.heap:
             _, ng, node = heapq.heappop(self.heap)
             ng = -ng
             if node in self.closed or self.g.get(node) != ng:
-                continue
+                continue  # a stale entry: the node was reached by fewer pushes since
             self.closed.add(node)
-            if node[0] == self.goal:
-                self._pending = (node, ng)  # a body at its goal may still be pushed on
+            return node, ng
+        return None
+
+    def first_goal(self):
+        """The first goal node generated (fewest pushes, as the heuristic is consistent),
+        or None; the search is then spent."""
+        while (top := self._pop()) is not None:
+            end = self._expand(*top, stop=True)
+            if end is not None:
+                return end
+        return None
+
+    def next_goal(self):
+        """The next goal node in order of push distance, or None when there is none."""
+        if self._pending is not None:
+            self._expand(*self._pending)
+            self._pending = None
+        while (top := self._pop()) is not None:
+            node = top[0]
+            if node[0] in self.goals:
+                self._pending = top  # a body at its goal may still be pushed on
                 return node
-            self._expand(node, ng)
+            self._expand(*top)
         return None
