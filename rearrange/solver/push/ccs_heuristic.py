@@ -99,6 +99,7 @@ class PushLowerBound:
                 row.append(tables[key])
             self.table.append(row)
         self.singles = [i for i in range(world.n) if world.group_of[i] is None]
+        self.position = {i: pos for pos, i in enumerate(self.singles)}
 
     def term(self, i: int, a: int, robot: int, j: int = 0) -> int:
         """Pushes body i needs from anchor a to its j-th goal anchor."""
@@ -116,16 +117,20 @@ class PushLowerBound:
         ``old`` the terms of the state before a push of the bodies ``moved``: only those
         change, since the others' robot regions do not (see the module docstring)."""
         n_single = len(self.singles)
-        out = list(old) if old is not None else [0] * (n_single + len(self.world.groups))
-        for pos, i in enumerate(self.singles):
-            if old is None or i in moved:
-                t = self.term(i, anchors[i], robot)
-                if t >= INF:
-                    return None
-                out[pos] = t
-        for gi, members in enumerate(self.world.groups):
-            if old is not None and not any(i in moved for i in members):
-                continue
+        if old is None:
+            out = [0] * (n_single + len(self.world.groups))
+            todo_single, todo_groups = self.singles, range(len(self.world.groups))
+        else:
+            out = list(old)
+            todo_single = [i for i in moved if self.world.group_of[i] is None]
+            todo_groups = sorted({self.world.group_of[i] for i in moved} - {None})
+        for i in todo_single:
+            t = self.term(i, anchors[i], robot)
+            if t >= INF:
+                return None
+            out[self.position[i]] = t
+        for gi in todo_groups:
+            members = self.world.groups[gi]
             cost = np.array([[self.term(i, anchors[i], robot, j)
                               for j in range(len(self.goals[i]))] for i in members])
             rows, cols = linear_sum_assignment(cost)

@@ -39,6 +39,7 @@ class _CCS:
         self.shapes = [[dr * self.W + dc for dr, dc in b.shape] for b in world.bodies]
         self.step = {n: DIRECTIONS[n][0] * self.W + DIRECTIONS[n][1] for n in DIR_ORDER}
         # contact offsets per body and direction, relative to the anchor, as (dr, dc)
+        self._moves: dict = {}
         self.contacts = []
         for b in world.bodies:
             cs = set(b.shape)
@@ -92,25 +93,58 @@ class _CCS:
             frontier = nxt
         return chain
 
+    def moves_at(self, i: int, a: int) -> list:
+        """The pushes body i at anchor a may take, before the other bodies are looked at:
+        ``(direction, contact cells, cells the body moves into)`` for every direction in
+        which it fits between the walls (cached: a search revisits few placements)."""
+        out = self._moves.get((i, a))
+        if out is None:
+            H, W = self.H, self.W
+            ar, ac = divmod(a, W)
+            cells = {a + s for s in self.shapes[i]}
+            out = []
+            for name in DIR_ORDER:
+                dr, dc = DIRECTIONS[name]
+                lead = []
+                for s in self.shapes[i]:
+                    r, c = divmod(a + s, W)
+                    if not (0 <= r + dr < H and 0 <= c + dc < W):
+                        break
+                    dest = a + s + self.step[name]
+                    if not self.free0[dest]:
+                        break
+                    if dest not in cells:
+                        lead.append(dest)
+                else:
+                    contacts = [r * W + c for r, c in ((ar + o[0], ac + o[1])
+                                                       for o in self.contacts[i][name])
+                                if 0 <= r < H and 0 <= c < W and self.free0[r * W + c]]
+                    if contacts:
+                        out.append((name, contacts, lead))
+            self._moves[(i, a)] = out
+        return out
+
     def pushes(self, anchors, occ, lab, k):
         """Yield ``(contact cell, direction, new anchors, robot after)`` of every legal push
-        the robot can make from region k."""
-        H, W = self.H, self.W
+        the robot can make from region k (``lab`` a list of region labels)."""
+        single = self.world.max_chain == 1
         for i in range(len(anchors)):
-            ar, ac = divmod(anchors[i], W)
-            for name in DIR_ORDER:
-                cells = [r * W + c for r, c in ((ar + o[0], ac + o[1])
-                                                for o in self.contacts[i][name])
-                         if 0 <= r < H and 0 <= c < W and lab[r * W + c] == k]
+            for name, contacts, lead in self.moves_at(i, anchors[i]):
+                cells = [p for p in contacts if lab[p] == k]
                 if not cells:
                     continue
-                ch = self.chain(occ, anchors, i, name)
-                if ch is None:
-                    continue
-                new = list(anchors)
-                for j in ch:
-                    new[j] += self.step[name]
-                new = tuple(new)
+                if single:
+                    if any(occ[x] >= 0 for x in lead):
+                        continue
+                    new = anchors[:i] + (anchors[i] + self.step[name],) + anchors[i + 1:]
+                else:
+                    ch = self.chain(occ, anchors, i, name)
+                    if ch is None:
+                        continue
+                    new = list(anchors)
+                    for j in ch:
+                        new[j] += self.step[name]
+                    new = tuple(new)
                 # the robot ends in the cell it pushed into; with a polyomino that cell
                 # (and so its region) depends on the contact
                 for p in cells:
@@ -146,9 +180,10 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
     if heuristic is None:
         order = _breadth_first
     elif weight == "novelty":
-        order = Novelty()
+        order = Novelty([{g[0] * W + g[1] for g in world.goal_anchors(i)}
+                         for i in range(world.n)])
     else:
-        def order(g, anchors, h):
+        def order(g, anchors, h, moved=()):
             return ((h if weight is None else g + weight * h), h)
 
     def priority(g, anchors, robot, old=None, moved=()):
@@ -158,7 +193,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         terms = heuristic.terms(anchors, robot, old, moved)
         if terms is None:
             return None
-        return order(g, anchors, sum(terms)), terms
+        return order(g, anchors, sum(terms), moved), terms
 
     pr0 = priority(0, start, robot0)
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
@@ -182,8 +217,9 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         touched.add((anchors, robot))
         occ = ccs.occupancy(anchors)
         lab = ccs.labels(anchors)
-        k = lab[robot]
+        k = int(lab[robot])
         key = (anchors, int(np.argmax(lab == k)))
+        lab = lab.tolist()  # Python lists index faster than arrays, cell by cell
         if key in closed:
             continue
         closed[key] = (parent, p, name, robot)
@@ -208,23 +244,42 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         stats
 
 
-def _breadth_first(g, anchors, h):
+def _breadth_first(g, anchors, h, moved=()):
     return (g, 0)
 
 
 class Novelty:
-    """Best-first width search's order (Lipovetzky & Geffner 2017, BFWS(f5)-like): among
-    the states of equal bound h, those that place some body on a cell where no state of
-    that h had it come first (novelty 1), then the rest; ties by h."""
+    """Best-first width search's order (Lipovetzky & Geffner 2017, BFWS(f5)-like).
 
-    def __init__(self):
-        self.seen: dict = {}
+    States are partitioned by (bound h, bodies on a goal).  Within its partition a state
+    has novelty 1 when it puts some body on a cell where no state of the partition had
+    it, novelty 2 when a body just pushed meets another body's placement for the first
+    time (the pairs a push can make new), else 3; the order is (novelty, h).  Blind to
+    the bound's plateaus, this spreads the search over placements instead of reshuffling
+    the same few bodies (measured on the random mazes: benchmarks/README.md)."""
 
-    def __call__(self, g, anchors, h):
-        seen = self.seen.setdefault(h, set())
+    def __init__(self, goals):
+        self.goals = goals  # per body, the flat goal anchors it may end on
+        self.atoms: dict = {}
+        self.pairs: dict = {}
+
+    def __call__(self, g, anchors, h, moved=()):
+        key = (h, sum(a in gs for a, gs in zip(anchors, self.goals)))
+        seen = self.atoms.setdefault(key, set())
         new = [(i, a) for i, a in enumerate(anchors) if (i, a) not in seen]
-        seen.update(new)
-        return (1 if new else 2, h)
+        if new:
+            seen.update(new)
+            return (1, h)
+        pairs = self.pairs.setdefault(key, set())
+        fresh = False
+        for i in moved:
+            for j, a in enumerate(anchors):
+                if j != i:
+                    pr = (i, anchors[i], j, a)
+                    if pr not in pairs:
+                        pairs.add(pr)
+                        fresh = True
+        return (2 if fresh else 3, h)
 
 
 def _rebuild(ccs: _CCS, closed: dict, goal_key) -> Segment:
