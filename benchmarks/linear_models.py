@@ -137,7 +137,8 @@ def run_perturb(world, time_limit):
     row = {"n": world.n}
     for tag in ("beta", "fvs"):
         t = time.perf_counter()
-        r = solve_elplan(world, time_limit=time_limit, flat_check=0, perturb_choice=tag)
+        r = solve_elplan(world, time_limit=time_limit, flat_check=0, perturb_choice=tag,
+                         fallback=False)
         if r:
             assert replay(world, r.plan["moves"])
         row.update({f"{tag}_solved": bool(r), f"{tag}_class": r.plan["class"],

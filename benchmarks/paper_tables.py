@@ -40,7 +40,7 @@ def solve_one(args):
     row = {"n": n}
     for tag, opts in RUNS.items():
         t = time.perf_counter()
-        r = solve_elplan(world, time_limit=time_limit, flat_check=0, **opts)
+        r = solve_elplan(world, time_limit=time_limit, flat_check=0, fallback=False, **opts)
         st = r.stats
         tests = st.get("ispushable_calls", 0) + st.get("ispushable_skipped", 0)
         row.update({

@@ -3,11 +3,13 @@
 Each level is imported as a grid-push instance (one interchangeable group: unlabelled), and,
 with ``--labelled``, also as a labelled variant (each box to the goal assigned in row-major
 order).  Every level is solved with ELPLAN (the default method) under a per-level time
-limit, each level in its own process; a failure is reported with its reason: the class is
-not covered (the precedence graph has cycles ELPLAN's perturbation does not break, or LPLAN
-exhausts the permutation net), a budget ran out, or infeasibility was proved.  With
-``--basic`` the composite search is run on the levels ELPLAN does not solve, to tell
-sequential levels from ones beyond our reach.
+limit, each level in its own process; ELPLAN falls back to the composite search when it
+cannot show a level ε^k-linear (``--no-fallback``: the paper's ELPLAN alone), and the table
+says which of the two solved each level.  A failure is reported with its reason: the class
+is not covered (the precedence graph has cycles ELPLAN's perturbation does not break, or
+LPLAN exhausts the permutation net) and the fallback ran out of time, a budget ran out, or
+infeasibility was proved.  With ``--basic`` the breadth-first composite search is run on
+the levels left unsolved.
 
     python benchmarks/sokoban.py ../shared/data/sokoban/Microban.xsb --time-limit 10
 """
@@ -28,26 +30,27 @@ sys.path.insert(0, str(ROOT))
 def reason(plan: dict, status: str) -> str:
     ev = " ".join(plan.get("evidence", []))
     if status in ("solved", "optimal"):
-        return "solved"
+        return "solved by the fallback" if plan.get("fallback") else "solved by ELPLAN"
     if status == "infeasible":
         return "infeasible (proved)"
-    if status == "limit":
-        return "budget (Plan() calls or time)"
+    why = "budget (Plan() calls or time)"
     if "MPG has cycles" in ev:
-        return "not ε-linear: cycles the perturbation cannot break"
-    if "exhausted" in ev:
-        return "not linear: LPLAN exhausted the net"
-    return "not shown"
+        why = "not ε-linear: cycles the perturbation cannot break"
+    elif "exhausted the reduced" in ev:
+        why = "not linear: LPLAN exhausted the net"
+    if plan.get("fallback"):
+        why += "; the composite search ran out of time"
+    return why
 
 
 def _run(args, q):
-    data, method, time_limit = args
+    data, method, time_limit, opts = args
     import rearrange
     from rearrange.io.grid_push import load_grid_push
 
     world = load_grid_push(data)
     t = time.perf_counter()
-    r = rearrange.solve(world, method, time_limit=time_limit)
+    r = rearrange.solve(world, method, time_limit=time_limit, **opts)
     out = {"status": r.status.value, "class": r.plan.get("class"), "seconds":
            time.perf_counter() - t, "reason": reason(r.plan, r.status.value),
            "moves": r.plan.get("n_moves"), "pushes": r.plan.get("n_pushes"),
@@ -55,11 +58,11 @@ def _run(args, q):
     q.put(out)
 
 
-def run(data, method, time_limit):
+def run(data, method, time_limit, **opts):
     """One level in a fresh process, killed at twice the time limit (a hard stop)."""
     ctx = mp.get_context("fork")
     q = ctx.Queue()
-    p = ctx.Process(target=_run, args=((data, method, time_limit), q))
+    p = ctx.Process(target=_run, args=((data, method, time_limit, opts), q))
     t = time.perf_counter()
     p.start()
     p.join(2 * time_limit + 10)
@@ -80,6 +83,8 @@ def main(argv=None):
     ap.add_argument("--labelled", action="store_true", help="also the labelled variants")
     ap.add_argument("--basic", action="store_true",
                     help="composite search on the levels ELPLAN does not solve")
+    ap.add_argument("--no-fallback", action="store_true",
+                    help="the paper's ELPLAN alone (no composite search when it gives up)")
     ap.add_argument("--first", type=int, default=None, help="only the first N levels")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     a = ap.parse_args(argv)
@@ -91,7 +96,8 @@ def main(argv=None):
             data = level_to_instance(board, title, labelled=labelled)
             row = {"level": k + 1, "title": title, "variant": "labelled" if labelled else
                    "unlabelled", "boxes": len(data.get("bodies", {}))}
-            res = run(data, "elplan", a.time_limit)
+            res = run(data, "elplan", a.time_limit,
+                      **({"fallback": False} if a.no_fallback else {}))
             row.update({f"elplan_{key}": v for key, v in res.items()})
             if a.basic and res["status"] not in ("solved", "optimal", "infeasible"):
                 b = run(data, "basic", a.time_limit)
@@ -113,18 +119,21 @@ def main(argv=None):
         wr.writerows(rows)
     cmd = "python benchmarks/sokoban.py " + " ".join(argv if argv is not None else sys.argv[1:])
     lines = [f"# Sokoban: {Path(a.levels).name}\n", f"Command: `{cmd}`\n",
-             "| variant | levels | solved by ELPLAN | solved by basic (of the rest) | "
-             "median time solved (s) |", "|---|---|---|---|---|"]
+             "| variant | levels | solved | by ELPLAN | by the fallback | solved by basic "
+             "(of the rest) | median time solved (s) |", "|---|---|---|---|---|---|---|"]
     for v in ("unlabelled", "labelled"):
         rs = [r for r in rows if r["variant"] == v]
         if not rs:
             continue
-        solved = [r for r in rs if r["elplan_status"] == "solved"]
+        solved = [r for r in rs if r["elplan_status"] == "solved" and r["elplan_valid"]]
+        by_fallback = sum(r["elplan_reason"] == "solved by the fallback" for r in solved)
         basic = sum(r.get("basic_status") in ("optimal", "solved") for r in rs)
         times = sorted(r["elplan_seconds"] for r in solved)
         med = f"{times[len(times) // 2]:.2f}" if times else "-"
-        lines.append(f"| {v} | {len(rs)} | {len(solved)} | {basic if a.basic else '-'} | {med} |")
-    lines += ["", "Why ELPLAN did not solve the rest:", "",
+        lines.append(f"| {v} | {len(rs)} | {len(solved)} | {len(solved) - by_fallback} | "
+                     f"{by_fallback if not a.no_fallback else '-'} | "
+                     f"{basic if a.basic else '-'} | {med} |")
+    lines += ["", "Why the rest were not solved:", "",
               "| variant | reason | levels |", "|---|---|---|"]
     for v in ("unlabelled", "labelled"):
         c = Counter(r["elplan_reason"] for r in rows if r["variant"] == v and

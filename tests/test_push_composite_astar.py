@@ -56,24 +56,26 @@ def test_astar_at_weight_one_is_push_optimal(seed, kind):
 
 
 @FAST
-@given(SEEDS, st.sampled_from(ORDERS[1:]), st.sampled_from(["plain", "groups", "chain"]))
-def test_every_search_order_finds_a_plan_iff_one_exists(seed, weight, kind):
+@given(SEEDS, st.sampled_from(ORDERS[1:]), st.sampled_from(["plain", "groups", "chain"]),
+       st.booleans())
+def test_every_search_order_finds_a_plan_iff_one_exists(seed, weight, kind, macros):
     w = _world(seed, kind)
     truth = min_pushes(w)
-    res = rearrange.solve(w, "astar", weight=weight)
+    res = rearrange.solve(w, "astar", weight=weight, macros=macros)
     assert bool(res) == (truth is not None)
     if res:
         assert rearrange.check(w, res), res.plan["moves"]
         assert res.status == rearrange.Status.SOLVED
-        if isinstance(weight, float):  # weighted A* with a consistent bound
+        if isinstance(weight, float) and not macros:  # weighted A*, a consistent bound
             assert res.plan["n_pushes"] <= weight * truth
 
 
 @pytest.mark.parametrize("weight", ORDERS)
-def test_same_options_same_plan(weight):
+@pytest.mark.parametrize("macros", [False, True])
+def test_same_options_same_plan(weight, macros):
     w = random_world(12345, size=7, max_bodies=3)
-    a = rearrange.solve(w, "astar", weight=weight)
-    b = rearrange.solve(w, "astar", weight=weight)
+    a = rearrange.solve(w, "astar", weight=weight, macros=macros)
+    b = rearrange.solve(w, "astar", weight=weight, macros=macros)
     assert a.status == b.status and a.plan["moves"] == b.plan["moves"]
     if a:
         assert rearrange.check(w, a)
@@ -100,6 +102,12 @@ def test_elplan_falls_back_to_the_composite_search():
     assert any("composite" in e for e in res.plan["evidence"])
     assert rearrange.check(w, res)
     assert res.stats["astar_expanded"] > 0 and res.plan["n_pushes"] <= 2 * 4
+
+
+def test_macro_pushes_at_weight_one_are_not_called_optimal():
+    w = _not_eps_linear()
+    res = rearrange.solve(w, "astar", macros=True)
+    assert res.status == rearrange.Status.SOLVED and rearrange.check(w, res)
 
 
 def test_a_spent_budget_is_a_status():

@@ -52,6 +52,8 @@ EXPECTED = {
     # a pocket that seals the robot off once the body is pushed in: Perturb()'s trap
     # test must take the robot's side into account (docs/push_instances.md)
     "trap_pocket.json": ("elplan", "solved", "ε-linear"),
+    # not shown ε-linear: ELPLAN's fallback, the composite search, solves it
+    "beyond_eps_linear.json": ("elplan", "solved", "1-sequential"),
 }
 KNOWN_ISSUES: dict[str, str] = {}
 
@@ -200,14 +202,16 @@ def test_class_does_not_depend_on_the_names(name, data):
                                   and EXPECTED[n][0] == "elplan" and EXPECTED[n][1] == "solved"])
 def test_lplan_alone_solves_exactly_the_linear_ones(name):
     """LPLAN is ELPLAN without Perturb-Configuration: it establishes the same class on the
-    flat and linear files and gives up on the ε-linear ones, whose MPG has a cycle."""
+    flat and linear files and gives up on the others: the ε-linear ones have a cycle in
+    the MPG, and on the file beyond ε-linear LPLAN exhausts the permutation net."""
     _, cls = EXPECTED[name][1:]
     w, r = solved(name, "lplan")
     if cls in ("flat", "linear"):
         assert r.plan["class"] == cls and rearrange.check(w, r).valid
     else:
         assert (r.status.value, r.plan["class"]) == ("unknown", "not shown")
-        assert any("Lemma 2" in e for e in r.plan["evidence"])
+        why = "Lemma 2" if cls.startswith("ε") else "exhausted the reduced permutation net"
+        assert any(why in e for e in r.plan["evidence"])
 
 
 # -- P1: flat ---------------------------------------------------------------------------
@@ -403,13 +407,16 @@ def test_fig13_eight_multicell_cof_bodies_no_perturbation():
 
 
 def test_chain_double_push_needs_two_bodies_in_one_push():
-    w, r = solved("chain_double_push.json")
+    w, r = solved("chain_double_push.json", "elplan")
     steps = itertools.pairwise(configs_after(w, r.plan["moves"]))
     moved_two = [k for k, (a, b) in enumerate(steps)
                  if sum(p != q for p, q in zip(a.anchors, b.anchors)) == 2]
     assert moved_two, "the optimal plan pushes the touching pair together"
-    for method in ("elplan", "lplan"):  # 1-sequential planners cannot
-        assert not solved("chain_double_push.json", method)[1]
+    assert not solved("chain_double_push.json", "lplan")[1]  # 1-sequential planners cannot
+    assert not rearrange.solve(w, "elplan", fallback=False)
+    # ELPLAN's fallback, the composite search, pushes the pair together
+    assert (r.status.value, r.plan["class"]) == ("solved", "2-sequential")
+    assert rearrange.check(w, r)
     data = to_dict(w)
     data["max_chain"] = 1
     one = load_grid_push(data, "chain_double_push with max_chain 1")

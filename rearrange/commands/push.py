@@ -25,22 +25,28 @@ def solve_arguments(p) -> None:
                    help="ELPLAN as the paper has it: no composite A* when the problem is not "
                         "shown epsilon^k-linear")
     g.add_argument("--weight", type=_weight, default=None, metavar="W",
-                   help="weight of the composite A* (method astar: default 1, optimal in "
-                        "pushes; ELPLAN's fallback: default 2); 'greedy' for best-first")
+                   help="order of the composite search: a weight >= 1 of weighted A* "
+                        "(method astar: default 1, optimal in pushes), 'greedy' (best-first "
+                        "on the bound) or 'novelty' (best-first width search, ELPLAN's "
+                        "fallback default)")
+    g.add_argument("--macros", action="store_true",
+                   help="composite search: after a push, also keep pushing that body while "
+                        "its bound drops, as one step")
     g.add_argument("--max-states", type=int, default=None, metavar="N",
                    help="states the composite search may close (default 2000000)")
 
 
 def _weight(text: str):
-    """``--weight``: a number >= 1, or ``greedy`` (best-first on the bound alone)."""
+    """``--weight``: a number >= 1, ``greedy`` or ``novelty``."""
     import argparse
 
-    if text == "greedy":
+    if text in ("greedy", "novelty"):
         return text
     try:
         w = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1 or 'greedy', got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected a number >= 1, 'greedy' or 'novelty', "
+                                         f"got {text!r}")
     if not w >= 1:
         raise argparse.ArgumentTypeError(f"a weight below 1 is not allowed, got {text!r}")
     return w

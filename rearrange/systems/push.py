@@ -36,6 +36,8 @@ def solve_options(args) -> dict:
             opts[name] = v
     if getattr(args, "no_fallback", False):
         opts["fallback"] = False
+    if getattr(args, "macros", False):
+        opts["macros"] = True
     weight = getattr(args, "weight", None)
     if weight is not None:
         opts["weight"] = None if weight == "greedy" else weight
@@ -88,12 +90,14 @@ def report(instance, result) -> str:
         lines.append(f"length: {p.get('n_moves')} moves, {p.get('n_pushes')} pushes")
     counters = [f"{k}: {st[k]}" for k in ("plan_calls", "pushcpath_calls", "backtracks",
                                          "ispushable_calls", "ispushable_skipped", "mpg_edges",
-                                         "states", "solver_calls", "clauses_learned")
+                                         "states", "expanded", "dead_ends", "solver_calls",
+                                         "clauses_learned", "astar_states", "astar_expanded")
                 if k in st]
     if counters:
         lines.append("counters: " + "  ".join(counters))
     times = [f"{k[5:]} {st[k]:.3f}s" for k in ("time_precedence", "time_perturb",
-                                                "time_search", "time_total") if k in st]
+                                                "time_search", "time_astar", "time_total")
+             if k in st]
     lines.append("time: " + "  ".join(times))
     return "\n".join(lines) + "\n"
 

@@ -165,7 +165,7 @@ class _CCS:
 
 
 def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
-                     heuristic=None, weight: float | None = 1.0):
+                     heuristic=None, weight: float | None = 1.0, macros: bool = False):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT.
 
     ``heuristic(anchors, robot) -> int | None`` (None: a dead end) guides the search;
@@ -201,8 +201,8 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         stats["dead_ends"] = 1
         return Status.INFEASIBLE, [], stats
     # heap entries: (priority, tie, g, anchors, robot cell, heuristic terms, parent key,
-    # contact, direction)
-    heap = [(pr0[0], 0, 0, start, robot0, pr0[1], None, None, None)]
+    # the pushes [(contact cell, direction), ...] from the parent, unused)
+    heap = [(pr0[0], 0, 0, start, robot0, pr0[1], None, [], None)]
     closed: dict = {}
     touched: set = set()
     tie = 0
@@ -211,7 +211,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         if budget.expired() or len(closed) > max_states:
             stats["states"] = len(closed)
             return Status.LIMIT, [], stats
-        _, _, g, anchors, robot, terms, parent, p, name = heapq.heappop(heap)
+        _, _, g, anchors, robot, terms, parent, steps, _ = heapq.heappop(heap)
         if (anchors, robot) in touched:
             continue  # the same push reached again: its region is known to be closed
         touched.add((anchors, robot))
@@ -222,7 +222,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         lab = lab.tolist()  # Python lists index faster than arrays, cell by cell
         if key in closed:
             continue
-        closed[key] = (parent, p, name, robot)
+        closed[key] = (parent, steps, None, robot)
         if ccs.solved(anchors, lab, k):
             goal_key = key
             break
@@ -235,13 +235,53 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
                 continue
             tie += 1
             stats["generated"] += 1
-            heapq.heappush(heap, (pr[0], tie, g + 1, new, q, pr[1], key, p2, name2))
+            heapq.heappush(heap, (pr[0], tie, g + 1, new, q, pr[1], key, [(p2, name2)], None))
+            if macros and len(moved) == 1:
+                roll = _rollout(ccs, heuristic, new, q, moved[0], pr[1])
+                if roll is not None:
+                    new2, q2, terms2, steps = roll
+                    tie += 1
+                    stats["macros"] = stats.get("macros", 0) + 1
+                    heapq.heappush(heap, (order(g + 1 + len(steps), new2, sum(terms2), moved),
+                                          tie, g + 1 + len(steps), new2, q2, terms2, key,
+                                          [(p2, name2)] + steps, None))
     stats["states"] = len(closed)
     if goal_key is None:
         return Status.INFEASIBLE, [], stats
-    optimal = heuristic is None or weight == 1
+    optimal = heuristic is None or (weight == 1 and not macros)
     return (Status.OPTIMAL if optimal else Status.SOLVED), [_rebuild(ccs, closed, goal_key)], \
         stats
+
+
+def _rollout(ccs, heuristic, anchors, robot, i, terms):
+    """A macro-push: keep pushing body i, from the robot's region each time, while a push
+    lowers its term of the bound -- the nonpreemptive pushes of Sec. VI made greedy and
+    interruptible.  Returns ``(anchors, robot, terms, pushes)`` or None (group members,
+    whose term is the group's, and bodies that cannot improve)."""
+    pos = heuristic.position.get(i)
+    if pos is None:
+        return None
+    steps = []
+    while terms[pos] > 0:
+        lab = ccs.labels(anchors)
+        k = lab[robot]
+        occ = ccs.occupancy(anchors)
+        for name, contacts, lead in ccs.moves_at(i, anchors[i]):
+            if any(occ[x] >= 0 for x in lead):
+                continue
+            cells = [p for p in contacts if lab[p] == k]
+            if not cells:
+                continue
+            new = anchors[:i] + (anchors[i] + ccs.step[name],) + anchors[i + 1:]
+            q = cells[0] + ccs.step[name]
+            t = heuristic.terms(new, q, terms, [i])
+            if t is not None and t[pos] < terms[pos]:
+                steps.append((cells[0], name))
+                anchors, robot, terms = new, q, t
+                break
+        else:
+            break
+    return (anchors, robot, terms, steps) if steps else None
 
 
 def _breadth_first(g, anchors, h, moved=()):
@@ -284,21 +324,26 @@ class Novelty:
 
 def _rebuild(ccs: _CCS, closed: dict, goal_key) -> Segment:
     """The moves of the path to ``goal_key``: walk to each contact, push; walk home."""
-    steps = []
+    pushes = []
     key = goal_key
     while closed[key][0] is not None:
-        parent, p, name, _ = closed[key]
-        steps.append((parent[0], p, name))
+        parent, steps, _, _ = closed[key]
+        pushes[:0] = steps
         key = parent
-    steps.reverse()
     world, W = ccs.world, ccs.W
+    anchors = tuple(a[0] * W + a[1] for a in world.start.anchors)
     moves = []
     robot = world.robot[0] * W + world.robot[1]
-    for anchors, p, name in steps:
+    for p, name in pushes:
         moves.append(walk_moves(ccs.free(anchors), W, robot, p))
         moves.append(name.upper())
+        occ = ccs.occupancy(anchors)
         robot = p + ccs.step[name]
+        new = list(anchors)
+        for j in ccs.chain(occ, anchors, occ[robot], name):
+            new[j] += ccs.step[name]
+        anchors = tuple(new)
     if world.robot_goal is not None:
-        moves.append(walk_moves(ccs.free(goal_key[0]), W, robot,
+        moves.append(walk_moves(ccs.free(anchors), W, robot,
                                 world.robot_goal[0] * W + world.robot_goal[1]))
-    return Segment(None, "".join(moves), len(steps), kind="composite")
+    return Segment(None, "".join(moves), len(pushes), kind="composite")

@@ -133,8 +133,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  max_plan_calls: int | None = None, perturb: bool = True,
                  flat_check: int = 4, prune: bool = True, linear: str = "dfs",
                  perturb_choice: str = "beta", persist: bool = False,
-                 progress: bool = False, fallback: bool = True, weight: float | None = 2.0,
-                 max_states: int = 2_000_000, **_) -> Result:
+                 progress: bool = False, fallback: bool = True,
+                 weight: float | str | None = "novelty", max_states: int = 2_000_000,
+                 macros: bool = False, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -147,9 +148,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     paper's greedy maximum-β rule.
 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
-    Plan() budget ran out with time left), search the composite space by weighted A*
-    (:func:`solve_astar` with ``weight`` and ``max_states``) in the time that is left;
-    ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
+    Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
+    with ``weight``, default the novelty order, ``macros`` and ``max_states``) in the time
+    that is left; ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
     t0 = time.perf_counter()
     budget = Budget(time_limit)
     res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
@@ -158,7 +159,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
             or budget.expired():
         return res
     remaining = budget.remaining()
-    alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states)
+    alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states,
+                      macros=macros)
     stats = dict(res.stats)
     stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
     stats["time_astar"] = alt.stats["time_total"]
@@ -326,13 +328,17 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
                    t0)
 
 
-def solve_astar(world: GridWorld, *, time_limit=None, seed=0, weight: float | None = 1.0,
-                max_states: int = 2_000_000, **_) -> Result:
-    """Composite-space A* under the relaxation's lower bound (beyond the paper).
+def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
+                weight: float | str | None = 1.0, max_states: int = 2_000_000,
+                macros: bool = False, **_) -> Result:
+    """Composite-space search under the relaxation's lower bound (beyond the paper).
 
-    ``weight`` 1 is optimal in pushes (status ``optimal``); a larger weight trades that for
-    speed (plans within ``weight`` times the fewest pushes, status ``solved``); ``None`` is
-    greedy best-first.  An exhausted search proves the problem infeasible."""
+    ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
+    for speed (plans within ``weight`` times the fewest pushes, status ``solved``); ``None``
+    is greedy best-first and ``"novelty"`` best-first width search
+    (:class:`~rearrange.solver.push.composite.Novelty`).  ``macros``: after a push, also
+    keep pushing that body while its bound drops, as one successor (fewer, longer steps;
+    no longer optimal).  An exhausted search proves the problem infeasible."""
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
@@ -345,13 +351,14 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0, weight: float | No
     h = PushLowerBound(world)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
-                                             weight=weight)
+                                             weight=weight, macros=macros)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
         status, "not shown")
     how = "fewest pushes" if status == Status.OPTIMAL else (
-        "greedy best-first" if weight is None else f"weighted A* (w = {weight})")
+        "greedy best-first" if weight is None else "best-first width search"
+        if weight == "novelty" else f"weighted A* (w = {weight})")
     evidence = {Status.OPTIMAL: [f"composite A*: {how}"],
                 Status.SOLVED: [f"composite search, {how}: a plan"],
                 Status.INFEASIBLE: ["composite A* exhausted every reachable live state"]
