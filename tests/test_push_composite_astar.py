@@ -114,3 +114,11 @@ def test_a_spent_budget_is_a_status():
     w = _not_eps_linear()
     res = rearrange.solve(w, "astar", max_states=1)
     assert res.status == rearrange.Status.LIMIT and res.plan["moves"] is None
+
+
+def test_classify_shows_a_problem_beyond_eps_linear_sequential():
+    from rearrange.solver.push.classify import classify
+
+    out = classify(_not_eps_linear(), time_limit=60)
+    assert (out["class"], out["method"], out["linear"]) == ("1-sequential", "astar", False)
+    assert any("4-push plan" in e for e in out["evidence"])

@@ -1,9 +1,10 @@
 """Classification of a pushing problem (Sec. V, Fig. 7): what the planners establish.
 
 The classes nest: flat ⊂ linear ⊂ ε-linear ⊂ ε^k-linear ⊂ 1-sequential ⊂ m-sequential.
-ELPLAN places a problem as low as it can (flat needs every order to work, checked
-exhaustively up to ``flat_check`` bodies); when it cannot, the composite search (within
-``max_states``) shows the problem sequential, or proves it infeasible.  Each answer comes
+ELPLAN (the paper's, without its fallback) places a problem as low as it can (flat needs
+every order to work, checked exhaustively up to ``flat_check`` bodies); when it cannot, the
+composite search -- A* under the lower bound of :mod:`ccs_heuristic`, which is complete --
+(within ``max_states``) shows the problem sequential, or proves it infeasible.  Each answer comes
 with its evidence: precedence cycles (Lemma 2), the perturbation used, the search that
 was exhausted.
 """
@@ -30,13 +31,13 @@ def classify(world: GridWorld, *, time_limit: float | None = DEFAULT_TIME_LIMIT,
     (``None``: unlimited).  One budget is shared by the stages, each getting what the
     ones before it left, so a limit that runs out gives a status (``limit``, class
     ``not shown``, ``linear`` None), never an exception."""
-    from rearrange.solver.push.planners import solve_basic, solve_elplan
+    from rearrange.solver.push.planners import solve_astar, solve_elplan
     from rearrange.solver.push.precedence import initial_precedence_graph
     from rearrange.solver.push.sat_linear import decide_linear
 
     budget = Budget(time_limit)
     res = solve_elplan(world, time_limit=budget.remaining(), epsilon=epsilon, rounds=rounds,
-                       jobs=jobs, flat_check=flat_check)
+                       jobs=jobs, flat_check=flat_check, fallback=False)
     out = {"class": res.plan["class"], "status": res.status.value,
            "evidence": list(res.plan["evidence"]), "method": "elplan",
            "mpg_edges": res.stats.get("mpg_edges"), "perturbations": res.plan["perturbations"]}
@@ -52,16 +53,17 @@ def classify(world: GridWorld, *, time_limit: float | None = DEFAULT_TIME_LIMIT,
         return out
     if res.status in (Status.SOLVED, Status.INFEASIBLE):
         return out
-    basic = solve_basic(world, time_limit=budget.remaining(), max_states=max_states)
+    basic = solve_astar(world, time_limit=budget.remaining(), max_states=max_states)
     if basic.status == Status.OPTIMAL:
         out["class"] = basic.plan["class"]
         out["evidence"].append(f"composite search found a {basic.plan['n_pushes']}-push plan "
                                "that ELPLAN could not")
-        out["method"] = "basic"
+        out["method"] = "astar"
     elif basic.status == Status.INFEASIBLE:
         out["class"] = "infeasible"
-        out["evidence"].append("composite search exhausted every reachable state: no plan")
-        out["method"] = "basic"
+        out["evidence"].append("composite search exhausted every reachable live state: no "
+                               "plan")
+        out["method"] = "astar"
     elif basic.stats.get("states", 0) > max_states:
         out["evidence"].append(f"composite search stopped at its budget ({max_states} states)")
     else:

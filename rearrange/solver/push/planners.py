@@ -44,7 +44,9 @@ from rearrange.solver.push.space import frozen_blocked
 
 #: what each method guarantees (cf. OMPL's PlannerSpecs)
 SPECS = {
-    "elplan": {"complete": False, "optimal": False, "proves_infeasibility": "static test only"},
+    "elplan": {"complete": "with its fallback (default), within the time and state budget",
+               "optimal": False,
+               "proves_infeasibility": "static test; the fallback's exhausted search"},
     "lplan": {"complete": "for linear problems", "optimal": False,
               "proves_infeasibility": "static test only"},
     "sat-linear": {"complete": "for linear problems", "optimal": False,
