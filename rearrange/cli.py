@@ -23,8 +23,16 @@ COMMAND_MODULES = [
 ]
 
 
+class _Parser(argparse.ArgumentParser):
+    """Bad arguments are bad input too: one line (argparse would print the whole usage
+    first), then exit 2; ``--help`` still shows everything.  Subcommands inherit this."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="rearrange",
         description="Plan how robots rearrange movable objects in clutter.")
     parser.add_argument("--version", action="version", version="rearrange 0.1.0")

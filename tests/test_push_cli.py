@@ -6,6 +6,9 @@ import subprocess
 import sys
 
 import pytest
+from pathlib import Path
+
+ROOT_INSTANCES = Path(__file__).resolve().parents[1] / "instances" / "push"
 
 GOOD = {"kind": "grid-push",
         "map": ["##########", "#@ A  B  #", "#        #", "##########"],
@@ -129,3 +132,19 @@ def test_time_limit_must_be_positive(tmp_path):
     inst = write(tmp_path, GOOD)
     r = run("solve", inst, "--time-limit", "-1")
     assert r.returncode == 2 and "option --time-limit: must be a positive" in r.stderr
+
+
+def test_composite_search_options(tmp_path):
+    inst = ROOT_INSTANCES / "beyond_eps_linear.json"
+    plan = tmp_path / "plan.json"
+    r = run("solve", inst, "--method", "astar", "--out", plan)
+    assert r.returncode == 0 and "status: optimal" in r.stdout and "4 pushes" in r.stdout
+    assert run("check", inst, plan).stdout.strip() == "valid"
+    r = run("solve", inst, "--no-fallback")
+    assert r.returncode == 1 and "status: unknown" in r.stdout
+    r = run("solve", inst, "--weight", "novelty", "--macros", "--out", plan)
+    assert r.returncode == 0 and "composite search" in r.stdout
+    assert run("check", inst, plan).stdout.strip() == "valid"
+    r = run("solve", inst, "--method", "astar", "--weight", "0.5")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert "--weight: a weight below 1 is not allowed" in r.stderr

@@ -344,6 +344,11 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
+    if weight == "greedy":
+        weight = None
+    if not (weight is None or weight == "novelty" or
+            (isinstance(weight, (int, float)) and weight >= 1)):
+        raise ValueError(f"weight must be a number >= 1, 'greedy' or 'novelty', not {weight!r}")
     t0 = time.perf_counter()
     budget = Budget(time_limit)
     proof = static_infeasibility(world)
