@@ -4,9 +4,9 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
-from pathlib import Path
 
 ROOT_INSTANCES = Path(__file__).resolve().parents[1] / "instances" / "push"
 
