@@ -37,3 +37,12 @@ def test_readme_main_command_solves_the_bundled_instance(tmp_path):
 def test_ci_runs_the_readme_test_command():
     second = README.split("```bash\n", 1)[1].splitlines()[1]
     assert second in (ROOT / ".ci" / "run").read_text()
+
+
+def test_docs_python_examples_run(tmp_path, monkeypatch):
+    """The Python blocks of the push planner's docs that load bundled instances."""
+    for doc in ("docs/push_search.md",):
+        for block in re.findall(r"```python\n(.*?)```", (ROOT / doc).read_text(), re.S):
+            block = block.replace('"instances/', f'"{ROOT}/instances/')
+            monkeypatch.chdir(tmp_path)
+            exec(compile(block, doc, "exec"), {})
