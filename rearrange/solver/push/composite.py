@@ -168,12 +168,14 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
                      heuristic=None, weight: float | None = 1.0, macros: bool = False):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT.
 
-    ``heuristic(anchors, robot) -> int | None`` (None: a dead end) guides the search;
-    without one it is breadth-first.  OPTIMAL is claimed only when the search is
+    ``heuristic`` (a :class:`~rearrange.solver.push.ccs_heuristic.PushLowerBound`: per-body
+    terms of a lower bound, None for a dead end) guides the search; without one it is
+    breadth-first.  ``weight``: a number (weighted A*), None (greedy) or ``"novelty"``.  OPTIMAL is claimed only when the search is
     uninformed or A* with weight 1 (the heuristic must then be consistent).
     """
     ccs = _CCS(world)
     W = ccs.W
+    macros = macros and heuristic is not None  # a macro follows the bound
     start = tuple(a[0] * W + a[1] for a in world.start.anchors)
     robot0 = world.robot[0] * W + world.robot[1]
 
@@ -201,8 +203,8 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         stats["dead_ends"] = 1
         return Status.INFEASIBLE, [], stats
     # heap entries: (priority, tie, g, anchors, robot cell, heuristic terms, parent key,
-    # the pushes [(contact cell, direction), ...] from the parent, unused)
-    heap = [(pr0[0], 0, 0, start, robot0, pr0[1], None, [], None)]
+    # the pushes [(contact cell, direction), ...] from the parent)
+    heap = [(pr0[0], 0, 0, start, robot0, pr0[1], None, [])]
     closed: dict = {}
     touched: set = set()
     tie = 0
@@ -211,7 +213,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         if budget.expired() or len(closed) > max_states:
             stats["states"] = len(closed)
             return Status.LIMIT, [], stats
-        _, _, g, anchors, robot, terms, parent, steps, _ = heapq.heappop(heap)
+        _, _, g, anchors, robot, terms, parent, steps = heapq.heappop(heap)
         if (anchors, robot) in touched:
             continue  # the same push reached again: its region is known to be closed
         touched.add((anchors, robot))
@@ -222,7 +224,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
         lab = lab.tolist()  # Python lists index faster than arrays, cell by cell
         if key in closed:
             continue
-        closed[key] = (parent, steps, None, robot)
+        closed[key] = (parent, steps)
         if ccs.solved(anchors, lab, k):
             goal_key = key
             break
@@ -235,7 +237,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
                 continue
             tie += 1
             stats["generated"] += 1
-            heapq.heappush(heap, (pr[0], tie, g + 1, new, q, pr[1], key, [(p2, name2)], None))
+            heapq.heappush(heap, (pr[0], tie, g + 1, new, q, pr[1], key, [(p2, name2)]))
             if macros and len(moved) == 1:
                 roll = _rollout(ccs, heuristic, new, q, moved[0], pr[1])
                 if roll is not None:
@@ -244,7 +246,7 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
                     stats["macros"] = stats.get("macros", 0) + 1
                     heapq.heappush(heap, (order(g + 1 + len(steps), new2, sum(terms2), moved),
                                           tie, g + 1 + len(steps), new2, q2, terms2, key,
-                                          [(p2, name2)] + steps, None))
+                                          [(p2, name2)] + steps))
     stats["states"] = len(closed)
     if goal_key is None:
         return Status.INFEASIBLE, [], stats
@@ -327,7 +329,7 @@ def _rebuild(ccs: _CCS, closed: dict, goal_key) -> Segment:
     pushes = []
     key = goal_key
     while closed[key][0] is not None:
-        parent, steps, _, _ = closed[key]
+        parent, steps = closed[key]
         pushes[:0] = steps
         key = parent
     world, W = ccs.world, ccs.W
