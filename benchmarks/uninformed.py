@@ -3,7 +3,10 @@
 The basic planner (Sec. IV, ``--method basic``) is a breadth-first search of the composite
 configuration space (every body's anchor and the robot's region): complete and optimal in
 pushes, but exponential in the number of bodies.  ELPLAN (Sec. VII) decomposes the problem
-into single-body pushes ordered by precedence graphs.  Both run as whole processes
+into single-body pushes ordered by precedence graphs (and falls back to the composite
+search under a lower bound when it cannot).  ``--method astar`` is the composite space
+searched by A* under that bound: optimal in pushes like the basic planner, so the two
+columns side by side show what the bound buys.  Both run as whole processes
 (``python -m rearrange solve F --method M --out P``) on random maze problems with a time
 limit each; every plan is replayed by ``rearrange check``; the table reports solved
 counts, median times, plan lengths and the composite states the basic planner generated.
@@ -32,6 +35,8 @@ def main(argv=None) -> int:
     ap.add_argument("--rows", type=int, default=16)
     ap.add_argument("--cols", type=int, default=24)
     ap.add_argument("--time-limit", type=float, default=30.0, help="per run, seconds")
+    ap.add_argument("--methods", default="elplan,basic,astar",
+                    help="methods to run, the first is the base of the ratios")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results/uninformed"))
     ap.add_argument("--workdir", default=None)
     args = ap.parse_args(argv)
@@ -40,16 +45,18 @@ def main(argv=None) -> int:
                              args.rows, args.cols, work)
     rows = []
     for n, path, _ in problems:
-        for method in ("elplan", "basic"):
+        for method in args.methods.split(","):
             row = run_ours(path, work, args.time_limit, method)
             record(rows, row, n, path)
     command = command_line("uninformed.py", argv)
     notes = [problems_note(args) + " (the generator and seed of vs_classical.md).",
              "Times: wall clock of the whole `rearrange solve` process, medians over solved "
-             "runs; ratio = elplan / basic per instance solved by both (< 1: ELPLAN is "
-             "faster).  `states`: composite configurations the basic planner stored "
-             "(result.stats['states']; at the limit: how far it got).", machine_note()]
-    print(write_results(rows, ["ours-elplan", "ours-basic"], command, Path(args.out), notes,
+             "runs; ratio = first method / the others per instance solved by both (< 1: "
+             "the first is faster).  `states`: composite configurations the composite "
+             "searches closed (result.stats['states']; at the limit: how far it got).",
+             machine_note()]
+    planners = [f"ours-{m}" for m in args.methods.split(",")]
+    print(write_results(rows, planners, command, Path(args.out), notes,
                         extra_cols=("states",)))
     return 0
 
