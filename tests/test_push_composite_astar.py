@@ -122,3 +122,9 @@ def test_classify_shows_a_problem_beyond_eps_linear_sequential():
     out = classify(_not_eps_linear(), time_limit=60)
     assert (out["class"], out["method"], out["linear"]) == ("1-sequential", "astar", False)
     assert any("4-push plan" in e for e in out["evidence"])
+
+
+def test_a_fallback_that_runs_out_is_a_limit_not_unknown():
+    res = rearrange.solve(_not_eps_linear(), "elplan", max_states=1)
+    assert res.status == rearrange.Status.LIMIT and res.plan["status"] == "limit"
+    assert res.plan["fallback"] == "astar" and res.plan["moves"] is None

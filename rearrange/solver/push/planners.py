@@ -169,8 +169,10 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     stats["time_total"] = round(time.perf_counter() - t0, 6)
     evidence = res.plan["evidence"] + alt.plan["evidence"]
     if alt.status == Status.LIMIT:
-        plan = dict(res.plan, evidence=evidence, stats=stats, fallback="astar")
-        return Result(res.status, plan, stats)
+        # the fallback is complete: more time (or states) might still find a plan
+        plan = dict(res.plan, status=Status.LIMIT.value, evidence=evidence, stats=stats,
+                    fallback="astar")
+        return Result(Status.LIMIT, plan, stats)
     status = Status.SOLVED if alt.status == Status.OPTIMAL else alt.status
     plan = dict(alt.plan, method="elplan", fallback="astar", evidence=evidence, stats=stats)
     return Result(status, plan if status else dict(plan, moves=None), stats)
