@@ -34,6 +34,8 @@ def reason(plan: dict, status: str) -> str:
     if status == "infeasible":
         return "infeasible (proved)"
     why = "budget (Plan() calls or time)"
+    if status == "limit" and not plan.get("fallback"):
+        return why
     if "MPG has cycles" in ev:
         why = "not ε-linear: cycles the perturbation cannot break"
     elif "exhausted the reduced" in ev:
