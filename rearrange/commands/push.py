@@ -33,7 +33,8 @@ def solve_arguments(p) -> None:
                    help="composite search: after a push, also keep pushing that body while "
                         "its bound drops, as one step")
     g.add_argument("--max-states", type=int, default=None, metavar="N",
-                   help="states the composite search may close (default 2000000)")
+                   help="states the composite search may generate before it says limit "
+                        "(default 3000000; about 0.75 kB each at 20 bodies)")
 
 
 def _weight(text: str):

@@ -70,7 +70,9 @@ def _reverse_distances(sp: PushSpace, goal: int, regions: bool) -> dict:
 class PushLowerBound:
     """``h(anchors, robot)``: the relaxation's pushes, or None for a dead end."""
 
-    def __init__(self, world: GridWorld):
+    def __init__(self, world: GridWorld, budget=None):
+        """``budget`` (a :class:`~rearrange.budget.Budget`) is checked between tables:
+        TimeoutError when it runs out."""
         self.world = world
         self.regions = world.max_chain == 1
         self.W = world.shape[1]
@@ -95,6 +97,8 @@ class PushLowerBound:
             for g in self.goals[i]:
                 key = (id(self.space[i]), g)
                 if key not in tables:
+                    if budget is not None and budget.expired():
+                        raise TimeoutError("time limit while computing the lower bound")
                     tables[key] = _reverse_distances(self.space[i], g, self.regions)
                 row.append(tables[key])
             self.table.append(row)

@@ -26,7 +26,7 @@ DEFAULT_TIME_LIMIT = 60.0
 
 def classify(world: GridWorld, *, time_limit: float | None = DEFAULT_TIME_LIMIT,
              epsilon: int = 3, rounds: int = 2, jobs: int = 1, flat_check: int = 5,
-             max_states: int = 300_000) -> dict:
+             max_states: int = 1_000_000) -> dict:
     """The class of ``world`` with its evidence, within ``time_limit`` seconds in all
     (``None``: unlimited).  One budget is shared by the stages, each getting what the
     ones before it left, so a limit that runs out gives a status (``limit``, class
@@ -64,7 +64,7 @@ def classify(world: GridWorld, *, time_limit: float | None = DEFAULT_TIME_LIMIT,
         out["evidence"].append("composite search exhausted every reachable live state: no "
                                "plan")
         out["method"] = "astar"
-    elif basic.stats.get("states", 0) > max_states:
+    elif basic.stats.get("limit") == "states":
         out["evidence"].append(f"composite search stopped at its budget ({max_states} states)")
     else:
         out["evidence"].append(f"composite search stopped at the time limit "

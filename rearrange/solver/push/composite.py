@@ -164,9 +164,10 @@ class _CCS:
         return True
 
 
-def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
+def composite_search(world: GridWorld, budget, max_states: int = 3_000_000,
                      heuristic=None, weight: float | None = 1.0, macros: bool = False):
-    """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT.
+    """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
+    (the time or ``max_states`` generated states ran out: ``stats["limit"]`` says which).
 
     ``heuristic`` (a :class:`~rearrange.solver.push.ccs_heuristic.PushLowerBound`: per-body
     terms of a lower bound, None for a dead end) guides the search; without one it is
@@ -210,8 +211,11 @@ def composite_search(world: GridWorld, budget, max_states: int = 2_000_000,
     tie = 0
     goal_key = None
     while heap:
-        if budget.expired() or len(closed) > max_states:
+        if budget.expired() or stats["generated"] > max_states:
+            # states are counted as generated: the queue, not the closed set, holds the
+            # memory (about 0.75 kB a state at 20 bodies)
             stats["states"] = len(closed)
+            stats["limit"] = "time" if budget.expired() else "states"
             return Status.LIMIT, [], stats
         _, _, g, anchors, robot, terms, parent, steps = heapq.heappop(heap)
         if (anchors, robot) in touched:

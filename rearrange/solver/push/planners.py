@@ -136,7 +136,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  flat_check: int = 4, prune: bool = True, linear: str = "dfs",
                  perturb_choice: str = "beta", persist: bool = False,
                  progress: bool = False, fallback: bool = True,
-                 weight: float | str | None = "novelty", max_states: int = 2_000_000,
+                 weight: float | str | None = "novelty", max_states: int = 3_000_000,
                  macros: bool = False, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
@@ -315,7 +315,7 @@ def solve_sat_linear(world: GridWorld, **kw) -> Result:
     return solve_elplan(world, perturb=False, fallback=False, linear="sat", **kw)
 
 
-def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 2_000_000,
+def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 3_000_000,
                 **_) -> Result:
     """The basic pushing planner over the composite configuration space (Sec. IV)."""
     from rearrange.solver.push.composite import composite_search
@@ -333,7 +333,7 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
 
 
 def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
-                weight: float | str | None = 1.0, max_states: int = 2_000_000,
+                weight: float | str | None = 1.0, max_states: int = 3_000_000,
                 macros: bool = False, **_) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
@@ -357,7 +357,11 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     if proof:
         return _finish(world, "astar", Status.INFEASIBLE, "infeasible", [proof], [], [],
                        SearchStats(), {}, t0)
-    h = PushLowerBound(world)
+    try:
+        h = PushLowerBound(world, budget)
+    except TimeoutError as exc:
+        return _finish(world, "astar", Status.LIMIT, "not shown", [str(exc)], [], [],
+                       SearchStats(), {"limit": "time"}, t0)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
                                              weight=weight, macros=macros)
@@ -371,6 +375,7 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     evidence = {Status.OPTIMAL: [f"composite A*: {how}"],
                 Status.SOLVED: [f"composite search, {how}: a plan"],
                 Status.INFEASIBLE: ["composite A* exhausted every reachable live state"]
-                }.get(status, ["composite A* budget ran out (time or states)"])
+                }.get(status, [f"composite search budget ran out "
+                               f"({'time' if extra.get('limit') == 'time' else 'states'})"])
     return _finish(world, "astar", status, cls, evidence, segments, [], SearchStats(), extra,
                    t0)
