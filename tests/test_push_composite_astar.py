@@ -5,6 +5,7 @@ state dead only when no plan exists; A* at weight 1 is optimal in pushes; every 
 order returns replays in the checker; an exhausted search agrees with brute force.
 """
 import dataclasses
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -15,6 +16,7 @@ import rearrange
 from rearrange.io.grid_push import load_grid_push
 from rearrange.solver.push.ccs_heuristic import PushLowerBound
 
+ROOT = Path(__file__).resolve().parents[1]
 SEEDS = st.integers(0, 10 ** 9)
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 ORDERS = [1.0, 2.0, None, "novelty"]
@@ -128,3 +130,9 @@ def test_a_fallback_that_runs_out_is_a_limit_not_unknown():
     res = rearrange.solve(_not_eps_linear(), "elplan", max_states=1)
     assert res.status == rearrange.Status.LIMIT and res.plan["status"] == "limit"
     assert res.plan["fallback"] == "astar" and res.plan["moves"] is None
+
+
+def test_a_time_limit_spent_on_the_bound_is_a_limit():
+    w = rearrange.load(str(ROOT / "instances" / "push" / "fig13_eight_linear.json"))
+    res = rearrange.solve(w, "astar", time_limit=1e-6)
+    assert res.status == rearrange.Status.LIMIT and res.plan["moves"] is None
