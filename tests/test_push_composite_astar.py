@@ -136,3 +136,17 @@ def test_a_time_limit_spent_on_the_bound_is_a_limit():
     w = rearrange.load(str(ROOT / "instances" / "push" / "fig13_eight_linear.json"))
     res = rearrange.solve(w, "astar", time_limit=1e-6)
     assert res.status == rearrange.Status.LIMIT and res.plan["moves"] is None
+
+
+def test_a_body_the_robot_cannot_get_behind_is_a_proof_of_infeasibility():
+    """B can only move left if the robot gets to its right, and the pocket above does not
+    lead there: each body alone is pushable (IsPushable ignores the robot's start), but
+    not from the robot's side."""
+    w = load_grid_push({"kind": "grid-push",
+                        "map": ["#########", "###   ###", "#@ A B  #", "#########"],
+                        "goal": ["#########", "###   ###", "#  B A  #", "#########"]}, "swap")
+    assert min_pushes(w) is None
+    for method in ("astar", "elplan"):
+        res = rearrange.solve(w, method)
+        assert res.status == rearrange.Status.INFEASIBLE
+        assert "body B cannot be pushed to a goal even alone" in res.plan["evidence"][-1]

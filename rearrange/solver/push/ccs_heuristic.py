@@ -144,6 +144,13 @@ class PushLowerBound:
             out[n_single + gi] = c
         return tuple(out)
 
+    def dead_bodies(self, anchors, robot: int) -> list[str]:
+        """Names of the bodies that cannot reach any goal they may end on, even alone,
+        from the robot's side (the reason a state is a dead end)."""
+        return [self.world.bodies[i].name for i in range(self.world.n)
+                if all(self.term(i, anchors[i], robot, j) >= INF
+                       for j in range(len(self.goals[i])))]
+
     def __call__(self, anchors, robot: int) -> int | None:
         t = self.terms(anchors, robot)
         return None if t is None else sum(t)

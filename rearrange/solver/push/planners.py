@@ -374,8 +374,20 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
         if weight == "novelty" else f"weighted A* (w = {weight})")
     evidence = {Status.OPTIMAL: [f"composite A*: {how}"],
                 Status.SOLVED: [f"composite search, {how}: a plan"],
-                Status.INFEASIBLE: ["composite A* exhausted every reachable live state"]
+                Status.INFEASIBLE: [_dead_start(world, h) or
+                                    "composite A* exhausted every reachable live state"]
                 }.get(status, [f"composite search budget ran out "
                                f"({'time' if extra.get('limit') == 'time' else 'states'})"])
     return _finish(world, "astar", status, cls, evidence, segments, [], SearchStats(), extra,
                    t0)
+
+
+def _dead_start(world: GridWorld, h) -> str | None:
+    """Why the start itself is a dead end for the lower bound, if it is."""
+    W = world.shape[1]
+    anchors = tuple(a[0] * W + a[1] for a in world.start.anchors)
+    dead = h.dead_bodies(anchors, world.robot[0] * W + world.robot[1])
+    if not dead:
+        return None
+    return (f"bod{'ies' if len(dead) > 1 else 'y'} {', '.join(dead)} cannot be pushed to a "
+            "goal even alone, from the side of the robot's start region")
