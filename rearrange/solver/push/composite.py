@@ -15,6 +15,7 @@ outside the ε^k-linear classes.
 """
 from __future__ import annotations
 
+import gc
 import heapq
 
 import numpy as np
@@ -174,6 +175,18 @@ def composite_search(world: GridWorld, budget, max_states: int = 3_000_000,
     breadth-first.  ``weight``: a number (weighted A*), None (greedy) or ``"novelty"``.  OPTIMAL is claimed only when the search is
     uninformed or A* with weight 1 (the heuristic must then be consistent).
     """
+    # the search makes millions of tuples and no reference cycles: the cyclic collector
+    # would only walk them over and over (a third of the time at 20 bodies)
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _search(world, budget, max_states, heuristic, weight, macros)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _search(world, budget, max_states, heuristic, weight, macros):
     ccs = _CCS(world)
     W = ccs.W
     macros = macros and heuristic is not None  # a macro follows the bound
