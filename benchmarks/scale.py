@@ -121,9 +121,12 @@ def main(argv=None):
         rs = [r for r in rows if r["n"] == n]
         med = lambda k: statistics.median(r[k] for r in rs)  # noqa: E731
         solved = sum(r.get("status") == "solved" for r in rs)
+        proved = sum(r.get("status") == "infeasible" for r in rs)
         lines.append(f"| {n} | {rs[0]['size']} | {med('baseline_s'):.2f} | {med('mpg1_s'):.2f} "
                      f"| {med('mpg2_s'):.2f} | {med('mpg1_s') / max(1e-9, med('baseline_s')):.2f} "
-                     f"| {med('plan_s'):.2f} | {solved}/{len(rs)} | {med('plan_mib'):.0f} |")
+                     f"| {med('plan_s'):.2f} | {solved}/{len(rs)}"
+                     + (f" (+{proved} proved infeasible)" if proved else "")
+                     + f" | {med('plan_mib'):.0f} |")
     md = "\n".join(lines) + "\n"
     (out / f"scale_{a.family}.md").write_text(md)
     print(md)
