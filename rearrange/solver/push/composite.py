@@ -10,8 +10,10 @@ planner, the uninformed baseline of the benchmarks and the brute-force oracle of
 tests.  With the lower bound of :mod:`~rearrange.solver.push.ccs_heuristic` it is A*
 (``weight`` 1: still optimal in pushes, and dead ends are cut) or weighted A*
 (``weight`` > 1: plans at most ``weight`` times the fewest pushes, found much sooner);
-``weight=None`` is greedy best-first.  Beyond the paper: this is what solves the problems
-outside the ε^k-linear classes.
+``weight=None`` is greedy best-first and ``"novelty"`` best-first width search
+(:class:`Novelty`), ELPLAN's fallback; ``macros`` adds greedy multi-push steps
+(:func:`_rollout`).  Beyond the paper: this is what solves the problems outside the
+ε^k-linear classes (docs/push_search.md).
 """
 from __future__ import annotations
 
@@ -315,7 +317,7 @@ class Novelty:
     it, novelty 2 when a body just pushed meets another body's placement for the first
     time (the pairs a push can make new), else 3; the order is (novelty, h).  Blind to
     the bound's plateaus, this spreads the search over placements instead of reshuffling
-    the same few bodies (measured on the random mazes: benchmarks/README.md)."""
+    the same few bodies (measured on the random mazes: docs/push_search.md)."""
 
     def __init__(self, goals):
         self.goals = goals  # per body, the flat goal anchors it may end on
