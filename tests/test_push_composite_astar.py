@@ -150,3 +150,16 @@ def test_a_body_the_robot_cannot_get_behind_is_a_proof_of_infeasibility():
         res = rearrange.solve(w, method)
         assert res.status == rearrange.Status.INFEASIBLE
         assert "body B cannot be pushed to a goal even alone" in res.plan["evidence"][-1]
+
+
+def test_the_bound_shares_a_chain_push_among_its_bodies():
+    """One push moves the touching pair A B together: 2 pushes in all, while the bodies'
+    terms add up to 4; the bound must not exceed 2."""
+    w = rearrange.load(str(ROOT / "instances" / "push" / "chain_double_push.json"))
+    W = w.shape[1]
+    h = PushLowerBound(w)(tuple(a[0] * W + a[1] for a in w.start.anchors),
+                          w.robot[0] * W + w.robot[1])
+    assert h <= min_pushes(w) == 2
+    res = rearrange.solve(w, "astar")
+    assert res.status == rearrange.Status.OPTIMAL and res.plan["n_pushes"] == 2
+    assert rearrange.check(w, res)

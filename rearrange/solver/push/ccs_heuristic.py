@@ -13,11 +13,13 @@ lower bound, and a body whose placement has no finite distance can never reach i
 that state is a dead end (the "dead squares" of Sokoban solvers, here for polyominoes and
 the robot's side).  Interchangeable groups take the cheapest assignment of members to the
 group's goals (the Hungarian method), a lower bound again.  With longer chains a body may
-be pushed from a cell the robot cannot reach, so the bound drops the robot's region.
+be pushed from a cell the robot cannot reach, so the terms drop the robot's region, and
+one push may move up to ``max_chain`` bodies a cell each, so the bound is the sum divided
+by ``max_chain`` (rounded up).
 
-A push changes the moved body's term by at most one and leaves the region of every other
-body's term unchanged (the robot only steps into the cell the body left), so the bound
-is consistent: A* with it stays optimal in pushes.
+A push changes each moved body's term by at most one (so the bound by at most one) and
+leaves the region of every other body's term unchanged (the robot only steps into the cell
+the body left), so the bound is consistent: A* with it stays optimal in pushes.
 """
 from __future__ import annotations
 
@@ -151,6 +153,11 @@ class PushLowerBound:
                 if all(self.term(i, anchors[i], robot, j) >= INF
                        for j in range(len(self.goals[i])))]
 
+    def bound(self, terms) -> int:
+        """The lower bound from the terms: their sum, shared among the bodies a push
+        may move together."""
+        return -(-sum(terms) // self.world.max_chain)
+
     def __call__(self, anchors, robot: int) -> int | None:
         t = self.terms(anchors, robot)
-        return None if t is None else sum(t)
+        return None if t is None else self.bound(t)

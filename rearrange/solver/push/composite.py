@@ -211,7 +211,7 @@ def _search(world, budget, max_states, heuristic, weight, macros):
         terms = heuristic.terms(anchors, robot, old, moved)
         if terms is None:
             return None
-        return order(g, anchors, sum(terms), moved), terms
+        return order(g, anchors, heuristic.bound(terms), moved), terms
 
     pr0 = priority(0, start, robot0)
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
@@ -263,8 +263,8 @@ def _search(world, budget, max_states, heuristic, weight, macros):
                     new2, q2, terms2, steps = roll
                     tie += 1
                     stats["macros"] = stats.get("macros", 0) + 1
-                    heapq.heappush(heap, (order(g + 1 + len(steps), new2, sum(terms2), moved),
-                                          tie, g + 1 + len(steps), new2, q2, terms2, key,
+                    pr2 = order(g + 1 + len(steps), new2, heuristic.bound(terms2), moved)
+                    heapq.heappush(heap, (pr2, tie, g + 1 + len(steps), new2, q2, terms2, key,
                                           [(p2, name2)] + steps))
     stats["states"] = len(closed)
     if goal_key is None:
