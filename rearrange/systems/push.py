@@ -27,7 +27,7 @@ def solve_options(args) -> dict:
     if getattr(args, "persist", False):
         opts["persist"] = True
     if not getattr(args, "quiet", True) and args.method in (None, "elplan", "lplan",
-                                                             "sat-linear"):
+                                                             "sat-linear", "astar"):
         opts["progress"] = True  # shown only on a terminal
     for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice",
                  "max_states"):

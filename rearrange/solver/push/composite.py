@@ -24,6 +24,7 @@ import numpy as np
 from scipy import ndimage
 
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
+from rearrange.progress import Progress
 from rearrange.result import Status
 from rearrange.solver.push.lplan import Segment
 from rearrange.solver.push.search import walk_moves
@@ -168,7 +169,8 @@ class _CCS:
 
 
 def composite_search(world: GridWorld, budget, max_states: int = 3_000_000,
-                     heuristic=None, weight: float | None = 1.0, macros: bool = False):
+                     heuristic=None, weight: float | None = 1.0, macros: bool = False,
+                     progress: bool = False):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
     (the time or ``max_states`` generated states ran out: ``stats["limit"]`` says which).
 
@@ -181,14 +183,17 @@ def composite_search(world: GridWorld, budget, max_states: int = 3_000_000,
     # would only walk them over and over (a third of the time at 20 bodies)
     enabled = gc.isenabled()
     gc.disable()
+    # a terminal shows the states generated against max_states (the search's memory)
+    bar = Progress(max_states, "composite search, states", quiet=not progress)
     try:
-        return _search(world, budget, max_states, heuristic, weight, macros)
+        return _search(world, budget, max_states, heuristic, weight, macros, bar)
     finally:
+        bar.close()
         if enabled:
             gc.enable()
 
 
-def _search(world, budget, max_states, heuristic, weight, macros):
+def _search(world, budget, max_states, heuristic, weight, macros, bar):
     ccs = _CCS(world)
     W = ccs.W
     macros = macros and heuristic is not None  # a macro follows the bound
@@ -248,6 +253,8 @@ def _search(world, budget, max_states, heuristic, weight, macros):
             goal_key = key
             break
         stats["expanded"] += 1
+        if bar.enabled and stats["expanded"] % 1024 == 0:
+            bar.update(stats["generated"] - bar.done)
         for p2, name2, new, q in ccs.pushes(anchors, occ, lab, k):
             moved = [i for i in range(len(new)) if new[i] != anchors[i]]
             pr = priority(g + 1, new, q, terms, moved)

@@ -162,7 +162,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
         return res
     remaining = budget.remaining()
     alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states,
-                      macros=macros)
+                      macros=macros, progress=progress)
     stats = dict(res.stats)
     stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
     stats["time_astar"] = alt.stats["time_total"]
@@ -334,7 +334,7 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
 
 def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
                 weight: float | str | None = 1.0, max_states: int = 3_000_000,
-                macros: bool = False, **_) -> Result:
+                macros: bool = False, progress: bool = False, **_) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
@@ -364,7 +364,7 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
                        SearchStats(), {"limit": "time"}, t0)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
-                                             weight=weight, macros=macros)
+                                             weight=weight, macros=macros, progress=progress)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
