@@ -28,7 +28,7 @@ from rearrange.progress import Progress
 from rearrange.result import Status
 from rearrange.solver.push.lplan import Segment
 from rearrange.solver.push.search import walk_moves
-from rearrange.solver.push.space import DIR_ORDER
+from rearrange.solver.push.space import DIR_ORDER, contact_offsets
 
 _FOUR = ndimage.generate_binary_structure(2, 1)
 
@@ -42,19 +42,9 @@ class _CCS:
         self.free0 = ~np.asarray(world.walls, dtype=bool).ravel()
         self.shapes = [[dr * self.W + dc for dr, dc in b.shape] for b in world.bodies]
         self.step = {n: DIRECTIONS[n][0] * self.W + DIRECTIONS[n][1] for n in DIR_ORDER}
-        # contact offsets per body and direction, relative to the anchor, as (dr, dc)
         self._moves: dict = {}
-        self.contacts = []
-        for b in world.bodies:
-            cs = set(b.shape)
-            per = {}
-            for n in DIR_ORDER:
-                d = DIRECTIONS[n]
-                per[n] = sorted({(s[0] - d[0], s[1] - d[1]) for s in b.shape
-                                 if (s[0] - d[0], s[1] - d[1]) not in cs
-                                 and (b.contact == "any" or b.allows((s[0] - d[0], s[1] - d[1]),
-                                                                     (0, 0), d))})
-            self.contacts.append(per)
+        # contact offsets per body and direction, relative to the anchor, as (dr, dc)
+        self.contacts = [contact_offsets(b) for b in world.bodies]
 
     def occupancy(self, anchors) -> list:
         occ = [-1] * (self.H * self.W)

@@ -32,6 +32,23 @@ def frozen_blocked(world: GridWorld, anchors, skip: int) -> np.ndarray:
     return blocked
 
 
+def contact_offsets(body: Body) -> dict[str, list[tuple[int, int]]]:
+    """Per direction, the robot cells (offsets from the anchor) from which a push is
+    legal: adjacent behind one of the body's cells, and allowed by the contact rule."""
+    shape_set = set(body.shape)
+    out = {}
+    for name in DIR_ORDER:
+        d = DIRECTIONS[name]
+        offs = set()
+        for s in body.shape:
+            o = (s[0] - d[0], s[1] - d[1])
+            # Body.allows works on absolute cells: anchor (0, 0) makes o absolute
+            if o not in shape_set and body.allows(o, (0, 0), d):
+                offs.add(o)
+        out[name] = sorted(offs)
+    return out
+
+
 class PushSpace:
     """Nodes, successors and predecessors of one body's pushing space on a frozen grid."""
 
@@ -50,23 +67,7 @@ class PushSpace:
                 fits[: H - maxr, : W - maxc] &= self.free[dr: H - maxr + dr, dc: W - maxc + dc]
         self.fits = fits.ravel()
         self.shape_flat = np.array([dr * W + dc for dr, dc in body.shape], dtype=np.int64)
-        shape_set = set(body.shape)
-        # contacts[d] = [(offset of the robot cell from the anchor, flat), ...] for the
-        # cells from which a push in direction d is legal (adjacent, and the contact rule)
-        self.contacts: dict[str, list[tuple[int, int, int]]] = {}
-        for name in DIR_ORDER:
-            d = DIRECTIONS[name]
-            offs = []
-            for s in body.shape:
-                o = (s[0] - d[0], s[1] - d[1])
-                if o in shape_set:
-                    continue
-                if body.contact == "cof":
-                    # Body.allows works on absolute cells: anchor (0, 0) makes o absolute
-                    if not body.allows(o, (0, 0), d):
-                        continue
-                offs.append(o)
-            self.contacts[name] = sorted(set(offs))
+        self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
         self._labels: dict[int, np.ndarray] = {}
 
