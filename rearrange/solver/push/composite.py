@@ -118,6 +118,11 @@ class _CCS:
             self._moves[(i, a)] = out
         return out
 
+    @staticmethod
+    def clear(occ, lead) -> bool:
+        """No body in the cells a lone body moves into."""
+        return all(occ[x] < 0 for x in lead)
+
     def pushes(self, anchors, occ, lab, k):
         """Yield ``(contact cell, direction, new anchors, robot after)`` of every legal push
         the robot can make from region k (``lab`` a list of region labels)."""
@@ -128,7 +133,7 @@ class _CCS:
                 if not cells:
                     continue
                 if single:
-                    if any(occ[x] >= 0 for x in lead):
+                    if not self.clear(occ, lead):
                         continue
                     new = anchors[:i] + (anchors[i] + self.step[name],) + anchors[i + 1:]
                 else:
@@ -285,10 +290,8 @@ def _rollout(ccs, heuristic, anchors, robot, i, terms):
         k = lab[robot]
         occ = ccs.occupancy(anchors)
         for name, contacts, lead in ccs.moves_at(i, anchors[i]):
-            if any(occ[x] >= 0 for x in lead):
-                continue
             cells = [p for p in contacts if lab[p] == k]
-            if not cells:
+            if not cells or not ccs.clear(occ, lead):
                 continue
             new = anchors[:i] + (anchors[i] + ccs.step[name],) + anchors[i + 1:]
             q = cells[0] + ccs.step[name]
