@@ -148,3 +148,11 @@ def test_composite_search_options(tmp_path):
     r = run("solve", inst, "--method", "astar", "--weight", "0.5")
     assert r.returncode == 2 and r.stderr.count("\n") == 1
     assert "--weight: a weight below 1 is not allowed" in r.stderr
+
+
+@pytest.mark.parametrize("option", [["--max-states", "0"], ["--jobs", "x"], ["--rounds", "-1"],
+                                    ["--max-plan-calls", "0"]])
+def test_count_options_must_be_positive_whole_numbers(tmp_path, option):
+    r = run("solve", write(tmp_path, GOOD), *option)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert f"argument {option[0]}:" in r.stderr

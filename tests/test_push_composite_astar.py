@@ -163,3 +163,9 @@ def test_the_bound_shares_a_chain_push_among_its_bodies():
     res = rearrange.solve(w, "astar")
     assert res.status == rearrange.Status.OPTIMAL and res.plan["n_pushes"] == 2
     assert rearrange.check(w, res)
+
+
+@pytest.mark.parametrize("method", ["astar", "elplan"])
+def test_a_bad_weight_is_refused_before_any_search(method):
+    with pytest.raises(ValueError, match="weight must be a number >= 1"):
+        rearrange.solve(_not_eps_linear(), method, weight=0.5)

@@ -6,15 +6,15 @@ def solve_arguments(p) -> None:
     g = p.add_argument_group("push planner (grid-push)")
     g.add_argument("--no-precedence", action="store_true",
                    help="run Plan() with a null precedence graph (Table III's comparison)")
-    g.add_argument("--jobs", type=int, default=None, help="processes for precedence tests")
-    g.add_argument("--epsilon", type=int, default=None,
+    g.add_argument("--jobs", type=positive_int, default=None, help="processes for precedence tests")
+    g.add_argument("--epsilon", type=positive_int, default=None,
                    help="radius of the perturbation neighbourhood in cells (default 3)")
-    g.add_argument("--rounds", type=int, default=None,
+    g.add_argument("--rounds", type=positive_int, default=None,
                    help="k of epsilon^k-linear plans: perturbation rounds + 1 (default 2)")
     g.add_argument("--persist", action="store_true",
                    help="Perturb-Configuration goes on with the next candidate when one has "
                         "no admissible perturbation (the paper gives up)")
-    g.add_argument("--max-plan-calls", type=int, default=None,
+    g.add_argument("--max-plan-calls", type=positive_int, default=None,
                    help="Plan() call budget (default n^3, as in Sec. IX)")
     g.add_argument("--perturb-choice", choices=("beta", "fvs"), default=None,
                    help="bodies to perturb: greedy max beta (Sec. VII-A, default) or a "
@@ -32,9 +32,22 @@ def solve_arguments(p) -> None:
     g.add_argument("--macros", action="store_true",
                    help="composite search: after a push, also keep pushing that body while "
                         "its bound drops, as one step")
-    g.add_argument("--max-states", type=int, default=None, metavar="N",
+    g.add_argument("--max-states", type=positive_int, default=None, metavar="N",
                    help="states the composite search may generate before it says limit "
                         "(default 3000000; about 0.75 kB each at 20 bodies)")
+
+
+def positive_int(text: str) -> int:
+    """A count option (processes, cells, rounds, calls, states): a whole number >= 1."""
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}")
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text!r}")
+    return n
 
 
 def _weight(text: str):
@@ -62,9 +75,9 @@ def register(sub, modules) -> None:
                    help="wall-clock budget in seconds for the whole classification "
                         f"(default {DEFAULT_TIME_LIMIT:g}); when it runs out the class is "
                         "'not shown' and linearity 'undecided'")
-    p.add_argument("--epsilon", type=int, default=3)
-    p.add_argument("--rounds", type=int, default=2, help="k of epsilon^k-linear (default 2)")
-    p.add_argument("--jobs", type=int, default=1)
+    p.add_argument("--epsilon", type=positive_int, default=3)
+    p.add_argument("--rounds", type=positive_int, default=2, help="k of epsilon^k-linear (default 2)")
+    p.add_argument("--jobs", type=positive_int, default=1)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_classify)
     register_generate(sub)

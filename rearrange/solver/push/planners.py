@@ -153,6 +153,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
     with ``weight``, default the novelty order, ``macros`` and ``max_states``) in the time
     that is left; ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
+    weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
     budget = Budget(time_limit)
     res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
@@ -176,6 +177,17 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     status = Status.SOLVED if alt.status == Status.OPTIMAL else alt.status
     plan = dict(alt.plan, method="elplan", fallback="astar", evidence=evidence, stats=stats)
     return Result(status, plan if status else dict(plan, moves=None), stats)
+
+
+def _search_order(weight):
+    """The composite search's ``weight``: a number >= 1, None or "greedy" (greedy
+    best-first, returned as None) or "novelty"; anything else is a ValueError."""
+    if weight == "greedy":
+        return None
+    if not (weight is None or weight == "novelty" or
+            (isinstance(weight, (int, float)) and weight >= 1)):
+        raise ValueError(f"weight must be a number >= 1, 'greedy' or 'novelty', not {weight!r}")
+    return weight
 
 
 def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls, perturb,
@@ -346,11 +358,7 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
-    if weight == "greedy":
-        weight = None
-    if not (weight is None or weight == "novelty" or
-            (isinstance(weight, (int, float)) and weight >= 1)):
-        raise ValueError(f"weight must be a number >= 1, 'greedy' or 'novelty', not {weight!r}")
+    weight = _search_order(weight)
     t0 = time.perf_counter()
     budget = Budget(time_limit)
     proof = static_infeasibility(world)
