@@ -42,7 +42,9 @@ def test_ci_runs_the_readme_test_command():
 def test_docs_python_examples_run(tmp_path, monkeypatch):
     """The Python blocks of the push planner's docs that load bundled instances."""
     for doc in ("docs/push_search.md",):
-        for block in re.findall(r"```python\n(.*?)```", (ROOT / doc).read_text(), re.S):
+        blocks = re.findall(r"```python\n(.*?)```", (ROOT / doc).read_text(), re.S)
+        assert blocks and all("assert " in b for b in blocks), doc  # each checks itself
+        for block in blocks:
             block = block.replace('"instances/', f'"{ROOT}/instances/')
             monkeypatch.chdir(tmp_path)
             exec(compile(block, doc, "exec"), {})
