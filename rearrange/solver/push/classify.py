@@ -53,22 +53,22 @@ def classify(world: GridWorld, *, time_limit: float | None = DEFAULT_TIME_LIMIT,
         return out
     if res.status in (Status.SOLVED, Status.INFEASIBLE):
         return out
-    basic = solve_astar(world, time_limit=budget.remaining(), max_states=max_states)
-    if basic.status == Status.OPTIMAL:
-        out["class"] = basic.plan["class"]
-        out["evidence"].append(f"composite search found a {basic.plan['n_pushes']}-push plan "
+    search = solve_astar(world, time_limit=budget.remaining(), max_states=max_states)
+    if search.status == Status.OPTIMAL:
+        out["class"] = search.plan["class"]
+        out["evidence"].append(f"composite search found a {search.plan['n_pushes']}-push plan "
                                "that ELPLAN could not")
         out["method"] = "astar"
-    elif basic.status == Status.INFEASIBLE:
+    elif search.status == Status.INFEASIBLE:
         out["class"] = "infeasible"
         out["evidence"].append("composite search exhausted every reachable live state: no "
                                "plan")
         out["method"] = "astar"
-    elif basic.stats.get("limit") == "states":
+    elif search.stats.get("limit") == "states":
         out["evidence"].append(f"composite search stopped at its budget ({max_states} states)")
     else:
         out["evidence"].append(f"composite search stopped at the time limit "
-                               f"({basic.stats.get('states', 0)} states)")
+                               f"({search.stats.get('states', 0)} states)")
     # the composite search is complete: if it did not conclude, a budget ran out
-    out["status"] = basic.status.value
+    out["status"] = search.status.value
     return out

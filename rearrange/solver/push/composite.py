@@ -124,8 +124,8 @@ class _CCS:
         return all(occ[x] < 0 for x in lead)
 
     def pushes(self, anchors, occ, lab, k):
-        """Yield ``(contact cell, direction, new anchors, robot after)`` of every legal push
-        the robot can make from region k (``lab`` a list of region labels)."""
+        """Yield ``(contact cell, direction, new anchors, robot after, bodies moved)`` of
+        every legal push the robot can make from region k (``lab`` a list of labels)."""
         single = self.world.max_chain == 1
         for i in range(len(anchors)):
             for name, contacts, lead in self.moves_at(i, anchors[i]):
@@ -136,6 +136,7 @@ class _CCS:
                     if not self.clear(occ, lead):
                         continue
                     new = anchors[:i] + (anchors[i] + self.step[name],) + anchors[i + 1:]
+                    ch = [i]
                 else:
                     ch = self.chain(occ, anchors, i, name)
                     if ch is None:
@@ -147,7 +148,7 @@ class _CCS:
                 # the robot ends in the cell it pushed into; with a polyomino that cell
                 # (and so its region) depends on the contact
                 for p in cells:
-                    yield p, name, new, p + self.step[name]
+                    yield p, name, new, p + self.step[name], ch
 
     def solved(self, anchors, lab, k) -> bool:
         w = self.world
@@ -250,8 +251,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar):
         stats["expanded"] += 1
         if bar.enabled and stats["expanded"] % 1024 == 0:
             bar.update(stats["generated"] - bar.done)
-        for p2, name2, new, q in ccs.pushes(anchors, occ, lab, k):
-            moved = [i for i in range(len(new)) if new[i] != anchors[i]]
+        for p2, name2, new, q, moved in ccs.pushes(anchors, occ, lab, k):
             pr = priority(g + 1, new, q, terms, moved)
             if pr is None:
                 stats["dead_ends"] += 1
