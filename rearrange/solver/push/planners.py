@@ -162,8 +162,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
             or budget.expired():
         return res
     remaining = budget.remaining()
+    # ELPLAN ran the static infeasibility test already
     alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states,
-                      macros=macros, progress=progress)
+                      macros=macros, progress=progress, static_test=False)
     stats = dict(res.stats)
     stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
     stats["time_astar"] = alt.stats["time_total"]
@@ -346,7 +347,8 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
 
 def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
                 weight: float | str | None = 1.0, max_states: int = 3_000_000,
-                macros: bool = False, progress: bool = False, **_) -> Result:
+                macros: bool = False, progress: bool = False, static_test: bool = True,
+                **_) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
@@ -354,14 +356,15 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     is greedy best-first and ``"novelty"`` best-first width search
     (:class:`~rearrange.solver.push.composite.Novelty`).  ``macros``: after a push, also
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
-    no longer optimal).  An exhausted search proves the problem infeasible."""
+    no longer optimal).  An exhausted search proves the problem infeasible.
+    ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it)."""
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
     weight = _search_order(weight)
     t0 = time.perf_counter()
     budget = Budget(time_limit)
-    proof = static_infeasibility(world)
+    proof = static_infeasibility(world) if static_test else None
     if proof:
         return _finish(world, "astar", Status.INFEASIBLE, "infeasible", [proof], [], [],
                        SearchStats(), {}, t0)
