@@ -26,7 +26,8 @@ from ortools.sat.python import cp_model
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
-from rearrange.budget import Budget, cp_sat_parameters
+from rearrange.budget import Budget
+from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
@@ -137,6 +138,7 @@ def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
     allowed = sorted({c for reach in layers for (sid, c), b in reach.items()
                       if sid == start and b >> goal & 1})
     model, vm = build_assignment_model(prep.dec.strata[start].ncomp, allowed, minimize=True)
-    solver = cp_sat_parameters(cp_model.CpSolver(), budget.remaining(), seed)
-    solver.solve(model)
-    return int(sum(decode_assignment(solver, vm)))
+    out = solve_cp_sat(model, budget, seed=seed)
+    if not out.feasible:  # the layers hold an assignment at start that reaches goal
+        raise ValueError("CP-SAT found no assignment the propagation holds")
+    return int(sum(decode_assignment(out.solver, vm)))

@@ -16,7 +16,8 @@ from collections import deque
 
 from ortools.sat.python import cp_model
 
-from rearrange.budget import Budget, cp_sat_parameters
+from rearrange.budget import Budget, LimitReached
+from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
 from rearrange.geometry.boxes_decomposition import Decomposition, DecompositionLimit
 from rearrange.result import Result, Status
@@ -115,13 +116,13 @@ def decide_start(prep, good, start, n, seed, time_limit, minimize=False):
     allowed = sorted(c for v, c in good if v == start)
     ncomp = prep.dec.strata[start].ncomp
     model, vm = build_assignment_model(ncomp, allowed, total=n, minimize=minimize)
-    solver = cp_sat_parameters(cp_model.CpSolver(), time_limit, seed)
-    status = solver.solve(model)
-    if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        return "sat", decode_assignment(solver, vm)
-    if status == cp_model.INFEASIBLE or (status == cp_model.MODEL_INVALID and not allowed):
-        return "unsat", None
-    return "limit", None
+    try:
+        out = solve_cp_sat(model, Budget.of(time_limit), seed=seed)
+    except LimitReached:
+        return "limit", None
+    if out.feasible:
+        return "sat", decode_assignment(out.solver, vm)
+    return "unsat", None
 
 
 def place_robots(prep, node, counts) -> list:

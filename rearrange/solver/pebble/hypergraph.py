@@ -37,6 +37,7 @@ class HyperGraph:
         self.parent = []                         # union-find over nodes
         self.cache = {}                          # minimum-conflict paths already searched
         self.connect_calls = 0
+        self.budget = None                       # set by grow(): CONNECT_NODE's CP-SAT calls
 
     # ------------------------------------------------------------------ union-find
     def find(self, u):
@@ -73,9 +74,7 @@ class HyperGraph:
 
     def connect_node(self, v: int) -> None:
         """CONNECT_NODE (Sec. IV-C, Fig. 3)."""
-        from ortools.sat.python import cp_model
-
-        from rearrange.budget import cp_sat_parameters
+        from rearrange.encodings.run import solve_cp_sat
         from rearrange.encodings.pebble_connect import build_connect_node, decode_connect_node
 
         nv = self.nodes[v]
@@ -96,9 +95,9 @@ class HyperGraph:
                 self.connect_calls += 1
                 model, varmap = build_connect_node(common, gu.component_of, nu.signature,
                                                    gv.component_of, nv.signature, self.k)
-                solver = cp_sat_parameters(cp_model.CpSolver(), 5.0, 0)
-                if solver.solve(model) in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-                    arr = decode_connect_node(solver, varmap)
+                out = solve_cp_sat(model, self.budget, seed=0)
+                if out.feasible:
+                    arr = decode_connect_node(out.solver, varmap)
                     self._edge(u, v, ("node", arr), ("node", arr))
 
     def connect_siblings(self, r: int, siblings) -> None:
@@ -127,6 +126,7 @@ class HyperGraph:
              max_rpgs: int, progress=None) -> bool:
         """Bidirectional EST-like growth until start and goal nodes are connected."""
         side, misses = 0, 0
+        self.budget = budget
         while not self.connected(start_node, goal_node):
             if progress is not None:            # seconds used, or RPGs made without a limit
                 progress.done = (int(budget.elapsed()) if budget.time_limit is not None
