@@ -83,8 +83,9 @@ def solve_cp_sat(model, budget: Budget | None = None, *, seed: int = 0, workers:
     raise LimitReached("time", "CP-SAT call")
 
 
-#: SAT solvers of PySAT that can be interrupted (Lingeling cannot; CaDiCaL 1.9 can).
-SAT_SOLVER = "cd19"
+#: The SAT solver: Glucose 4, since a call must be interruptible when the budget runs out
+#: (PySAT's CaDiCaL and Lingeling cannot be interrupted).
+SAT_SOLVER = "g4"
 
 
 class SatRun:
