@@ -62,11 +62,15 @@ def plan_to_dict(instance, result: Result) -> dict:
     return _adapter(instance).plan_to_dict(instance, result)
 
 
-def check(instance, plan) -> CheckReport:
-    """Replay a plan (a :class:`Result` or a plan-file dict) in the world's own semantics."""
+def check(instance, plan, *, time_limit: float | None = None) -> CheckReport:
+    """Replay a plan (a :class:`Result` or a plan-file dict) in the world's own semantics:
+    validated like a plan file, then replayed by the kind's independent checker
+    (:func:`rearrange.io.plans.check`)."""
+    from rearrange.io.plans import check as _check
+
     if isinstance(plan, Result):
         plan = plan_to_dict(instance, plan)
-    return _adapter(instance).check(instance, plan)
+    return _check(instance, plan, budget=time_limit)
 
 
 def draw(instance, plan=None, out="out.png", **options):

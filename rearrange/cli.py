@@ -20,6 +20,7 @@ COMMAND_MODULES = [
     "rearrange.commands.pddl",
     "rearrange.commands.multirobot",
     "rearrange.commands.pebble",
+    "rearrange.commands.schema",
 ]
 
 
@@ -45,20 +46,44 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run one command.  Warnings (numpy's, matplotlib's) are held back while it runs: on
+    bad input the one error line is all that stderr shows; otherwise they follow the
+    output."""
+    import warnings
+
     from rearrange.errors import RearrangeError
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except RearrangeError as exc:
-        print(f"rearrange: error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:
-        return 0
-    except KeyboardInterrupt:
-        print("rearrange: interrupted", file=sys.stderr)
-        return 130
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        try:
+            code = int(args.func(args) or 0)
+        except RearrangeError as exc:
+            print(f"rearrange: error: {_one_line(exc)}", file=sys.stderr)
+            return 2
+        except (RecursionError, MemoryError) as exc:  # last guards: the limits should hold
+            what = "nested too deeply" if isinstance(exc, RecursionError) else \
+                "needs more memory than there is (see docs/input_limits.md)"
+            print(f"rearrange: error: {getattr(args, 'instance', None) or 'input'}: {what}",
+                  file=sys.stderr)
+            return 2
+        except BrokenPipeError:
+            return 0
+        except KeyboardInterrupt:
+            print("rearrange: interrupted", file=sys.stderr)
+            return 130
+    for w in caught:
+        print(warnings.formatwarning(w.message, w.category, w.filename, w.lineno).rstrip(),
+              file=sys.stderr)
+    return code
+
+
+def _one_line(exc) -> str:
+    """The error as one printable line, whatever text the input put in it."""
+    from rearrange.io.files import printable
+
+    return printable(" ".join(str(exc).split()), 2000)
 
 
 if __name__ == "__main__":

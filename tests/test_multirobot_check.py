@@ -53,29 +53,29 @@ def _set(plan, path, value):
 DELETE = object()
 
 MALFORMED = [  # (change to the solved plan, the JSON path named, words of the problem)
-    (("status",), DELETE, "field 'status'", "expected a status string"),
-    (("status",), 3, "field 'status'", "expected a status string"),
-    (("steps",), DELETE, "top level", "missing field 'steps'"),
+    (("status",), DELETE, "field 'status'", "missing"),
+    (("status",), 3, "field 'status'", 'expected one of "solved", "optimal"'),
+    (("steps",), DELETE, "field 'steps'", "missing: a solved plan must carry it"),
     (("steps",), {"0": 1}, "field 'steps'", "expected a list"),
-    (("robots_start",), DELETE, "top level", "missing field 'robots_start'"),
+    (("robots_start",), DELETE, "field 'robots_start'", "missing"),
     (("robots_start", 1), [1, "five"], "field 'robots_start[1][1]'", "expected a number"),
-    (("robots_start", 0), [1, 2, 3], "field 'robots_start[0]'", "list of 2 numbers"),
+    (("robots_start", 0), [1, 2, 3], "field 'robots_start[0]'", "expected 2 items, got 3"),
     (("steps", 2), "push", "field 'steps[2]'", "expected an object"),
-    (("steps", 2, "type"), "teleport", "field 'steps[2].type'", "'transit' or 'push'"),
+    (("steps", 2, "type"), "teleport", "field 'steps[2].type'", '"transit", "push"'),
     (("steps", 2, "robot"), 7, "field 'steps[2].robot'", "unknown robot 7"),
-    (("steps", 2, "robot"), -1, "field 'steps[2].robot'", "unknown robot -1"),
-    (("steps", 2, "robot"), "0", "field 'steps[2].robot'", "expected a robot index"),
-    (("steps", 2, "robot"), True, "field 'steps[2].robot'", "expected a robot index"),
-    (("steps", 2, "robot"), DELETE, "field 'steps[2]'", "needs field 'robot'"),
-    (("steps", 2, "object_to"), DELETE, "field 'steps[2]'", "needs field 'object_to'"),
-    (("steps", 2, "object_to"), [3.0], "field 'steps[2].object_to'", "list of 2 numbers"),
-    (("steps", 2, "path"), [[1, 1]], "field 'steps[2].path'", "unknown field of a push"),
-    (("placement",), 1, "field 'placement'", "expected a string"),
+    (("steps", 2, "robot"), -1, "field 'steps[2].robot'", "must be at least 0"),
+    (("steps", 2, "robot"), "0", "field 'steps[2].robot'", "expected an integer"),
+    (("steps", 2, "robot"), True, "field 'steps[2].robot'", "expected an integer"),
+    (("steps", 2, "robot"), DELETE, "field 'steps[2].robot'", "missing"),
+    (("steps", 2, "object_to"), DELETE, "field 'steps[2].object_to'", "missing"),
+    (("steps", 2, "object_to"), [3.0], "field 'steps[2].object_to'", "expected 2 items"),
+    (("steps", 2, "path"), [[1, 1]], "field 'steps[2].path'", "unknown field"),
+    (("placement",), 1, "field 'placement'", 'expected one of "given", "chosen"'),
 ]
 MALFORMED_TRANSIT = [
-    (("steps", 0, "path"), [1, 3], "field 'steps[0].path[0]'", "list of 2 numbers"),
-    (("steps", 0, "path"), [], "field 'steps[0].path'", "non-empty list of [x, y] points"),
-    (("steps", 0, "path"), "up", "field 'steps[0].path'", "non-empty list of [x, y] points"),
+    (("steps", 0, "path"), [1, 3], "field 'steps[0].path[0]'", "expected a list, got 1"),
+    (("steps", 0, "path"), [], "field 'steps[0].path'", "expected at least 1 items"),
+    (("steps", 0, "path"), "up", "field 'steps[0].path'", "expected a list"),
     (("steps", 0, "path", 1), [1, None], "field 'steps[0].path[1][1]'", "expected a number"),
 ]
 
@@ -115,7 +115,7 @@ WRONG = [  # a well-formed plan that is not legal in the world, and what the che
     (("steps", 0, "robot"), 1, "step 0: robot 1 cannot push"),
     (("steps", 0, "object_to"), [2.5, 3.5], "step 0: a push moves the object along exactly"),
     (("robots_start", 0), [1.0, 2.0], "robots_start differs from the instance's starts"),
-    (("status",), "limit", "plan has no trajectories (status 'limit')"),
+    (("status",), "limit", "status 'limit': the file holds no solution to replay"),
 ]
 
 

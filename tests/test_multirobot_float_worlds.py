@@ -1,10 +1,12 @@
 """Plans on worlds with arbitrary (non-lattice) coordinates and sizes replay in the
 independent checker: the execution model and the exact decomposition agree off the grid."""
+import dataclasses
+
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import rearrange
 from rearrange.geometry.boxes import BoxWorld, unit_world
-from rearrange.geometry.boxes_check import check_plan
 from rearrange.result import Status
 from rearrange.solver.multirobot.optimize import min_robots, shortest_path
 from rearrange.solver.multirobot.planner import synthesize
@@ -49,10 +51,12 @@ def test_plans_replay_off_the_lattice(world):
         return
     results = [synthesize(world, time_limit=30), min_robots(world, time_limit=30),
                shortest_path(world, time_limit=30)]
-    for r in results:
+    # P3 places its robots itself: its plans are plans for the world without fixed starts
+    free = dataclasses.replace(world, robot_starts=None, robot_count=None)
+    for r, w in zip(results, (world, free, free)):
         assert r.status in (Status.SOLVED, Status.OPTIMAL, Status.INFEASIBLE)
         if r:
-            report = check_plan(world, r.plan)
+            report = rearrange.check(w, r)
             assert report, report
     # P3 is never worse than the team P2 was given, and never needs more than P2 used
     if results[0] and results[1]:

@@ -60,7 +60,7 @@ def test_checker_rejects_tampered_plans():
     assert "not at the goal" in str(rearrange.check(world, bad))
     bad = copy.deepcopy(plan)
     del bad["steps"][pushes[0]]["object_to"]  # not well formed: an error, not 'invalid'
-    with pytest.raises(PlanError, match="needs field 'object_to'"):
+    with pytest.raises(PlanError, match="'steps\\[0\\].object_to': missing"):
         rearrange.check(world, bad)
     bad = copy.deepcopy(plan)
     bad["steps"][pushes[0]]["object_to"] = [3.0, 4.0]  # diagonal

@@ -78,7 +78,7 @@ CASES = [
     (bad(map=["##########", "#@ A  B @#", "#        #", "##########"]), "two robots"),
     (bad(goal=["##########", "#    A  B#", "#       B#", "##########"]), "not a translation"),
     (bad(contacts={"Q": "cof"}), "contacts.Q"),
-    (bad(contacts={"A": "side"}), "unknown contact mode"),
+    (bad(contacts={"A": "side"}), 'field \'contacts.A\': expected one of "any", "cof"'),
     (bad(bodies={"XY": [[1, 3]]}, goal_bodies={"XY": [[2, 2]]}), "overlap"),
     (bad(kind="grid-pull"), "unknown kind"),
     (bad(max_chain=0), "max_chain"),
@@ -117,7 +117,7 @@ def test_unsolved_exit_code_and_plan_file(tmp_path):
     assert r.returncode == 1 and "status: infeasible" in r.stdout
     assert json.loads(out.read_text())["status"] == "infeasible"
     r = run("check", inst, out)
-    assert r.returncode == 1 and "no moves" in r.stdout
+    assert r.returncode == 1 and "status 'infeasible': the file holds no solution" in r.stdout
 
 
 def test_plan_file_json_error_names_line_and_column(tmp_path):

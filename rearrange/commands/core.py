@@ -17,6 +17,9 @@ def register(sub, modules) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", action="store_true", help="print the plan file's JSON instead")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--no-timings", action="store_true",
+                   help="leave wall-clock times out of the plan file, so that runs with the "
+                        "same instance, seed and options give identical bytes")
     for mod in modules:
         if hasattr(mod, "solve_arguments"):
             mod.solve_arguments(p)
@@ -25,6 +28,9 @@ def register(sub, modules) -> None:
     p = sub.add_parser("check", help="replay a plan; print 'valid' or the first illegal step")
     p.add_argument("instance")
     p.add_argument("plan")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help="wall-clock budget in seconds from the command's start (default: "
+                        "none); when it runs out the answer is 'undecided', exit 1")
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("render", help="draw an instance (and a plan) as .png, .svg or .gif")
@@ -33,6 +39,8 @@ def register(sub, modules) -> None:
     p.add_argument("--out", required=True, metavar="FILE")
     p.add_argument("--view", default=None,
                    help="what to draw, where a system offers several views")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help="wall-clock budget in seconds for checking the plan first")
     p.set_defaults(func=cmd_render)
 
 
@@ -45,6 +53,16 @@ def check_time_limit(seconds) -> None:
                             f"must be a positive number of seconds, not {seconds:g}")
 
 
+def check_outputs(args) -> None:
+    """``solve``'s output paths are checked before the search, not after it."""
+    from rearrange.io.files import check_output_path
+
+    if getattr(args, "out", None):
+        check_output_path(args.out, None, "plan file")
+    if getattr(args, "animate", None):
+        check_output_path(args.animate, RENDER_SUFFIXES, "animation")
+
+
 def cmd_solve(args) -> int:
     import rearrange
     from rearrange.io import write_json_atomic
@@ -53,6 +71,7 @@ def cmd_solve(args) -> int:
     from rearrange.errors import InstanceError
 
     check_time_limit(args.time_limit)
+    check_outputs(args)
     inst = rearrange.load(args.instance)
     ad = adapter(inst.kind)
     if args.method and args.method not in ad.METHODS:
@@ -63,6 +82,10 @@ def cmd_solve(args) -> int:
     result = rearrange.solve(inst, args.method, time_limit=args.time_limit, seed=args.seed,
                              **options)
     plan = rearrange.plan_to_dict(inst, result)
+    if getattr(args, "no_timings", False):
+        from rearrange.io.plans import without_timings
+
+        plan = without_timings(plan)
     if args.out:
         write_json_atomic(args.out, plan)
     if args.animate and result:
@@ -79,25 +102,58 @@ def cmd_solve(args) -> int:
     return 0 if result else 1
 
 
+#: Picture and animation files ``render`` writes, by suffix.
+RENDER_SUFFIXES = (".png", ".svg", ".gif")
+#: The views each kind offers (``--view``); a kind not listed takes any.
+VIEWS = {"grid-push": ("steps", "final", "world"), "multirobot-boxes": ("tiling", "eg", "ftg"),
+         "pebble-shelf": ("roadmap",)}
+
+
 def cmd_check(args) -> int:
     import rearrange
-    from rearrange.io import load_plan
+    from rearrange.budget import Budget
+    from rearrange.io.plans import check, load_plan
 
+    check_time_limit(args.time_limit)
+    budget = Budget(args.time_limit)
     inst = rearrange.load(args.instance)
-    plan = load_plan(args.plan)
-    from rearrange.systems import adapter
-
-    report = adapter(inst.kind).check(inst, plan, source=args.plan)
+    plan = load_plan(args.plan, inst.kind)
+    report = check(inst, plan, args.plan, budget)
     print(report)
     return 0 if report else 1
 
 
 def cmd_render(args) -> int:
+    """Check everything that can be wrong before drawing: the output's name, the
+    instance, the plan (and that ``check`` accepts it), the view; then draw."""
     import rearrange
-    from rearrange.io import load_plan
+    from rearrange.budget import Budget
+    from rearrange.errors import InstanceError, PlanError
+    from rearrange.io.files import check_output_path
+    from rearrange.io.plans import check, load_plan
 
+    check_time_limit(args.time_limit)
+    budget = Budget(args.time_limit)
+    check_output_path(args.out, RENDER_SUFFIXES, "picture")
     inst = rearrange.load(args.instance)
-    plan = load_plan(args.plan) if args.plan else None
-    rearrange.render(inst, plan, args.out, view=args.view)
+    views = VIEWS.get(inst.kind)
+    if args.view is not None and views is not None and args.view not in views:
+        raise InstanceError(None, "option --view", f"unknown view {args.view!r} for "
+                            f"{inst.kind} (known: {', '.join(views)})")
+    plan = None
+    if args.plan:
+        plan = load_plan(args.plan, inst.kind)
+        report = check(inst, plan, args.plan, budget)
+        if not report:
+            raise PlanError(args.plan, None if report.step is None else f"step {report.step}",
+                            f"not a valid plan ({report.message.removeprefix('undecided: ')});"
+                            " render draws only plans that check accepts")
+    try:
+        rearrange.render(inst, plan, args.out, view=args.view)
+    except (ValueError, TypeError, KeyError, IndexError) as exc:
+        # a plan check accepted that a drawing code still trips on is the plan's
+        # problem as far as the user can tell: name the file, not a traceback
+        raise PlanError(args.plan or args.instance, None,
+                        f"cannot draw it: {type(exc).__name__}: {exc}") from None
     print(f"written {args.out}")
     return 0

@@ -1,8 +1,10 @@
 """Independent replay of a multirobot box-world plan (``rearrange check``).
 
 Shares nothing with the planner but the instance: it re-derives every collision with
-shapely in world coordinates.  Semantics (Lindzey et al. 2014, Sec. 7): closed boxes,
-contact and sliding allowed, no interior overlap (up to the instance's tolerance); a
+shapely in world coordinates.  It receives a plan parsed by :mod:`rearrange.io` (every
+number finite, every index in range) and holds the planner to the tolerance semantics of
+:func:`contact_slack`.  Semantics (Lindzey et al. 2014, Sec. 7): closed boxes,
+contact and sliding allowed, no interior overlap deeper than the instance's tolerance; a
 *transit* step moves one robot along a polyline with the object still; a *push* step
 translates the object along one axis together with one robot that touches the object's
 trailing face, face to face with overlap of positive length, the object moving along its
@@ -27,29 +29,49 @@ def _swept(b, delta, shrink):
     return MultiPoint(pts).convex_hull
 
 
-def check_plan(world, plan: dict, source=None) -> CheckReport:
-    """Replay ``plan``'s steps in ``world``: valid, or the first illegal step.  A plan that
-    is not well formed raises :class:`~rearrange.errors.PlanError` (see
-    :func:`rearrange.io.multirobot.parse_plan`)."""
-    from rearrange.io.multirobot import parse_plan
+def contact_slack(world) -> float:
+    """How deep two boxes may overlap and still be in contact: one ``tolerance``.
 
-    robots, steps = parse_plan(plan, source)
-    tol = world.tolerance * 10
-    chosen = plan.get("placement") == "chosen"  # P1/P3 plans pick the robots' starts
-    if world.robot_starts is not None and not chosen:
+    The planner snaps every coordinate to a grid of pitch ``tolerance`` (half a pitch at
+    most each way), so a position it computes touches an obstacle up to one tolerance
+    deep; the checker allows exactly that, and coordinates closer than it are equal.  The
+    loader refuses sizes below ten tolerances, so the allowance never swallows a body
+    (docs/input_limits.md).  The factor above 1 absorbs rounding in the last bit."""
+    return world.tolerance * (1 + 1e-6)
+
+
+def check_plan(world, plan: dict, source=None) -> CheckReport:
+    """A plan-file dict checked the one way (:func:`rearrange.io.plans.check`), for
+    callers that hold a dict; the replay itself is :func:`replay`, on a parsed plan."""
+    from rearrange.io.plans import check
+
+    return check(world, plan, source)
+
+
+def replay(world, robots_start, steps, budget=None) -> CheckReport:
+    """Replay parsed ``steps`` (:func:`rearrange.io.multirobot.parse_plan`) from
+    ``robots_start`` in ``world``: valid, or the first illegal step.
+
+    What the instance fixes the plan cannot choose: with ``robots.start`` in the instance
+    the plan starts there, whatever its ``placement`` says; with only ``robots.count`` the
+    plan places at most that many robots (the others stay out of its way)."""
+    robots = [tuple(p) for p in robots_start]
+    tol = contact_slack(world)
+    if world.robot_starts is not None:
         if len(robots) != len(world.robot_starts) or any(
                 abs(a[0] - b[0]) > tol or abs(a[1] - b[1]) > tol
                 for a, b in zip(robots, world.robot_starts)):
-            return CheckReport(False, None, "robots_start differs from the instance's starts")
-    elif world.robot_count is not None and len(robots) != world.robot_count and \
-            plan.get("question") in ("P1", "P2"):
-        return CheckReport(False, None, f"instance has {world.robot_count} robots, plan "
-                                        f"{len(robots)}")
+            return CheckReport(False, None, "robots_start differs from the instance's "
+                                            "starts (the instance fixes them)")
+    elif world.robot_count is not None and len(robots) > world.robot_count:
+        return CheckReport(False, None, f"instance has {world.robot_count} robots, the plan "
+                                        f"places {len(robots)}")
     wr, hr = world.robot_size
     wm, hm = world.object_size
     x0, y0, x1, y1 = world.workspace
-    walls = [box(x0 - 1e3, y0 - 1e3, x0, y1 + 1e3), box(x1, y0 - 1e3, x1 + 1e3, y1 + 1e3),
-             box(x0 - 1e3, y0 - 1e3, x1 + 1e3, y0), box(x0 - 1e3, y1, x1 + 1e3, y1 + 1e3)]
+    big = max(x1 - x0, y1 - y0) + 1.0
+    walls = [box(x0 - big, y0 - big, x0, y1 + big), box(x1, y0 - big, x1 + big, y1 + big),
+             box(x0 - big, y0 - big, x1 + big, y0), box(x0 - big, y1, x1 + big, y1 + big)]
     obstacles = [box(*o) for o in world.obstacles] + walls
     q = tuple(world.object_start)
 
@@ -66,7 +88,10 @@ def check_plan(world, plan: dict, source=None) -> CheckReport:
         if not clear(_swept(rbox(p), (0, 0), tol), [box(*obox(q))]):
             return CheckReport(False, None, f"robot {r} starts in collision")
     for n, st in enumerate(steps):
-        report = _step(st, n, robots, q, world, tol, clear, rbox, obox)
+        if budget is not None:
+            budget.check("check")
+        report = _step(st, n, robots, q, world, tol, clear, rbox, obox,
+                       budget.tick if budget is not None else None)
         if isinstance(report, CheckReport):
             return report
         q = report
@@ -76,7 +101,7 @@ def check_plan(world, plan: dict, source=None) -> CheckReport:
     return CheckReport(True)
 
 
-def _step(st, n, robots, q, world, tol, clear, rbox, obox):
+def _step(st, n, robots, q, world, tol, clear, rbox, obox, budget_tick=None):
     """Replay one parsed step in place; returns the object's new position or a failing
     report."""
     kind, r, arg = st
@@ -86,6 +111,8 @@ def _step(st, n, robots, q, world, tol, clear, rbox, obox):
                            abs(path[0][1] - robots[r][1])) > tol:
             return CheckReport(False, n, f"robot {r}'s path does not start where it is")
         for a, b in zip(path, path[1:]):
+            if budget_tick is not None:
+                budget_tick("check")
             if not clear(_swept(rbox(a), (b[0] - a[0], b[1] - a[1]), tol),
                          [box(*obox(q))]):
                 return CheckReport(False, n, f"robot {r} collides moving {a} -> {b}")

@@ -12,6 +12,7 @@ module's stepping code on their hot paths, so the checker stays an outside witne
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -212,20 +213,44 @@ def is_goal(world: GridWorld, config: Config) -> bool:
     return True
 
 
-def parse_moves(moves: str) -> str:
-    """Expand run-length encoded LURD (``3l2U`` -> ``lllUU``); whitespace is ignored."""
-    out, count = [], ""
-    for ch in moves:
-        if ch.isspace():
+#: Longest plan the checker replays, in steps after run-length expansion (a bound on the
+#: memory a plan file can ask for: ``{"moves": "2000000000r"}`` is refused, not expanded).
+MAX_MOVES = 1_000_000
+
+_TOKEN = re.compile(r"(\d*)([lurdLURD])|(\s+)|(.)", re.S)
+
+
+def parse_moves(moves: str, limit: int = MAX_MOVES) -> str:
+    """Expand run-length encoded LURD (``3l2U`` -> ``lllUU``); whitespace is ignored.
+    Raises ``ValueError`` for a letter that is not a move, a count with no letter, or more
+    than ``limit`` steps in all (counted before anything is expanded).
+
+    >>> parse_moves("3l2U")
+    'lllUU'
+    >>> parse_moves("2000000000r")
+    Traceback (most recent call last):
+    ...
+    ValueError: run of 2000000000 steps: more than the limit of 1000000 steps
+    """
+    runs, total = [], 0
+    for m in _TOKEN.finditer(moves):
+        count, letter, space, other = m.groups()
+        if space:
             continue
-        if ch.isdigit():
-            count += ch
-            continue
-        out.append(ch * (int(count) if count else 1))
-        count = ""
-    if count:
-        raise ValueError("moves end in a repeat count with no letter")
-    return "".join(out)
+        if other is not None:
+            if other.isdigit() or other == "":
+                raise ValueError("a repeat count not followed by a move letter")
+            raise ValueError(f"unknown move letter {other!r} at character {m.start()}")
+        if count and len(count.lstrip("0")) > len(str(limit)):
+            raise ValueError(f"run of {count[:12]}{'...' if len(count) > 12 else ''} steps: "
+                             f"more than the limit of {limit} steps")
+        n = int(count) if count else 1
+        total += n
+        if total > limit:
+            what = f"run of {n} steps" if n > limit else f"{total}+ steps"
+            raise ValueError(f"{what}: more than the limit of {limit} steps")
+        runs.append((letter, n))
+    return "".join(letter * n for letter, n in runs)
 
 
 def replay(world: GridWorld, moves: str):
@@ -240,8 +265,18 @@ def replay(world: GridWorld, moves: str):
         letters = parse_moves(moves)
     except ValueError as exc:
         return CheckReport(False, None, str(exc))
+    return replay_letters(world, letters)
+
+
+def replay_letters(world: GridWorld, letters: str, budget=None):
+    """:func:`replay` of moves already expanded (by :func:`rearrange.io.grid_push.parse_moves`);
+    ``budget`` (a :class:`~rearrange.budget.Budget`) is ticked once a step."""
+    from rearrange.result import CheckReport
+
     config = world.start
     for k, letter in enumerate(letters):
+        if budget is not None:
+            budget.tick("check")
         try:
             config = apply_move(world, config, letter)
         except IllegalMove as exc:

@@ -13,40 +13,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from rearrange.errors import PlanError
 from rearrange.geometry.shelf_geom import capsule_disc_hits
 from rearrange.result import CheckReport
 
 TOL = 1e-6
 
 
-def parse_actions(world, plan: dict, source=None) -> list:
-    """The plan's actions as ``[(reach, transfer, retract)]`` float arrays (PlanError if the
-    file is malformed)."""
-    actions = plan.get("actions")
-    if not isinstance(actions, list):
-        raise PlanError(source, "field 'actions'", "missing or not a list")
-    out = []
-    n = world.arm.dof
-    for i, a in enumerate(actions):
-        if not isinstance(a, dict):
-            raise PlanError(source, f"actions[{i}]", "expected an object")
-        segs = []
-        for name in ("reach", "transfer", "retract"):
-            try:
-                arr = np.asarray(a.get(name), dtype=float)
-            except (TypeError, ValueError):
-                raise PlanError(source, f"actions[{i}].{name}", "expected a list of joint vectors")
-            if arr.ndim != 2 or arr.shape[1] != n or len(arr) < 1:
-                raise PlanError(source, f"actions[{i}].{name}",
-                                f"expected a non-empty list of {n}-joint configurations")
-            segs.append(arr)
-        out.append(tuple(segs))
-    return out
+#: Configurations replayed at once: memory stays bounded however long an edge is.
+CHUNK = 4096
 
 
-def check_plan(world, plan: dict, source=None, step: float | None = None) -> CheckReport:
-    actions = parse_actions(world, plan, source)
+def check_plan(world, plan: dict, source=None) -> CheckReport:
+    """A plan-file dict checked the one way (:func:`rearrange.io.plans.check`), for
+    callers that hold a dict; the replay itself is :func:`replay`, on parsed actions."""
+    from rearrange.io.plans import check
+
+    return check(world, plan, source)
+
+
+def replay(world, actions, budget=None, step: float | None = None) -> CheckReport:
+    """Replay parsed ``actions`` (:func:`rearrange.io.pebble.parse_actions`: a list of
+    ``(reach, transfer, retract)`` float arrays) from the safe configuration."""
     step = world.margin / 4 if step is None else step
     discs = [tuple(world.poses[i]) for i in world.start]
     q = np.asarray(world.safe, dtype=float)
@@ -68,7 +55,7 @@ def check_plan(world, plan: dict, source=None, step: float | None = None) -> Che
                 if why:
                     return CheckReport(False, i, f"placement at ({g[0]:.4f}, {g[1]:.4f}): {why}")
                 discs.append(tuple(float(v) for v in g))
-            why = _replay(world, seg, held, discs, step)
+            why = _replay(world, seg, held, discs, step, budget)
             if why:
                 return CheckReport(False, i, f"{name}: {why}")
             q = seg[-1]
@@ -97,14 +84,25 @@ def _placement_problem(world, g, discs) -> str | None:
     return None
 
 
-def _replay(world, seg, held, discs, step) -> str | None:
-    """Dense straight-line replay of a polyline with exact geometry."""
-    pts = [seg[:1]]
+def _replay(world, seg, held, discs, step, budget=None) -> str | None:
+    """Dense straight-line replay of a polyline with exact geometry, :data:`CHUNK`
+    configurations at a time."""
+    why = _replay_points(world, seg[:1], held, discs)
+    if why:
+        return why
     for a, b in zip(seg[:-1], seg[1:]):
         n = world.steps(a, b, held, step=step)
-        t = np.linspace(0.0, 1.0, n + 1)[1:, None]
-        pts.append(a + t * (b - a))
-    Q = np.concatenate(pts)
+        for lo in range(1, n + 1, CHUNK):
+            if budget is not None:
+                budget.check("check")
+            t = (np.arange(lo, min(lo + CHUNK, n + 1), dtype=float) / n)[:, None]
+            why = _replay_points(world, a + t * (b - a), held, discs)
+            if why:
+                return why
+    return None
+
+
+def _replay_points(world, Q, held, discs) -> str | None:
     free = world.config_free(Q, held, margin=0.0)
     if not free.all():
         j = int(np.argmin(free))

@@ -13,28 +13,35 @@ from rearrange.io.files import read_json, write_json_atomic, write_text_atomic  
 
 
 def load(path):
-    """Read an instance file of any registered kind."""
+    """Read an instance file of any registered kind: JSON, then the kind's schema
+    (:mod:`rearrange.io.schema`), then the kind's loader with its semantic checks."""
+    return load_data(read_json(path), str(path))
+
+
+def load_data(data, source=None):
+    """:func:`load` of a parsed JSON value (``source`` names it in errors)."""
     from rearrange.errors import InstanceError
-    from rearrange.systems import adapter
+    from rearrange.io.files import first_bad_value
+    from rearrange.io.schema import _what, validate
+    from rearrange.systems import SYSTEMS, adapter
 
-    data = read_json(path)
-    source = str(path)
     if not isinstance(data, dict):
-        raise InstanceError(source, "top level", "expected a JSON object")
+        raise InstanceError(source, "top level", f"expected a JSON object, got {_what(data)}")
     if "kind" not in data:
-        raise InstanceError(source, "top level", "missing field 'kind'")
-    return adapter(data["kind"], source).load(data, source)
+        raise InstanceError(source, "field 'kind'", "missing")
+    kind = data["kind"]
+    if not isinstance(kind, str) or kind not in SYSTEMS:
+        bad = first_bad_value(kind)
+        shown = _what(kind) if bad is None else "a string that is not Unicode"
+        raise InstanceError(source, "field 'kind'",
+                            f"unknown kind {shown} (known: {', '.join(sorted(SYSTEMS))})")
+    validate(data, kind, source)
+    return adapter(kind, source).load(data, source)
 
 
-def load_plan(path) -> dict:
-    """Read a plan file (JSON object with at least ``status``)."""
-    from rearrange.errors import PlanError
+def load_plan(path, kind: str | None = None) -> dict:
+    """Read a plan file (a JSON object); with ``kind``, validated against that kind's plan
+    schema (see :mod:`rearrange.io.plans`)."""
+    from rearrange.io.plans import load_plan as _load_plan
 
-    try:
-        data = read_json(path)
-    except Exception as exc:  # an InstanceError about a plan file is a PlanError
-        raise PlanError(str(path), getattr(exc, "where", None),
-                        getattr(exc, "problem", str(exc))) from None
-    if not isinstance(data, dict):
-        raise PlanError(str(path), "top level", "expected a JSON object")
-    return data
+    return _load_plan(path, kind)

@@ -187,6 +187,21 @@ def load_grid_push(data: dict, source: str | None = None) -> GridWorld:
                      source, str(data.get("note", "")), str(data.get("name", "")))
 
 
+def parse_moves(moves, source=None) -> str:
+    """A plan's ``moves`` field -> the expanded letters the checker replays; a count beyond
+    :data:`~rearrange.geometry.grid.MAX_MOVES` is a :class:`PlanError`, refused before
+    anything is allocated."""
+    from rearrange.errors import PlanError
+    from rearrange.geometry.grid import parse_moves as expand
+
+    if not isinstance(moves, str):
+        raise PlanError(source, "field 'moves'", "expected a string of l u r d / L U R D")
+    try:
+        return expand(moves)
+    except ValueError as exc:
+        raise PlanError(source, "field 'moves'", str(exc)) from None
+
+
 def to_dict(world: GridWorld) -> dict:
     """The instance file form of a world (bodies with one-character names are drawn in the
     grids, others listed under ``bodies``/``goal_bodies``)."""

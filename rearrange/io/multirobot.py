@@ -19,25 +19,46 @@ Plan files (``rearrange solve --out``) are read by :func:`parse_plan`, which rai
 """
 from __future__ import annotations
 
+import math
 from numbers import Real
 
 from rearrange.errors import InstanceError, PlanError
 from rearrange.geometry.boxes import BoxWorld, unit_world
+
+#: The tolerance's range (docs/input_limits.md).
+MIN_TOLERANCE, MAX_TOLERANCE = 1e-9, 0.1
+#: Every size (object, robots, workspace, obstacle sides) is at least this many tolerances.
+MIN_SIZE_TOLERANCES = 10
+#: Coordinates stay within this many tolerances of the origin (exact integer units).
+MAX_UNITS = 1e12
+#: Points in all the transit paths of one plan together.
+MAX_PLAN_POINTS = 1_000_000
 
 KNOWN = {"kind", "workspace", "obstacles", "object", "robots", "tolerance", "name", "note"}
 
 
 def _num(source, where, v, error=InstanceError):
     if isinstance(v, bool) or not isinstance(v, Real):
-        raise error(source, where, f"expected a number, got {v!r}")
-    return float(v)
+        raise error(source, where, f"expected a number, got {_short(v)}")
+    try:
+        f = float(v)
+    except OverflowError:
+        raise error(source, where, "number too large") from None
+    if not math.isfinite(f):
+        raise error(source, where, f"{f!r} is not a finite number")
+    return f
+
+
+def _short(v) -> str:
+    text = repr(v)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _vec(source, where, v, n, error=InstanceError):
     """A list of ``n`` numbers as a float tuple; ``error`` is the class to raise (the
     same checks serve instance and plan files)."""
     if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise error(source, where, f"expected a list of {n} numbers, got {v!r}")
+        raise error(source, where, f"expected a list of {n} numbers, got {_short(v)}")
     return tuple(_num(source, _item(where, i), x, error) for i, x in enumerate(v))
 
 
@@ -94,8 +115,9 @@ def parse(data: dict, source: str | None = None) -> BoxWorld:
     if "size" not in rob:
         raise InstanceError(source, "field 'robots'", "missing field 'size'")
     tol = _num(source, "field 'tolerance'", data.get("tolerance", 1e-6))
-    if not 0 < tol <= 0.1:
-        raise InstanceError(source, "field 'tolerance'", "must be in (0, 0.1]")
+    if not MIN_TOLERANCE <= tol <= MAX_TOLERANCE:
+        raise InstanceError(source, "field 'tolerance'",
+                            f"must be in [{MIN_TOLERANCE:g}, {MAX_TOLERANCE:g}]")
     msize = _size(source, "field 'object.size'", obj["size"])
     rsize = _size(source, "field 'robots.size'", rob["size"])
     start = _vec(source, "field 'object.start'", obj["start"], 2)
@@ -118,12 +140,33 @@ def parse(data: dict, source: str | None = None) -> BoxWorld:
     for f in ("name", "note"):
         if f in data and not isinstance(data[f], str):
             raise InstanceError(source, f"field {f!r}", "expected a string")
+    _sizes(source, ws, obs, msize, rsize, tol)
     world = BoxWorld(workspace=ws, obstacles=obs, object_size=msize, object_start=start,
                      object_goal=goal, robot_size=rsize, robot_count=count,
                      robot_starts=starts, tolerance=tol, name=data.get("name", ""),
                      note=data.get("note", ""), source=source)
     _validate(world, source)
     return world
+
+
+def _sizes(source, ws, obs, msize, rsize, tol):
+    """One tolerance semantics for planner and checker (docs/input_limits.md): coordinates
+    are snapped to a grid of pitch ``tolerance``, so a size the grid cannot hold is refused
+    (at least :data:`MIN_SIZE_TOLERANCES` tolerances), and so is a world too wide for exact
+    integer units (at most :data:`MAX_UNITS` tolerances across)."""
+    least = MIN_SIZE_TOLERANCES * tol
+    named = [("field 'object.size'", msize), ("field 'robots.size'", rsize),
+             ("field 'workspace'", (ws[2] - ws[0], ws[3] - ws[1]))]
+    named += [(f"field 'obstacles[{i}]'", (o[2] - o[0], o[3] - o[1])) for i, o in enumerate(obs)]
+    for where, (w, h) in named:
+        if min(w, h) < least:
+            raise InstanceError(source, where, f"a side of {min(w, h):g} is below "
+                                f"{MIN_SIZE_TOLERANCES} tolerances ({least:g}): too small for "
+                                "the tolerance grid")
+    extent = max(abs(v) for b in (ws, *obs) for v in b)
+    if extent / tol > MAX_UNITS:
+        raise InstanceError(source, "field 'tolerance'", f"coordinates up to {extent:g} are "
+                            f"more than {MAX_UNITS:.0e} tolerances from the origin")
 
 
 def _validate(world: BoxWorld, source):
@@ -177,6 +220,11 @@ def parse_plan(plan: dict, source: str | None = None):
             raise PlanError(source, f"field {f!r}", f"expected a list, got {plan[f]!r}")
     starts = [_vec(source, f"field 'robots_start[{i}]'", p, 2, PlanError)
               for i, p in enumerate(plan["robots_start"])]
+    points = sum(len(st.get("path") or ()) for st in plan["steps"] if isinstance(st, dict)
+                 and isinstance(st.get("path"), list))
+    if points > MAX_PLAN_POINTS:
+        raise PlanError(source, "field 'steps'", f"{points} transit points: more than the "
+                                                 f"limit of {MAX_PLAN_POINTS}")
     return starts, [_step(source, f"steps[{n}]", st, len(starts))
                     for n, st in enumerate(plan["steps"])]
 

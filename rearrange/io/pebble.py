@@ -211,3 +211,51 @@ def _polygon(spec, where, fail):
             isinstance(p, list) and len(p) == 2 for p in spec):
         return tuple((float(x), float(y)) for x, y in spec)
     fail(f"field '{where}'", "expected a box [xmin, ymin, xmax, ymax], a list of [x, y], or WKT")
+
+
+#: Collision checks the replay of one plan may need (configurations sampled along its
+#: motions, a step of ``margin / 4`` apart): a bound on the work a plan file can ask for.
+MAX_CHECK_SAMPLES = 5_000_000
+
+
+def parse_actions(world, plan: dict, source=None) -> list:
+    """A pebble plan's ``actions`` -> ``[(reach, transfer, retract)]`` float arrays, each
+    a non-empty list of joint configurations of the instance's arm (radians), for
+    :func:`rearrange.geometry.shelf_check.replay`.  The dense replay's size is counted
+    first: a plan needing more than :data:`MAX_CHECK_SAMPLES` collision checks is a
+    :class:`PlanError` naming the motion, before anything is sampled."""
+    from rearrange.errors import PlanError
+
+    actions = plan.get("actions")
+    if not isinstance(actions, list):
+        raise PlanError(source, "field 'actions'", "missing or not a list")
+    out = []
+    n = world.arm.dof
+    step = world.margin / 4
+    total = 0
+    for i, a in enumerate(actions):
+        if not isinstance(a, dict):
+            raise PlanError(source, f"field 'actions[{i}]'", "expected an object")
+        segs = []
+        for name in ("reach", "transfer", "retract"):
+            where = f"field 'actions[{i}].{name}'"
+            try:
+                arr = np.asarray(a.get(name), dtype=float)
+            except (TypeError, ValueError):
+                raise PlanError(source, where, "expected a list of joint vectors") from None
+            if arr.ndim != 2 or arr.shape[1] != n or len(arr) < 1:
+                raise PlanError(source, where,
+                                f"expected a non-empty list of {n}-joint configurations")
+            if not np.isfinite(arr).all():
+                raise PlanError(source, where, "a joint value is not a finite number")
+            held = name == "transfer"
+            if len(arr) > 1:
+                move = np.abs(np.diff(arr, axis=0)) @ world.arm.sweep_bound(held)
+                total += int(np.ceil(move / step).clip(min=1).sum())
+            if total > MAX_CHECK_SAMPLES:
+                raise PlanError(source, where, f"the motions up to here need more than "
+                                               f"{MAX_CHECK_SAMPLES} collision checks (limit, "
+                                               "see docs/input_limits.md)")
+            segs.append(arr)
+        out.append(tuple(segs))
+    return out
