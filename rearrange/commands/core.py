@@ -148,6 +148,22 @@ def cmd_render(args) -> int:
             raise PlanError(args.plan, None if report.step is None else f"step {report.step}",
                             f"not a valid plan ({report.message.removeprefix('undecided: ')});"
                             " render draws only plans that check accepts")
+    if args.out.lower().endswith(".gif") and plan is None and inst.kind in (
+            "multirobot-boxes", "pebble-shelf"):
+        raise InstanceError(args.out, None, "an animation needs a plan (render INSTANCE PLAN "
+                                            "--out FILE.gif)")
+    if inst.kind == "multirobot-boxes" and not args.out.lower().endswith(".gif"):
+        # the views draw the decomposition: build it under the budget (it is remembered)
+        from rearrange.budget import LimitReached
+        from rearrange.geometry.boxes_decomposition import DecompositionLimit
+        from rearrange.solver.multirobot.planner import prepare
+
+        try:
+            prepare(inst, with_goal=inst.object_goal is not None, budget=budget)
+        except (DecompositionLimit, LimitReached):
+            print(f"limit: the decomposition did not finish in {args.time_limit:g} s; "
+                  "nothing written")
+            return 1
     try:
         rearrange.render(inst, plan, args.out, view=args.view)
     except (ValueError, TypeError, KeyError, IndexError) as exc:

@@ -58,10 +58,7 @@ def read_json(path, error=InstanceError):
 def parse_json_text(text: str, source=None, error=InstanceError):
     """:func:`read_json` on a string already read."""
     try:
-        data = json.loads(text, parse_constant=_no_constant)
-    except _Constant as exc:
-        where = _find(text, rf"(?<![\w\"]){re.escape(exc.name)}(?![\w\"])")
-        raise error(source, where, f"{exc.name} is not a number JSON allows") from None
+        data = json.loads(text)  # NaN, Infinity and 1e400 parse; refused below by field
     except json.JSONDecodeError as exc:
         raise error(source, f"line {exc.lineno} column {exc.colno}",
                     f"invalid JSON: {exc.msg}") from None
@@ -76,16 +73,6 @@ def parse_json_text(text: str, source=None, error=InstanceError):
     if problem is not None:
         raise error(source, problem[0], problem[1])
     return data
-
-
-class _Constant(ValueError):
-    def __init__(self, name):
-        super().__init__(name)
-        self.name = name
-
-
-def _no_constant(name):
-    raise _Constant(name)
 
 
 def _line_col(text: str, pos: int | None):
@@ -166,10 +153,11 @@ def first_bad_value(data):
                 if not isinstance(k, str) or not _valid_unicode(k):
                     return pointer(path), "a field name holds a lone UTF-16 surrogate"
                 stack.append((path + (k,), x))
+            stack[len(stack) - len(v):] = stack[len(stack) - len(v):][::-1]  # first on top
         elif isinstance(v, (list, tuple)):
             if len(path) > MAX_DEPTH:
                 return pointer(path), f"nesting deeper than {MAX_DEPTH} levels"
-            stack.extend((path + (i,), x) for i, x in enumerate(v))
+            stack.extend((path + (i,), v[i]) for i in range(len(v) - 1, -1, -1))
     return None
 
 

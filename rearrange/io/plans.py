@@ -105,9 +105,10 @@ def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
 
 
 def is_timing(key: str) -> bool:
-    """Wall-clock entries of ``stats`` (``time``, ``time_*``, ``*_time``): the only part of
-    a plan file that differs between runs of the same instance, seed and options."""
-    return key == "time" or key.startswith("time_") or key.endswith("_time")
+    """Wall-clock entries of ``stats`` (``time``, ``time_total``, ``roadmap_build_time``,
+    ``astar_time_heuristic``: a word ``time`` in the name): the only part of a plan file
+    that differs between runs of the same instance, seed and options."""
+    return "time" in key.split("_")
 
 
 def without_timings(plan: dict) -> dict:

@@ -80,7 +80,7 @@ def validate(data, kind: str, source=None, plan: bool = False) -> None:
     name = schema_name(kind, plan)
     if not has_schema(kind, plan):
         return
-    errors = list(itertools.islice(_validator(name).iter_errors(data), 200))
+    errors = list(itertools.islice(_validator(name).iter_errors(data), 1000))
     if not errors:
         return
     err = min(errors, key=_document_order)

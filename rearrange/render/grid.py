@@ -29,6 +29,8 @@ from rearrange.render.grid_plan import FLOOR, PERTURB, ROBOT, TRAIL, WALL, Timel
 
 SUFFIXES = (".png", ".svg", ".gif")
 VIEWS = (None, "steps", "final", "world")
+#: Largest grid drawn (cells): a figure's memory grows with the cells it draws.
+MAX_RENDER_CELLS = 40_000
 
 
 def render_grid(world: GridWorld, plan: dict | None, out, view: str | None = None, **opts):
@@ -45,6 +47,10 @@ def render_grid(world: GridWorld, plan: dict | None, out, view: str | None = Non
     if view not in VIEWS:
         raise InstanceError(str(out), "option --view", f"unknown view {view!r} for grid-push "
                             "(known: steps, final, world)")
+    h, w = world.shape
+    if h * w > MAX_RENDER_CELLS:
+        raise InstanceError(world.source, "field 'map'", f"{h}x{w} = {h * w} cells: more than "
+                            f"render draws ({MAX_RENDER_CELLS}; see docs/input_limits.md)")
     timeline = replay_plan(world, plan) if plan is not None else start_timeline(world)
     if view == "world":
         timeline = start_timeline(world)
