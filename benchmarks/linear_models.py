@@ -35,8 +35,8 @@ from rearrange.geometry.maze import MazeSpec  # noqa: E402
 from rearrange.geometry.grid import replay  # noqa: E402
 from rearrange.io.grid_push import load_grid_push  # noqa: E402
 from rearrange.solver.push.generate import generate_maze  # noqa: E402
-from rearrange.solver.push.planners import (solve_elplan, solve_lplan,  # noqa: E402
-                                            solve_sat_linear, static_infeasibility)
+import rearrange  # noqa: E402
+from rearrange.solver.push.planners import static_infeasibility  # noqa: E402
 
 NAMES = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
 
@@ -111,9 +111,9 @@ def meadow_family(sizes, per_size, seed=0):
 
 def run_linear(world, time_limit):
     row = {"n": world.n}
-    for tag, fn in (("dfs", solve_lplan), ("sat", solve_sat_linear)):
+    for tag, fn in (("dfs", "lplan"), ("sat", "sat-linear")):
         t = time.perf_counter()
-        r = fn(world, time_limit=time_limit, flat_check=0)
+        r = rearrange.solve(world, fn, time_limit=time_limit, flat_check=0)
         st = r.stats
         if r:
             assert replay(world, r.plan["moves"]), (tag, world)
@@ -137,7 +137,7 @@ def run_perturb(world, time_limit):
     row = {"n": world.n}
     for tag in ("beta", "fvs"):
         t = time.perf_counter()
-        r = solve_elplan(world, time_limit=time_limit, flat_check=0, perturb_choice=tag,
+        r = rearrange.solve(world, "elplan", time_limit=time_limit, flat_check=0, perturb_choice=tag,
                          fallback=False)
         if r:
             assert replay(world, r.plan["moves"])

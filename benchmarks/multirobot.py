@@ -21,10 +21,8 @@ from rearrange.geometry.boxes import BoxWorld  # noqa: E402
 from rearrange.geometry.boxes_decomposition import Decomposition  # noqa: E402
 from rearrange.solver.multirobot.bruteforce import Oracle  # noqa: E402
 from rearrange.solver.multirobot.ftg import feasible_transition_graph  # noqa: E402
-from rearrange.solver.multirobot.msr import minimum_sufficient_robots  # noqa: E402
-from rearrange.solver.multirobot.optimize import min_robots  # noqa: E402
-from rearrange.solver.multirobot.planner import (exist, prepare, prepared,  # noqa: E402
-                                                 synthesize)
+import rearrange  # noqa: E402
+from rearrange.solver.multirobot.planner import prepare, prepared  # noqa: E402
 
 
 def random_world(rng, k, w=12, h=8):
@@ -84,8 +82,6 @@ def run(quick=False, seed=0, limit=30.0):
         worlds += [("float", k, float_world(rng, k)) for k in (2, 4, 6)]
         import glob
 
-        import rearrange
-
         here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "instances",
                             "multirobot")
         for path in sorted(glob.glob(os.path.join(here, "*.json"))):
@@ -97,10 +93,10 @@ def run(quick=False, seed=0, limit=30.0):
         dec, t_dec = timed(Decomposition, uw, pts)
         ftg, t_ftg = timed(feasible_transition_graph, dec)
         prepare(w), prepared(w, ())  # warm the cache: query times below exclude building
-        p1, t_p1 = timed(exist, w, robots=1, time_limit=limit)
-        p2, t_p2 = timed(synthesize, w, time_limit=limit)
-        p3, t_p3 = timed(min_robots, w, time_limit=limit)
-        p4, t_p4 = timed(minimum_sufficient_robots, w, time_limit=limit)
+        p1, t_p1 = timed(rearrange.solve, w, "p1", robots=1, time_limit=limit)
+        p2, t_p2 = timed(rearrange.solve, w, "ftg", time_limit=limit)
+        p3, t_p3 = timed(rearrange.solve, w, "min-robots", time_limit=limit)
+        p4, t_p4 = timed(rearrange.solve, w, "msr", time_limit=limit)
         if family != "float":
             oracle, t_or = timed(Oracle(w).min_robots, 2, max_states=150000)
         else:

@@ -34,13 +34,14 @@ RUNS = {"mpg": dict(precedence=True, prune=False),
 
 def solve_one(args):
     world, time_limit = args
-    from rearrange.solver.push.planners import solve_elplan
+    import rearrange
 
     n = world.n
     row = {"n": n}
     for tag, opts in RUNS.items():
         t = time.perf_counter()
-        r = solve_elplan(world, time_limit=time_limit, flat_check=0, fallback=False, **opts)
+        r = rearrange.solve(world, "elplan", time_limit=time_limit, flat_check=0,
+                            fallback=False, **opts)
         st = r.stats
         tests = st.get("ispushable_calls", 0) + st.get("ispushable_skipped", 0)
         row.update({

@@ -34,7 +34,7 @@ def spec_for(n, family="maze"):
 
 def _measure(kind, n, k, seed, time_limit, family, q):
     from rearrange.solver.push.generate import generate_maze
-    from rearrange.solver.push.planners import solve_elplan
+    import rearrange
     from rearrange.solver.push.precedence import maximal_precedence_graph
     from rearrange.solver.push.pushing import pushable_in
     from rearrange.solver.push.space import PushSpace, frozen_blocked
@@ -62,7 +62,7 @@ def _measure(kind, n, k, seed, time_limit, family, q):
             pushable_in(sp, sp.flat(w.bodies[j].start), [sp.flat(w.bodies[j].goal)])
         out["scale"] = len(pairs) / len(sample)
     else:
-        r = solve_elplan(w, time_limit=time_limit)
+        r = rearrange.solve(w, "elplan", time_limit=time_limit)
         out = {"status": r.status.value, "class": r.plan["class"],
                "plan_calls": r.stats.get("plan_calls"), "moves": r.plan.get("n_moves")}
     out["seconds"] = (time.perf_counter() - t) * out.pop("scale", 1.0)

@@ -13,11 +13,14 @@ Errors form one tree: :class:`RearrangeError` <- :class:`InstanceError`, :class:
 """
 from __future__ import annotations
 
+from rearrange.budget import Budget, LimitReached
 from rearrange.errors import InstanceError, PlanError, RearrangeError
+from rearrange.options import OptionError
 from rearrange.result import CheckReport, Result, Status
 
 __all__ = ["load", "solve", "check", "render", "draw", "plan_to_dict", "methods",
-           "Result", "Status", "CheckReport", "RearrangeError", "InstanceError", "PlanError"]
+           "Result", "Status", "CheckReport", "Budget", "LimitReached", "RearrangeError",
+           "InstanceError", "PlanError", "OptionError"]
 __version__ = "0.1.0"
 
 
@@ -34,27 +37,42 @@ def load(path):
     return _load(path)
 
 
-def methods(instance) -> list[str]:
-    """Names of the methods that can solve this instance, default first."""
-    ad = _adapter(instance)
-    return [ad.DEFAULT_METHOD] + [m for m in ad.METHODS if m != ad.DEFAULT_METHOD]
+def methods(kind=None) -> list:
+    """The registered methods (:class:`~rearrange.options.Method`: options, guarantees,
+    stats keys), of every kind or of one (a kind name or an instance), defaults first."""
+    from rearrange.systems import methods as _methods
+
+    if kind is not None and not isinstance(kind, str):
+        kind = kind.kind
+    return _methods(kind)
 
 
 def solve(instance, method: str | None = None, *, time_limit: float | None = None,
-          seed: int = 0, **options) -> Result:
+          budget=None, seed: int = 0, progress: bool = False, **options) -> Result:
     """Solve an instance with the named method (default: the system's default).
 
-    ``time_limit`` is in seconds (``None``: unlimited); ``seed`` fixes every random choice,
-    so the same instance, seed and options give the same plan.
+    ``time_limit`` is in seconds (``None``: unlimited), or pass a
+    :class:`~rearrange.budget.Budget` already running; ``seed`` fixes every random choice,
+    so the same instance, seed and options give the same plan.  ``options`` are the
+    method's declared options (``rearrange.methods(kind)``); an unknown or ill-typed one
+    raises :class:`~rearrange.options.OptionError`.  A budget that runs out is
+    ``Status.LIMIT``, never an exception.
     """
-    from rearrange.systems import resolve
+    from rearrange.budget import Budget
+    from rearrange.systems import run
 
-    ad = _adapter(instance)
-    name = method or ad.DEFAULT_METHOD
-    if name not in ad.METHODS:
-        raise ValueError(f"unknown method {name!r} for {instance.kind} "
-                         f"(known: {', '.join(ad.METHODS)})")
-    return resolve(ad.METHODS[name])(instance, time_limit=time_limit, seed=seed, **options)
+    if budget is None:
+        if time_limit is not None:
+            import math
+
+            from rearrange.options import OptionError
+
+            if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float)) \
+                    or not math.isfinite(time_limit) or time_limit < 0:
+                raise OptionError("solve", "time_limit", "must be a finite number of seconds "
+                                  f">= 0, got {time_limit!r}")
+        budget = Budget(time_limit)
+    return run(instance, method, budget, seed, progress, options)
 
 
 def plan_to_dict(instance, result: Result) -> dict:

@@ -31,6 +31,9 @@ class LimitReached(Exception):
         self.detail = detail
         super().__init__(f"{what} limit reached" + (f" ({detail})" if detail else ""))
 
+    def __reduce__(self):  # crosses process boundaries (parallel precedence tests)
+        return (LimitReached, (self.what, self.detail))
+
 
 class Budget:
     """Wall-clock budget in seconds (``None``: unlimited), started on construction.

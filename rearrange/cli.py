@@ -45,10 +45,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    import time
+
     from rearrange.errors import RearrangeError
 
+    t_start = time.perf_counter()  # a command's --time-limit counts from here
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.t_start = t_start
     try:
         return int(args.func(args) or 0)
     except RearrangeError as exc:

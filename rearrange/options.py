@@ -39,7 +39,8 @@ class Option:
     ``str``, ``bool``), ``default``, ``help``, an inclusive range ``min``/``max``,
     ``choices``, whether ``None`` is allowed (``nullable``), extra accepted words
     (``words``, e.g. ``"greedy"`` beside a number), the CLI ``flag`` (default
-    ``--name-with-dashes``; ``--no-name`` for a boolean that defaults to true)."""
+    ``--name-with-dashes``; ``--no-name`` for a boolean that defaults to true); ``type``
+    ``object`` with ``cli=False`` is a Python-only option that is passed as it is."""
 
     name: str
     type: type
@@ -65,6 +66,8 @@ class Option:
         if isinstance(value, str) and value in self.words:
             return value
         t = self.type
+        if t is object:  # a Python-only option (a prebuilt roadmap, a list of points)
+            return value
         if t is bool:
             if not isinstance(value, bool):
                 raise bad(f"expected true or false, got {value!r}")

@@ -1,3 +1,4 @@
+from rearrange.budget import Budget
 """Plans on worlds with arbitrary (non-lattice) coordinates and sizes replay in the
 independent checker: the execution model and the exact decomposition agree off the grid."""
 from hypothesis import HealthCheck, given, settings
@@ -47,8 +48,8 @@ def float_worlds(draw):
 def test_plans_replay_off_the_lattice(world):
     if world is None:
         return
-    results = [synthesize(world, time_limit=30), min_robots(world, time_limit=30),
-               shortest_path(world, time_limit=30)]
+    results = [synthesize(world, budget=Budget(30)), min_robots(world, budget=Budget(30)),
+               shortest_path(world, budget=Budget(30))]
     for r in results:
         assert r.status in (Status.SOLVED, Status.OPTIMAL, Status.INFEASIBLE)
         if r:

@@ -67,7 +67,7 @@ def test_default_limit_is_used_and_documented(monkeypatch):
 
     monkeypatch.setattr(module, "classify", spy)
     assert main(["classify", str(ROOT / "instances" / "push" / "p1_flat.json")]) == 0
-    assert seen["time_limit"] == DEFAULT_TIME_LIMIT
+    assert seen["budget"].time_limit == DEFAULT_TIME_LIMIT
 
 
 def test_within_the_default_limit_a_bundled_instance_is_classified():

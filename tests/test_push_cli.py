@@ -147,7 +147,7 @@ def test_composite_search_options(tmp_path):
     assert run("check", inst, plan).stdout.strip() == "valid"
     r = run("solve", inst, "--method", "astar", "--weight", "0.5")
     assert r.returncode == 2 and r.stderr.count("\n") == 1
-    assert "--weight: a weight below 1 is not allowed" in r.stderr
+    assert "option '--weight': must be at least 1, got 0.5" in r.stderr
 
 
 @pytest.mark.parametrize("option", [["--max-states", "0"], ["--jobs", "x"], ["--rounds", "-1"],
@@ -155,4 +155,4 @@ def test_composite_search_options(tmp_path):
 def test_count_options_must_be_positive_whole_numbers(tmp_path, option):
     r = run("solve", write(tmp_path, GOOD), *option)
     assert r.returncode == 2 and r.stderr.count("\n") == 1
-    assert f"argument {option[0]}:" in r.stderr
+    assert f"option '{option[0]}':" in r.stderr

@@ -135,7 +135,8 @@ def test_a_fallback_that_runs_out_is_a_limit_not_unknown():
 def test_a_time_limit_spent_on_the_bound_is_a_limit():
     w = rearrange.load(str(ROOT / "instances" / "push" / "fig13_eight_linear.json"))
     res = rearrange.solve(w, "astar", time_limit=1e-6)
-    assert res.status == rearrange.Status.LIMIT and res.plan["moves"] is None
+    assert res.status == rearrange.Status.LIMIT
+    assert rearrange.plan_to_dict(w, res)["moves"] is None
 
 
 def test_a_body_the_robot_cannot_get_behind_is_a_proof_of_infeasibility():
@@ -167,5 +168,5 @@ def test_the_bound_shares_a_chain_push_among_its_bodies():
 
 @pytest.mark.parametrize("method", ["astar", "elplan"])
 def test_a_bad_weight_is_refused_before_any_search(method):
-    with pytest.raises(ValueError, match="weight must be a number >= 1"):
+    with pytest.raises(rearrange.OptionError, match="'weight': must be at least 1"):
         rearrange.solve(_not_eps_linear(), method, weight=0.5)

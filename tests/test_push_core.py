@@ -178,9 +178,11 @@ def test_static_trap_is_proved_infeasible():
 
 def test_budget_returns_a_status():
     w = random_world(7, size=6, max_bodies=3)
-    res = rearrange.solve(w, "lplan", max_plan_calls=0)
-    assert res.status in (rearrange.Status.LIMIT, rearrange.Status.INFEASIBLE)
+    res = rearrange.solve(w, "lplan", time_limit=0)
+    assert res.status == rearrange.Status.LIMIT and res.stats["limit"] == "time"
     assert not res
+    with pytest.raises(rearrange.OptionError, match="'max_plan_calls': must be at least 1"):
+        rearrange.solve(w, "lplan", max_plan_calls=0)
 
 
 def test_start_already_at_goal_and_no_bodies():

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 import rearrange
 from rearrange.geometry.grid import replay
 from rearrange.solver.push.perturb_choice import min_feedback_vertex_set
-from rearrange.solver.push.sat_linear import decide_linear
+from rearrange.solver.push.classify import decide_linear
 
 from push_oracles import linear_orders, random_world
 

@@ -1,6 +1,6 @@
 """CLI commands, one module per system (plus ``core``).
 
-Each module has ``register(subparsers, modules)``; a module may also define
-``solve_arguments(parser)`` to add options to ``rearrange solve`` that its adapter reads
-through ``solve_options(args)``.
+Each module has ``register(subparsers, modules)``.  The options of ``rearrange solve`` are
+not written here: they are generated from the methods' declarations
+(:mod:`rearrange.options`, ``METHODS`` of each :mod:`rearrange.systems` module).
 """

@@ -9,17 +9,14 @@ def register(sub, modules) -> None:
     p = sub.add_parser("solve", help="solve an instance file and print a report")
     p.add_argument("instance")
     p.add_argument("--method", default=None,
-                   help="planner to use (default: the system's; see README)")
+                   help="planner to use (default: the system's; `rearrange methods` lists them)")
     p.add_argument("--out", metavar="PLAN.json", help="write the plan file here")
     p.add_argument("--animate", metavar="OUT.gif", help="write an animation of the plan")
-    p.add_argument("--time-limit", type=float, default=None, metavar="S",
-                   help="wall-clock budget in seconds (default: none)")
+    add_budget_arguments(p)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", action="store_true", help="print the plan file's JSON instead")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    for mod in modules:
-        if hasattr(mod, "solve_arguments"):
-            mod.solve_arguments(p)
+    add_method_options(p)
     p.set_defaults(func=cmd_solve)
 
     p = sub.add_parser("check", help="replay a plan; print 'valid' or the first illegal step")
@@ -36,32 +33,113 @@ def register(sub, modules) -> None:
     p.set_defaults(func=cmd_render)
 
 
+def add_budget_arguments(p, default_time: float | None = None) -> None:
+    """``--time-limit`` and ``--memory-limit``, shared by every command that searches."""
+    p.add_argument("--time-limit", type=float, default=default_time, metavar="S",
+                   help="wall-clock budget in seconds, counted from the command's start "
+                        f"({'default: none' if default_time is None else f'default {default_time:g}'}"
+                        "); when it runs out the status is limit")
+    p.add_argument("--memory-limit", type=float, default=None, metavar="MB",
+                   help="memory the process may use, in MB (default: 3/4 of the machine's); "
+                        "running over it is status limit, not a dead machine")
+
+
+def add_method_options(p) -> None:
+    """One flag per declared option of every method (``rearrange.options``), grouped by
+    system; the value is parsed and validated when the method is known."""
+    from rearrange.systems import methods
+
+    seen: dict[str, object] = {}
+    groups: dict[str, object] = {}
+    for m in methods():
+        for o in m.options:
+            if not o.cli:
+                continue
+            flag = o.cli_flag
+            if flag in seen:
+                continue
+            seen[flag] = o
+            users = sorted({f"{mm.name}" for mm in methods(m.kind) if mm.option(o.name)})
+            g = groups.get(m.kind)
+            if g is None:
+                g = groups[m.kind] = p.add_argument_group(f"{m.kind} options")
+            text = f"{o.help} (methods: {', '.join(users)}; default {o.default!r})"
+            dest = "opt_" + flag[2:].replace("-", "_")
+            if o.type is bool:
+                g.add_argument(flag, dest=dest, action="store_true", default=None, help=text)
+            else:
+                metavar = "|".join(o.choices) if o.choices else o.type.__name__.upper()
+                g.add_argument(flag, dest=dest, default=None, metavar=metavar, help=text)
+
+
+def method_options(args, method) -> dict:
+    """The options given on the command line, validated against ``method``'s declaration;
+    a flag the method does not take is an error, not silently ignored."""
+    from rearrange.options import OptionError
+    from rearrange.systems import methods
+
+    out = {}
+    declared = {o.cli_flag: o for o in method.options if o.cli}
+    for m in methods():
+        for o in m.options:
+            if not o.cli:
+                continue
+            flag = o.cli_flag
+            value = getattr(args, "opt_" + flag[2:].replace("-", "_"), None)
+            if value is None:
+                continue
+            if flag not in declared:
+                raise OptionError(None, flag, f"does not apply to method {method.name!r} "
+                                  f"({method.kind}); its options: "
+                                  + (", ".join(sorted(declared)) or "none"))
+            mine = declared[flag]
+            if mine.type is bool:
+                out[mine.name] = not mine.default if mine.default is not None else True
+            else:
+                try:
+                    out[mine.name] = mine.validate(mine.parse_text(value), None)
+                except OptionError as exc:  # name the flag the user typed
+                    raise OptionError(None, flag, exc.problem) from None
+    return out
+
+
 def check_time_limit(seconds) -> None:
-    """A budget option must be a positive number of seconds (or absent)."""
+    """A budget option must be a positive finite number of seconds (or absent)."""
+    import math
+
     from rearrange.errors import InstanceError
 
-    if seconds is not None and not seconds > 0:
+    if seconds is not None and not (seconds > 0 and math.isfinite(seconds)):
         raise InstanceError(None, "option --time-limit",
                             f"must be a positive number of seconds, not {seconds:g}")
 
 
-def cmd_solve(args) -> int:
-    import rearrange
-    from rearrange.io import write_json_atomic
-    from rearrange.systems import adapter
-
-    from rearrange.errors import InstanceError
+def command_budget(args):
+    """The command's one budget, started when the command started (``main``), with the
+    memory limit set for the whole process."""
+    from rearrange.budget import Budget
+    from rearrange.memory import apply_memory_limit
 
     check_time_limit(args.time_limit)
+    mb = apply_memory_limit(getattr(args, "memory_limit", None))
+    return Budget(args.time_limit, memory_limit_mb=mb, start=getattr(args, "t_start", None))
+
+
+def cmd_solve(args) -> int:
+    import rearrange
+    from rearrange.io import check_output_path, write_json_atomic
+    from rearrange.systems import adapter, method
+
+    budget = command_budget(args)
+    for out in (args.out, args.animate):
+        if out:
+            check_output_path(out)
     inst = rearrange.load(args.instance)
     ad = adapter(inst.kind)
-    if args.method and args.method not in ad.METHODS:
-        raise InstanceError(args.instance, "option --method",
-                            f"unknown method {args.method!r} for {inst.kind} "
-                            f"(known: {', '.join(ad.METHODS)})")
-    options = ad.solve_options(args) if hasattr(ad, "solve_options") else {}
-    result = rearrange.solve(inst, args.method, time_limit=args.time_limit, seed=args.seed,
-                             **options)
+    m = method(inst.kind, args.method, args.instance)
+    options = method_options(args, m)
+    result = rearrange.solve(inst, m.name, budget=budget, seed=args.seed,
+                             progress=not (args.quiet or args.json), **options)
     plan = rearrange.plan_to_dict(inst, result)
     if args.out:
         write_json_atomic(args.out, plan)

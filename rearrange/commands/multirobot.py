@@ -1,5 +1,5 @@
 """``rearrange robots INSTANCE [--min | --msr] [--json]``: P3/P4 of the multirobot FTG
-planner; also adds ``--team-size N`` to ``rearrange solve`` (P1 with N robots)."""
+planner."""
 from __future__ import annotations
 
 import json
@@ -7,6 +7,8 @@ import sys
 
 
 def register(sub, modules) -> None:
+    from rearrange.commands.core import add_budget_arguments
+
     p = sub.add_parser("robots", help="multirobot worlds: minimum robots (P3) or minimum "
                                       "sufficient robots (P4)")
     p.add_argument("instance")
@@ -16,29 +18,26 @@ def register(sub, modules) -> None:
     g.add_argument("--msr", action="store_true",
                    help="minimum sufficient robots for every feasible start/goal pair")
     p.add_argument("--json", action="store_true")
-    p.add_argument("--time-limit", type=float, default=None, metavar="S")
+    add_budget_arguments(p)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_robots)
 
 
-def solve_arguments(parser) -> None:
-    parser.add_argument("--team-size", type=int, default=None, metavar="N",
-                        help="multirobot worlds: ask P1 for N robots (method p1)")
-
-
 def cmd_robots(args) -> int:
     import rearrange
+    from rearrange.commands.core import command_budget
     from rearrange.errors import InstanceError
     from rearrange.systems import adapter
 
+    budget = command_budget(args)
     inst = rearrange.load(args.instance)
     if inst.kind != "multirobot-boxes":
         raise InstanceError(args.instance, "field 'kind'",
                             "`rearrange robots` needs a multirobot-boxes instance")
     method = "msr" if args.msr else "min-robots"
-    result = rearrange.solve(inst, method, time_limit=args.time_limit, seed=args.seed,
-                             quiet=args.quiet)
+    result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
+                             progress=not (args.quiet or args.json))
     plan = result.plan or {}
     if result.status.value == "limit":
         out = {"status": "limit"}

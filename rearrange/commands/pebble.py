@@ -19,13 +19,6 @@ def register(sub, modules) -> None:
     p.set_defaults(func=cmd_roadmap)
 
 
-def solve_arguments(parser) -> None:
-    parser.add_argument("--blanks", type=int, default=None, metavar="B",
-                        help="pebble: blank poses b in each RPG (default 2)")
-    parser.add_argument("--no-smooth", action="store_true",
-                        help="pebble: skip trajectory smoothing")
-
-
 def cmd_roadmap(args) -> int:
     import rearrange
     from rearrange.errors import InstanceError

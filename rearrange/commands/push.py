@@ -2,41 +2,6 @@
 from __future__ import annotations
 
 
-def solve_arguments(p) -> None:
-    g = p.add_argument_group("push planner (grid-push)")
-    g.add_argument("--no-precedence", action="store_true",
-                   help="run Plan() with a null precedence graph (Table III's comparison)")
-    g.add_argument("--jobs", type=positive_int, default=None, help="processes for precedence tests")
-    g.add_argument("--epsilon", type=positive_int, default=None,
-                   help="radius of the perturbation neighbourhood in cells (default 3)")
-    g.add_argument("--rounds", type=positive_int, default=None,
-                   help="k of epsilon^k-linear plans: perturbation rounds + 1 (default 2)")
-    g.add_argument("--persist", action="store_true",
-                   help="Perturb-Configuration goes on with the next candidate when one has "
-                        "no admissible perturbation (the paper gives up)")
-    g.add_argument("--max-plan-calls", type=positive_int, default=None,
-                   help="Plan() call budget (default n^3, as in Sec. IX)")
-    g.add_argument("--perturb-choice", choices=("beta", "fvs"), default=None,
-                   help="bodies to perturb: greedy max beta (Sec. VII-A, default) or a "
-                   "minimum feedback vertex set of the precedence graphs")
-    g.add_argument("--linear-search", choices=("dfs", "sat"), default=None,
-                   help="ELPLAN's linear search: LPLAN's DFS (default) or the SAT order model")
-    g.add_argument("--no-fallback", action="store_true",
-                   help="ELPLAN as the paper has it: no composite A* when the problem is not "
-                        "shown epsilon^k-linear")
-    g.add_argument("--weight", type=_weight, default=None, metavar="W",
-                   help="order of the composite search: a weight >= 1 of weighted A* "
-                        "(method astar: default 1, optimal in pushes), 'greedy' (best-first "
-                        "on the bound) or 'novelty' (best-first width search, ELPLAN's "
-                        "fallback default)")
-    g.add_argument("--macros", action="store_true",
-                   help="composite search: after a push, also keep pushing that body while "
-                        "its bound drops, as one step")
-    g.add_argument("--max-states", type=positive_int, default=None, metavar="N",
-                   help="states the composite search may generate before it says limit "
-                        "(default 3000000; about 0.75 kB each at 20 bodies)")
-
-
 def positive_int(text: str) -> int:
     """A count option (processes, cells, rounds, calls, states): a whole number >= 1."""
     import argparse
@@ -67,14 +32,12 @@ def _weight(text: str):
 
 
 def register(sub, modules) -> None:
+    from rearrange.commands.core import add_budget_arguments
     from rearrange.solver.push.classify import DEFAULT_TIME_LIMIT
 
     p = sub.add_parser("classify", help="place a grid-push problem in the classes of Sec. V")
     p.add_argument("instance")
-    p.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="S",
-                   help="wall-clock budget in seconds for the whole classification "
-                        f"(default {DEFAULT_TIME_LIMIT:g}); when it runs out the class is "
-                        "'not shown' and linearity 'undecided'")
+    add_budget_arguments(p, DEFAULT_TIME_LIMIT)
     p.add_argument("--epsilon", type=positive_int, default=3)
     p.add_argument("--rounds", type=positive_int, default=2, help="k of epsilon^k-linear (default 2)")
     p.add_argument("--jobs", type=positive_int, default=1)
@@ -99,11 +62,11 @@ def cmd_classify(args) -> int:
 
     from rearrange.solver.push.classify import classify
 
-    from rearrange.commands.core import check_time_limit
+    from rearrange.commands.core import command_budget
 
-    check_time_limit(args.time_limit)
+    budget = command_budget(args)
     world = _grid_world(args.instance)
-    out = classify(world, time_limit=args.time_limit, epsilon=args.epsilon,
+    out = classify(world, budget=budget, epsilon=args.epsilon,
                    rounds=args.rounds, jobs=args.jobs)
     code = 1 if out["status"] == "limit" else 0  # a search that did not finish: exit 1
     if args.json:

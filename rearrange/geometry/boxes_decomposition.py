@@ -26,7 +26,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from rearrange.geometry.boxes_arrangement import locate, midpoint, refine_map, robot_grid
+from rearrange.budget import LimitReached
+from rearrange.geometry.boxes_arrangement import (
+    locate,
+    midpoint,
+    refine_map,
+    robot_grid,
+)
 
 DIRECTIONS = ((1, 0), (-1, 0), (0, 1), (0, -1))
 
@@ -86,10 +92,6 @@ def critical_coordinates(uw, axis: int, extra=()) -> list:
     return sorted(c for c in out if lo <= c <= hi)
 
 
-class DecompositionLimit(RuntimeError):
-    """The budget ran out while decomposing (the caller reports ``Status.LIMIT``)."""
-
-
 class Decomposition:
     """Strata of Q_M^free, their components, the incidences between them and the ECs.
 
@@ -105,7 +107,7 @@ class Decomposition:
         nx, ny = 2 * len(self.qx) - 1, 2 * len(self.qy) - 1
         for i in range(nx):
             if budget is not None and budget.expired():
-                raise DecompositionLimit("time limit reached while decomposing Q_M^free")
+                raise LimitReached("time", "decomposing Q_M^free")
             for j in range(ny):
                 rep = (_mid(self.qx, i), _mid(self.qy, j))
                 if not uw.object_free(rep):
@@ -117,7 +119,7 @@ class Decomposition:
         self.incidences: list[Incidence] = []
         for s in self.strata:
             if budget is not None and s.sid % 64 == 0 and budget.expired():
-                raise DecompositionLimit("time limit reached while tracking components")
+                raise LimitReached("time", "tracking components")
             i, j = s.index
             if i % 2:
                 for di in (-1, 1):

@@ -9,7 +9,8 @@
 """
 from __future__ import annotations
 
-from rearrange.io.files import read_json, write_json_atomic, write_text_atomic  # noqa: F401
+from rearrange.io.files import (check_output_path, read_json, write_json_atomic,  # noqa: F401
+                                write_text_atomic)
 
 
 def load(path):

@@ -75,3 +75,19 @@ class _AtomicPath:
             self.commit()
         else:
             self.discard()
+
+
+def check_output_path(path) -> None:
+    """Refuse, before any work is done, an output path that cannot be written: a
+    directory, or a path under an existing file."""
+    p = Path(path)
+    if p.is_dir():
+        raise InstanceError(str(p), None, "output path is a directory")
+    for parent in p.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InstanceError(str(p), None, f"cannot write under {parent}: not a "
+                                    "directory")
+            if not os.access(parent, os.W_OK):
+                raise InstanceError(str(p), None, f"cannot write in {parent}")
+            break

@@ -7,29 +7,51 @@ any number), ``min-robots`` and ``shortest`` (P3), ``msr`` (P4).
 from __future__ import annotations
 
 from rearrange.errors import PlanError
+from rearrange.options import Guarantees, Method, Option, stats_keys
 from rearrange.result import CheckReport, Result
 
 KIND = "multirobot-boxes"
+
+_ROBOTS = Option("robots", int, None, "ask for this many robots (default: the instance's "
+                 "robots.count, or any number)", min=1, max=10_000, nullable=True,
+                 flag="--team-size")
+_STATS = stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges")
+
+# What each method guarantees holds within the model of Sec. 7 (robots free in their
+# components, packing not limiting); ``shortest`` is optimal over walks of the FTG, whose
+# nodes are the strata's representatives, not over all paths.
 METHODS = {
-    "ftg": "rearrange.solver.multirobot.planner:synthesize",
-    "p1": "rearrange.solver.multirobot.planner:exist",
-    "min-robots": "rearrange.solver.multirobot.optimize:min_robots",
-    "shortest": "rearrange.solver.multirobot.optimize:shortest_path",
-    "msr": "rearrange.solver.multirobot.msr:minimum_sufficient_robots",
+    "ftg": Method(
+        "ftg", KIND, "rearrange.solver.multirobot.planner:synthesize",
+        "P2 synthesis from the instance's robot starts (P1 existence when it gives none)",
+        Guarantees(complete=True, optimal=False, proves_infeasibility=True),
+        options=(_ROBOTS,), stats=_STATS),
+    "p1": Method(
+        "p1", KIND, "rearrange.solver.multirobot.planner:exist",
+        "P1 existence for some placement of robots.count robots (or of any number)",
+        Guarantees(complete=True, optimal=False, proves_infeasibility=True),
+        options=(_ROBOTS,), stats=_STATS),
+    "min-robots": Method(
+        "min-robots", KIND, "rearrange.solver.multirobot.optimize:min_robots",
+        "P3: the fewest robots that can push the object from start to goal",
+        Guarantees(complete=True, optimal="robots", proves_infeasibility=True),
+        stats=_STATS),
+    "shortest": Method(
+        "shortest", KIND, "rearrange.solver.multirobot.optimize:shortest_path",
+        "P3: the shortest feasible object path over the FTG and the robots it needs",
+        Guarantees(complete=True, optimal="path length over FTG walks",
+                   proves_infeasibility=True),
+        stats=_STATS),
+    "msr": Method(
+        "msr", KIND, "rearrange.solver.multirobot.msr:minimum_sufficient_robots",
+        "P4: minimum sufficient robots over every feasible start/goal pair",
+        Guarantees(complete=True, optimal="exact bound", proves_infeasibility=True),
+        options=(Option("points", object, None, "object positions to restrict starts and "
+                        "goals to (Python only)", cli=False),),
+        stats=stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges",
+                         "msr_team_sizes_tried")),
 }
 DEFAULT_METHOD = "ftg"
-
-#: What each method guarantees (cf. OMPL's PlannerSpecs), within the model of Sec. 7
-#: (robots free in their components, packing not limiting).  ``shortest`` is optimal over
-#: walks of the FTG, whose nodes are the strata's representatives, not over all paths.
-GUARANTEES = {
-    "ftg": {"complete": True, "proves_infeasibility": True, "optimal": False},
-    "p1": {"complete": True, "proves_infeasibility": True, "optimal": False},
-    "min-robots": {"complete": True, "proves_infeasibility": True, "optimal": "robots"},
-    "shortest": {"complete": True, "proves_infeasibility": True,
-                 "optimal": "path length over FTG walks"},
-    "msr": {"complete": True, "proves_infeasibility": True, "optimal": "exact bound"},
-}
 
 
 def load(data: dict, source: str | None = None):
@@ -86,7 +108,7 @@ def report(instance, result: Result) -> str:
         for a in plan["assignments"]:
             counts = ", ".join(f"m_{k}={v}" for k, v in a["counts"].items())
             lines.append(f"  {a['ec']}: {counts}")
-    lines.append(f"time: {st.get('time', 0):.3f}s")
+    lines.append(f"time: {st.get('time_total', 0):.3f}s")
     return "\n".join(lines) + "\n"
 
 
@@ -94,11 +116,3 @@ def render(instance, plan, out, view=None, **options):
     from rearrange.render.multirobot import render as _render
 
     return _render(instance, plan, out, view=view, **options)
-
-
-def solve_options(args) -> dict:
-    n = getattr(args, "team_size", None)
-    out = {"quiet": bool(getattr(args, "quiet", False))}
-    if n is not None:
-        out["robots"] = n
-    return out

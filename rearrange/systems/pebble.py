@@ -1,10 +1,36 @@
 """Adapter of the pebble-graph planner (Krontiris et al. 2014): ``kind: "pebble-shelf"``."""
 from __future__ import annotations
 
+from rearrange.options import Guarantees, Method, Option, stats_keys
+
 KIND = "pebble-shelf"
+_ROADMAP = Option("roadmap", object, None, "a manipulation roadmap already built (Python "
+                  "only; default: build it, or load it from the cache)", cli=False)
+_CACHE_DIR = Option("cache_dir", str, None, "where roadmaps are cached (default "
+                    "$REARRANGE_CACHE or ./.cache/pebble)", nullable=True)
 METHODS = {
-    "rpg": "rearrange.solver.pebble.planner:solve_rpg",
-    "search": "rearrange.solver.pebble.baseline:solve_baseline",
+    "rpg": Method(
+        "rpg", KIND, "rearrange.solver.pebble.planner:solve_rpg",
+        "rearrangement pebble graphs on a hyper-graph grown bidirectionally (Sec. IV), "
+        "pebble motion inside each RPG, smoothing",
+        Guarantees(complete="probabilistically, within the roadmap", optimal=False,
+                   proves_infeasibility=False),
+        options=(Option("b", int, 2, "blanks: an RPG has k + b poses (Sec. IV-D)", min=0,
+                        max=64, flag="--blanks"),
+                 Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
+                 Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
+                 _ROADMAP, _CACHE_DIR),
+        stats=stats_keys("roadmap_vertices", "roadmap_edges", "hyper_nodes", "hyper_edges",
+                         "rpgs", "connect_node_models", "actions", "length"),
+        randomized=True),
+    "search": Method(
+        "search", KIND, "rearrange.solver.pebble.baseline:solve_baseline",
+        "breadth-first search over arrangements with minimum-conflict paths (the complete "
+        "baseline)",
+        Guarantees(complete="within the roadmap", optimal="actions",
+                   proves_infeasibility="within the roadmap"),
+        options=(_ROADMAP, _CACHE_DIR),
+        stats=stats_keys("states", "path_queries", "actions", "length")),
 }
 DEFAULT_METHOD = "rpg"
 
@@ -37,21 +63,11 @@ def report(instance, result) -> str:
              f"{len(instance.poses)}"]
     for key in ("roadmap_vertices", "roadmap_edges", "hyper_nodes", "hyper_edges", "rpgs",
                 "states", "path_queries", "actions", "length", "length_before_smoothing",
-                "time"):
+                "time_total"):
         if key in s:
             v = s[key]
             lines.append(f"{key.replace('_', ' ')}: {round(v, 3) if isinstance(v, float) else v}")
     return "\n".join(lines) + "\n"
-
-
-def solve_options(args) -> dict:
-    out = {}
-    if getattr(args, "blanks", None) is not None:
-        out["b"] = args.blanks
-    if getattr(args, "no_smooth", False):
-        out["smooth"] = False
-    out["quiet"] = bool(getattr(args, "quiet", False)) or bool(getattr(args, "json", False))
-    return out
 
 
 def render(instance, plan, out, view=None, **options):

@@ -2,14 +2,87 @@
 from __future__ import annotations
 
 from rearrange.errors import PlanError
+from rearrange.options import Guarantees, Method, Option, stats_keys
 
 KIND = "grid-push"
+
+# Options shared by several methods, declared once.
+_PRECEDENCE = Option("precedence", bool, True, "run Plan() with the precedence graph; false: "
+                     "a null graph (Table III's comparison)")
+_JOBS = Option("jobs", int, 1, "processes for the precedence tests", min=1, max=256)
+_MAX_PLAN_CALLS = Option("max_plan_calls", int, None, "Plan() call budget (default n^3, as "
+                         "in Sec. IX)", min=1, nullable=True)
+_FLAT_CHECK = Option("flat_check", int, 4, "up to this many bodies, an edgeless-MPG linear "
+                     "problem is called flat only after all n! orders work (Def. 2)", min=0,
+                     max=8, cli=False)
+_PRUNE = Option("prune", bool, True, "Plan() with nogood memoization and forward checking "
+                "(false: the paper's Plan())", cli=False)
+_MAX_STATES = Option("max_states", int, 3_000_000, "states the composite search may generate "
+                     "before it says limit (about 0.75 kB each at 20 bodies)", min=1)
+_MACROS = Option("macros", bool, False, "composite search: after a push, also keep pushing "
+                 "that body while its bound drops, as one step")
+
+
+def _weight(default):
+    return Option("weight", float, default, "order of the composite search: a weight >= 1 of "
+                  "weighted A* (1: optimal in pushes), 'greedy' (best-first on the bound; "
+                  "None in Python) or 'novelty' (best-first width search)", min=1,
+                  words=("greedy", "novelty"), nullable=True)
+
+
+_LINEAR = (_PRECEDENCE, _JOBS, _MAX_PLAN_CALLS, _FLAT_CHECK, _PRUNE)
+_PUSH_STATS = ("plan_calls", "pushcpath_calls", "contacts_tried", "backtracks",
+               "time_precedence", "time_perturb", "time_search")
+
 METHODS = {
-    "elplan": "rearrange.solver.push.planners:solve_elplan",
-    "lplan": "rearrange.solver.push.planners:solve_lplan",
-    "sat-linear": "rearrange.solver.push.planners:solve_sat_linear",
-    "basic": "rearrange.solver.push.planners:solve_basic",
-    "astar": "rearrange.solver.push.planners:solve_astar",
+    "elplan": Method(
+        "elplan", KIND, "rearrange.solver.push.planners:solve_elplan",
+        "Perturb-Configuration + LPLAN (Sec. VII), falling back to the composite search "
+        "when the problem is not shown epsilon^k-linear",
+        Guarantees(complete="with its fallback (default), within the time and state budget",
+                   optimal=False,
+                   proves_infeasibility="static test; the fallback's exhausted search"),
+        options=_LINEAR + (
+            Option("epsilon", int, 3, "radius of the perturbation neighbourhood in cells",
+                   min=1, max=64),
+            Option("rounds", int, 2, "k of epsilon^k-linear plans: perturbation rounds + 1",
+                   min=1, max=16),
+            Option("linear", str, "dfs", "ELPLAN's linear search: LPLAN's DFS or the SAT "
+                   "order model", choices=("dfs", "sat"), flag="--linear-search"),
+            Option("perturb_choice", str, "beta", "bodies to perturb: greedy max beta (Sec. "
+                   "VII-A) or a minimum feedback vertex set of the precedence graphs",
+                   choices=("beta", "fvs")),
+            Option("persist", bool, False, "Perturb-Configuration goes on with the next "
+                   "candidate when one has no admissible perturbation (the paper gives up)"),
+            Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
+                   "search the composite space (false: the paper's ELPLAN)"),
+            _weight("novelty"), _MAX_STATES, _MACROS),
+        stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
+    "lplan": Method(
+        "lplan", KIND, "rearrange.solver.push.planners:solve_lplan",
+        "precedence-guided DFS over the permutation net (Sec. VI), no perturbation",
+        Guarantees(complete="for linear problems", optimal=False,
+                   proves_infeasibility="static test only"),
+        options=_LINEAR, stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
+    "sat-linear": Method(
+        "sat-linear", KIND, "rearrange.solver.push.planners:solve_sat_linear",
+        "a SAT model of the push order with lazy clauses, no perturbation",
+        Guarantees(complete="for linear problems", optimal=False,
+                   proves_infeasibility="static test only; proves non-linearity"),
+        options=_LINEAR, stats=stats_keys(*_PUSH_STATS, "mpg_edges", "solver_calls",
+                                          "clauses_learned")),
+    "basic": Method(
+        "basic", KIND, "rearrange.solver.push.planners:solve_basic",
+        "breadth-first search of the composite configuration space (Sec. IV)",
+        Guarantees(complete=True, optimal="pushes", proves_infeasibility=True),
+        options=(_MAX_STATES,), stats=stats_keys("states", "expanded")),
+    "astar": Method(
+        "astar", KIND, "rearrange.solver.push.planners:solve_astar",
+        "the composite space searched by (weighted) A* under a lower bound on the pushes "
+        "left, dead ends cut (beyond the paper)",
+        Guarantees(complete=True, optimal="pushes at weight 1; within the weight otherwise",
+                   proves_infeasibility=True),
+        options=(_weight(1.0), _MAX_STATES, _MACROS), stats=stats_keys("states", "expanded")),
 }
 DEFAULT_METHOD = "elplan"
 
@@ -18,32 +91,6 @@ def load(data, source=None):
     from rearrange.io.grid_push import load_grid_push
 
     return load_grid_push(data, source)
-
-
-def solve_options(args) -> dict:
-    opts = {}
-    if getattr(args, "no_precedence", False):
-        opts["precedence"] = False
-    if getattr(args, "persist", False):
-        opts["persist"] = True
-    if not getattr(args, "quiet", True) and args.method in (None, "elplan", "lplan",
-                                                             "sat-linear", "astar"):
-        opts["progress"] = True  # shown only on a terminal
-    for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice",
-                 "max_states"):
-        v = getattr(args, name, None)
-        if v is not None:
-            opts[name] = v
-    if getattr(args, "no_fallback", False):
-        opts["fallback"] = False
-    if getattr(args, "macros", False):
-        opts["macros"] = True
-    weight = getattr(args, "weight", None)
-    if weight is not None:
-        opts["weight"] = None if weight == "greedy" else weight
-    if getattr(args, "linear_search", None):
-        opts["linear"] = args.linear_search
-    return opts
 
 
 def plan_to_dict(instance, result) -> dict:

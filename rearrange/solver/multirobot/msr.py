@@ -22,7 +22,6 @@ does agree with the propagation.
 from __future__ import annotations
 
 import numpy as np
-from ortools.sat.python import cp_model
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
@@ -31,7 +30,7 @@ from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import limited, prepared
+from rearrange.solver.multirobot.planner import prepared
 
 
 def reach_sets(prep, n, budget, quiet=True):
@@ -89,19 +88,19 @@ def _per_node(prep, reach, n):
     return out
 
 
-@limited
-def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, quiet=True,
-                              **_) -> Result:
+def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+                              points=None) -> Result:
     """P4: the MSR bound of the world and a (start, goal) pair that needs it.
 
     ``points``: optionally, object positions to restrict starts and goals to (the strata
     containing them); by default every position of Q_M^free counts."""
-    budget = Budget(time_limit)
+    budget = Budget.of(budget)
+    quiet = not progress
     prep = prepared(world, (), budget)
     stats = prep.stats()
     full = reach_sets(prep, None, budget, quiet)
     if full is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        return Result(Status.LIMIT, None, stats)
     if points is None:
         sids = [s.sid for s in prep.dec.strata]
     else:
@@ -110,13 +109,12 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     target = {sid: b & mask for sid, b in _per_node(prep, full, None).items()}
     layers, prev, n = [], {sid: 1 << sid for sid in sids}, 0
     if all(target.get(sid, 1 << sid) | (1 << sid) == 1 << sid for sid in sids):
-        stats["time"] = budget.elapsed()
         return Result(Status.OPTIMAL, {"msr": 0, "pair": None, "stats": stats}, stats)
     while True:
         n += 1
         reach = reach_sets(prep, n, budget, quiet)
         if reach is None:
-            return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+            return Result(Status.LIMIT, None, stats)
         now = {sid: b & mask for sid, b in _per_node(prep, reach, n).items()}
         layers.append(reach)
         if all(now.get(sid, 0) | (1 << sid) == target.get(sid, 0) | (1 << sid)
@@ -127,7 +125,7 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     new = now[start] & ~prev.get(start, 0) & ~(1 << start)
     goal = (new & -new).bit_length() - 1
     bound = _cp_sat_bound(prep, layers, start, goal, seed, budget)
-    stats.update(time=budget.elapsed(), msr_team_sizes_tried=n)
+    stats.update(msr_team_sizes_tried=n)
     uw = prep.uw
     pair = [uw.world(prep.dec.strata[start].rep), uw.world(prep.dec.strata[goal].rep)]
     return Result(Status.OPTIMAL, {"msr": bound, "pair": pair, "stats": stats}, stats)

@@ -10,10 +10,10 @@ walk's robot count returns a plan of the same length.
 """
 from __future__ import annotations
 
+from rearrange.budget import Budget
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import (limited, plan_for_team, setup,
-                                                 start_states)
+from rearrange.solver.multirobot.planner import plan_for_team, setup, start_states
 
 
 def min_robots_prepared(prep, start, goal, budget):
@@ -36,12 +36,13 @@ def min_robots_prepared(prep, start, goal, budget):
     return "found", bound
 
 
-@limited
-def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
+def min_robots(world, *, budget: Budget | None = None, seed: int = 0,
+               progress: bool = False) -> Result:
     """P3: the fewest robots that can push the object from start to goal, with a plan."""
-    budget, prep, start, goal = setup(world, time_limit)
+    budget = Budget.of(budget)
+    budget, prep, start, goal = setup(world, budget)
     status, k = min_robots_prepared(prep, start, goal, budget)
-    stats = dict(prep.stats(), time=budget.elapsed())
+    stats = prep.stats()
     if status == "limit":
         return Result(Status.LIMIT, None, stats)
     if status == "none":
@@ -53,22 +54,22 @@ def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
     return Result(Status.OPTIMAL, plan, stats)
 
 
-@limited
-def shortest_path(world, *, time_limit=None, seed=0, **_) -> Result:
+def shortest_path(world, *, budget: Budget | None = None, seed: int = 0,
+                  progress: bool = False) -> Result:
     """P3: the shortest feasible object path over the FTG, and the robots it needs."""
-    budget, prep, start, goal = setup(world, time_limit)
+    budget = Budget.of(budget)
+    budget, prep, start, goal = setup(world, budget)
     stats = prep.stats()
     found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
-        stats["time"] = budget.elapsed()
         return Result(Status.LIMIT if found == "limit" else Status.INFEASIBLE, None, stats)
     k = S.walk_robot_count(prep.ftg, prep.dec, [s[0][0] for s in walk], budget)
     if k is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        return Result(Status.LIMIT, None, stats)
     plan = plan_for_team(prep, start, goal, k, budget, "P3-shortest", stats, shortest=True)
     if plan is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        return Result(Status.LIMIT, None, stats)
     plan["length"] = sum(abs(a[0] - b[0]) + abs(a[1] - b[1])
                          for a, b in zip(plan["object_path"], plan["object_path"][1:]))
     plan["robot_count"] = k

@@ -10,16 +10,12 @@ returned is complete: a robot placement and trajectories that ``check`` replays.
 """
 from __future__ import annotations
 
-import functools
-import time
 from collections import deque
-
-from ortools.sat.python import cp_model
 
 from rearrange.budget import Budget, LimitReached
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
-from rearrange.geometry.boxes_decomposition import Decomposition, DecompositionLimit
+from rearrange.geometry.boxes_decomposition import Decomposition
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.eg import component_name, ec_name
@@ -67,18 +63,6 @@ def prepare(world, with_goal: bool = True, budget=None) -> Prepared:
     return prepared(world, pts, budget)
 
 
-def limited(query):
-    """A query whose decomposition ran out of time returns ``Status.LIMIT``."""
-    @functools.wraps(query)
-    def wrapper(world, *args, **kwargs):
-        t0 = time.perf_counter()
-        try:
-            return query(world, *args, **kwargs)
-        except DecompositionLimit:
-            return Result(Status.LIMIT, None, {"time": time.perf_counter() - t0})
-    return wrapper
-
-
 def backpropagate(prep: Prepared, goal: int, n, budget, start: int | None = None):
     """C(v) for every node, extensionally: the states (v, m) from which the goal node is
     reachable (``None`` when the budget runs out).  ``n`` robots, or the occupancy
@@ -111,13 +95,13 @@ def backpropagate(prep: Prepared, goal: int, n, budget, start: int | None = None
     return good
 
 
-def decide_start(prep, good, start, n, seed, time_limit, minimize=False):
+def decide_start(prep, good, start, n, seed, budget, minimize=False):
     """CP-SAT over the start node's backpropagated constraint C(start)."""
     allowed = sorted(c for v, c in good if v == start)
     ncomp = prep.dec.strata[start].ncomp
     model, vm = build_assignment_model(ncomp, allowed, total=n, minimize=minimize)
     try:
-        out = solve_cp_sat(model, Budget.of(time_limit), seed=seed)
+        out = solve_cp_sat(model, budget, seed=seed)
     except LimitReached:
         return "limit", None
     if out.feasible:
@@ -156,13 +140,12 @@ def plan_dict(prep, walk, robots, question, stats) -> dict:
             "assignments": assignments, "steps": steps, "stats": stats}
 
 
-def setup(world, time_limit):
+def setup(world, budget):
     """(budget, prepared world, start node, goal node) for a start-to-goal question."""
     if world.object_goal is None:
         from rearrange.errors import InstanceError
 
         raise InstanceError(world.source, "field 'object.goal'", "this question needs a goal")
-    budget = Budget(time_limit)
     prep = prepare(world, budget=budget)
     start, goal = prep.nodes
     return budget, prep, start, goal
@@ -180,16 +163,16 @@ def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False)
                            shortest=shortest)
     if found != "found":
         return None
-    stats["time"] = budget.elapsed()
     return plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), question, stats)
 
 
-@limited
-def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
+def synthesize(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+               robots: int | None = None) -> Result:
     """P2: a plan from the given robot starts (P1 when the instance gives none)."""
+    budget = Budget.of(budget)
     if world.robot_starts is None:
-        return exist(world, time_limit=time_limit, seed=seed, **options)
-    budget, prep, start, goal = setup(world, time_limit)
+        return exist(world, budget=budget, seed=seed, progress=progress, robots=robots)
+    budget, prep, start, goal = setup(world, budget)
     robots = [prep.uw.point(p) for p in world.robot_starts]
     grid = prep.dec.grid(prep.dec.strata[start].rep)
     counts = [0] * prep.dec.strata[start].ncomp
@@ -197,7 +180,7 @@ def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
         counts[grid.component_of(p) - 1] += 1
     state = (start, tuple(counts))
     found, walk = S.search(prep.ftg, prep.dec, [state], goal, len(robots), budget)
-    stats = dict(prep.stats(), time=budget.elapsed())
+    stats = prep.stats()
     if found == "limit":
         return Result(Status.LIMIT, None, stats)
     if found == "none":
@@ -205,19 +188,19 @@ def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
     return Result(Status.SOLVED, plan_dict(prep, walk, robots, "P2", stats), stats)
 
 
-@limited
-def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
+def exist(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+          robots: int | None = None) -> Result:
     """P1: does a feasible object path exist for some placement of ``robots`` robots (the
     instance's count, or any number when neither is given)?  The plan found uses the
     fewest robots that the decision needed: the given count, else the minimum (P3)."""
+    budget = Budget.of(budget)
     n = robots if robots is not None else world.robot_count
-    budget, prep, start, goal = setup(world, time_limit)
+    budget, prep, start, goal = setup(world, budget)
     stats = prep.stats()
     good = backpropagate(prep, goal, n, budget, start)
     if good is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
-    verdict, counts = decide_start(prep, good, start, n, seed, budget.remaining())
-    stats["time"] = budget.elapsed()
+        return Result(Status.LIMIT, None, stats)
+    verdict, counts = decide_start(prep, good, start, n, seed, budget)
     if verdict != "sat":
         return Result(Status.LIMIT if verdict == "limit" else Status.INFEASIBLE, None, stats)
     if n is None:  # some number suffices: realise it with the fewest (P3)
@@ -225,13 +208,12 @@ def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
 
         status, n = min_robots_prepared(prep, start, goal, budget)
         if status != "found":
-            return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+            return Result(Status.LIMIT, None, stats)
         plan = plan_for_team(prep, start, goal, n, budget, "P1", stats)
     else:
         found, walk = S.search(prep.ftg, prep.dec, [(start, counts)], goal, n, budget)
         plan = None if found != "found" else plan_dict(
             prep, walk, place_robots(prep, start, counts), "P1", stats)
-    stats["time"] = budget.elapsed()
     if plan is None:
         return Result(Status.LIMIT, None, stats)
     return Result(Status.SOLVED, plan, stats)

@@ -16,12 +16,13 @@ from rearrange.result import Result, Status
 from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 
-def solve_baseline(world, *, time_limit=None, seed=0, roadmap=None, cache_dir=None, **_):
+def solve_baseline(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+                   roadmap=None, cache_dir: str | None = None) -> Result:
+    budget = Budget.of(budget)
     from rearrange.solver.pebble.cache import roadmap_for
     from rearrange.solver.pebble.mcp import ConflictSearch
 
-    budget = Budget(time_limit)
-    rm = roadmap if roadmap is not None else roadmap_for(world, cache_dir)[0]
+    rm = roadmap if roadmap is not None else roadmap_for(world, cache_dir, budget=budget)[0]
     search = ConflictSearch(rm)
     start, goal = frozenset(world.start), frozenset(world.goal)
     parent = {start: None}
@@ -30,7 +31,7 @@ def solve_baseline(world, *, time_limit=None, seed=0, roadmap=None, cache_dir=No
     found = start == goal
     while queue and not found:
         if budget.expired():
-            return Result(Status.LIMIT, None, {"time": budget.elapsed(), "states": len(parent),
+            return Result(Status.LIMIT, None, {"states": len(parent),
                                                 "path_queries": queries, **rm.summary()})
         alpha = queue.popleft()
         for p in sorted(alpha):
@@ -52,7 +53,7 @@ def solve_baseline(world, *, time_limit=None, seed=0, roadmap=None, cache_dir=No
                 queue.append(nxt)
             if found:
                 break
-    stats = {"time": budget.elapsed(), "states": len(parent), "path_queries": queries,
+    stats = {"states": len(parent), "path_queries": queries,
              **{f"roadmap_{k}": v for k, v in rm.summary().items()}}
     if not found:
         return Result(Status.INFEASIBLE, None, stats)

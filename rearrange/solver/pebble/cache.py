@@ -49,7 +49,7 @@ def load_roadmap(path) -> Roadmap:
                        z["length"], hits, key=str(z["key"]), build_time=float(z["build_time"]))
 
 
-def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None):
+def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None, budget=None):
     """The world's roadmap, from the cache when it is there: ``(roadmap, cached: bool)``."""
     path = cache_path(world, cache_dir)
     if use_cache and path.exists():
@@ -59,7 +59,7 @@ def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None):
                 return rm, True
         except (OSError, ValueError, KeyError):
             pass                       # a damaged cache file is rebuilt below
-    rm = build_roadmap(world, progress=progress, **roadmap_params(world))
+    rm = build_roadmap(world, progress=progress, budget=budget, **roadmap_params(world))
     if use_cache:
         save_roadmap(rm, path)
     return rm, False

@@ -17,8 +17,10 @@ from rearrange.result import Result, Status
 from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 
-def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True,
-              max_rpgs: int = 5000, roadmap=None, cache_dir=None, quiet: bool = True, **_):
+def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False, b: int = 2,
+              smooth: bool = True, max_rpgs: int = 5000, roadmap=None,
+              cache_dir: str | None = None) -> Result:
+    budget = Budget.of(budget)
     from rearrange.progress import Progress
     from rearrange.solver.pebble.cache import roadmap_for
     from rearrange.solver.pebble.hypergraph import HyperGraph
@@ -26,10 +28,10 @@ def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True
     from rearrange.solver.pebble.reach import reachable_poses
     from rearrange.solver.pebble.rpg import create_rpg
 
-    budget = Budget(time_limit)
+    quiet = not progress
     if roadmap is None:
         with Progress(1, "roadmap edges", quiet=quiet) as bar:
-            roadmap = roadmap_for(world, cache_dir, progress=bar)[0]
+            roadmap = roadmap_for(world, cache_dir, progress=bar, budget=budget)[0]
     rm = roadmap
     search = ConflictSearch(rm)
     rng = np.random.default_rng(seed)
@@ -38,11 +40,11 @@ def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True
     start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
     goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
     candidates = reachable_poses(search)
-    with Progress(max_rpgs if time_limit is None else int(max(1, time_limit)),
+    with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),
                   "hyper-graph", quiet=quiet) as bar:
         ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,
                      progress=bar)
-    stats = {"time": budget.elapsed(), "hyper_nodes": len(hg.nodes),
+    stats = {"hyper_nodes": len(hg.nodes),
              "hyper_edges": sum(len(a) for a in hg.adj.values()) // 2, "rpgs": len(hg.rpgs),
              "connect_node_models": hg.connect_calls, "b": int(b), "seed": int(seed),
              **{f"roadmap_{key}": v for key, v in rm.summary().items()}}
@@ -58,5 +60,5 @@ def solve_rpg(world, *, time_limit=None, seed=0, b: int = 2, smooth: bool = True
         from rearrange.solver.pebble.smoothing import smooth_plan
 
         actions = smooth_plan(world, search, actions)
-    stats.update(actions=len(actions), length=plan_length(actions), time=budget.elapsed())
+    stats.update(actions=len(actions), length=plan_length(actions))
     return Result(Status.SOLVED, {"actions": actions, "method": "rpg"}, stats)

@@ -76,8 +76,12 @@ def prm_star_k(n: int, d: int) -> int:
 
 
 def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 120,
-                  seed: int = 0, progress=None) -> Roadmap:
-    """Build R for a :class:`~rearrange.solver.pebble.model.ManipulationModel`."""
+                  seed: int = 0, progress=None, budget=None) -> Roadmap:
+    """Build R for a :class:`~rearrange.solver.pebble.model.ManipulationModel`; ``budget``
+    (a :class:`~rearrange.budget.Budget`) is checked between batches of work."""
+    from rearrange.budget import Budget
+
+    budget = Budget.of(budget)
     import time
 
     from scipy.spatial import cKDTree
@@ -95,6 +99,7 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
         return len(qs) - 1
 
     for p, point in enumerate(model.pose_array):
+        budget.check("roadmap grasps")
         for qg, chain in model.grasps(point):
             t = add(qg, TRANSIT, GRASP, p)
             f = add(qg, TRANSFER, GRASP, p)
@@ -122,7 +127,8 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
                 if i != j:
                     candidates.add((int(min(i, j)), int(max(i, j))))
     candidates = sorted(candidates)
-    ok, hits = check_edges(model, q, mode, candidates, progress)
+    budget.check("roadmap edges")
+    ok, hits = check_edges(model, q, mode, candidates, progress, budget=budget)
     kept = [c for c, good in zip(candidates, ok) if good]
     hit_rows = [h for h, good in zip(hits, ok) if good]
 
@@ -140,7 +146,7 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
     return rm
 
 
-def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000):
+def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000, budget=None):
     """Collision-check straight edges at the model's resolution and compute each one's conflict
     set, many samples per numpy call.  Returns ``(ok (E,), hits (E, P))``."""
     P = len(model.pose_array)
@@ -160,6 +166,8 @@ def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000):
             owners.append(e)
             count += n + 1
             if count >= chunk or pos == len(ids) - 1:
+                if budget is not None:
+                    budget.check("roadmap edge checks")
                 sizes = np.array([len(b) for b in batch])
                 starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
                 Q = np.concatenate(batch)

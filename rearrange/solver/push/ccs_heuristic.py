@@ -28,6 +28,7 @@ from collections import deque
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from rearrange.budget import LimitReached
 from rearrange.geometry.grid import GridWorld
 from rearrange.solver.push.space import DIR_ORDER, PushSpace, frozen_blocked
 
@@ -74,7 +75,7 @@ class PushLowerBound:
 
     def __init__(self, world: GridWorld, budget=None):
         """``budget`` (a :class:`~rearrange.budget.Budget`) is checked between tables:
-        TimeoutError when it runs out."""
+        LimitReached when it runs out."""
         self.world = world
         self.regions = world.max_chain == 1
         self.W = world.shape[1]
@@ -100,7 +101,7 @@ class PushLowerBound:
                 key = (id(self.space[i]), g)
                 if key not in tables:
                     if budget is not None and budget.expired():
-                        raise TimeoutError("time limit while computing the lower bound")
+                        raise LimitReached("time", "computing the lower bound")
                     tables[key] = _reverse_distances(self.space[i], g, self.regions)
                 row.append(tables[key])
             self.table.append(row)

@@ -40,16 +40,17 @@ from dataclasses import dataclass, field
 
 import networkx as nx
 
-from rearrange.budget import Budget
+from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import Config, GridWorld
 from rearrange.solver.push.pushing import push_heuristic, sweep_in
-from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, walk_distances,
-                                          walk_moves)
+from rearrange.solver.push.search import (
+    CostMap,
+    ForwardSearch,
+    GoalSearch,
+    walk_distances,
+    walk_moves,
+)
 from rearrange.solver.push.space import PushSpace, frozen_blocked
-
-
-class BudgetExhausted(Exception):
-    """Raised inside the DFS when the Plan() budget or the time limit runs out."""
 
 
 class _Restart(Exception):
@@ -296,7 +297,7 @@ class LPlan:
         st = self.stats
         st.plan_calls += 1
         if st.plan_calls > self.max_calls or self.budget.expired():
-            raise BudgetExhausted()
+            raise LimitReached("time", "Plan() calls or time")
         if self._restart_at is not None and st.plan_calls > self._restart_at:
             raise _Restart()
         w = self.world
@@ -368,6 +369,6 @@ def lplan_from(world: GridWorld, config: Config, graph, budget: Budget,
                seed)
     try:
         segs = lp.run()
-    except BudgetExhausted:
+    except LimitReached:
         return None, True
     return segs, False

@@ -9,7 +9,7 @@ elplan      Perturb-Configuration + LPLAN (Sec. VII), the default     opportunis
 lplan       precedence-guided DFS over the permutation net (Sec. VI)   complete for linear
                                                                        problems (resolution)
 sat-linear  a SAT model of the push order with lazy clauses            complete for linear
-            (issue 7, :mod:`sat_linear`), no perturbation              problems; proves "not
+            (:mod:`sat_linear`), no perturbation                       problems; proves "not
                                                                        linear" when UNSAT
 basic       breadth-first search of the composite configuration        complete, optimal in
             space (Sec. IV's basic planner; exponential)               pushes, proves infeasible
@@ -31,7 +31,7 @@ import time
 
 import networkx as nx
 
-from rearrange.budget import Budget
+from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import GridWorld
 from rearrange.result import Result, Status
 from rearrange.solver.push.elplan import PerturbConfiguration
@@ -42,22 +42,7 @@ from rearrange.solver.push.relaxed import relaxed_infeasibility
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import frozen_blocked
 
-#: what each method guarantees (cf. OMPL's PlannerSpecs)
-SPECS = {
-    "elplan": {"complete": "with its fallback (default), within the time and state budget",
-               "optimal": False,
-               "proves_infeasibility": "static test; the fallback's exhausted search"},
-    "lplan": {"complete": "for linear problems", "optimal": False,
-              "proves_infeasibility": "static test only"},
-    "sat-linear": {"complete": "for linear problems", "optimal": False,
-                   "proves_infeasibility": "static test only; proves non-linearity"},
-    "basic": {"complete": True, "optimal": "pushes", "proves_infeasibility": True},
-    "astar": {"complete": True, "optimal": "pushes at weight 1; within the weight otherwise",
-              "proves_infeasibility": True},
-}
-
-
-def static_infeasibility(world: GridWorld) -> str | None:
+def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str | None:
     """A proof that no plan exists, when one body cannot reach any goal even alone.
 
     With ``max_chain`` 1 every push is made by the robot itself, and removing the other
@@ -66,12 +51,13 @@ def static_infeasibility(world: GridWorld) -> str | None:
     Then the delete relaxation (:mod:`rearrange.solver.push.relaxed`), which sees bodies
     that wall each other in.
     """
+    budget = Budget.of(budget)
     if world.max_chain != 1:
         return None
     empty = [None] * world.n
     reach = {}
     for i, b in enumerate(world.bodies):
-        sp = body_space(world, i, empty)
+        sp = body_space(world, i, empty, budget)
         goals = world.goal_anchors(i)
         ok = {g for g in goals if pushable_in(sp, sp.flat(b.start), [sp.flat(g)])}
         if not ok:
@@ -130,14 +116,13 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
     return Result(status, plan if status else dict(plan, moves=None), stats)
 
 
-def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
-                 rounds: int = 2, precedence: bool = True, jobs: int = 1,
-                 max_plan_calls: int | None = None, perturb: bool = True,
-                 flat_check: int = 4, prune: bool = True, linear: str = "dfs",
-                 perturb_choice: str = "beta", persist: bool = False,
-                 progress: bool = False, fallback: bool = True,
-                 weight: float | str | None = "novelty", max_states: int = 3_000_000,
-                 macros: bool = False, **_) -> Result:
+def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+                 epsilon: int = 3, rounds: int = 2, precedence: bool = True, jobs: int = 1,
+                 max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
+                 linear: str = "dfs", perturb_choice: str = "beta", persist: bool = False,
+                 fallback: bool = True, weight: float | str | None = "novelty",
+                 max_states: int = 3_000_000, macros: bool = False,
+                 perturb: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -153,18 +138,21 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
     with ``weight``, default the novelty order, ``macros`` and ``max_states``) in the time
     that is left; ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
+    budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
-    budget = Budget(time_limit)
     res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
                   perturb, flat_check, prune, linear, perturb_choice, persist, progress, t0)
     if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
             or budget.expired():
         return res
-    remaining = budget.remaining()
     # ELPLAN ran the static infeasibility test already
-    alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states,
-                      macros=macros, progress=progress, static_test=False)
+    try:
+        alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,
+                          macros=macros, progress=progress, static_test=False)
+    except LimitReached:
+        alt = Result(Status.LIMIT, {"evidence": ["composite search budget ran out (time)"]},
+                     {"time_total": round(time.perf_counter() - t0, 6)})
     stats = dict(res.stats)
     stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
     stats["time_astar"] = alt.stats["time_total"]
@@ -203,7 +191,12 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
 
         # the model's counters are there even when it is never called
         st.extra.update(solver_calls=0, clauses_learned=0)
-    proof = static_infeasibility(world)
+    try:
+        proof = static_infeasibility(world, budget)
+    except LimitReached as exc:
+        extra["budget_hit"] = True
+        return _finish(world, method, Status.LIMIT, "not shown", [str(exc)], [], [], st,
+                       extra, t0)
     if proof:
         return _finish(world, method, Status.INFEASIBLE, "infeasible", [proof], [], [], st,
                        extra, t0)
@@ -211,7 +204,7 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
     try:
         mpg = maximal_precedence_graph(world, jobs=jobs, stats=extra, budget=budget,
                                        progress=progress)
-    except TimeoutError as exc:
+    except LimitReached as exc:
         extra["budget_hit"] = True
         return _finish(world, method, Status.LIMIT, "not shown", [str(exc)], [], [], st,
                        extra, t0)
@@ -270,7 +263,7 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
             pc = PerturbConfiguration(world, config, epsilon, budget, extra, jobs, gi, gg,
                                       choice=perturb_choice, persist=persist)
             out = pc.run(force=not _cycles(mpg, 1))
-        except TimeoutError as exc:
+        except LimitReached as exc:
             extra["budget_hit"] = True
             return _finish(world, method, Status.LIMIT, "not shown", evidence + [str(exc)], [],
                            perts, st, extra, t0)
@@ -315,26 +308,35 @@ def flatness(world: GridWorld, budget: Budget, max_n: int, prune: bool = True):
     return True, f"flat: all {len(list(itertools.permutations(names)))} orders succeed (Def. 2)"
 
 
-def solve_lplan(world: GridWorld, **kw) -> Result:
+def solve_lplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+                precedence: bool = True, jobs: int = 1, max_plan_calls: int | None = None,
+                flat_check: int = 4, prune: bool = True) -> Result:
     """LPLAN alone (Sec. VI-C): no perturbation."""
-    kw.pop("perturb", None)
-    return solve_elplan(world, perturb=False, fallback=False, **kw)
+    budget = Budget.of(budget)
+    return solve_elplan(world, budget=budget, seed=seed, progress=progress,
+                        precedence=precedence, jobs=jobs, max_plan_calls=max_plan_calls,
+                        flat_check=flat_check, prune=prune, perturb=False, fallback=False)
 
 
-def solve_sat_linear(world: GridWorld, **kw) -> Result:
-    """Linear plans by lazy clause generation (issue 7), no perturbation."""
-    kw.pop("perturb", None)
-    kw.pop("linear", None)
-    return solve_elplan(world, perturb=False, fallback=False, linear="sat", **kw)
+def solve_sat_linear(world: GridWorld, *, budget: Budget | None = None, seed: int = 0,
+                     progress: bool = False, precedence: bool = True, jobs: int = 1,
+                     max_plan_calls: int | None = None, flat_check: int = 4,
+                     prune: bool = True) -> Result:
+    """Linear plans by lazy clause generation (:mod:`sat_linear`), no perturbation."""
+    budget = Budget.of(budget)
+    return solve_elplan(world, budget=budget, seed=seed, progress=progress,
+                        precedence=precedence, jobs=jobs, max_plan_calls=max_plan_calls,
+                        flat_check=flat_check, prune=prune, perturb=False, fallback=False,
+                        linear="sat")
 
 
-def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 3_000_000,
-                **_) -> Result:
+def solve_basic(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+                max_states: int = 3_000_000) -> Result:
     """The basic pushing planner over the composite configuration space (Sec. IV)."""
+    budget = Budget.of(budget)
     from rearrange.solver.push.composite import composite_search
 
     t0 = time.perf_counter()
-    budget = Budget(time_limit)
     status, segments, extra = composite_search(world, budget, max_states)
     cls = {Status.OPTIMAL: f"{world.max_chain}-sequential" if world.max_chain > 1 else
            "1-sequential", Status.INFEASIBLE: "infeasible"}.get(status, "not shown")
@@ -345,10 +347,9 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
                    t0)
 
 
-def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
+def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                 weight: float | str | None = 1.0, max_states: int = 3_000_000,
-                macros: bool = False, progress: bool = False, static_test: bool = True,
-                **_) -> Result:
+                macros: bool = False, static_test: bool = True) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
@@ -358,19 +359,19 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
     no longer optimal).  An exhausted search proves the problem infeasible.
     ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it)."""
+    budget = Budget.of(budget)
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
     weight = _search_order(weight)
     t0 = time.perf_counter()
-    budget = Budget(time_limit)
-    proof = static_infeasibility(world) if static_test else None
+    proof = static_infeasibility(world, budget) if static_test else None
     if proof:
         return _finish(world, "astar", Status.INFEASIBLE, "infeasible", [proof], [], [],
                        SearchStats(), {}, t0)
     try:
         h = PushLowerBound(world, budget)
-    except TimeoutError as exc:
+    except LimitReached as exc:
         return _finish(world, "astar", Status.LIMIT, "not shown", [str(exc)], [], [],
                        SearchStats(), {"limit": "time"}, t0)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}

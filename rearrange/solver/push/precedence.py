@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import networkx as nx
 
+from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import GridWorld
 from rearrange.progress import Progress
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
@@ -92,9 +93,13 @@ def _run(ctx: PrecedenceContext, test):
 
 
 def _run_chunk(args):
-    world, anchors, tests = args
+    world, anchors, tests, seconds = args
+    budget = Budget(seconds)  # the parent's remaining time, from when the worker starts
     ctx = PrecedenceContext(world, anchors)
-    out = [_run(ctx, t) for t in tests]
+    out = []
+    for t in tests:
+        budget.check("building the precedence graph")
+        out.append(_run(ctx, t))
     return out, ctx.stats
 
 
@@ -102,11 +107,12 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
            progress: bool = False):
     stats = stats if stats is not None else {}
     tests = list(_tests(world, which))
-    if budget is not None and budget.expired():
-        raise TimeoutError("time limit reached while building the precedence graph")
+    if budget is not None:
+        budget.check("building the precedence graph")
     if jobs > 1 and len(tests) > 8:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures import TimeoutError as FuturesTimeout
 
         # group the tests by the pushed body, so that each process computes the sweep and
         # heuristic of a body once; deal the bodies round-robin to balance the load
@@ -114,8 +120,16 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
         for t in tests:
             by_j.setdefault(t[2], []).append(t)
         chunks = [[t for j in sorted(by_j)[k::jobs] for t in by_j[j]] for k in range(jobs)]
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("fork")) as ex:
-            parts = list(ex.map(_run_chunk, [(world, tuple(anchors), c) for c in chunks]))
+        rem = None if budget is None else budget.remaining()
+        ex = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("fork"))
+        try:
+            futures = [ex.submit(_run_chunk, (world, tuple(anchors), c, rem)) for c in chunks]
+            # the workers stop themselves at the deadline; the wait gives them a second
+            parts = [f.result(timeout=None if rem is None else rem + 1.0) for f in futures]
+        except FuturesTimeout:
+            raise LimitReached("time", "building the precedence graph") from None
+        finally:
+            ex.shutdown(wait=False, cancel_futures=True)
         results = {}
         for chunk, (vals, st) in zip(chunks, parts):
             results.update(zip(chunk, vals))
@@ -129,7 +143,7 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
         for t in tests:
             if budget is not None and budget.expired():
                 bar.close()
-                raise TimeoutError("time limit reached while building the precedence graph")
+                raise LimitReached("time", "building the precedence graph")
             answers.append(_run(ctx, t))
             if len(answers) % 16 == 0:
                 bar.update(16)
@@ -171,7 +185,7 @@ def maximal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
                              progress: bool = False) -> nx.DiGraph:
     """MPG (Sec. VI-B): both freeze tests for each ordered pair; the union of IPG and GPG.
 
-    ``budget`` (a :class:`~rearrange.budget.Budget`) stops construction with TimeoutError;
+    ``budget`` (a :class:`~rearrange.budget.Budget`) stops construction with LimitReached;
     ``progress`` shows a bar on a terminal.
     """
     return _graph(world, anchors or world.start.anchors, "both", jobs, stats, budget,

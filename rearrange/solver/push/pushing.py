@@ -20,11 +20,14 @@ def _index(world: GridWorld, body) -> int:
     return world.index[body] if isinstance(body, str) else int(body)
 
 
-def body_space(world: GridWorld, i: int, frozen=None) -> PushSpace:
+def body_space(world: GridWorld, i: int, frozen=None, budget=None) -> PushSpace:
     """The pushing space of body i with the others frozen at ``frozen`` (anchors; default:
-    their start placements; ``None`` entries leave a body out)."""
+    their start placements; ``None`` entries leave a body out); searches in it honour
+    ``budget``."""
     anchors = world.start.anchors if frozen is None else frozen
-    return PushSpace(frozen_blocked(world, anchors, i), world.bodies[i])
+    sp = PushSpace(frozen_blocked(world, anchors, i), world.bodies[i])
+    sp.budget = budget
+    return sp
 
 
 def push_c_path(world: GridWorld, body, start: tuple[Cell, Cell], goal, *, frozen=None,

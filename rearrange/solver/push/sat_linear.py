@@ -40,9 +40,14 @@ import numpy as np
 from pysat.solvers import Solver
 from scipy import ndimage
 
-from rearrange.encodings.push_order import (build_order_model, decode_order, forbid,
-                                            prefix_facts)
-from rearrange.solver.push.lplan import BudgetExhausted, LPlan, SearchStats
+from rearrange.budget import LimitReached
+from rearrange.encodings.push_order import (
+    build_order_model,
+    decode_order,
+    forbid,
+    prefix_facts,
+)
+from rearrange.solver.push.lplan import LPlan, SearchStats
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
 from rearrange.solver.push.search import ForwardSearch, walk_distances
 from rearrange.solver.push.space import PushSpace, frozen_blocked
@@ -160,7 +165,7 @@ class OrderCheck:
         out = []
         for k, m in enumerate(order):
             if self.budget.expired():
-                raise BudgetExhausted()
+                raise LimitReached("time", "Plan() calls or time")
             frozen = {i: self.goal_of(i, goals) for i in order[:k]}
             frozen.update({i: self.start[i] for i in order[k + 1:]})
             gm = self.goal_of(m, goals)
@@ -191,7 +196,7 @@ class OrderCheck:
         out = []
         for k, m in enumerate(order):
             if self.budget.expired():
-                raise BudgetExhausted()
+                raise LimitReached("time", "Plan() calls or time")
             home = order[:k]
             if home and self.goal_of(home[-1], goals) == self.start[home[-1]]:
                 continue  # L may be home without a push: the robot need not be next to it
@@ -330,31 +335,8 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                 if max_plan_calls is not None:
                     limit = min(limit, max_plan_calls)
                 segs, dead = check.contacts_along(order, limit)
-            except BudgetExhausted:
+            except LimitReached:
                 return None, True
             if segs is not None:
                 return segs, False
             learn("prefix", [prefix_facts(dead, w.n)])
-
-
-def decide_linear(world, *, time_limit=None, jobs: int = 1):
-    """Exactly: is the problem linear (Def. 3)?  (True | False | None on budget, evidence).
-
-    Not only "the MPG has a cycle": an acyclic MPG whose every order fails is shown
-    non-linear too, by the unsatisfiable order model."""
-    from rearrange.solver.push.planners import solve_sat_linear
-    from rearrange.result import Status
-
-    res = solve_sat_linear(world, time_limit=time_limit, jobs=jobs, flat_check=0)
-    st = res.stats
-    tally = (f"{st.get('solver_calls', 0)} solver call(s), "
-             f"{st.get('clauses_learned', 0)} clause(s) learned")
-    if res:
-        return True, f"linear: the order model found {' -> '.join(res.plan['order'])} ({tally})"
-    if res.status == Status.LIMIT:
-        return None, f"linearity undecided: budget ran out ({tally})"
-    if res.status == Status.INFEASIBLE:
-        return False, "not linear: infeasible"
-    why = [e.removeprefix("not linear: ") for e in res.plan["evidence"]
-           if e.startswith("not linear")]
-    return False, "not linear (proved): " + "; ".join(why) + f" ({tally})"

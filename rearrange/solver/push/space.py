@@ -49,6 +49,11 @@ def contact_offsets(body: Body) -> dict[str, list[tuple[int, int]]]:
     return out
 
 
+#: Bytes of robot-component label arrays one pushing space keeps (a 200x200 room has
+#: 40,000 placements of 320 kB each: unbounded, that cache alone took 6 GB).
+LABELS_CACHE_BYTES = 256 * 2**20
+
+
 class PushSpace:
     """Nodes, successors and predecessors of one body's pushing space on a frozen grid."""
 
@@ -70,6 +75,9 @@ class PushSpace:
         self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
         self._labels: dict[int, np.ndarray] = {}
+        # the label arrays are the space's memory: keep at most this many, oldest out
+        self._labels_cap = max(1, LABELS_CACHE_BYTES // max(1, H * W * 8))
+        self.budget = None  # a Budget, checked at every labelling (the costly step)
 
     # -- geometry ------------------------------------------------------------------
     def flat(self, cell) -> int:
@@ -88,6 +96,10 @@ class PushSpace:
         """Robot components (flat label array, 0 = blocked) with the body at anchor a."""
         lab = self._labels.get(a)
         if lab is None:
+            if self.budget is not None:
+                self.budget.check("pushing-space search")
+            if len(self._labels) >= self._labels_cap:
+                self._labels.pop(next(iter(self._labels)))
             free = self.free.copy().ravel()
             free[a + self.shape_flat] = False
             lab, _ = ndimage.label(free.reshape(self.H, self.W), structure=_FOUR)
