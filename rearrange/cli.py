@@ -15,6 +15,7 @@ import sys
 
 COMMAND_MODULES = [
     "rearrange.commands.core",
+    "rearrange.commands.methods",
     "rearrange.commands.push",
     "rearrange.commands.push_tools",
     "rearrange.commands.pddl",

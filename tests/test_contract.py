@@ -1,0 +1,162 @@
+"""One contract for every method: declared options, one budget, one status for running out.
+
+Every registry entry resolves to a function whose keyword-only parameters are exactly its
+declared options (plus ``budget``, ``seed``, ``progress``); an unknown or ill-typed option
+is refused by name; every method, on an instance it cannot finish, returns
+``Status.LIMIT`` within its time limit and a second.
+"""
+from __future__ import annotations
+
+import inspect
+import json
+import random
+import time
+from pathlib import Path
+
+import pytest
+
+import rearrange
+from rearrange.options import OptionError
+from rearrange.systems import SYSTEMS, methods
+
+ROOT = Path(__file__).resolve().parent.parent
+ALL = [(m.kind, m.name) for m in methods()]
+
+
+@pytest.mark.parametrize("kind,name", ALL)
+def test_every_registry_entry_resolves_to_its_declaration(kind, name):
+    m = next(x for x in methods(kind) if x.name == name)
+    fn = m.resolve()
+    params = inspect.signature(fn).parameters
+    assert not any(p.kind is p.VAR_KEYWORD for p in params.values()), "no **kwargs"
+    keyword = {n for n, p in params.items() if p.kind is p.KEYWORD_ONLY}
+    declared = {o.name for o in m.options}
+    assert {"budget", "seed", "progress"} <= keyword
+    assert declared <= keyword, f"declared but not taken: {declared - keyword}"
+    # internal switches a caller inside the package may pass are not options of the API
+    for o in m.options:
+        assert params[o.name].default == o.default or o.type is object, o.name
+        assert o.validate(o.default, "test") == o.default
+    assert "time_total" in m.stats
+    assert m.kind in SYSTEMS
+
+
+def test_methods_lists_every_kind_default_first():
+    kinds = {m.kind for m in rearrange.methods()}
+    assert kinds == set(SYSTEMS)
+    for kind in kinds:
+        from rearrange.systems import adapter
+
+        assert rearrange.methods(kind)[0].name == adapter(kind).DEFAULT_METHOD
+
+
+def test_misspelled_options_are_refused_by_name():
+    inst = rearrange.load(ROOT / "instances" / "push" / "p2_linear.json")
+    with pytest.raises(OptionError, match="'epsilom': unknown option .*epsilon"):
+        rearrange.solve(inst, "elplan", epsilom=5)
+    with pytest.raises(OptionError, match="'tiem_limit': unknown option"):
+        rearrange.solve(inst, "elplan", tiem_limit=1)
+    with pytest.raises(OptionError, match="'epsilon': expected a whole number"):
+        rearrange.solve(inst, "elplan", epsilon="5")
+    with pytest.raises(OptionError, match="'epsilon': expected a whole number"):
+        rearrange.solve(inst, "elplan", epsilon=True)
+    with pytest.raises(OptionError, match="'time_limit'"):
+        rearrange.solve(inst, "elplan", time_limit=float("nan"))
+    with pytest.raises(OptionError, match="unknown method 'nope'"):
+        rearrange.solve(inst, "nope")
+
+
+def test_cli_refuses_a_flag_the_method_does_not_take(capsys):
+    from rearrange.cli import main
+
+    path = str(ROOT / "instances" / "push" / "p2_linear.json")
+    assert main(["solve", path, "--method", "basic", "--epsilon", "3"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "'--epsilon': does not apply to method 'basic'" in err
+
+
+def test_methods_command_prints_every_declaration(capsys):
+    from rearrange.cli import main
+
+    assert main(["methods", "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)
+    assert [(m["kind"], m["name"]) for m in listed] == ALL
+    assert main(["methods", "grid-push"]) == 0
+    out = capsys.readouterr().out
+    assert "--linear-search" in out and "proves infeasibility" in out
+
+
+def test_stats_keys_are_the_declared_ones():
+    """On a small solved instance of each system, every declared stats key is reported."""
+    cases = [("instances/push/beyond_eps_linear.json", m.name) for m in methods("grid-push")]
+    cases += [("instances/multirobot/doorway.json", "ftg"),
+              ("instances/multirobot/doorway.json", "min-robots")]
+    for path, name in cases:
+        inst = rearrange.load(ROOT / path)
+        res = rearrange.solve(inst, name, time_limit=60)
+        m = next(x for x in methods(inst.kind) if x.name == name)
+        missing = [k for k in m.stats if k not in res.stats]
+        assert not missing, (path, name, missing)
+
+
+# -- one budget: an instance no method can finish in a second ----------------------------
+
+def _big_push_world():
+    rng = random.Random(0)
+    H, W, n = 30, 40, 26
+    cells = [(r, c) for r in range(2, H - 2) for c in range(2, W - 2)]
+    rng.shuffle(cells)
+    names = [chr(ord("A") + k) for k in range(n)]
+    grid = [["#" if r in (0, H - 1) or c in (0, W - 1) else " " for c in range(W)]
+            for r in range(H)]
+    goal = [row[:] for row in grid]
+    for k, name in enumerate(names):
+        r, c = cells[k]
+        grid[r][c] = name
+        gr, gc = cells[n + k]
+        goal[gr][gc] = name
+    grid[1][1] = "@"
+    return rearrange.io.grid_push.load_grid_push(
+        {"kind": "grid-push", "map": ["".join(r) for r in grid],
+         "goal": ["".join(r) for r in goal]})
+
+
+def _big_box_world():
+    from rearrange.io.multirobot import parse
+
+    rng = random.Random(1)
+    obstacles = []
+    while len(obstacles) < 70:
+        x, y = rng.randrange(2, 58), rng.randrange(2, 38)
+        box = [x, y, x + 1, y + 1]
+        if box not in obstacles and (x, y) not in ((1, 1), (57, 37)):
+            obstacles.append(box)
+    return parse({"kind": "multirobot-boxes", "workspace": [0, 0, 60, 40],
+                  "obstacles": obstacles,
+                  "object": {"size": [1, 1], "start": [0, 0], "goal": [59, 39]},
+                  "robots": {"size": [1, 1], "count": 3}})
+
+
+LIMIT = 1.0
+
+
+@pytest.fixture(scope="module")
+def slow_worlds(tmp_path_factory):
+    import rearrange.io.grid_push  # noqa: F401
+
+    shelf = rearrange.load(ROOT / "instances" / "pebble" / "shelf20.json")
+    return {"grid-push": _big_push_world(), "multirobot-boxes": _big_box_world(),
+            "pebble-shelf": shelf, "cache": str(tmp_path_factory.mktemp("empty-cache"))}
+
+
+@pytest.mark.parametrize("kind,name", [(k, n) for k, n in ALL if k in
+                                       ("grid-push", "multirobot-boxes", "pebble-shelf")])
+def test_every_method_returns_limit_within_its_time_limit(slow_worlds, kind, name):
+    inst = slow_worlds[kind]
+    opts = {"cache_dir": slow_worlds["cache"]} if kind == "pebble-shelf" else {}
+    t0 = time.perf_counter()
+    res = rearrange.solve(inst, name, time_limit=LIMIT, **opts)
+    elapsed = time.perf_counter() - t0
+    assert res.status is rearrange.Status.LIMIT, (name, res.status)
+    assert res.stats["limit"] == "time"
+    assert elapsed < LIMIT + 1.0, f"{name}: {elapsed:.2f} s for a {LIMIT} s budget"
