@@ -15,6 +15,7 @@ import sys
 
 COMMAND_MODULES = [
     "rearrange.commands.core",
+    "rearrange.commands.methods",
     "rearrange.commands.push",
     "rearrange.commands.push_tools",
     "rearrange.commands.pddl",
@@ -49,12 +50,15 @@ def main(argv=None) -> int:
     """Run one command.  Warnings (numpy's, matplotlib's) are held back while it runs: on
     bad input the one error line is all that stderr shows; otherwise they follow the
     output."""
+    import time
     import warnings
 
     from rearrange.errors import RearrangeError
 
+    t_start = time.perf_counter()  # a command's --time-limit counts from here
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.t_start = t_start
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("default")
         try:

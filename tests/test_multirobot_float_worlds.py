@@ -6,6 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import rearrange
+from rearrange.budget import Budget
 from rearrange.geometry.boxes import BoxWorld, unit_world
 from rearrange.result import Status
 from rearrange.solver.multirobot.optimize import min_robots, shortest_path
@@ -49,8 +50,8 @@ def float_worlds(draw):
 def test_plans_replay_off_the_lattice(world):
     if world is None:
         return
-    results = [synthesize(world, time_limit=30), min_robots(world, time_limit=30),
-               shortest_path(world, time_limit=30)]
+    results = [synthesize(world, budget=Budget(30)), min_robots(world, budget=Budget(30)),
+               shortest_path(world, budget=Budget(30))]
     # P3 places its robots itself: its plans are plans for the world without fixed starts
     free = dataclasses.replace(world, robot_starts=None, robot_count=None)
     for r, w in zip(results, (world, free, free)):

@@ -270,3 +270,4 @@ class _AtomicPath:
             self.commit()
         else:
             self.discard()
+

@@ -95,7 +95,7 @@ def load_roadmap(path) -> Roadmap:
         raise DamagedCache(f"{path}: {type(exc).__name__}: {exc}") from None
 
 
-def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None):
+def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None, budget=None):
     """The world's roadmap, from the cache when it is there: ``(roadmap, cached: bool)``."""
     path = cache_path(world, cache_dir)
     if use_cache and path.exists():
@@ -108,7 +108,7 @@ def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None):
                 path.unlink()          # discarded, and rebuilt below
             except OSError:
                 pass
-    rm = build_roadmap(world, progress=progress, **roadmap_params(world))
+    rm = build_roadmap(world, progress=progress, budget=budget, **roadmap_params(world))
     if use_cache:
         save_roadmap(rm, path)
     return rm, False
