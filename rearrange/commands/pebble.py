@@ -16,22 +16,34 @@ def register(sub, modules) -> None:
                    help="cache directory (default $REARRANGE_CACHE or .cache)")
     p.add_argument("--json", action="store_true")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    from rearrange.commands.core import add_budget_arguments
+
+    add_budget_arguments(p)
     p.set_defaults(func=cmd_roadmap)
 
 
 def cmd_roadmap(args) -> int:
     import rearrange
+    from rearrange.budget import LimitReached
+    from rearrange.commands.core import command_budget
     from rearrange.errors import InstanceError
     from rearrange.progress import Progress
     from rearrange.solver.pebble.cache import cache_path, roadmap_for
     from rearrange.solver.pebble.mcp import ConflictSearch
     from rearrange.solver.pebble.reach import reachable_poses
 
+    budget = command_budget(args)
     inst = rearrange.load(args.instance)
     if inst.kind != "pebble-shelf":
         raise InstanceError(args.instance, "field 'kind'", "roadmap needs a pebble-shelf instance")
-    with Progress(1, "roadmap edges", quiet=args.quiet) as bar:
-        rm, cached = roadmap_for(inst, args.cache, use_cache=not args.rebuild, progress=bar)
+    try:
+        with Progress(1, "roadmap edges", quiet=args.quiet) as bar:
+            rm, cached = roadmap_for(inst, args.cache, use_cache=not args.rebuild, progress=bar,
+                                     budget=budget)
+    except (LimitReached, MemoryError) as exc:
+        what = getattr(exc, "what", "memory")
+        print(f"status: limit ({what}): the roadmap was not finished; nothing cached")
+        return 1
     out = rm.summary()
     out["cached"] = cached
     out["cache_file"] = str(cache_path(inst, args.cache))

@@ -1,0 +1,125 @@
+"""The validation layer: one JSON Schema per instance and plan kind, shipped in the package,
+closed, bounded, picked up by kind, printed by ``rearrange schema``, loaded lazily."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from jsonschema import Draft202012Validator
+
+import rearrange
+from rearrange.cli import main
+from rearrange.errors import InstanceError
+from rearrange.io import schema as S
+from rearrange.systems import SYSTEMS
+
+ROOT = Path(__file__).resolve().parent.parent
+FILES = sorted(S.SCHEMA_DIR.glob("*.json"))
+
+
+def _objects(node, path=()):
+    """Every sub-schema of ``node`` that describes an object with named properties."""
+    if isinstance(node, dict):
+        if "properties" in node:
+            yield path, node
+        for k, v in node.items():
+            yield from _objects(v, path + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _objects(v, path + (i,))
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
+def test_schemas_are_draft_2020_12_closed_and_bounded(path):
+    doc = json.loads(path.read_text())
+    assert doc["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    Draft202012Validator.check_schema(doc)
+    for where, node in _objects(doc):
+        if node.get("type") == "object" and "if" not in where:
+            if "allOf" in node:  # a tagged union: each branch is closed
+                assert all(b["then"]["additionalProperties"] is False
+                           for b in node["allOf"]), where
+            else:
+                assert node.get("additionalProperties") is False, where
+    text = path.read_text()
+    # every list is bounded (no unbounded sizes anywhere in a file)
+    for where, node in _walk(doc):
+        if node.get("type") == "array":
+            assert "maxItems" in node, where
+        if node.get("type") == "string" and "enum" not in node:
+            assert "maxLength" in node, where
+    assert text.endswith("\n")
+
+
+def _walk(node, path=()):
+    if isinstance(node, dict):
+        yield path, node
+        for k, v in node.items():
+            yield from _walk(v, path + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _walk(v, path + (i,))
+
+
+def test_every_kind_has_an_instance_and_a_plan_schema():
+    for kind in SYSTEMS:
+        assert S.has_schema(kind) and S.has_schema(kind, plan=True), kind
+    assert set(S.kinds()) >= set(SYSTEMS)
+
+
+@pytest.mark.parametrize("path", sorted(ROOT.glob("instances/*/*.json")), ids=lambda p: p.stem)
+def test_bundled_instances_conform(path):
+    data = json.loads(path.read_text())
+    S.validate(data, data["kind"], str(path))
+
+
+def test_a_new_kind_plugs_in_by_its_file(tmp_path, monkeypatch):
+    for f in FILES:
+        shutil.copy(f, tmp_path / f.name)
+    toy = {"$schema": "https://json-schema.org/draft/2020-12/schema", "type": "object",
+           "properties": {"kind": {"const": "toy"}, "size": {"type": "integer",
+                                                             "maximum": 3}},
+           "required": ["kind"], "additionalProperties": False}
+    (tmp_path / "toy.json").write_text(json.dumps(toy))
+    monkeypatch.setattr(S, "SCHEMA_DIR", tmp_path)
+    S.schema.cache_clear()
+    S._validator.cache_clear()
+    try:
+        assert "toy" in S.kinds()
+        S.validate({"kind": "toy", "size": 2}, "toy", "t.json")
+        with pytest.raises(InstanceError, match=r"t.json: field 'size': must be at most 3"):
+            S.validate({"kind": "toy", "size": 9}, "toy", "t.json")
+        with pytest.raises(InstanceError, match=r"field 'colour': unknown field"):
+            S.validate({"kind": "toy", "colour": 1}, "toy", "t.json")
+    finally:
+        S.schema.cache_clear()
+        S._validator.cache_clear()
+
+
+def test_schema_command_prints_the_shipped_file(capsys):
+    assert main(["schema", "grid-push"]) == 0
+    out = capsys.readouterr().out
+    assert json.loads(out) == json.loads((S.SCHEMA_DIR / "grid-push.json").read_text())
+    assert main(["schema", "multirobot-boxes", "--plan"]) == 0
+    assert json.loads(capsys.readouterr().out)["title"] == "plan-multirobot-boxes"
+    assert main(["schema", "--list"]) == 0
+    assert "plan-pebble-shelf" in capsys.readouterr().out.split()
+    assert main(["schema", "grid-pull"]) == 2
+    assert "no schema 'grid-pull'" in capsys.readouterr().err
+
+
+def test_jsonschema_is_not_imported_at_start_up():
+    code = ("import sys, rearrange.cli; rearrange.cli.build_parser(); "
+            "print('jsonschema' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": ""})
+    assert out.stdout.strip() == "False", out.stderr
+
+
+def test_first_problem_in_document_order():
+    data = {"kind": "multirobot-boxes", "workspace": [0, "a", 9, "b"],
+            "object": {"size": [1, 1], "start": [0, 0]}, "robots": {"size": [1, 1]}}
+    with pytest.raises(InstanceError, match=r"field 'workspace\[1\]'"):
+        rearrange.io.load_data(data, "w.json")
