@@ -30,11 +30,12 @@ def _adapter(instance):
     return adapter(instance.kind)
 
 
-def load(path):
-    """Read an instance file (any registered ``kind``) into an immutable instance."""
+def load(path, budget=None):
+    """Read an instance file (any registered ``kind``) into an immutable instance;
+    ``budget`` bounds the work a loader does that the file sizes (sampled poses)."""
     from rearrange.io import load as _load
 
-    return _load(path)
+    return _load(path, budget=budget)
 
 
 def methods(kind=None) -> list:

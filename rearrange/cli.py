@@ -53,6 +53,7 @@ def main(argv=None) -> int:
     import time
     import warnings
 
+    from rearrange.budget import LimitReached
     from rearrange.errors import RearrangeError
 
     t_start = time.perf_counter()  # a command's --time-limit counts from here
@@ -66,6 +67,10 @@ def main(argv=None) -> int:
         except RearrangeError as exc:
             print(f"rearrange: error: {_one_line(exc)}", file=sys.stderr)
             return 2
+        except LimitReached as exc:  # a budget that ran out before a search could report it
+            print(f"status: limit ({exc.what}{': ' + exc.detail if exc.detail else ''}): "
+                  "the command stopped before its work was done")
+            return 1
         except (RecursionError, MemoryError) as exc:  # last guards: the limits should hold
             what = "nested too deeply" if isinstance(exc, RecursionError) else \
                 "needs more memory than there is (see docs/input_limits.md)"

@@ -356,10 +356,14 @@ def test_wrong_types(tmp_path, capsys, data, field):
     bad_input(capsys, "solve", i, names=i, field=field)
 
 
-def test_robots_time_limit_is_checked(capsys):
+@pytest.mark.parametrize("cmd", ["robots", "check", "render", "roadmap"])
+def test_time_limits_are_checked_by_every_command(capsys, tmp_path, cmd):
+    argv = {"robots": ["robots", DOORWAY], "check": ["check", P2, P2],
+            "render": ["render", P2, "--out", tmp_path / "x.png"],
+            "roadmap": ["roadmap", TINY, "--cache", tmp_path]}[cmd]
     for bad in ("-1", "nan", "0"):
-        code, _, err = run(capsys, "check", P2, P2, "--time-limit", bad)
-        assert code == 2 and err.count("\n") == 1
+        code, _, err = run(capsys, *argv, "--time-limit", bad)
+        assert code == 2 and err.count("\n") == 1 and "--time-limit" in err
 
 
 # ------------------------------------------------------------ files

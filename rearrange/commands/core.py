@@ -147,7 +147,7 @@ def cmd_solve(args) -> int:
 
     budget = command_budget(args)
     check_outputs(args)
-    inst = rearrange.load(args.instance)
+    inst = rearrange.load(args.instance, budget=budget)
     ad = adapter(inst.kind)
     m = method(inst.kind, args.method, args.instance)
     options = method_options(args, m)
@@ -186,7 +186,7 @@ def cmd_check(args) -> int:
     from rearrange.io.plans import check, load_plan
 
     budget = command_budget(args)
-    inst = rearrange.load(args.instance)
+    inst = rearrange.load(args.instance, budget=budget)
     plan = load_plan(args.plan, inst.kind)
     report = check(inst, plan, args.plan, budget)
     print(report)
@@ -203,7 +203,7 @@ def cmd_render(args) -> int:
 
     budget = command_budget(args)
     check_output_path(args.out, RENDER_SUFFIXES, "picture")
-    inst = rearrange.load(args.instance)
+    inst = rearrange.load(args.instance, budget=budget)
     views = VIEWS.get(inst.kind)
     if args.view is not None and views is not None and args.view not in views:
         raise InstanceError(None, "option --view", f"unknown view {args.view!r} for "
@@ -229,6 +229,16 @@ def cmd_render(args) -> int:
             prepare(inst, with_goal=inst.object_goal is not None, budget=budget)
         except (LimitReached, MemoryError):
             print(f"limit: the decomposition did not finish in {args.time_limit:g} s; "
+                  "nothing written")
+            return 1
+    if inst.kind == "pebble-shelf" and args.view == "roadmap":
+        from rearrange.budget import LimitReached
+        from rearrange.solver.pebble.cache import roadmap_for
+
+        try:  # built under the budget and cached, where the drawing finds it
+            roadmap_for(inst, budget=budget)
+        except (LimitReached, MemoryError):
+            print(f"limit: the roadmap was not finished in {args.time_limit:g} s; "
                   "nothing written")
             return 1
     try:

@@ -33,7 +33,7 @@ def cmd_roadmap(args) -> int:
     from rearrange.solver.pebble.reach import reachable_poses
 
     budget = command_budget(args)
-    inst = rearrange.load(args.instance)
+    inst = rearrange.load(args.instance, budget=budget)
     if inst.kind != "pebble-shelf":
         raise InstanceError(args.instance, "field 'kind'", "roadmap needs a pebble-shelf instance")
     try:

@@ -9,14 +9,26 @@
 """
 from __future__ import annotations
 
+from contextvars import ContextVar
+
 from rearrange.io.files import (check_output_path, read_json, write_json_atomic,  # noqa: F401
                                 write_text_atomic)
 
 
-def load(path):
+#: The budget of the command that is loading an instance, for loaders whose work is sized by
+#: the file (pebble's sampled stable poses): ``budget.check()`` raises ``LimitReached``.
+LOAD_BUDGET: ContextVar = ContextVar("rearrange_load_budget", default=None)
+
+
+def load(path, budget=None):
     """Read an instance file of any registered kind: JSON, then the kind's schema
-    (:mod:`rearrange.io.schema`), then the kind's loader with its semantic checks."""
-    return load_data(read_json(path), str(path))
+    (:mod:`rearrange.io.schema`), then the kind's loader with its semantic checks.
+    ``budget`` (a :class:`~rearrange.budget.Budget`) bounds the loader's own work."""
+    token = LOAD_BUDGET.set(budget)
+    try:
+        return load_data(read_json(path), str(path))
+    finally:
+        LOAD_BUDGET.reset(token)
 
 
 def load_data(data, source=None):

@@ -114,7 +114,13 @@ def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
     if not proto.config_free(np.asarray(safe), held=False):
         fail("field 'safe'", "the safe configuration collides with the shelf or an obstacle")
 
+    from rearrange.io import LOAD_BUDGET
+
+    budget = LOAD_BUDGET.get()
+
     def check_disc(p, where):
+        if budget is not None:
+            budget.check("checking stable poses")
         problem = proto.disc_problem(p, margin=proto.margin)
         if problem:
             fail(where, f"{problem} at ({p[0]:g}, {p[1]:g}) (stable poses keep the "
@@ -172,16 +178,28 @@ def _safe_hits(world, safe, p) -> bool:
                                   world.radius).any())
 
 
+#: Candidates drawn for ``poses: {"count": n}``: at most this many per pose asked, plus a
+#: constant (the bundled shelves need at most 13 per pose); bounds a loader's work.
+SAMPLES_PER_POSE = 20
+
+
 def _sample_poses(world, safe, count, seed):
     """``count`` stable poses, uniform in the shelf, free of obstacles, graspable, not hit by
-    q_s, and at least 0.75 radius apart (so no two are near duplicates)."""
+    q_s, and at least 0.75 radius apart (so no two are near duplicates); at most
+    ``SAMPLES_PER_POSE * count + 100`` candidates are tried, under the loading command's
+    budget."""
+    from rearrange.io import LOAD_BUDGET
+
+    budget = LOAD_BUDGET.get()
     rng = np.random.default_rng(seed)
     x0, y0, x1, y1 = world.shelf.interior
     r = world.radius
     out = []
-    for _ in range(200 * count):
+    for _ in range(SAMPLES_PER_POSE * count + 100):
         if len(out) == count:
             break
+        if budget is not None:
+            budget.check("sampling stable poses")
         p = (round(float(rng.uniform(x0 + r, x1 - r)), 4), round(float(rng.uniform(y0 + r, y1 - r)), 4))
         if any(math.dist(p, o) < 0.75 * r for o in out) or world.disc_problem(p, margin=world.margin):
             continue
