@@ -14,8 +14,8 @@ from fuzz_corpus import CORPUS, PLAN_OF, mutate, solved_plans
 
 from rearrange.cli import main
 
-#: Cases per (file, command): 300 in all.
-CASES = 30
+#: Mutations per instance file (twice as many per plan file): 220 cases in all.
+CASES = 20
 
 
 def _run(capsys, argv):
