@@ -193,7 +193,7 @@ def check_output_path(path, suffixes=None, what: str = "output") -> Path:
     if parent.exists() and not os.access(parent, os.W_OK | os.X_OK):
         raise InstanceError(source, None, f"cannot write in {parent}")
     if path.is_symlink() or (path.exists() and not path.is_file()):
-        raise InstanceError(source, None, f"exists and is not a regular file")
+        raise InstanceError(source, None, "exists and is not a regular file")
     return path
 
 
