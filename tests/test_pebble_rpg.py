@@ -87,18 +87,17 @@ def test_connect_siblings_edges_are_legal(tiny_world, tiny_search):
     for s in range(8):
         poses = sample_pumped_arrangement(tiny_world.pose_overlap, 5, np.random.default_rng(s))
         hg.create_hypernodes(create_rpg(tiny_search, poses))
-    for u, nbrs in hg.adj.items():
-        for v, data in nbrs.items():
-            if data[0] != "sibling":
-                continue
-            seen += 1
-            pre, path, post = data[1], data[2], data[3]
-            rpg = hg.rpgs[hg.nodes[u].rpg]
-            assert hg.nodes[u].rpg == hg.nodes[v].rpg
-            assert signature_of(rpg.components, pre) == hg.nodes[u].signature
-            assert signature_of(rpg.components, post) == hg.nodes[v].signature
-            assert path.pick in pre and path.place not in pre
-            assert tiny_search.free_path(path.pick, path.place, set(pre)) is not None
+    for u, v, data in hg.graph.edges(data="data"):
+        if data[0] != "sibling":
+            continue
+        seen += 1
+        pre, path, post = data[1], data[2], data[3]
+        rpg = hg.rpgs[hg.nodes[u].rpg]
+        assert hg.nodes[u].rpg == hg.nodes[v].rpg
+        assert signature_of(rpg.components, pre) == hg.nodes[u].signature
+        assert signature_of(rpg.components, post) == hg.nodes[v].signature
+        assert path.pick in pre and path.place not in pre
+        assert tiny_search.free_path(path.pick, path.place, set(pre)) is not None
     assert seen > 0          # the tiny shelf does have signature-changing edges
 
 

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from networkx.utils import UnionFind
+
 from rearrange.budget import LimitReached
 from rearrange.geometry.boxes_arrangement import (
     locate,
@@ -183,55 +185,48 @@ class Decomposition:
         self.incidences.append(inc)
 
     def _equivalence_classes(self):
-        parent = {}
-
-        def find(x):
-            while parent.setdefault(x, x) != x:
-                parent[x] = parent[parent[x]]
-                x = parent[x]
-            return x
-
-        members = {}  # comp-class root -> {sid: comp}
+        comps = UnionFind()   # (stratum, component) pairs that are one EC component
+        members = {}          # a class of comps -> {sid: comp}: at most one comp a stratum
         for s in self.strata:
             for k in range(s.ncomp):
-                members[find((s.sid, k))] = {s.sid: k}
-        sparent = list(range(len(self.strata)))
-
-        def sfind(x):
-            while sparent[x] != x:
-                sparent[x] = sparent[sparent[x]]
-                x = sparent[x]
-            return x
-
+                members[comps[(s.sid, k)]] = {s.sid: k}
+        strata = UnionFind(range(len(self.strata)))
         for inc in self.incidences:
             lo, hi = self.strata[inc.low], self.strata[inc.high]
             if lo.ncomp != hi.ncomp or not inc.bijective or len(inc.relation) != lo.ncomp:
                 continue
-            roots = [(find((inc.low, a)), find((inc.high, b))) for a, b in sorted(inc.relation)]
+            roots = [(comps[(inc.low, a)], comps[(inc.high, b)])
+                     for a, b in sorted(inc.relation)]
             # a merge that would join two components of one stratum (monodromy) is refused:
             # the boundary then stays an EG edge with a permuting conservation constraint
             if any(ra != rb and set(members[ra]) & set(members[rb]) for ra, rb in roots):
                 continue
             for a, b in sorted(inc.relation):
-                ra, rb = find((inc.low, a)), find((inc.high, b))
+                ra, rb = comps[(inc.low, a)], comps[(inc.high, b)]
                 if ra != rb:
-                    parent[rb] = ra
-                    members[ra].update(members.pop(rb))
-            sparent[sfind(inc.high)] = sfind(inc.low)
+                    merged = {**members.pop(ra), **members.pop(rb)}
+                    comps.union(ra, rb)
+                    members[comps[ra]] = merged
+            strata.union(inc.low, inc.high)
         groups = {}
         for s in self.strata:
-            groups.setdefault(sfind(s.sid), []).append(s.sid)
+            groups.setdefault(strata[s.sid], []).append(s.sid)
         self.ecs = sorted(groups.values(), key=min)
         self.ec_components = []
         for e, sids in enumerate(self.ecs):
-            roots = sorted({find((sid, k)) for sid in sids for k in
-                            range(self.strata[sid].ncomp)}, key=lambda r: (r[0], r[1]))
-            index = {r: n for n, r in enumerate(roots)}
-            self.ec_components.append(len(roots))
+            # an EC's components are numbered by their first (stratum, component) member,
+            # so the numbering does not depend on which member the union-find keeps as root
+            first = {}
+            for sid in sids:
+                for k in range(self.strata[sid].ncomp):
+                    r = comps[(sid, k)]
+                    first[r] = min(first.get(r, (sid, k)), (sid, k))
+            index = {r: n for n, r in enumerate(sorted(first, key=first.get))}
+            self.ec_components.append(len(index))
             for sid in sids:
                 s = self.strata[sid]
                 s.ec = e
-                s.ec_comp = tuple(index[find((sid, k))] for k in range(s.ncomp))
+                s.ec_comp = tuple(index[comps[(sid, k)]] for k in range(s.ncomp))
 
 
 def _mid(coords, i):

@@ -12,8 +12,11 @@ two are connected; the query then solves one pebble-motion problem per RPG along
 """
 from __future__ import annotations
 
-from collections import defaultdict, deque
+from collections import defaultdict
 from dataclasses import dataclass
+
+import networkx as nx
+from networkx.utils import UnionFind
 
 from rearrange.solver.pebble.pebble_motion import unlabelled_moves
 from rearrange.solver.pebble.rpg import RPG, create_rpg, sample_pumped_arrangement
@@ -33,27 +36,21 @@ class HyperGraph:
         self.nodes: list[HyperNode] = []
         self.index = {}                          # (rpg, signature) -> node id
         self.by_rpg = defaultdict(list)          # rpg -> its nodes (siblings)
-        self.adj = defaultdict(dict)             # u -> {v: edge data oriented u -> v}
-        self.parent = []                         # union-find over nodes
+        self.graph = nx.DiGraph()                # hyper-edges, both ways: data oriented u -> v
+        self.trees = UnionFind()                 # nodes connected by hyper-edges
         self.cache = {}                          # minimum-conflict paths already searched
         self.connect_calls = 0
         self.budget = None                       # set by grow(): CONNECT_NODE's CP-SAT calls
 
-    # ------------------------------------------------------------------ union-find
-    def find(self, u):
-        while self.parent[u] != u:
-            self.parent[u] = self.parent[self.parent[u]]
-            u = self.parent[u]
-        return u
-
     def connected(self, u, v) -> bool:
-        return self.find(u) == self.find(v)
+        return self.trees[u] == self.trees[v]
 
     def _edge(self, u, v, data, back):
-        if v in self.adj[u] or u == v:
+        if u == v or self.graph.has_edge(u, v):
             return
-        self.adj[u][v], self.adj[v][u] = data, back
-        self.parent[self.find(u)] = self.find(v)
+        self.graph.add_edge(u, v, data=data)
+        self.graph.add_edge(v, u, data=back)
+        self.trees.union(u, v)
 
     # ------------------------------------------------------------------ Alg. 2
     def create_hypernodes(self, rpg: RPG) -> list:
@@ -66,7 +63,8 @@ class HyperGraph:
             self.nodes.append(HyperNode(r, sig))
             self.index[(r, sig)] = v
             self.by_rpg[r].append(v)
-            self.parent.append(v)
+            self.graph.add_node(v)
+            self.trees[v]  # a node is a tree of its own until an edge joins it
             siblings.append(v)
             self.connect_node(v)
         self.connect_siblings(r, siblings)
@@ -90,7 +88,7 @@ class HyperGraph:
                 continue
             for u in self.by_rpg[r]:
                 nu = self.nodes[u]
-                if u in self.adj[v] or not _counts_fit(gu, nu.signature, common):
+                if self.graph.has_edge(v, u) or not _counts_fit(gu, nu.signature, common):
                     continue
                 self.connect_calls += 1
                 model, varmap = build_connect_node(common, gu.component_of, nu.signature,
@@ -134,10 +132,10 @@ class HyperGraph:
                 progress.update(1)
             if budget.expired() or len(self.rpgs) >= max_rpgs or misses > 100 * max_rpgs:
                 return False
-            root = self.find((start_node, goal_node)[side])
+            root = self.trees[(start_node, goal_node)[side]]
             side ^= 1
-            tree = [u for u in range(len(self.nodes)) if self.find(u) == root]
-            weights = [1.0 / (1 + len(self.adj[u])) for u in tree]
+            tree = [u for u in range(len(self.nodes)) if self.trees[u] == root]
+            weights = [1.0 / (1 + self.graph.out_degree(u)) for u in tree]
             total = sum(weights)
             u = tree[int(rng.choice(len(tree), p=[w / total for w in weights]))]
             nu = self.nodes[u]
@@ -152,22 +150,8 @@ class HyperGraph:
 
     # ------------------------------------------------------------------ Sec. IV-E
     def query(self, start_node: int, goal_node: int) -> list:
-        """Hyper-node path (BFS, fewest hyper-edges)."""
-        prev = {start_node: None}
-        queue = deque([start_node])
-        while queue:
-            u = queue.popleft()
-            if u == goal_node:
-                break
-            for v in sorted(self.adj[u]):
-                if v not in prev:
-                    prev[v] = u
-                    queue.append(v)
-        path, u = [], goal_node
-        while u is not None:
-            path.append(u)
-            u = prev[u]
-        return path[::-1]
+        """Hyper-node path with the fewest hyper-edges."""
+        return nx.shortest_path(self.graph, start_node, goal_node)
 
     def extract(self, node_path, start) -> list:
         """The object moves (ConflictPaths) along a hyper-node path: pebble motion inside each
@@ -175,7 +159,7 @@ class HyperGraph:
         alpha = tuple(sorted(start))
         moves = []
         for u, v in zip(node_path[:-1], node_path[1:]):
-            data = self.adj[u][v]
+            data = self.graph.edges[u, v]["data"]
             rpg = self.rpgs[self.nodes[u].rpg]
             target = data[1]
             for slide in unlabelled_moves(rpg.graph, alpha, target):

@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections import deque
 
 import networkx as nx
+from networkx.utils import UnionFind
 
 
 class PebbleError(ValueError):
@@ -234,13 +235,7 @@ def _tree_orbits_feasible(g, s, t, max_states):
     # transport[X]: base vertex -> vertex of configuration X along the search tree
     order = sorted(base, key=str)
     transport = {base: {v: v for v in order}}
-    parent = {v: v for v in order}
-
-    def find(x):
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
+    orbits = UnionFind(order)  # the group the swaps generate, as orbits of the vertices
 
     queue = deque([base])
     while queue:
@@ -260,10 +255,8 @@ def _tree_orbits_feasible(g, s, t, max_states):
                     continue
                 back = {x: v for v, x in transport[nxt].items()}
                 for v in order:                  # generator: v -> back[moved[v]]
-                    a, b = find(v), find(back[moved[v]])
-                    if a != b:
-                        parent[a] = b
-    return all(find(s[p]) == find(goal_on_base[p]) for p in s)
+                    orbits.union(v, back[moved[v]])
+    return all(orbits[s[p]] == orbits[goal_on_base[p]] for p in s)
 
 
 def _sequence(order, assignment):

@@ -45,7 +45,7 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
         ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,
                      progress=bar)
     stats = {"hyper_nodes": len(hg.nodes),
-             "hyper_edges": sum(len(a) for a in hg.adj.values()) // 2, "rpgs": len(hg.rpgs),
+             "hyper_edges": hg.graph.number_of_edges() // 2, "rpgs": len(hg.rpgs),
              "connect_node_models": hg.connect_calls, "b": int(b), "seed": int(seed),
              **{f"roadmap_{key}": v for key, v in rm.summary().items()}}
     if not ok:

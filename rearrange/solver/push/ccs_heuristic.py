@@ -26,7 +26,6 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from rearrange.budget import LimitReached
 from rearrange.geometry.grid import GridWorld
@@ -140,6 +139,8 @@ class PushLowerBound:
             members = self.world.groups[gi]
             cost = np.array([[self.term(i, anchors[i], robot, j)
                               for j in range(len(self.goals[i]))] for i in members])
+            from scipy.optimize import linear_sum_assignment  # only groups need it
+
             rows, cols = linear_sum_assignment(cost)
             c = int(cost[rows, cols].sum())
             if c >= INF:

@@ -21,16 +21,15 @@ import gc
 import heapq
 
 import numpy as np
-from scipy import ndimage
 
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
+from rearrange.geometry.label import label4
 from rearrange.progress import Progress
 from rearrange.result import Status
 from rearrange.solver.push.lplan import Segment
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import DIR_ORDER, contact_offsets
 
-_FOUR = ndimage.generate_binary_structure(2, 1)
 
 
 class _CCS:
@@ -59,7 +58,7 @@ class _CCS:
         return free
 
     def labels(self, anchors) -> np.ndarray:
-        lab, _ = ndimage.label(self.free(anchors).reshape(self.H, self.W), structure=_FOUR)
+        lab, _ = label4(self.free(anchors).reshape(self.H, self.W))
         return lab.ravel()
 
     def chain(self, occ, anchors, first: int, name: str):

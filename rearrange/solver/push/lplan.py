@@ -42,6 +42,7 @@ import networkx as nx
 
 from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import Config, GridWorld
+from rearrange.solver.push.matching import matchable
 from rearrange.solver.push.pushing import push_heuristic, sweep_in
 from rearrange.solver.push.search import (
     CostMap,
@@ -106,23 +107,6 @@ class SearchStats:
     extra: dict = field(default_factory=dict)
 
 
-def _matchable(adj: dict[int, set], goals: set) -> bool:
-    """Kuhn's augmenting paths: does every body in ``adj`` get a distinct goal in ``goals``?"""
-    owner: dict = {}
-
-    def try_assign(b, seen):
-        for g in sorted(adj[b] & goals):
-            if g in seen:
-                continue
-            seen.add(g)
-            if g not in owner or try_assign(owner[g], seen):
-                owner[g] = b
-                return True
-        return False
-
-    return all(try_assign(b, set()) for b in sorted(adj))
-
-
 class LPlan:
     """One LPLAN run from a configuration (usually Q_0, or ELPLAN's Q_perturb)."""
 
@@ -184,7 +168,7 @@ class LPlan:
                 continue
             goals = free_goals[gi]
             adj = {i: {g for g in goals if self._static_reach(i, anchors[i], g)} for i in rest}
-            if not _matchable(adj, goals):
+            if not matchable(adj, goals):
                 return False
         return True
 

@@ -35,7 +35,8 @@ from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import GridWorld
 from rearrange.result import Result, Status
 from rearrange.solver.push.elplan import PerturbConfiguration
-from rearrange.solver.push.lplan import SearchStats, _matchable, lplan_from
+from rearrange.solver.push.lplan import SearchStats, lplan_from
+from rearrange.solver.push.matching import matchable
 from rearrange.solver.push.precedence import maximal_precedence_graph, union
 from rearrange.solver.push.pushing import body_space, pushable_in
 from rearrange.solver.push.relaxed import relaxed_infeasibility
@@ -66,7 +67,7 @@ def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str 
     for members in world.groups:
         adj = {i: reach[i] for i in members}
         goals = {world.bodies[i].goal for i in members}
-        if not _matchable(adj, goals):
+        if not matchable(adj, goals):
             names = ", ".join(world.bodies[i].name for i in members)
             return f"bodies {names} cannot be matched to distinct reachable goals"
     if world.robot_goal is not None:

@@ -95,7 +95,7 @@ def relaxed_reach(world: GridWorld):
 
 def relaxed_infeasibility(world: GridWorld) -> str | None:
     """A proof of infeasibility from the relaxed world, or None (``max_chain`` 1 only)."""
-    from rearrange.solver.push.lplan import _matchable
+    from rearrange.solver.push.matching import matchable
 
     if world.max_chain != 1:
         return None
@@ -106,7 +106,7 @@ def relaxed_infeasibility(world: GridWorld) -> str | None:
                     "(placements and cleared cells never lost): other bodies wall it in")
     for members in world.groups:
         goals = {world.bodies[j].goal for j in members}
-        if not _matchable({j: at[j] & goals for j in members}, goals):
+        if not matchable({j: at[j] & goals for j in members}, goals):
             names = ", ".join(world.bodies[j].name for j in members)
             return f"bodies {names} cannot reach distinct goals even in the relaxed world"
     if world.robot_goal is not None and world.robot_goal not in robot:

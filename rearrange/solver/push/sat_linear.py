@@ -38,7 +38,6 @@ import time
 import networkx as nx
 import numpy as np
 from pysat.solvers import Solver
-from scipy import ndimage
 
 from rearrange.budget import LimitReached
 from rearrange.encodings.push_order import (
@@ -143,6 +142,8 @@ class OrderCheck:
             for a, k in fs.dist:
                 seen |= sp.labels(a) == k
                 seen[sp.body_cells(a)] = True
+        from scipy import ndimage
+
         near = ndimage.binary_dilation(seen.reshape(sp.H, sp.W),
                                        structure=ndimage.generate_binary_structure(2, 1))
         w = self.world

@@ -1,7 +1,7 @@
 """The pushing space of one body with every other body frozen (Sec. IV, Sec. VI-B).
 
 A node is ``(anchor, region)``: the body's placement and the connected component of the
-robot's free space around it (``scipy.ndimage.label``, 4-connected).  Two robot cells of
+robot's free space around it (:func:`~rearrange.geometry.label.label4`, 4-connected).  Two robot cells of
 one component are equivalent for pushing, since the robot walks freely between them; so
 the search runs over placements times components, as good Sokoban solvers do, instead of
 over every robot cell.  Anchors and cells are flat indices ``r * W + c`` on the hot path.
@@ -12,11 +12,10 @@ components the robot can stand in when the body reaches its goal.
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 from rearrange.geometry.grid import DIRECTIONS, Body, GridWorld
+from rearrange.geometry.label import label4
 
-_FOUR = ndimage.generate_binary_structure(2, 1)
 DIR_ORDER = ("u", "l", "r", "d")  # a fixed order keeps every search deterministic
 
 
@@ -102,7 +101,7 @@ class PushSpace:
                 self._labels.pop(next(iter(self._labels)))
             free = self.free.copy().ravel()
             free[a + self.shape_flat] = False
-            lab, _ = ndimage.label(free.reshape(self.H, self.W), structure=_FOUR)
+            lab, _ = label4(free.reshape(self.H, self.W))
             lab = lab.ravel()
             self._labels[a] = lab
         return lab
