@@ -1,4 +1,4 @@
-"""LPLAN's DFS against the SAT order model (issue 7), and greedy-β against FVS perturbation.
+"""LPLAN's DFS against the SAT order model, and greedy-β against FVS perturbation.
 
 Families:
 

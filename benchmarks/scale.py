@@ -1,4 +1,4 @@
-"""Time and memory of the push planner against the number of movables (issue: scale).
+"""Time and memory of the push planner against the number of movables.
 
 For n in 10, 20, 32, 50, 100 it generates maze worlds sized to keep the paper's density
 (16x24 cells per 10 movables), and measures, each in a fresh process (so peak memory is

@@ -1,4 +1,4 @@
-"""The SAT order model of linear plans (issue 7) against brute force over all orders."""
+"""The SAT order model of linear plans against brute force over all orders."""
 from __future__ import annotations
 
 import dataclasses

@@ -1,4 +1,4 @@
-"""Minimum feedback vertex sets (perturbation choice, issue 7) and exact linearity, against
+"""Minimum feedback vertex sets (perturbation choice) and exact linearity, against
 brute force."""
 from __future__ import annotations
 

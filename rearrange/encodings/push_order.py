@@ -1,4 +1,4 @@
-"""The order of nonpreemptive pushes as a SAT model (issue 7; Ben-Shahar & Rivlin, Sec. VI).
+"""The order of nonpreemptive pushes as a SAT model (Ben-Shahar & Rivlin, Sec. VI).
 
 Variables (PySAT integers, every one keyed in the varmap):
 

@@ -140,3 +140,15 @@ class SatRun:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def solve_maxsat(wcnf, budget: Budget | None = None) -> list[int] | None:
+    """An optimum model of a weighted MaxSAT formula (RC2), or None when the hard clauses
+    are unsatisfiable; the budget is checked before the call (RC2 cannot be interrupted,
+    so callers keep each call small and check between calls)."""
+    from pysat.examples.rc2 import RC2
+
+    Budget.of(budget).check("before a MaxSAT call")
+    with RC2(wcnf) as rc2:
+        model = rc2.compute()
+    return None if model is None else list(model)

@@ -1,4 +1,4 @@
-"""Which bodies to perturb, as an optimization (issue 7; alternative to Sec. VII-A's rule).
+"""Which bodies to perturb, as an optimization (an alternative to Sec. VII-A's rule).
 
 Perturb-Configuration (Sec. VII-A) perturbs, greedily, the reachable body with the largest
 β (out-degree in the initial precedence graph) until the union of the initial and goal
@@ -15,34 +15,27 @@ go to the bodies the greedy rule would take first.
 from __future__ import annotations
 
 import networkx as nx
-from pysat.examples.rc2 import RC2
-from pysat.formula import WCNF
+
+from rearrange.encodings.fvs import build_fvs_model, cycle_clause, decode_fvs
+from rearrange.encodings.run import solve_maxsat
 
 
 def min_feedback_vertex_set(graph: nx.DiGraph, weights: dict | None = None,
-                            forbidden=()) -> list | None:
+                            forbidden=(), budget=None) -> list | None:
     """A minimum-weight set of nodes whose removal leaves ``graph`` acyclic (sorted), or
-    None when no such set avoids ``forbidden``.  Deterministic."""
-    nodes = sorted(graph.nodes)
-    var = {v: k + 1 for k, v in enumerate(nodes)}
-    wcnf = WCNF()
-    for v in nodes:
-        if v in forbidden:
-            wcnf.append([-var[v]])
-        else:
-            wcnf.append([-var[v]], weight=int((weights or {}).get(v, 1)))
-    with RC2(wcnf) as rc2:
-        while True:
-            model = rc2.compute()
-            if model is None:
-                return None
-            chosen = {v for v in nodes if model[var[v] - 1] > 0}
-            rest = graph.subgraph([v for v in nodes if v not in chosen])
-            try:
-                cycle = nx.find_cycle(rest)
-            except nx.NetworkXNoCycle:
-                return sorted(chosen)
-            rc2.add_clause(sorted({var[u] for u, _ in cycle}))
+    None when no such set avoids ``forbidden``.  Deterministic.  Implicit hitting sets:
+    solve, find a cycle the optimum misses, forbid missing it, solve again."""
+    wcnf, vm = build_fvs_model(graph.nodes, weights, forbidden)
+    while True:
+        chosen = decode_fvs(solve_maxsat(wcnf, budget), vm)
+        if chosen is None:
+            return None
+        rest = graph.subgraph([v for v in vm["nodes"] if v not in set(chosen)])
+        try:
+            cycle = nx.find_cycle(rest)
+        except nx.NetworkXNoCycle:
+            return chosen
+        wcnf.append(cycle_clause(vm, [u for u, _ in cycle]))
 
 
 def choose_fvs(pc, reach: set, handled: set):
@@ -66,7 +59,8 @@ def choose_fvs(pc, reach: set, handled: set):
     K = w.n * w.n + 1
     rank = {w.bodies[i].name: r for r, i in enumerate(order)}
     weights = {v: (K + rank[v] if v in rank else (w.n + 1) * K) for v in g.nodes}
-    fvs = min_feedback_vertex_set(g, weights, {w.bodies[i].name for i in handled})
+    fvs = min_feedback_vertex_set(g, weights, {w.bodies[i].name for i in handled},
+                                  budget=pc.budget)
     pc.stats["fvs_calls"] = pc.stats.get("fvs_calls", 0) + 1
     if not fvs:
         return None
