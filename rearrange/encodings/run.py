@@ -103,6 +103,7 @@ class SatRun:
 
         self.budget = Budget.of(budget)
         self.sat = Solver(name=name, bootstrap_with=[list(c) for c in clauses])
+        self.interruptible = not name.startswith(("cd", "lgl"))
         self.calls = 0
 
     def add_clause(self, clause: Sequence[int]) -> None:
@@ -113,7 +114,8 @@ class SatRun:
         self.budget.check("before a SAT call")
         self.calls += 1
         rem = self.budget.remaining()
-        if rem is None:
+        if rem is None or not self.interruptible:
+            # CaDiCaL cannot be interrupted: the budget is checked between calls only
             return bool(self.sat.solve(assumptions=list(assumptions)))
         timer = threading.Timer(rem, self.sat.interrupt)
         timer.start()
@@ -125,6 +127,9 @@ class SatRun:
         if ok is None:
             raise LimitReached("time", "SAT call")
         return bool(ok)
+
+    def set_phases(self, literals: Sequence[int]) -> None:
+        self.sat.set_phases(list(literals))
 
     def model(self) -> list[int]:
         return list(self.sat.get_model() or [])

@@ -37,7 +37,6 @@ import time
 
 import networkx as nx
 import numpy as np
-from pysat.solvers import Solver
 
 from rearrange.budget import LimitReached
 from rearrange.encodings.push_order import (
@@ -46,6 +45,7 @@ from rearrange.encodings.push_order import (
     forbid,
     prefix_facts,
 )
+from rearrange.encodings.run import SatRun
 from rearrange.solver.push.lplan import LPlan, SearchStats
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
 from rearrange.solver.push.search import ForwardSearch, walk_distances
@@ -310,7 +310,7 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
         st.backtracks += bool(learned)
         return bool(learned)
 
-    with Solver(name=solver, bootstrap_with=cnf.clauses) as sat:
+    with SatRun(cnf.clauses, budget, name=solver) as sat:
         # the first proposal is LPLAN's order (Sec. VI-D): nearest to the robot first
         near = _robot_distances(w, config)
         rank = sorted(range(w.n), key=lambda i: (near[i], w.bodies[i].name))
@@ -320,12 +320,15 @@ def sat_linear_from(world, config, graph, budget, max_plan_calls=None,
                                     and ex["solver_calls"] >= max_solver_calls):
                 return None, True
             t = time.perf_counter()
-            ok = sat.solve()
+            try:
+                ok = sat.solve()
+            except LimitReached:
+                return None, True
             ex["time_solver"] += time.perf_counter() - t
             ex["solver_calls"] += 1
             if not ok:
                 return None, False
-            order, goals = decode_order(sat.get_model(), vm)
+            order, goals = decode_order(sat.model(), vm)
             try:
                 # cheapest test first; the first kind of test that fails teaches
                 if learn("geometric", check.robot_free_failures(order, goals)):
