@@ -10,7 +10,8 @@ from rearrange.solver.push.pushing import push_heuristic
 from rearrange.solver.push.search import GoalSearch
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
-from push_oracles import random_world, single_body_costs
+from oracles import WORLDS
+from oracles.push import random_world, single_body_costs
 
 
 def _search(w, i, h):
@@ -21,9 +22,9 @@ def _search(w, i, h):
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 10 ** 9))
+@given(WORLDS)
 def test_both_stopping_rules_find_the_fewest_pushes(seed):
-    w = random_world(seed, size=7 + seed % 2, max_bodies=2, cof=True)
+    w = random_world(seed, size=7 + seed.randint(0, 1), max_bodies=2, cof=True)
     for i, body in enumerate(w.bodies):
         static = PushSpace(frozen_blocked(w, [None] * w.n, i), body)
         h = push_heuristic(static, [static.flat(body.goal)])

@@ -10,14 +10,15 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from push_oracles import min_pushes, random_world
+from oracles import WORLDS
+from oracles.push import min_pushes, random_world
 
 import rearrange
 from rearrange.io.grid_push import load_grid_push
 from rearrange.solver.push.ccs_heuristic import PushLowerBound
 
 ROOT = Path(__file__).resolve().parents[1]
-SEEDS = st.integers(0, 10 ** 9)
+SEEDS = WORLDS
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 ORDERS = [1.0, 2.0, None, "novelty"]
 

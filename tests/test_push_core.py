@@ -14,9 +14,10 @@ from rearrange.io.grid_push import load_grid_push
 from rearrange.solver.push.precedence import maximal_precedence_graph
 from rearrange.solver.push.pushing import is_pushable, push_c_path
 
-from push_oracles import linear_orders, min_pushes, random_world, single_body_costs
+from oracles import WORLDS
+from oracles.push import linear_orders, min_pushes, random_world, single_body_costs
 
-SEEDS = st.integers(0, 10 ** 9)
+SEEDS = WORLDS
 FAST = settings(max_examples=60, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow])
 
@@ -218,7 +219,7 @@ def test_flat_class_agrees_with_brute_force(seed):
     """'flat' is claimed only when every permutation works (Def. 2), checked by brute force."""
     import math
 
-    w = random_world(seed, size=6 + seed % 2, max_bodies=3)
+    w = random_world(seed, size=6 + seed.randint(0, 1), max_bodies=3)
     res = rearrange.solve(w, "elplan")
     orders = linear_orders(w)
     if res.plan["class"] == "flat":
@@ -250,7 +251,8 @@ def test_relaxed_infeasibility_is_sound(seed):
     """A proof from the delete relaxation is never wrong: brute force finds no plan."""
     from rearrange.solver.push.relaxed import relaxed_infeasibility
 
-    w = random_world(seed, size=5 + seed % 2, max_bodies=3, cof=True, movable=seed % 3 != 0)
+    w = random_world(seed, size=5 + seed.randint(0, 1), max_bodies=3, cof=True,
+                     movable=seed.randint(0, 2) != 0)
     if relaxed_infeasibility(w):
         assert min_pushes(w) is None
 

@@ -26,7 +26,8 @@ from rearrange.io.grid_push import load_grid_push
 from rearrange.io.pddl import (build_model, domain_text, fast_downward_driver, plan_to_moves,
                                problem_text)
 
-from push_oracles import random_world
+from oracles import WORLDS
+from oracles.push import random_world
 
 FEW = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -201,14 +202,15 @@ def agrees_with_basic(world):
 
 
 @FEW
-@given(st.integers(0, 10 ** 9))
+@given(WORLDS)
 def test_ground_task_equals_composite_search(seed):
     """Reachable iff the composite planner finds a plan, with the same fewest pushes:
-    dominoes, cof contacts, groups, robot goals and (odd seeds) chains of two, on tiny
+    dominoes, cof contacts, groups, robot goals and chains of two, on tiny
     random worlds."""
-    world = random_world(seed, size=5 + seed % 2, max_bodies=2 + seed % 2, cof=True,
-                         groups=seed % 3 == 0)
-    agrees_with_basic(dataclasses.replace(world, max_chain=1 + seed % 2))
+    odd = seed.randint(0, 1)
+    world = random_world(seed, size=5 + odd, max_bodies=2 + odd, cof=True,
+                         groups=seed.randint(0, 2) == 0)
+    agrees_with_basic(dataclasses.replace(world, max_chain=1 + odd))
 
 
 def test_chain_of_two_and_mixed_group():

@@ -19,9 +19,10 @@ from rearrange.io.grid_push import load_grid_push
 from rearrange.solver.push.lplan import SearchStats
 from rearrange.solver.push.sat_linear import sat_linear_from
 
-from push_oracles import linear_orders, random_world
+from oracles import WORLDS
+from oracles.push import linear_orders, random_world
 
-SEEDS = st.integers(0, 10 ** 9)
+SEEDS = WORLDS
 FAST = settings(max_examples=40, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow])
 

@@ -13,7 +13,8 @@ from rearrange.geometry.grid import replay
 from rearrange.solver.push.perturb_choice import min_feedback_vertex_set
 from rearrange.solver.push.classify import decide_linear
 
-from push_oracles import linear_orders, random_world
+from oracles import WORLDS
+from oracles.push import linear_orders, random_world
 
 
 def _brute_fvs(g, weights, forbidden):
@@ -50,7 +51,7 @@ def test_min_fvs_is_minimum(n, data):
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 10 ** 9))
+@given(WORLDS)
 def test_decide_linear_is_exact(seed):
     w = random_world(seed, max_bodies=3)
     linear, why = decide_linear(w)
@@ -87,7 +88,7 @@ def test_docs_python_example_runs(monkeypatch):
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 10 ** 9))
+@given(WORLDS)
 def test_linearity_does_not_depend_on_the_listing_order(seed):
     import dataclasses
 

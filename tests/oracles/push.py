@@ -13,13 +13,14 @@ from rearrange.geometry.grid import (DIRECTIONS, Body, Config, GridWorld, Illega
                                      apply_move, is_goal, occupancy)
 
 
-def random_world(seed: int, size: int = 6, max_bodies: int = 3, dominoes: bool = True,
+def random_world(seed, size: int = 6, max_bodies: int = 3, dominoes: bool = True,
                  cof: bool = False, groups: bool = False, movable: bool = True) -> GridWorld:
     """A tiny random world: a walled square, a few interior walls, bodies of one or two
     cells with random starts and goals.  With ``movable`` (default), a body is kept only
     when the robot, alone with it, can push it home (brute force), so that most worlds are
-    interesting rather than trapped in a corner."""
-    rng = random.Random(seed)
+    interesting rather than trapped in a corner.  ``seed`` is an integer or a
+    ``random.Random`` (e.g. hypothesis's ``randoms()``, whose choices shrink)."""
+    rng = seed if isinstance(seed, random.Random) else random.Random(seed)
     H = W = size
     walls = np.zeros((H, W), dtype=bool)
     walls[0, :] = walls[-1, :] = walls[:, 0] = walls[:, -1] = True

@@ -1,0 +1,50 @@
+"""Where the package writes its own small algorithm, it equals the library's on every
+input hypothesis draws: the small-grid labeller against ``scipy.ndimage.label`` (the same
+numbering, so the choice never changes a plan), the bipartite test against brute force."""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rearrange.geometry.label import SCIPY_ABOVE, _label_runs, label4
+from rearrange.solver.push.matching import matchable
+
+
+@st.composite
+def grids(draw, max_side=12):
+    h, w = draw(st.integers(1, max_side)), draw(st.integers(1, max_side))
+    cells = draw(st.lists(st.booleans(), min_size=h * w, max_size=h * w))
+    return np.array(cells, dtype=bool).reshape(h, w)
+
+
+@settings(max_examples=300, deadline=None)
+@given(grids())
+def test_small_grid_labels_equal_scipy(free):
+    from scipy import ndimage
+
+    want, n = ndimage.label(free, structure=ndimage.generate_binary_structure(2, 1))
+    got, m = _label_runs(free)
+    assert m == n and (got == want).all()
+
+
+def test_large_grids_go_to_scipy_with_the_same_numbering():
+    rng = np.random.default_rng(0)
+    free = rng.random((80, 80)) < 0.6
+    assert free.size > SCIPY_ABOVE
+    assert (label4(free)[0] == _label_runs(free)[0]).all()
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.dictionaries(st.integers(0, 4), st.sets(st.integers(10, 14), max_size=4),
+                       max_size=5),
+       st.sets(st.integers(10, 14)))
+def test_matchable_equals_brute_force(adj, goals):
+    bodies = sorted(adj)
+    usable = sorted(goals)
+    brute = any(all(g in adj[b] for b, g in zip(bodies, perm))
+                for perm in itertools.permutations(usable, len(bodies))) \
+        if len(bodies) <= len(usable) else False
+    assert matchable(adj, goals) == brute
