@@ -48,3 +48,12 @@ def test_docs_python_examples_run(tmp_path, monkeypatch):
             block = block.replace('"instances/', f'"{ROOT}/instances/')
             monkeypatch.chdir(tmp_path)
             exec(compile(block, doc, "exec"), {})
+
+
+def test_api_doc_examples_hold():
+    """docs/api.md's examples are doctests: the listed methods and options are the
+    registry's."""
+    import doctest
+
+    failures, tried = doctest.testfile(str(ROOT / "docs" / "api.md"), module_relative=False)
+    assert tried > 0 and failures == 0
