@@ -160,3 +160,29 @@ def test_every_method_returns_limit_within_its_time_limit(slow_worlds, kind, nam
     assert res.status is rearrange.Status.LIMIT, (name, res.status)
     assert res.stats["limit"] == "time"
     assert elapsed < LIMIT + 1.0, f"{name}: {elapsed:.2f} s for a {LIMIT} s budget"
+
+
+def test_a_memory_limit_is_a_status_not_a_dead_machine(tmp_path):
+    import subprocess
+    import sys
+
+    from rearrange.io.grid_push import to_dict
+
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(to_dict(_big_push_world())))
+    r = subprocess.run([sys.executable, "-m", "rearrange", "solve", str(path), "--method",
+                        "basic", "--max-states", "100000000", "--memory-limit", "400",
+                        "--time-limit", "120", "--json"], capture_output=True, text=True)
+    assert r.returncode == 1, r.stderr
+    plan = json.loads(r.stdout)
+    assert plan["status"] == "limit" and plan["stats"]["limit"] == "memory"
+
+
+def test_budget_options_are_checked_like_solve(capsys):
+    from rearrange.cli import main
+
+    path = str(ROOT / "instances" / "multirobot" / "doorway.json")
+    for argv in (["robots", path, "--time-limit", "-1"], ["robots", path, "--time-limit", "nan"],
+                 ["solve", path, "--memory-limit", "0"]):
+        assert main(argv) == 2
+        assert capsys.readouterr().err.count("\n") == 1
