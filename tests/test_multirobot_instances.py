@@ -8,7 +8,6 @@ import os
 import pytest
 
 import rearrange
-from rearrange.geometry.boxes_check import check_plan
 from rearrange.io.multirobot import parse
 from rearrange.solver.multirobot.bruteforce import Oracle
 from rearrange.solver.multirobot.eg import equivalence_graph
@@ -49,7 +48,7 @@ def test_fig3_two_routes_need_different_robot_counts():
     assert shortest.plan["robot_count"] == 2
     assert shortest.plan["length"] < _length(fewest.plan)
     for r in (fewest, shortest):
-        assert check_plan(world, r.plan)
+        assert rearrange.check(world, r)
     assert Oracle(world).min_robots(2) == 1
 
 
@@ -78,7 +77,7 @@ def test_fig5_paths_need_4_6_and_9_robots():
     got = [min_robots(dataclasses.replace(world, object_goal=e)) for e in ends]
     assert [r.plan["min_robots"] for r in got] == [4, 6, 9]
     for r, e in zip(got, ends):
-        assert check_plan(dataclasses.replace(world, object_goal=e), r.plan)
+        assert rearrange.check(dataclasses.replace(world, object_goal=e), r)
     msr = minimum_sufficient_robots(world)
     assert msr.plan["msr"] == 9
 

@@ -10,8 +10,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import rearrange
+
 from rearrange.geometry.boxes import BoxWorld
-from rearrange.geometry.boxes_check import check_plan
 from rearrange.result import Status
 from rearrange.solver.multirobot.bruteforce import Oracle
 from rearrange.solver.multirobot.optimize import min_robots
@@ -92,7 +93,7 @@ def check_min_robots(world):
         assert got is None or got > CAP
     else:
         assert got == expected
-        assert check_plan(world, result.plan)
+        assert rearrange.check(world, result)
 
 
 @settings(**dict(SETTINGS, max_examples=25))
@@ -119,7 +120,7 @@ def test_existence_for_a_team_matches_brute_force(world, n):
     assert result.status in (Status.SOLVED, Status.INFEASIBLE)
     if result:
         assert result.plan["robot_count"] == n
-        assert check_plan(world, result.plan)
+        assert rearrange.check(world, result)
 
 
 @settings(**SETTINGS)
@@ -131,7 +132,7 @@ def test_synthesis_from_given_starts_matches_brute_force(world):
     result = synthesize(world)
     assert bool(result) == expected
     if result:
-        report = check_plan(world, result.plan)
+        report = rearrange.check(world, result)
         assert report, report
 
 

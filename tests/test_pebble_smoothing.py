@@ -36,11 +36,11 @@ def test_phase3_removes_the_intermediate_placement(tiny_world, tiny_search):
 
     actions = _detour_plan(tiny_world, tiny_search)
     assert actions is not None
-    assert rearrange.check(tiny_world, {"actions": actions})
+    assert rearrange.check(tiny_world, {"status": "solved", "actions": actions})
     fewer = remove_intermediate_placements(tiny_world, tiny_search, actions)
-    assert len(fewer) == 2 and rearrange.check(tiny_world, {"actions": fewer})
+    assert len(fewer) == 2 and rearrange.check(tiny_world, {"status": "solved", "actions": fewer})
     smooth = smooth_plan(tiny_world, tiny_search, actions)
-    assert rearrange.check(tiny_world, {"actions": smooth})
+    assert rearrange.check(tiny_world, {"status": "solved", "actions": smooth})
     assert plan_length(smooth) < plan_length(actions)
 
 
@@ -59,7 +59,7 @@ def test_phase1_merges_a_regrasp_with_the_same_grasp(tiny_world, tiny_search):
                  reach=act["retract"][::-1], transfer=[act["transfer"][-1]],
                  retract=act["retract"])
     plan = [act, again]
-    assert rearrange.check(w, {"actions": plan})
+    assert rearrange.check(w, {"status": "solved", "actions": plan})
     merged = merge_consecutive_grasps(plan)
-    assert len(merged) == 1 and rearrange.check(w, {"actions": merged})
+    assert len(merged) == 1 and rearrange.check(w, {"status": "solved", "actions": merged})
     assert np.allclose(merged[0]["retract"], act["retract"])
