@@ -20,6 +20,7 @@ COMMAND_MODULES = [
     "rearrange.commands.pddl",
     "rearrange.commands.multirobot",
     "rearrange.commands.pebble",
+    "rearrange.commands.batch",
 ]
 
 

@@ -12,13 +12,15 @@ class Progress:
         self.enabled = not quiet and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.t0 = time.perf_counter()
 
-    def update(self, n: int = 1) -> None:
+    def update(self, n: int = 1, detail: str = "") -> None:
+        """Advance by ``n``; ``detail`` is shown after the count (e.g. a rate, an ETA)."""
         self.done += n
         if self.enabled:
             frac = min(1.0, self.done / self.total)
             bar = "#" * int(30 * frac)
             el = time.perf_counter() - self.t0
-            self.stream.write(f"\r{self.label} [{bar:<30}] {self.done}/{self.total} {el:6.1f}s")
+            self.stream.write(f"\r{self.label} [{bar:<30}] {self.done}/{self.total} {el:6.1f}s"
+                              + (f" {detail}\x1b[K" if detail else ""))
             self.stream.flush()
 
     def close(self) -> None:

@@ -1,0 +1,83 @@
+"""The Dask executor: the same tasks on an existing ``distributed`` cluster.
+
+Each task is one ``client.submit`` of :func:`rearrange.batch.worker.run_task` (the
+workers import the package once, like the local pool's); the runner above sees the same
+``(tid, outcome)`` stream as from :class:`~rearrange.batch.pool.LocalPool`, so records,
+resume and retries are the same.  A worker that dies is first handled by the scheduler,
+which runs its tasks again elsewhere (its ``allowed-failures`` setting); a task that has
+killed that many workers comes back as ``KilledWorker`` and becomes a crash here, which
+the runner retries up to ``--retries`` times.
+
+Dask is an optional extra: ``pip install 'rearrange[dask]'`` (``dask`` and
+``distributed``).
+"""
+from __future__ import annotations
+
+import uuid
+
+from rearrange.batch.pool import Crash
+from rearrange.errors import RearrangeError
+
+
+def _client(scheduler):
+    try:
+        from distributed import Client
+    except ImportError:
+        raise RearrangeError("--scheduler needs Dask: pip install dask distributed") from None
+    if not isinstance(scheduler, str):
+        return scheduler, False  # a Client (or a cluster) given by the caller
+    try:
+        return Client(scheduler, timeout="20s"), True
+    except (OSError, TimeoutError) as exc:
+        raise RearrangeError(f"--scheduler {scheduler}: cannot connect: {exc}") from None
+
+
+class DaskExecutor:
+    """``submit(tid, payload)`` / ``next_done()`` on a Dask cluster (an address such as
+    ``tcp://host:8786``, a ``distributed.Client`` or a cluster object)."""
+
+    def __init__(self, scheduler):
+        from distributed import as_completed
+
+        if hasattr(scheduler, "scheduler_address") and not hasattr(scheduler, "submit"):
+            scheduler = scheduler.scheduler_address  # a cluster: connect a client to it
+        self.client, self.owned = _client(scheduler)
+        self.run = uuid.uuid4().hex[:8]  # keys unique across runs on one cluster
+        self.futures: dict = {}
+        self.attempt: dict = {}
+        self.stream = as_completed()
+
+    def submit(self, tid, payload: dict) -> None:
+        from rearrange.batch.worker import run_task
+
+        n = self.attempt[tid] = self.attempt.get(tid, 0) + 1
+        fut = self.client.submit(run_task, payload, pure=False,
+                                 key=f"rearrange-batch-{self.run}-{tid}-{n}")
+        self.futures[fut.key] = tid
+        self.stream.add(fut)
+
+    def next_done(self):
+        fut = next(self.stream)
+        tid = self.futures.pop(fut.key)
+        try:
+            if fut.status == "error":
+                exc = fut.exception()
+                return tid, Crash(_crash_text(exc))
+            if fut.status == "cancelled":
+                return tid, Crash("the task was cancelled on the cluster")
+            return tid, fut.result()
+        finally:
+            fut.release()
+
+    def close(self, kill: bool = False) -> None:
+        for key in list(self.futures):
+            self.futures.pop(key, None)
+        if self.owned:
+            self.client.close()
+
+
+def _crash_text(exc) -> str:
+    name = type(exc).__name__
+    if name == "KilledWorker":
+        return "the workers running it died (Dask: KilledWorker)"
+    return f"the task failed on the cluster: {name}: {exc}"

@@ -1,0 +1,164 @@
+"""The local executor: a pool of worker processes, each importing the package once.
+
+Unlike :class:`concurrent.futures.ProcessPoolExecutor`, whose pool breaks as a whole when
+one worker dies, every worker here has its own pipe and runs one task at a time, so the
+pool knows which task a dead worker held: that task is reported ``crashed`` (and retried
+by the runner), a fresh worker takes the dead one's place, and the other workers go on.
+
+Workers are started with ``spawn`` (a clean interpreter: nothing inherited from a parent
+that may hold threads, e.g. a Dask client) and ignore Ctrl-C, which the parent handles.
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import signal
+from collections import deque
+from dataclasses import dataclass
+from multiprocessing.connection import wait
+
+from rearrange.errors import RearrangeError
+
+
+@dataclass
+class Crash:
+    """A task whose worker process died before it could answer."""
+
+    message: str
+
+
+def _worker_main(conn) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from rearrange.batch.worker import run_task
+
+    conn.send("ready")
+    while True:
+        try:
+            msg = conn.recv()
+        except (EOFError, OSError):
+            return
+        if msg is None:
+            return
+        tid, payload = msg
+        conn.send((tid, run_task(payload)))
+
+
+class _Worker:
+    def __init__(self, ctx):
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=_worker_main, args=(child,), daemon=True,
+                                name="rearrange-batch-worker")
+        self.proc.start()
+        child.close()
+        self.busy = None  # (tid, payload) while running a task
+        self.ready = False  # True once it has imported the package
+
+
+def exit_text(code: int | None) -> str:
+    if code is None:
+        return "worker lost"
+    if code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        return f"worker process killed by {name}"
+    return f"worker process exited with code {code}"
+
+
+class LocalPool:
+    """``submit(tid, payload)`` queues a task, ``next_done()`` blocks for the next
+    ``(tid, outcome)``: the worker's answer, or a :class:`Crash`.
+
+    ``on_start(tid, pid)`` (optional) is called when a task is handed to a worker.
+    """
+
+    def __init__(self, jobs: int, on_start=None):
+        self.ctx = mp.get_context("spawn")
+        self.jobs = max(1, int(jobs))
+        self.on_start = on_start
+        self.pending: deque = deque()
+        self.done: deque = deque()
+        self.workers = [_Worker(self.ctx) for _ in range(self.jobs)]
+
+    def submit(self, tid, payload: dict) -> None:
+        self.pending.append((tid, payload))
+        self._dispatch()
+
+    def _dispatch(self) -> None:
+        for w in self.workers:
+            if w.busy is None and self.pending:
+                tid, payload = self.pending.popleft()
+                w.busy = (tid, payload)
+                try:
+                    w.conn.send((tid, payload))
+                except (BrokenPipeError, OSError):
+                    pass  # the worker is dead already: its sentinel says so below
+                if self.on_start is not None:
+                    self.on_start(tid, w.proc.pid)
+
+    def next_done(self):
+        while not self.done:
+            busy = [w for w in self.workers if w.busy is not None]
+            if not busy:
+                raise RuntimeError("next_done() with nothing submitted")
+            ready = set(wait([w.conn for w in busy] + [w.proc.sentinel for w in busy]))
+            for w in busy:
+                if w.conn in ready or w.proc.sentinel in ready:
+                    self._collect(w)
+            self._dispatch()
+        return self.done.popleft()
+
+    def _collect(self, w: _Worker) -> None:
+        try:
+            while w.conn.poll():
+                msg = w.conn.recv()
+                if msg == "ready":
+                    w.ready = True
+                    continue
+                tid, outcome = msg
+                w.busy = None
+                self.done.append((tid, outcome))
+                return
+        except (EOFError, OSError):
+            w.proc.join(timeout=10)  # the pipe closed: the process is on its way out
+        if w.proc.is_alive():
+            return
+        w.proc.join()
+        if not w.ready:
+            # not a task's crash: no worker can start, so retrying would only loop
+            raise RearrangeError(
+                f"a batch worker could not start ({exit_text(w.proc.exitcode)}); a script "
+                "that runs a batch must guard its main code with "
+                "`if __name__ == \"__main__\":` (workers are spawned)")
+        tid, _ = w.busy
+        self.done.append((tid, Crash(exit_text(w.proc.exitcode))))
+        w.conn.close()
+        self.workers[self.workers.index(w)] = _Worker(self.ctx)
+
+    def worker_pids(self) -> list[int]:
+        return [w.proc.pid for w in self.workers]
+
+    def close(self, kill: bool = False) -> None:
+        for w in self.workers:
+            if kill:
+                w.proc.kill()
+            else:
+                try:
+                    w.conn.send(None)
+                except (BrokenPipeError, OSError):
+                    pass
+        for w in self.workers:
+            w.proc.join(timeout=5)
+            if w.proc.is_alive():
+                w.proc.kill()
+                w.proc.join()
+            w.conn.close()
+
+
+def default_jobs() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1

@@ -1,0 +1,209 @@
+"""The work of one task, inside a worker process (local pool or Dask worker).
+
+:func:`run_task` loads the instance, solves it through :func:`rearrange.solve`, replays
+the plan with the system's checker (the one ``rearrange check`` uses) and returns the
+record with the plan.  Everything that can go wrong with one instance becomes a record:
+bad input is ``error`` with the one-line message, running out of the memory share is
+``memory``, an unexpected exception is ``exception``.  Only the death of the process
+itself cannot be reported from here; the executor turns it into ``crashed``.
+
+The memory share (``memory_limit_mb``) is enforced by the operating system: the soft
+address-space limit (``RLIMIT_AS``) of the worker process is set, for the duration of
+the task, to what the process has mapped when the task starts plus the share, so an
+allocation beyond it raises ``MemoryError`` in the solve instead of swapping the machine.
+A worker imports each system's modules once (:func:`warm_up`, on its first instance of
+that kind), before the share is measured and outside the task's timings, so no task pays
+for, or is charged with, the imports.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import resource
+import time
+
+_WARM: set = set()
+
+
+def warm_up(kind: str | None = None) -> float:
+    """Import a kind's adapter and method modules, once per process (a worker runs many
+    tasks); the seconds it took (0 when they were imported already)."""
+    if kind is None or kind in _WARM:
+        return 0.0
+    t = time.perf_counter()
+    from rearrange.systems import SYSTEMS, adapter, resolve
+
+    if kind in SYSTEMS:
+        for spec in adapter(kind).METHODS.values():
+            try:
+                resolve(spec) if isinstance(spec, str) else spec.resolve()
+            except ImportError:
+                pass  # an optional dependency: the task that needs it reports it
+    _WARM.add(kind)
+    return time.perf_counter() - t
+
+
+def run_task(payload: dict) -> dict:
+    """``{"record": {...}, "plan": plan dict or None}`` for one task payload
+    (:meth:`rearrange.batch.tasks.Task.payload`).  Wall and CPU time cover loading,
+    solving and checking; the first import of a system's modules is not charged."""
+    import rearrange  # noqa: F401 - the package itself, before anything is timed
+
+    limit = payload.get("memory_limit_mb")
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    record = base_record(payload)
+    plan, saved, warm = None, None, [0.0, 0.0]
+    try:
+        inst = load_instance(payload)
+        record["kind"] = inst.kind
+        c = time.process_time()
+        warm[0] = warm_up(inst.kind)
+        warm[1] = time.process_time() - c
+        saved = _limit_memory(limit) if limit else None
+        _reset_peak()
+        plan = _solve(inst, payload, record)
+    except MemoryError:
+        plan = None
+        record.update(status="memory", error=f"memory limit of {limit:g} MB reached"
+                      if limit else "out of memory")
+    except Exception as exc:  # noqa: BLE001 - every failure of one instance is a record
+        from rearrange.errors import RearrangeError
+
+        plan = None
+        if isinstance(exc, RearrangeError):
+            record.update(status="error", error=str(exc))
+        else:
+            record.update(status="exception", error=f"{type(exc).__name__}: {exc}")
+    finally:
+        if saved is not None:
+            resource.setrlimit(resource.RLIMIT_AS, saved)
+    record["wall"] = round(time.perf_counter() - wall0 - warm[0], 6)
+    record["cpu"] = round(time.process_time() - cpu0 - warm[1], 6)
+    record["peak_mb"] = _peak_mb()
+    return {"record": record, "plan": plan}
+
+
+def base_record(payload: dict) -> dict:
+    """The fields every record has, in the order every record has them."""
+    return {"id": payload["id"], "file": payload.get("file"), "level": payload.get("level"),
+            "kind": None, "method": payload.get("method"), "options": payload.get("options"),
+            "seed": payload.get("seed"), "time_limit": payload.get("time_limit"),
+            "memory_limit_mb": payload.get("memory_limit_mb"), "key": payload["key"],
+            "status": None, "plan_length": None, "plan_sha256": None, "check": None,
+            "counters": {}, "times": {}, "error": None}
+
+
+def load_instance(payload: dict):
+    """The task's instance: from its dict, its JSON file, or a level of its collection."""
+    from rearrange.errors import InstanceError
+    from rearrange.systems import adapter
+
+    data, source = payload.get("data"), payload.get("file") or payload["id"]
+    if data is None and payload.get("level") is not None:
+        from rearrange.io.xsb import level_to_instance, read_collection
+
+        credit, levels = read_collection(source)
+        k = int(payload["level"])
+        if not 1 <= k <= len(levels):
+            raise InstanceError(source, f"level {k}", f"the file has {len(levels)} level(s)")
+        title, rows = levels[k - 1]
+        data = level_to_instance(rows, title, note=credit, source=source)
+        source = f"{source}: level {title}"
+    elif data is None and source.endswith(".xsb"):
+        from rearrange.io.xsb import read_levels
+
+        if not read_levels(source):
+            raise InstanceError(source, None, "no Sokoban level in the file")
+    if data is None:
+        import rearrange
+
+        return rearrange.load(source)
+    if not isinstance(data, dict):
+        raise InstanceError(source, "top level", "expected a JSON object")
+    if "kind" not in data:
+        raise InstanceError(source, "top level", "missing field 'kind'")
+    return adapter(data["kind"], source).load(data, source)
+
+
+def _solve(inst, payload: dict, record: dict):
+    import rearrange
+    from rearrange.systems import adapter
+
+    ad = adapter(inst.kind)
+    record["method"] = payload.get("method") or ad.DEFAULT_METHOD
+    result = rearrange.solve(inst, record["method"], time_limit=payload.get("time_limit"),
+                             seed=payload.get("seed") or 0, **(payload.get("options") or {}))
+    plan = rearrange.plan_to_dict(inst, result)
+    record["status"] = result.status.value
+    for k, v in sorted(result.stats.items()):
+        if "time" in k.split("_") and isinstance(v, float):  # timings vary run to run
+            record["times"][k] = round(v, 6)
+        elif isinstance(v, (int, float, str, bool)) or v is None:
+            record["counters"][k] = v
+    if result:
+        record["plan_length"] = plan_length(plan)
+        record["check"] = str(ad.check(inst, plan, source=payload["id"]))
+    record["plan_sha256"] = plan_digest(plan)
+    return plan
+
+
+def plan_length(plan: dict) -> int | None:
+    """Steps of a plan in its system's unit: moves (push), steps (multirobot), actions
+    (pebble)."""
+    if isinstance(plan.get("moves"), str):
+        return sum(ch.lower() in "lurd" for ch in plan["moves"])
+    for key in ("steps", "actions"):
+        if isinstance(plan.get(key), list):
+            return len(plan[key])
+    return None
+
+
+def plan_digest(plan: dict) -> str:
+    """SHA-256 of the plan without its stats (which hold timings): equal digests, the
+    same plan byte for byte."""
+    body = {k: v for k, v in plan.items() if k != "stats"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+
+
+def _mapped_bytes() -> int | None:
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _limit_memory(limit_mb: float):
+    """Cap the address space at what is mapped now plus the share; the old limits back."""
+    saved = resource.getrlimit(resource.RLIMIT_AS)
+    now = _mapped_bytes()
+    if now is None:
+        return None
+    cap = now + int(limit_mb * 2 ** 20)
+    hard = saved[1]
+    if hard != resource.RLIM_INFINITY:
+        cap = min(cap, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+    return saved
+
+
+def _reset_peak() -> None:
+    """Linux: start the peak-resident counter (VmHWM) afresh, so the record's peak is this
+    task's, not the worker's since it started."""
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+    except OSError:
+        pass
+
+
+def _peak_mb() -> float:
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return round(int(line.split()[1]) / 1024, 1)
+    except OSError:
+        pass
+    return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
