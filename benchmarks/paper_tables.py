@@ -9,6 +9,10 @@ checking) is reported beside it.
 
     python benchmarks/paper_tables.py --per-size 125 --jobs 2      # ~1000 problems
     python benchmarks/paper_tables.py --per-size 10 --jobs 2       # a quick look
+
+The solves run through the batch layer (:func:`rearrange.batch.run_batch`: ``--jobs``
+local workers or ``--scheduler`` a Dask cluster); its raw records, one per run, are kept
+in ``paper_tables_records.jsonl`` beside the tables.
 """
 from __future__ import annotations
 
@@ -17,7 +21,6 @@ import csv
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -32,35 +35,42 @@ RUNS = {"mpg": dict(precedence=True, prune=False),
         "ours": dict(precedence=True, prune=True)}
 
 
-def solve_one(args):
-    world, time_limit = args
-    from rearrange.solver.push.planners import solve_elplan
+def tasks_for(worlds, time_limit):
+    """Three tasks per world (the runs of ``RUNS``), for the batch layer."""
+    from rearrange.batch import Task
+    from rearrange.io.grid_push import to_dict
 
-    n = world.n
+    return [Task(f"{k:04d}:{tag}", data=to_dict(w), method="elplan", time_limit=time_limit,
+                 options=dict(flat_check=0, fallback=False, **opts))
+            for k, w in enumerate(worlds) for tag, opts in RUNS.items()]
+
+
+def row_of(n, records):
+    """One table row from a world's three records (``keep_plans``: each with its plan)."""
     row = {"n": n}
-    for tag, opts in RUNS.items():
-        t = time.perf_counter()
-        r = solve_elplan(world, time_limit=time_limit, flat_check=0, fallback=False, **opts)
-        st = r.stats
+    for tag, rec in zip(RUNS, records):
+        st, plan = rec["counters"], rec["plan"] or {}
+        tm = rec["times"]
         tests = st.get("ispushable_calls", 0) + st.get("ispushable_skipped", 0)
+        solved = rec["status"] in ("solved", "optimal") and rec["check"] == "valid"
         row.update({
-            f"{tag}_solved": bool(r), f"{tag}_class": r.plan["class"],
+            f"{tag}_solved": solved, f"{tag}_class": plan.get("class"),
             f"{tag}_plan_calls": st.get("plan_calls", 0),
             f"{tag}_pushcpath": st.get("pushcpath_calls", 0),
             f"{tag}_tests": tests, f"{tag}_searches": st.get("ispushable_calls", 0),
             f"{tag}_backtracks": st.get("backtracks", 0),
             f"{tag}_budget": bool(st.get("budget_hit")),
-            f"{tag}_time": time.perf_counter() - t,
-            f"{tag}_t_prec": st.get("time_precedence", 0.0),
-            f"{tag}_t_pert": st.get("time_perturb", 0.0),
-            f"{tag}_t_search": st.get("time_search", 0.0),
-            f"{tag}_moves": r.plan.get("n_moves") if r else None,
+            f"{tag}_time": tm.get("time_total", rec["wall"]),
+            f"{tag}_t_prec": tm.get("time_precedence", 0.0),
+            f"{tag}_t_pert": tm.get("time_perturb", 0.0),
+            f"{tag}_t_search": tm.get("time_search", 0.0),
+            f"{tag}_moves": plan.get("n_moves") if solved else None,
         })
         if tag == "mpg":
             row["mpg_edges"] = st.get("mpg_edges", 0)
-            ev = " ".join(r.plan["evidence"])
+            ev = " ".join(plan.get("evidence", []))
             row["mpg_acyclic"] = "MPG has cycles" not in ev
-            row["perturbed"] = bool(r.plan["perturbations"])
+            row["perturbed"] = bool(plan.get("perturbations"))
     return row
 
 
@@ -174,7 +184,9 @@ def main(argv=None):
     ap.add_argument("--sizes", default="3-10", help="range of movables, e.g. 3-10")
     ap.add_argument("--seed", type=int, default=1998)
     ap.add_argument("--time-limit", type=float, default=60.0, help="per run, seconds")
-    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=1, help="local worker processes")
+    ap.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                    help="run the solves on this Dask cluster instead")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
@@ -187,17 +199,15 @@ def main(argv=None):
             for w in generate_maze(MazeSpec(movables=n), a.per_size, seed=a.seed):
                 worlds.append(w)
                 bar.update()
-    rows = []
-    with Progress(len(worlds), "solve", a.quiet) as bar:
-        if a.jobs > 1:
-            with ProcessPoolExecutor(a.jobs) as ex:
-                for row in ex.map(solve_one, [(w, a.time_limit) for w in worlds], chunksize=2):
-                    rows.append(row)
-                    bar.update()
-        else:
-            for w in worlds:
-                rows.append(solve_one((w, a.time_limit)))
-                bar.update()
+    from rearrange.batch import run_batch
+
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    records = run_batch(tasks_for(worlds, a.time_limit), out / "paper_tables_records.jsonl",
+                        jobs=a.jobs, scheduler=a.scheduler, keep_plans=True, overwrite=True,
+                        progress=not a.quiet)
+    k = len(RUNS)
+    rows = [row_of(w.n, records[i * k:(i + 1) * k]) for i, w in enumerate(worlds)]
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     cmd = "python benchmarks/paper_tables.py " + " ".join(argv if argv is not None else sys.argv[1:])

@@ -12,7 +12,9 @@
 * the baseline: complete breadth-first search over unlabelled arrangements of the pose set on
   the same roadmap (``--baseline-time-limit``), with the ratios of times and plan lengths.
 
-Writes ``benchmarks/results/pebble.json``, ``pebble.md`` and ``pebble.png``.
+Every solve runs through the batch layer (``--jobs`` local workers or ``--scheduler`` a
+Dask cluster); the raw records are kept in ``pebble_records.jsonl``.  Writes
+``benchmarks/results/pebble.json``, ``pebble.md`` and ``pebble.png``.
 """
 from __future__ import annotations
 
@@ -20,7 +22,6 @@ import argparse
 import json
 import statistics
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -67,22 +68,32 @@ def grid_world(k: int, trial: int, base):
     return load_pebble(data, f"grid k={k} trial={trial}")
 
 
-def run(world, method, time_limit, seed, **opts):
-    """One solve; the roadmap is built (or loaded) first: it is offline work (Sec. VI)."""
-    import rearrange
+def run_all(cases, jobs=1, scheduler=None, records=None):
+    """Every ``(world, method, time_limit, seed, options)`` through the batch layer, one
+    row each, in order.  The roadmaps are built (or loaded) here first, into the cache the
+    workers read: they are offline work (Sec. VI)."""
+    from rearrange.batch import Task, run_batch
     from rearrange.solver.pebble.cache import roadmap_for
 
-    roadmap = roadmap_for(world)[0]
-    t = time.perf_counter()
-    r = rearrange.solve(world, method, time_limit=time_limit, seed=seed, roadmap=roadmap,
-                        **opts)
-    row = {"status": r.status.value, "time": time.perf_counter() - t,
-           **{k: r.stats.get(k) for k in ("hyper_nodes", "rpgs", "actions", "length",
-                                          "length_before_smoothing", "states")}}
-    if r:
-        row["valid"] = bool(rearrange.check(world, r))
-        row["max_moves_of_one_object"] = max_moves_per_object(world, r.plan["actions"])
-    return row
+    for w in {w.key: w for w, *_ in cases}.values():
+        roadmap_for(w)
+    tasks = [Task(f"{i}:{w.data.get('name') or w.source}:{m}:seed{seed}", data=w.data,
+                  method=m, time_limit=tl, seed=seed, options=opts)
+             for i, (w, m, tl, seed, opts) in enumerate(cases)]
+    recs = run_batch(tasks, records, jobs=jobs, scheduler=scheduler, keep_plans=True,
+                     overwrite=True)
+    rows = []
+    for (world, *_), rec in zip(cases, recs):
+        st = {**rec["counters"], **rec["times"]}
+        row = {"status": rec["status"], "time": rec["times"].get("time", rec["wall"]),
+               **{k: st.get(k) for k in ("hyper_nodes", "rpgs", "actions", "length",
+                                         "length_before_smoothing", "states")}}
+        if rec["status"] in ("solved", "optimal"):
+            row["valid"] = rec["check"] == "valid"
+            row["max_moves_of_one_object"] = max_moves_per_object(world,
+                                                                  rec["plan"]["actions"])
+        rows.append(row)
+    return rows
 
 
 def max_moves_per_object(world, actions) -> int:
@@ -124,6 +135,8 @@ def main(argv=None):
     ap.add_argument("--world", default=str(ROOT / "instances/pebble/grid.json"),
                     help="the randomized-grid world (its 'grid' field lists the goal poses)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
+    ap.add_argument("--jobs", type=int, default=1, help="local worker processes")
+    ap.add_argument("--scheduler", default=None, help="a Dask scheduler, tcp://HOST:PORT")
     args = ap.parse_args(argv)
 
     import rearrange
@@ -132,36 +145,50 @@ def main(argv=None):
     command = "python benchmarks/pebble.py " + " ".join(argv if argv is not None else sys.argv[1:])
     base = rearrange.load(args.world)
     results = {"command": command.strip(), "grid": {}, "nonmonotone": {}, "baseline": {}}
+    cases, where = [], []   # every solve, and the table cell it belongs to
     if "grid" not in args.skip:
         for k in args.k:
             for b in args.b:
-                rows = [run(grid_world(k, t, base), "rpg", args.time_limit, t, b=b)
-                        for t in range(args.trials)]
-                results["grid"][f"k={k} b={b}"] = {"k": k, "b": b, **summarise(rows), "rows": rows}
-                print(f"grid k={k} b={b}: {summarise(rows)}", flush=True)
+                for t in range(args.trials):
+                    cases.append((grid_world(k, t, base), "rpg", args.time_limit, t, {"b": b}))
+                    where.append(("grid", f"k={k} b={b}", {"k": k, "b": b}))
     if "nonmonotone" not in args.skip:
         for name, bs in (("platform4", args.b), ("cavity30", [b for b in args.b if b <= 3])):
             w = rearrange.load(ROOT / f"instances/pebble/{name}.json")
             for b in bs:
-                rows = [run(w, "rpg", args.time_limit, t, b=b) for t in range(args.trials)]
-                results["nonmonotone"][f"{name} b={b}"] = {"b": b, **summarise(rows), "rows": rows}
-                print(f"{name} b={b}: {summarise(rows)}", flush=True)
+                for t in range(args.trials):
+                    cases.append((w, "rpg", args.time_limit, t, {"b": b}))
+                    where.append(("nonmonotone", f"{name} b={b}", {"b": b}))
     if "baseline" not in args.skip:
-        cases = [(f"grid k={k}", grid_world(k, 0, base)) for k in args.k]
+        pairs = [(f"grid k={k}", grid_world(k, 0, base)) for k in args.k]
         if "nonmonotone" not in args.skip:
-            cases += [(n, rearrange.load(ROOT / f"instances/pebble/{n}.json"))
+            pairs += [(n, rearrange.load(ROOT / f"instances/pebble/{n}.json"))
                       for n in ("platform4", "cavity30")]
-        for name, w in cases:
-            rpg = run(w, "rpg", args.time_limit, 0, b=2)
-            bfs = run(w, "search", args.baseline_time_limit, 0)
+        for name, w in pairs:
+            cases += [(w, "rpg", args.time_limit, 0, {"b": 2}),
+                      (w, "search", args.baseline_time_limit, 0, {})]
+            where += [("baseline", name, "rpg"), ("baseline", name, "search")]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = run_all(cases, args.jobs, args.scheduler, out / "pebble_records.jsonl")
+    cells: dict = {}
+    for (section, label, extra), row in zip(where, rows):
+        cells.setdefault((section, label), []).append((extra, row))
+    for (section, label), got in cells.items():
+        if section == "baseline":
+            rpg, bfs = got[0][1], got[1][1]
             row = {"rpg": rpg, "search": bfs}
             if rpg["status"] == "solved" and bfs["status"] == "optimal":
                 row["time_ratio_search_over_rpg"] = round(bfs["time"] / rpg["time"], 3)
                 row["length_ratio_rpg_over_search"] = round(rpg["length"] / bfs["length"], 3)
                 row["actions_rpg_vs_search"] = [rpg["actions"], bfs["actions"]]
-            results["baseline"][name] = row
-            print(f"baseline {name}: {json.dumps(row)}", flush=True)
-    out = Path(args.out)
+            results["baseline"][label] = row
+            print(f"baseline {label}: {json.dumps(row)}", flush=True)
+        else:
+            trial_rows = [r for _, r in got]
+            results[section][label] = {**got[0][0], **summarise(trial_rows), "rows": trial_rows}
+            print(f"{'grid ' if section == 'grid' else ''}{label}: {summarise(trial_rows)}",
+                  flush=True)
     write_json_atomic(out / "pebble.json", results)
     write_text_atomic(out / "pebble.md", to_markdown(results, args))
     plot(results, out / "pebble.png")

@@ -2,8 +2,10 @@
 
 For n in 10, 20, 32, 50, 100 it generates maze worlds sized to keep the paper's density
 (16x24 cells per 10 movables), and measures, each in a fresh process (so peak memory is
-the process's own): MPG construction with --jobs 1 and --jobs 2, the whole plan (ELPLAN),
-and n^2 single-body IsPushable searches as the baseline that MPG time is compared with.
+the process's own): MPG construction with --jobs 1 and --jobs 2, and n^2 single-body
+IsPushable searches as the baseline that MPG time is compared with; the whole plan
+(ELPLAN) runs through the batch layer (``--jobs``/``--scheduler``; a worker's peak memory
+is reset for each task; raw records in ``scale_<family>_records.jsonl``).
 
     python benchmarks/scale.py                      # n = 10 20 32 50 100, 2 worlds each
     python benchmarks/scale.py --sizes 10 20 --per-size 1
@@ -34,7 +36,6 @@ def spec_for(n, family="maze"):
 
 def _measure(kind, n, k, seed, time_limit, family, q):
     from rearrange.solver.push.generate import generate_maze
-    from rearrange.solver.push.planners import solve_elplan
     from rearrange.solver.push.precedence import maximal_precedence_graph
     from rearrange.solver.push.pushing import pushable_in
     from rearrange.solver.push.space import PushSpace, frozen_blocked
@@ -61,10 +62,6 @@ def _measure(kind, n, k, seed, time_limit, family, q):
             sp = PushSpace(frozen_blocked(w, anchors, j), w.bodies[j])
             pushable_in(sp, sp.flat(w.bodies[j].start), [sp.flat(w.bodies[j].goal)])
         out["scale"] = len(pairs) / len(sample)
-    else:
-        r = solve_elplan(w, time_limit=time_limit)
-        out = {"status": r.status.value, "class": r.plan["class"],
-               "plan_calls": r.stats.get("plan_calls"), "moves": r.plan.get("n_moves")}
     out["seconds"] = (time.perf_counter() - t) * out.pop("scale", 1.0)
     out["peak_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     q.put(out)
@@ -80,6 +77,30 @@ def measure(kind, n, k, seed, time_limit, family):
     return out
 
 
+def plan_all(cases, seed, time_limit, family, jobs, scheduler, records):
+    """The whole plan (ELPLAN) of every ``(n, k)`` world through the batch layer: one
+    worker process each at a time with ``jobs=1`` (peak memory is the worker's, reset per
+    task); ``{"status", "class", "plan_calls", "moves", "seconds", "peak_mib"}`` each."""
+    from rearrange.batch import Task, run_batch
+    from rearrange.io.grid_push import to_dict
+    from rearrange.solver.push.generate import generate_maze
+
+    tasks = []
+    for n, k in cases:
+        w = list(generate_maze(spec_for(n, family), k + 1, seed=seed, keep_trivial=True))[k]
+        tasks.append(Task(f"n{n}:{k}", data=to_dict(w), method="elplan", time_limit=time_limit))
+    out = []
+    for rec in run_batch(tasks, records, jobs=jobs, scheduler=scheduler, keep_plans=True,
+                         overwrite=True):
+        plan = rec["plan"] or {}
+        out.append({"status": rec["status"], "class": plan.get("class"),
+                    "plan_calls": rec["counters"].get("plan_calls"),
+                    "moves": plan.get("n_moves"),
+                    "seconds": rec["times"].get("time_total", rec["wall"] or 0.0),
+                    "peak_mib": rec["peak_mb"] or 0.0})
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 32, 50, 100])
@@ -88,14 +109,22 @@ def main(argv=None):
     ap.add_argument("--time-limit", type=float, default=120.0)
     ap.add_argument("--family", choices=["maze", "open"], default="maze")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes for the plans")
+    ap.add_argument("--scheduler", default=None, help="a Dask scheduler for the plans")
     a = ap.parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    cases = [(n, k) for n in a.sizes for k in range(a.per_size)]
+    plans = dict(zip(cases, plan_all(cases, a.seed, a.time_limit, a.family, a.jobs,
+                                     a.scheduler, out / f"scale_{a.family}_records.jsonl")))
     rows = []
     for n in a.sizes:
         for k in range(a.per_size):
             sp = spec_for(n, a.family)
             row = {"n": n, "world": k, "size": f"{sp.rows}x{sp.cols}"}
             for kind in ("baseline", "mpg1", "mpg2", "plan"):
-                m = measure(kind, n, k, a.seed, a.time_limit, a.family)
+                m = plans[n, k] if kind == "plan" else measure(kind, n, k, a.seed,
+                                                                 a.time_limit, a.family)
                 row[f"{kind}_s"] = round(m["seconds"], 3)
                 row[f"{kind}_mib"] = round(m["peak_mib"], 1)
                 for key in ("edges", "searches", "status", "class", "plan_calls", "moves"):
@@ -103,8 +132,6 @@ def main(argv=None):
                         row[key] = m[key]
             rows.append(row)
             print(row, flush=True)
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
     with open(out / f"scale_{a.family}.csv", "w", newline="") as fh:
         keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0]).index(k)
                       if k in rows[0] else 99)

@@ -3,7 +3,8 @@
 Each level is imported as a grid-push instance (one interchangeable group: unlabelled), and,
 with ``--labelled``, also as a labelled variant (each box to the goal assigned in row-major
 order).  Every level is solved with ELPLAN (the default method) under a per-level time
-limit, each level in its own process; ELPLAN falls back to the composite search when it
+limit, each level in a worker process of the batch layer (``--jobs`` local workers
+or ``--scheduler`` a Dask cluster; raw records in ``sokoban_<file>_records.jsonl``); ELPLAN falls back to the composite search when it
 cannot show a level ε^k-linear (``--no-fallback``: the paper's ELPLAN alone), and the table
 says which of the two solved each level.  A failure is reported with its reason: the class
 is not covered (the precedence graph has cycles ELPLAN's perturbation does not break, or
@@ -17,9 +18,7 @@ from __future__ import annotations
 
 import argparse
 import csv
-import multiprocessing as mp
 import sys
-import time
 from collections import Counter
 from pathlib import Path
 
@@ -45,35 +44,30 @@ def reason(plan: dict, status: str) -> str:
     return why
 
 
-def _run(args, q):
-    data, method, time_limit, opts = args
-    import rearrange
-    from rearrange.io.grid_push import load_grid_push
+def run_all(runs, jobs=1, scheduler=None, records=None):
+    """Every ``(id, data, method, time_limit, opts)`` through the batch layer (each level
+    in a worker process, stopped hard at twice its time limit + 10 s): one result dict
+    each, in order."""
+    from rearrange.batch import Task, run_batch
 
-    world = load_grid_push(data)
-    t = time.perf_counter()
-    r = rearrange.solve(world, method, time_limit=time_limit, **opts)
-    out = {"status": r.status.value, "class": r.plan.get("class"), "seconds":
-           time.perf_counter() - t, "reason": reason(r.plan, r.status.value),
-           "moves": r.plan.get("n_moves"), "pushes": r.plan.get("n_pushes"),
-           "valid": bool(rearrange.check(world, r)) if r else None}
-    q.put(out)
-
-
-def run(data, method, time_limit, **opts):
-    """One level in a fresh process, killed at twice the time limit (a hard stop)."""
-    ctx = mp.get_context("fork")
-    q = ctx.Queue()
-    p = ctx.Process(target=_run, args=((data, method, time_limit, opts), q))
-    t = time.perf_counter()
-    p.start()
-    p.join(2 * time_limit + 10)
-    if p.is_alive():
-        p.kill()
-        p.join()
-        return {"status": "limit", "class": None, "seconds": time.perf_counter() - t,
-                "reason": "budget (hard stop)", "moves": None, "pushes": None, "valid": None}
-    return q.get()
+    tasks = [Task(i, data=data, method=method, time_limit=tl, options=opts)
+             for i, data, method, tl, opts in runs]
+    recs = run_batch(tasks, records, jobs=jobs, scheduler=scheduler, keep_plans=True,
+                     overwrite=True)
+    out = []
+    for rec in recs:
+        plan, status = rec["plan"] or {}, rec["status"]
+        if status not in ("solved", "optimal", "infeasible", "limit", "unknown"):
+            status = "error"  # a record of bad input or a crash: the reason says which
+        hard = rec["wall"] is None and status == "limit"
+        seconds = 2 * rec["time_limit"] + 10 if hard else rec["times"].get("time_total",
+                                                                             rec["wall"])
+        out.append({"status": status, "class": plan.get("class"), "seconds": seconds,
+                    "reason": "budget (hard stop)" if hard else
+                    (rec["error"] if status == "error" else reason(plan, status)),
+                    "moves": plan.get("n_moves"), "pushes": plan.get("n_pushes"),
+                    "valid": rec["check"] == "valid" if rec["check"] else None})
+    return out
 
 
 def main(argv=None):
@@ -89,29 +83,38 @@ def main(argv=None):
                     help="the paper's ELPLAN alone (no composite search when it gives up)")
     ap.add_argument("--first", type=int, default=None, help="only the first N levels")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
+    ap.add_argument("--jobs", type=int, default=1, help="local worker processes")
+    ap.add_argument("--scheduler", default=None, help="a Dask scheduler, tcp://HOST:PORT")
     a = ap.parse_args(argv)
     levels = read_levels(a.levels)[: a.first]
-    rows = []
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = Path(a.levels).stem.lower()
+    rows, datas = [], []
     variants = [False, True] if a.labelled else [False]
     for k, (title, board) in enumerate(levels):
         for labelled in variants:
             data = level_to_instance(board, title, labelled=labelled)
-            row = {"level": k + 1, "title": title, "variant": "labelled" if labelled else
-                   "unlabelled", "boxes": len(data.get("bodies", {}))}
-            res = run(data, "elplan", a.time_limit,
-                      **({"fallback": False} if a.no_fallback else {}))
-            row.update({f"elplan_{key}": v for key, v in res.items()})
-            if a.basic and res["status"] not in ("solved", "optimal", "infeasible"):
-                b = run(data, "basic", a.time_limit)
-                row.update({f"basic_{key}": v for key, v in b.items()})
-            rows.append(row)
-            print(f"{k + 1:4d} {row['variant']:10s} boxes={row['boxes']:2d} "
-                  f"{res['status']:10s} {res['seconds']:6.2f}s {res['reason']}"
-                  + (f" | basic: {row['basic_status']}" if "basic_status" in row else ""),
-                  flush=True)
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    stem = Path(a.levels).stem.lower()
+            rows.append({"level": k + 1, "title": title, "variant": "labelled" if labelled
+                         else "unlabelled", "boxes": len(data.get("bodies", {}))})
+            datas.append(data)
+    ids = [f"{r['level']}:{r['variant']}" for r in rows]
+    opts = {"fallback": False} if a.no_fallback else {}
+    for row, res in zip(rows, run_all([(i, d, "elplan", a.time_limit, opts)
+                                       for i, d in zip(ids, datas)], a.jobs, a.scheduler,
+                                      out / f"sokoban_{stem}_records.jsonl")):
+        row.update({f"elplan_{key}": v for key, v in res.items()})
+    rest = [j for j, r in enumerate(rows) if a.basic
+            and r["elplan_status"] not in ("solved", "optimal", "infeasible")]
+    for j, b in zip(rest, run_all([(ids[j], datas[j], "basic", a.time_limit, {}) for j in rest],
+                                  a.jobs, a.scheduler,
+                                  out / f"sokoban_{stem}_basic_records.jsonl" if rest else None)):
+        rows[j].update({f"basic_{key}": v for key, v in b.items()})
+    for row in rows:
+        print(f"{row['level']:4d} {row['variant']:10s} boxes={row['boxes']:2d} "
+              f"{row['elplan_status']:10s} {row['elplan_seconds']:6.2f}s {row['elplan_reason']}"
+              + (f" | basic: {row['basic_status']}" if "basic_status" in row else ""),
+              flush=True)
     with open(out / f"sokoban_{stem}.csv", "w", newline="") as fh:
         keys = []
         for r in rows:

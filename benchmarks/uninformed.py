@@ -6,9 +6,9 @@ pushes, but exponential in the number of bodies.  ELPLAN (Sec. VII) decomposes t
 into single-body pushes ordered by precedence graphs (and falls back to the composite
 search under a lower bound when it cannot).  ``--method astar`` is the composite space
 searched by A* under that bound: optimal in pushes like the basic planner, so the two
-columns side by side show what the bound buys.  Both run as whole processes
-(``python -m rearrange solve F --method M --out P``) on random maze problems with a time
-limit each; every plan is replayed by ``rearrange check``; the table reports solved
+columns side by side show what the bound buys.  All run through the batch layer
+(``rearrange.batch``, one worker process) on random maze problems with a time limit
+each; every plan is replayed by the checker of ``rearrange check``; the table reports solved
 counts, median times, plan lengths and the composite states the basic planner generated.
 
     python benchmarks/uninformed.py                    # the committed run
@@ -44,13 +44,16 @@ def main(argv=None) -> int:
     problems = make_problems(parse_sizes(args.movables), args.per_size, args.seed,
                              args.rows, args.cols, work)
     rows = []
-    for n, path, _ in problems:
-        for method in args.methods.split(","):
-            row = run_ours(path, work, args.time_limit, method)
-            record(rows, row, n, path)
+    methods = args.methods.split(",")
+    results = [run_ours(problems, work / m, args.time_limit, m, records=Path(
+        args.out).with_name(f"{Path(args.out).name}_{m}_records.jsonl")) for m in methods]
+    for k, (n, path, _) in enumerate(problems):
+        for by_method in results:
+            record(rows, by_method[k], n, path)
     command = command_line("uninformed.py", argv)
     notes = [problems_note(args) + " (the generator and seed of vs_classical.md).",
-             "Times: wall clock of the whole `rearrange solve` process, medians over solved "
+             "Times: wall clock of the batch record (a worker that imported the package "
+             "once: load, solve, check), medians over solved "
              "runs; ratio = first method / the others per instance solved by both (< 1: "
              "the first is faster).  `states`: composite configurations the composite "
              "searches closed (result.stats['states']; at the limit: how far it got).",

@@ -2,15 +2,17 @@
 
 Random maze problems (Sec. IX's generator, 16x24 by default) are solved by
 
-* ours: ``python -m rearrange solve F --out P`` as a whole process (default ELPLAN), and
+* ours: the batch layer (``rearrange.batch``, ``--jobs``/``--scheduler``; default ELPLAN;
+  raw records in ``<out>_records.jsonl``), and
 * Fast Downward (PyPI ``up-fast-downward``) on ``rearrange export pddl``'s STRIPS task,
   with ``lama-first`` (satisficing) and optimal configurations: ``lmcut`` (A* with LM-cut,
   optimal in moves since every action costs 1) and ``lmcut-pushes`` (the same on the
   ``--cost pushes`` export: optimal in pushes),
 
-every plan is replayed by ``python -m rearrange check`` (Fast Downward's plans after
+every plan is replayed by the checker of ``rearrange check`` (ours in the batch worker,
+Fast Downward's by ``python -m rearrange check`` after
 :func:`rearrange.io.pddl.plan_to_moves`), and the table reports solved counts, median
-whole-process times, the per-instance time ratio ours/theirs and plan lengths.  A peer's
+times, the per-instance time ratio ours/theirs and plan lengths.  A peer's
 time is the export plus its driver process (translate + search), both wall clock.
 
     python benchmarks/vs_classical.py --peers lama,lmcut,lmcut-pushes --time-limit 30 \
@@ -21,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import os
 import signal
 import statistics
@@ -107,20 +108,30 @@ def lengths(moves: str | None):
     return len(moves), sum(ch.isupper() for ch in moves)
 
 
-def run_ours(instance: Path, workdir: Path, limit: float, method: str | None = None) -> dict:
-    plan = workdir / (instance.stem + (f".{method}" if method else "") + ".plan.json")
-    cmd = [sys.executable, "-m", "rearrange", "solve", str(instance), "--out", str(plan),
-           "--time-limit", str(limit), "--quiet"] + (["--method", method] if method else [])
-    secs, code, out = timed(cmd, ROOT, limit + GRACE)
-    row = {"planner": f"ours-{method or 'elplan'}", "time": secs, "status": "wall-limit"}
-    if code is not None and plan.exists():
-        data = json.loads(plan.read_text())
-        row["status"] = data.get("status")
-        row["states"] = (data.get("stats") or {}).get("states")
-        row["moves"], row["pushes"] = lengths(data.get("moves"))
-        if data.get("moves"):
-            row["valid"] = check_plan(instance, plan)
-    return row
+def run_ours(problems, workdir: Path, limit: float, method: str | None = None, jobs=1,
+             scheduler=None, records=None) -> list[dict]:
+    """Our planner on every problem file through the batch layer (a worker process each,
+    the package imported once per worker): one row each, in order.  The time is the
+    record's wall clock in the worker (load, solve and the checker's replay), without an
+    interpreter's start-up; validity is the record's verdict of the same checker as
+    ``rearrange check``."""
+    from rearrange.batch import Task, run_batch
+
+    tasks = [Task(path.stem, file=str(path), method=method, time_limit=limit)
+             for _, path, _ in problems]
+    rows = []
+    for rec in run_batch(tasks, records, jobs=jobs, scheduler=scheduler, keep_plans=True,
+                         overwrite=True, plans_dir=workdir / "ours_plans"):
+        plan = rec["plan"] or {}
+        row = {"planner": f"ours-{method or 'elplan'}", "time": rec["wall"] or
+               (2 * limit + 10), "status": rec["status"] if rec["wall"] is not None
+               else "wall-limit"}
+        row["states"] = rec["counters"].get("states")
+        row["moves"], row["pushes"] = lengths(plan.get("moves"))
+        if plan.get("moves"):
+            row["valid"] = rec["check"] == "valid"
+        rows.append(row)
+    return rows
 
 
 def run_peer(name: str, world, instance: Path, workdir: Path, limit: float, driver) -> dict:
@@ -241,8 +252,9 @@ def problems_note(args) -> str:
             f"movables=n, **FAMILIES[{getattr(args, 'family', 'maze')!r}]), {args.per_size}, "
             f"seed={args.seed})`; "
             "time limit "
-            f"{args.time_limit:g} s per run, each whole process killed {GRACE:g} s after its "
-            "limit (wall clock)")
+            f"{args.time_limit:g} s per run, each Fast Downward process killed {GRACE:g} s "
+            "after its limit (wall clock; ours is stopped by the batch layer at twice its "
+            "limit + 10 s)")
 
 
 def machine_note() -> str:
@@ -273,6 +285,9 @@ def main(argv=None) -> int:
                     help=f"Fast Downward configurations, of {', '.join(PEERS)}")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results/vs_classical"))
     ap.add_argument("--workdir", default=None, help="keep instances, PDDL and plans here")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes for our planner")
+    ap.add_argument("--scheduler", default=None,
+                    help="run our planner on this Dask scheduler (tcp://HOST:PORT)")
     args = ap.parse_args(argv)
     driver = fast_downward_driver()
     if driver is None:
@@ -286,8 +301,10 @@ def main(argv=None) -> int:
     problems = make_problems(parse_sizes(args.movables), args.per_size, args.seed,
                              args.rows, args.cols, work, args.family)
     rows = []
-    for n, path, world in problems:
-        for row in [run_ours(path, work, args.time_limit)] + [
+    ours = run_ours(problems, work, args.time_limit, jobs=args.jobs, scheduler=args.scheduler,
+                    records=Path(args.out).with_name(Path(args.out).name + "_records.jsonl"))
+    for (n, path, world), mine in zip(problems, ours):
+        for row in [mine] + [
                 run_peer(p, world, path, work,
                          args.opt_time_limit if p in OPTIMAL else args.time_limit, driver)
                 for p in peers if p not in OPTIMAL or args.opt_max_movables is None
@@ -297,8 +314,9 @@ def main(argv=None) -> int:
     notes = [problems_note(args) + f" (optimal configuration {args.opt_time_limit:g} s"
              + (f", run up to n = {args.opt_max_movables}" if args.opt_max_movables else "")
              + "); Fast Downward from up-fast-downward, memory limit 2 GB.",
-             "Times are wall clock of whole processes (ours: `rearrange solve`; Fast "
-             "Downward: export + driver); medians over solved runs; ratio = ours / theirs "
+             "Times are wall clock (ours: the batch record's, in a worker process that "
+             "imported the package once: load, solve and check, no interpreter start-up; "
+             "Fast Downward: export + driver as whole processes); medians over solved runs; ratio = ours / theirs "
              "per instance solved by both, then the median (< 1: ours is faster). Solved = "
              "the plan replays valid in `rearrange check`.", machine_note()]
     print(write_results(rows, planners, command, Path(args.out), notes))

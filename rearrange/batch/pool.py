@@ -13,6 +13,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import signal
+import time
 from collections import deque
 from dataclasses import dataclass
 from multiprocessing.connection import wait
@@ -22,9 +23,17 @@ from rearrange.errors import RearrangeError
 
 @dataclass
 class Crash:
-    """A task whose worker process died before it could answer."""
+    """A task whose worker process died before it could answer (``status`` "crashed"), or
+    was stopped at the hard stop because it overran its time limit ("limit")."""
 
     message: str
+    status: str = "crashed"
+
+
+def hard_stop(time_limit: float | None) -> float | None:
+    """Seconds after which a task's worker is killed: a solve that does not stop at its
+    own budget must not hold the batch up (twice the limit, and 10 s for the checker)."""
+    return None if time_limit is None else 2 * float(time_limit) + 10.0
 
 
 def _worker_main(conn) -> None:
@@ -52,6 +61,8 @@ class _Worker:
         child.close()
         self.busy = None  # (tid, payload) while running a task
         self.ready = False  # True once it has imported the package
+        self.deadline = None  # monotonic time of the busy task's hard stop
+        self.stopped = None  # the hard stop's message once it has killed the process
 
 
 def exit_text(code: int | None) -> str:
@@ -90,6 +101,8 @@ class LocalPool:
             if w.busy is None and self.pending:
                 tid, payload = self.pending.popleft()
                 w.busy = (tid, payload)
+                stop = hard_stop(payload.get("time_limit"))
+                w.deadline = None if stop is None else time.monotonic() + stop
                 try:
                     w.conn.send((tid, payload))
                 except (BrokenPipeError, OSError):
@@ -102,7 +115,15 @@ class LocalPool:
             busy = [w for w in self.workers if w.busy is not None]
             if not busy:
                 raise RuntimeError("next_done() with nothing submitted")
-            ready = set(wait([w.conn for w in busy] + [w.proc.sentinel for w in busy]))
+            deadlines = [w.deadline for w in busy if w.deadline is not None]
+            timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
+            ready = set(wait([w.conn for w in busy] + [w.proc.sentinel for w in busy],
+                             timeout))
+            for w in busy:
+                if w.deadline is not None and time.monotonic() > w.deadline and not w.stopped:
+                    w.stopped = (f"killed at the hard stop, {hard_stop(w.busy[1]['time_limit']):g}"
+                                 " s after it started (twice its time limit + 10 s)")
+                    w.proc.kill()
             for w in busy:
                 if w.conn in ready or w.proc.sentinel in ready:
                     self._collect(w)
@@ -132,7 +153,8 @@ class LocalPool:
                 "that runs a batch must guard its main code with "
                 "`if __name__ == \"__main__\":` (workers are spawned)")
         tid, _ = w.busy
-        self.done.append((tid, Crash(exit_text(w.proc.exitcode))))
+        self.done.append((tid, Crash(w.stopped, "limit") if w.stopped
+                          else Crash(exit_text(w.proc.exitcode))))
         w.conn.close()
         self.workers[self.workers.index(w)] = _Worker(self.ctx)
 

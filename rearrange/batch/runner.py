@@ -25,7 +25,7 @@ RETRIED = ("crashed", "memory")
 def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler=None,
               resume: bool = False, plans_dir=None, retries: int = 1,
               progress: bool = False, keep_plans: bool = False, on_start=None,
-              on_record=None) -> list[dict]:
+              on_record=None, overwrite: bool = False) -> list[dict]:
     """Solve every task; return one record per task, in the order of ``tasks``.
 
     ``out``: the JSON Lines results file, appended to as each task finishes (it must not
@@ -36,7 +36,12 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
     record); ``retries``: how many more times a task that crashed its worker or ran out
     of memory is run; ``keep_plans``: also return each plan dict under ``"plan"`` (never
     written to ``out``); ``on_start(task, pid)``: called when the local pool hands a task
-    to a worker; ``on_record(record)``: called as each record is written.
+    to a worker; ``on_record(record)``: called as each record is written; ``overwrite``:
+    start ``out`` afresh (the benchmarks' raw records, rewritten by every run).
+
+    A task still running twice its time limit + 10 s after it started is stopped by the
+    local pool (its worker is killed): status ``limit``, not retried.  (On Dask, a task
+    cannot be stopped from outside; it is left to its own budget.)
     """
     check_unique(tasks)
     if retries < 0:
@@ -44,6 +49,8 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
     done: dict[str, dict] = {}
     if out is not None:
         out = Path(out)
+        if overwrite and out.exists():
+            out.unlink()
         if resume and out.exists():
             done = latest_by_key(read_records(out, repair=True))
         elif out.exists() and out.stat().st_size and not resume:
@@ -128,7 +135,7 @@ def _record_of(task: Task, outcome) -> tuple[dict, dict | None]:
         from rearrange.batch.worker import base_record
 
         record = base_record(task.payload())
-        record.update(status="crashed", error=outcome.message, wall=None, cpu=None,
+        record.update(status=outcome.status, error=outcome.message, wall=None, cpu=None,
                       peak_mb=None)
         return record, None
     return outcome["record"], outcome["plan"]

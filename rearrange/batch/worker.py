@@ -48,8 +48,6 @@ def run_task(payload: dict) -> dict:
     """``{"record": {...}, "plan": plan dict or None}`` for one task payload
     (:meth:`rearrange.batch.tasks.Task.payload`).  Wall and CPU time cover loading,
     solving and checking; the first import of a system's modules is not charged."""
-    import rearrange  # noqa: F401 - the package itself, before anything is timed
-
     limit = payload.get("memory_limit_mb")
     wall0, cpu0 = time.perf_counter(), time.process_time()
     record = base_record(payload)
