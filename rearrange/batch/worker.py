@@ -7,10 +7,12 @@ bad input is ``error`` with the one-line message, running out of the memory shar
 ``memory``, an unexpected exception is ``exception``.  Only the death of the process
 itself cannot be reported from here; the executor turns it into ``crashed``.
 
-The memory share (``memory_limit_mb``) is enforced by the operating system: the soft
-address-space limit (``RLIMIT_AS``) of the worker process is set, for the duration of
-the task, to what the process has mapped when the task starts plus the share, so an
-allocation beyond it raises ``MemoryError`` in the solve instead of swapping the machine.
+The memory share (``memory_limit_mb``) is enforced by the operating system: the soft data
+limit (``RLIMIT_DATA``: the heap and private mappings, what the searches allocate; the
+limit :mod:`rearrange.memory` sets for ``rearrange solve``) of the worker process is set,
+for the duration of the task, to the data the process holds when the task starts plus the
+share, so an allocation beyond it fails (``MemoryError``, which the registry reports as
+``Status.LIMIT`` with ``limit: "memory"``) instead of swapping the machine.
 A worker imports each system's modules once (:func:`warm_up`, on its first instance of
 that kind), before the share is measured and outside the task's timings, so no task pays
 for, or is charged with, the imports.
@@ -19,7 +21,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import resource
 import time
 
@@ -32,22 +33,37 @@ def warm_up(kind: str | None = None) -> float:
     if kind is None or kind in _WARM:
         return 0.0
     t = time.perf_counter()
-    from rearrange.systems import SYSTEMS, adapter, resolve
+    from rearrange.systems import SYSTEMS, methods
 
     if kind in SYSTEMS:
-        for spec in adapter(kind).METHODS.values():
+        for m in methods(kind):
             try:
-                resolve(spec) if isinstance(spec, str) else spec.resolve()
+                m.resolve()
             except ImportError:
                 pass  # an optional dependency: the task that needs it reports it
     _WARM.add(kind)
     return time.perf_counter() - t
 
 
+def _warm_readers() -> None:
+    """The instance readers of every kind, before the first task is timed."""
+    if "readers" in _WARM:
+        return
+    import importlib
+    import pkgutil
+
+    import rearrange.io
+
+    for mod in pkgutil.iter_modules(rearrange.io.__path__):
+        importlib.import_module(f"rearrange.io.{mod.name}")
+    _WARM.add("readers")
+
+
 def run_task(payload: dict) -> dict:
     """``{"record": {...}, "plan": plan dict or None}`` for one task payload
     (:meth:`rearrange.batch.tasks.Task.payload`).  Wall and CPU time cover loading,
     solving and checking; the first import of a system's modules is not charged."""
+    _warm_readers()
     limit = payload.get("memory_limit_mb")
     wall0, cpu0 = time.perf_counter(), time.process_time()
     record = base_record(payload)
@@ -75,7 +91,11 @@ def run_task(payload: dict) -> dict:
             record.update(status="exception", error=f"{type(exc).__name__}: {exc}")
     finally:
         if saved is not None:
-            resource.setrlimit(resource.RLIMIT_AS, saved)
+            resource.setrlimit(resource.RLIMIT_DATA, saved)
+    if record["status"] == "limit" and record["counters"].get("limit") == "memory":
+        plan = None
+        record.update(status="memory", plan_sha256=None, error=f"memory limit of {limit:g} MB reached"
+                      if limit else "out of memory")
     record["wall"] = round(time.perf_counter() - wall0 - warm[0], 6)
     record["cpu"] = round(time.process_time() - cpu0 - warm[1], 6)
     record["peak_mb"] = _peak_mb()
@@ -164,25 +184,30 @@ def plan_digest(plan: dict) -> str:
     return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
 
 
-def _mapped_bytes() -> int | None:
+def _data_bytes() -> int | None:
+    """The process's data segment (``VmData``: heap and private mappings), Linux."""
     try:
-        with open("/proc/self/statm") as fh:
-            return int(fh.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmData:"):
+                    return int(line.split()[1]) * 1024
     except (OSError, ValueError, IndexError):
-        return None
+        pass
+    return None
 
 
 def _limit_memory(limit_mb: float):
-    """Cap the address space at what is mapped now plus the share; the old limits back."""
-    saved = resource.getrlimit(resource.RLIMIT_AS)
-    now = _mapped_bytes()
+    """Cap the data segment at what the process holds now plus the share; returns the old
+    limits, to be put back."""
+    saved = resource.getrlimit(resource.RLIMIT_DATA)
+    now = _data_bytes()
     if now is None:
         return None
     cap = now + int(limit_mb * 2 ** 20)
     hard = saved[1]
     if hard != resource.RLIM_INFINITY:
         cap = min(cap, hard)
-    resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+    resource.setrlimit(resource.RLIMIT_DATA, (cap, hard))
     return saved
 
 

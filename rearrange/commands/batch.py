@@ -29,8 +29,9 @@ def register(sub, modules) -> None:
                    help="wall-clock budget per instance in seconds (default: none)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("-o", "--option", action="append", default=[], metavar="NAME=VALUE",
-                   help="a solve option passed to every instance's method, e.g. "
-                   "-o max_states=100000 -o fallback=false (values read as JSON, else text)")
+                   help="a declared solve option by its name, e.g. -o jobs=2 -o "
+                   "fallback=false (values read as JSON, else as on the command line); the "
+                   "methods' flags below are the same options")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="local worker processes (default: the number of cores)")
@@ -50,23 +51,79 @@ def register(sub, modules) -> None:
     p.add_argument("--summary", metavar="RESULTS.jsonl",
                    help="print the summary table of a results file and exit")
     p.add_argument("--csv", action="store_true", help="the summary as CSV")
+    add_solve_flags(p)
     p.set_defaults(func=cmd_batch)
 
 
-def parse_options(pairs) -> dict:
-    """``["max_states=100", "fallback=false", "weight=greedy"]`` -> a dict of values."""
-    from rearrange.errors import RearrangeError
+def _declared():
+    """``{flag: Option}`` and ``{name: Option}`` of every method's command-line options
+    (the first declaration of each; methods sharing an option share its type)."""
+    from rearrange.systems import methods
 
+    by_flag, by_name = {}, {}
+    for m in methods():
+        for o in m.options:
+            by_name.setdefault(o.name, o)
+            if o.cli:
+                by_flag.setdefault(o.cli_flag, o)
+    return by_flag, by_name
+
+
+def add_solve_flags(p) -> None:
+    """The flags of ``rearrange solve`` generated from the methods' declared options, but
+    those that would shadow a batch flag (``--jobs``: reach it with ``-o jobs=N``)."""
+    taken = set(p._option_string_actions)
+    groups = {}
+    for flag, o in _declared()[0].items():
+        if flag in taken:
+            continue
+        kind = next(m.kind for m in _methods() if m.option(o.name) is not None)
+        g = groups.get(kind) or groups.setdefault(kind, p.add_argument_group(
+            f"{kind} solve options (as for rearrange solve; each instance's method must "
+            "declare them)"))
+        dest = "opt_" + flag[2:].replace("-", "_")
+        if o.type is bool:
+            g.add_argument(flag, dest=dest, action="store_true", default=None, help=o.help)
+        else:
+            metavar = "|".join(o.choices) if o.choices else o.type.__name__.upper()
+            g.add_argument(flag, dest=dest, default=None, metavar=metavar, help=o.help)
+
+
+def _methods():
+    from rearrange.systems import methods
+
+    return methods()
+
+
+def given_options(args) -> dict:
+    """The solve options given as flags and as ``-o NAME=VALUE``, typed by their
+    declaration: ``{name: value}``.  A name no method declares is refused here; whether an
+    instance's method takes it is checked per instance (a record of status ``error``)."""
+    from rearrange.options import OptionError
+
+    by_flag, by_name = _declared()
     out = {}
-    for pair in pairs:
+    for flag, o in by_flag.items():
+        value = getattr(args, "opt_" + flag[2:].replace("-", "_"), None)
+        if value is None:
+            continue
+        out[o.name] = (not o.default) if o.type is bool else o.parse_text(value)
+    for pair in args.option:
         name, eq, text = pair.partition("=")
         name = name.strip().replace("-", "_")
-        if not eq or not name.isidentifier():
-            raise RearrangeError(f"option -o: expected NAME=VALUE, got {pair!r}")
+        if not eq or not name:
+            raise OptionError(None, "-o", f"expected NAME=VALUE, got {pair!r}")
+        o = by_name.get(name)
+        if o is None:
+            raise OptionError(None, name, "no method declares it (known: "
+                              + ", ".join(sorted(by_name)) + ")")
         try:
-            out[name] = json.loads(text)
+            value = json.loads(text)
         except json.JSONDecodeError:
-            out[name] = text
+            value = text
+        if isinstance(value, str) and o.type is not str:
+            value = o.parse_text(value)
+        out[name] = value
     return out
 
 
@@ -89,7 +146,7 @@ def cmd_batch(args) -> int:
                              f"not {args.memory_limit:g}")
     tasks = tasks_for(args.inputs, recursive=args.recursive, method=args.method,
                       time_limit=args.time_limit, seed=args.seed,
-                      options=parse_options(args.option), memory_limit_mb=args.memory_limit)
+                      options=given_options(args), memory_limit_mb=args.memory_limit)
     if not tasks:
         raise RearrangeError("batch: no instance files (.json, .xsb) in the inputs")
     records = run_batch(tasks, args.out, jobs=args.jobs, scheduler=args.scheduler,
