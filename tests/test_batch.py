@@ -208,3 +208,15 @@ def test_bad_input_and_a_memory_overrun_in_one_batch(tmp_path, capsys):
     assert {tuple(x.split(",")[:3]) for x in lines[1:]} == {
         ("-", "error", "1"), ("grid-push", "infeasible", "1"), ("grid-push", "memory", "1"),
         ("grid-push", "optimal", "3")}
+
+
+def test_a_task_past_its_hard_stop_is_killed_and_the_batch_goes_on(monkeypatch, tmp_path):
+    from rearrange.batch import pool
+
+    # the hard stop (twice the time limit + 10 s) made short: the A* run takes about 1 s
+    monkeypatch.setattr(pool, "hard_stop", lambda limit: 0.3 if limit == 120 else None)
+    tasks = [make_tasks()[SLOW], Task("push/p2_linear", file=str(PUSH / "p2_linear.json"))]
+    slow, quick = run_batch(tasks, tmp_path / "r.jsonl", jobs=1, retries=1)
+    assert slow["status"] == "limit" and slow["attempts"] == 1  # not retried
+    assert slow["error"].startswith("killed at the hard stop")
+    assert quick["status"] == "solved" and quick["check"] == "valid"

@@ -61,6 +61,7 @@ class _Worker:
         child.close()
         self.busy = None  # (tid, payload) while running a task
         self.ready = False  # True once it has imported the package
+        self.stop = None  # seconds the busy task may run before the hard stop
         self.deadline = None  # monotonic time of the busy task's hard stop
         self.stopped = None  # the hard stop's message once it has killed the process
 
@@ -101,8 +102,8 @@ class LocalPool:
             if w.busy is None and self.pending:
                 tid, payload = self.pending.popleft()
                 w.busy = (tid, payload)
-                stop = hard_stop(payload.get("time_limit"))
-                w.deadline = None if stop is None else time.monotonic() + stop
+                w.stop = hard_stop(payload.get("time_limit"))
+                w.deadline = self._deadline(w)
                 try:
                     w.conn.send((tid, payload))
                 except (BrokenPipeError, OSError):
@@ -120,9 +121,10 @@ class LocalPool:
             ready = set(wait([w.conn for w in busy] + [w.proc.sentinel for w in busy],
                              timeout))
             for w in busy:
-                if w.deadline is not None and time.monotonic() > w.deadline and not w.stopped:
-                    w.stopped = (f"killed at the hard stop, {hard_stop(w.busy[1]['time_limit']):g}"
-                                 " s after it started (twice its time limit + 10 s)")
+                if (w.deadline is not None and time.monotonic() > w.deadline
+                        and not w.stopped and not w.conn.poll()):
+                    w.stopped = (f"killed at the hard stop, {w.stop:g} s after it started "
+                                 "(twice its time limit + 10 s)")
                     w.proc.kill()
             for w in busy:
                 if w.conn in ready or w.proc.sentinel in ready:
@@ -130,23 +132,33 @@ class LocalPool:
             self._dispatch()
         return self.done.popleft()
 
+    @staticmethod
+    def _deadline(w: _Worker):
+        """The hard stop counts from when the task can start: the worker has its imports."""
+        if w.busy is None or not w.ready or w.stop is None:
+            return None
+        return time.monotonic() + w.stop
+
     def _collect(self, w: _Worker) -> None:
         try:
             while w.conn.poll():
                 msg = w.conn.recv()
                 if msg == "ready":
                     w.ready = True
+                    w.deadline = self._deadline(w)
                     continue
                 tid, outcome = msg
                 w.busy = None
                 self.done.append((tid, outcome))
+                if w.stopped:  # it answered as it was being killed: the answer stands
+                    self._replace(w)
                 return
         except (EOFError, OSError):
             w.proc.join(timeout=10)  # the pipe closed: the process is on its way out
         if w.proc.is_alive():
             return
         w.proc.join()
-        if not w.ready:
+        if not w.ready and not w.stopped:
             # not a task's crash: no worker can start, so retrying would only loop
             raise RearrangeError(
                 f"a batch worker could not start ({exit_text(w.proc.exitcode)}); a script "
@@ -155,6 +167,10 @@ class LocalPool:
         tid, _ = w.busy
         self.done.append((tid, Crash(w.stopped, "limit") if w.stopped
                           else Crash(exit_text(w.proc.exitcode))))
+        self._replace(w)
+
+    def _replace(self, w: _Worker) -> None:
+        w.proc.join()
         w.conn.close()
         self.workers[self.workers.index(w)] = _Worker(self.ctx)
 
