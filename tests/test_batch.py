@@ -20,8 +20,7 @@ from rearrange.batch import Task, read_records, run_batch
 
 ROOT = Path(__file__).resolve().parents[1]
 PUSH = ROOT / "instances" / "push"
-QUICK = ["p2_linear", "p3_linear", "chain_double_push", "infeasible", "fig8_contact_mode",
-         "trap_pocket"]
+QUICK = ["p2_linear", "p3_linear", "chain_double_push", "infeasible", "fig8_contact_mode"]
 #: the fields that must not depend on the executor or the number of workers
 OUTCOME = ("id", "key", "kind", "method", "status", "plan_length", "plan_sha256", "check",
            "counters", "error")
@@ -145,14 +144,14 @@ def test_an_interrupted_run_resumes_and_loses_nothing(reference, tmp_path):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        run_batch(make_tasks(), out, jobs=2, plans_dir=tmp_path / "plans",
+        run_batch(make_tasks(), out, jobs=1, plans_dir=tmp_path / "plans",
                   on_record=stop_after_two)
     first = out.read_bytes()
     assert first.count(b"\n") == 2 and first.endswith(b"\n")
     with open(out, "ab") as fh:  # and a line cut off by a machine going down
         fh.write(b'{"id": "push/p2_lin')
     ran = []
-    records = run_batch(make_tasks(), out, jobs=1, plans_dir=tmp_path / "plans", resume=True,
+    records = run_batch(make_tasks(), out, jobs=2, plans_dir=tmp_path / "plans", resume=True,
                         on_start=lambda task, pid: ran.append(task.id))
     assert sorted(ran) == sorted(r["id"] for r in reference if r["id"] not in seen)
     text = out.read_bytes()

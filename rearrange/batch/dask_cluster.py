@@ -1,12 +1,15 @@
 """The Dask executor: the same tasks on an existing ``distributed`` cluster.
 
-Each task is one ``client.submit`` of :func:`rearrange.batch.worker.run_task` (the
-workers import the package once, like the local pool's); the runner above sees the same
-``(tid, outcome)`` stream as from :class:`~rearrange.batch.pool.LocalPool`, so records,
-resume and retries are the same.  A worker that dies is first handled by the scheduler,
-which runs its tasks again elsewhere (its ``allowed-failures`` setting); a task that has
-killed that many workers comes back as ``KilledWorker`` and becomes a crash here, which
-the runner retries up to ``--retries`` times.
+Each task is one ``client.submit`` of :func:`rearrange.batch.pool.run_isolated`: the Dask
+worker hands it to a worker process of its own (one per Dask worker thread, started once,
+importing the package once), so a task has the same memory share, hard stop and crash
+handling as in the local pool, and a solve that runs out of memory or crashes never takes
+the Dask worker (its heartbeats, its other tasks) down with it.  The runner above sees the
+same ``(tid, outcome)`` stream as from :class:`~rearrange.batch.pool.LocalPool`, so
+records, resume and retries are the same.  A Dask worker that dies itself is first handled
+by the scheduler, which runs its tasks again elsewhere (its ``allowed-failures``
+setting); a task that has killed that many workers comes back as ``KilledWorker`` and
+becomes a crash here, which the runner retries up to ``--retries`` times.
 
 Dask is an optional extra: ``pip install 'rearrange[dask]'`` (``dask`` and
 ``distributed``).
@@ -48,10 +51,10 @@ class DaskExecutor:
         self.stream = as_completed()
 
     def submit(self, tid, payload: dict) -> None:
-        from rearrange.batch.worker import run_task
+        from rearrange.batch.pool import run_isolated
 
         n = self.attempt[tid] = self.attempt.get(tid, 0) + 1
-        fut = self.client.submit(run_task, payload, pure=False,
+        fut = self.client.submit(run_isolated, payload, pure=False,
                                  key=f"rearrange-batch-{self.run}-{tid}-{n}")
         self.futures[fut.key] = tid
         self.stream.add(fut)
@@ -65,7 +68,10 @@ class DaskExecutor:
                 return tid, Crash(_crash_text(exc))
             if fut.status == "cancelled":
                 return tid, Crash("the task was cancelled on the cluster")
-            return tid, fut.result()
+            outcome = fut.result()
+            if "crash" in outcome:
+                return tid, Crash(*outcome["crash"])
+            return tid, outcome
         finally:
             fut.release()
 

@@ -5,6 +5,10 @@ one worker dies, every worker here has its own pipe and runs one task at a time,
 pool knows which task a dead worker held: that task is reported ``crashed`` (and retried
 by the runner), a fresh worker takes the dead one's place, and the other workers go on.
 
+The Dask executor uses one such pool of one worker inside each Dask worker thread
+(:func:`run_isolated`), so that a task there has the same memory share, hard stop and
+crash handling as here.
+
 Workers are started with ``spawn`` (a clean interpreter: nothing inherited from a parent
 that may hold threads, e.g. a Dask client) and ignore Ctrl-C, which the parent handles.
 """
@@ -13,6 +17,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import signal
+import threading
 import time
 from collections import deque
 from dataclasses import dataclass
@@ -57,7 +62,18 @@ class _Worker:
         self.conn, child = ctx.Pipe()
         self.proc = ctx.Process(target=_worker_main, args=(child,), daemon=True,
                                 name="rearrange-batch-worker")
-        self.proc.start()
+        me = mp.current_process()._config
+        daemonic = me.get("daemon")
+        if daemonic:
+            # inside a Dask worker (itself a daemonic process), which runs each task in a
+            # worker of its own: multiprocessing refuses a daemon children only to keep it
+            # from orphaning them, and ours exit when their pipe closes
+            me["daemon"] = False
+        try:
+            self.proc.start()
+        finally:
+            if daemonic:
+                me["daemon"] = daemonic
         child.close()
         self.busy = None  # (tid, payload) while running a task
         self.ready = False  # True once it has imported the package
@@ -200,3 +216,20 @@ def default_jobs() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:
         return os.cpu_count() or 1
+
+
+_LOCAL = threading.local()
+
+
+def run_isolated(payload: dict) -> dict:
+    """Run one task in this thread's own worker process (started on first use, replaced
+    when it dies): the worker's answer, or ``{"crash": [message, status]}``.  Used inside a
+    Dask worker, whose process must not be the one a memory limit or a crash hits."""
+    pool = getattr(_LOCAL, "pool", None)
+    if pool is None:
+        pool = _LOCAL.pool = LocalPool(1)
+    pool.submit(0, payload)
+    _, outcome = pool.next_done()
+    if isinstance(outcome, Crash):
+        return {"crash": [outcome.message, outcome.status]}
+    return outcome
