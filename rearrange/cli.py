@@ -22,6 +22,7 @@ COMMAND_MODULES = [
     "rearrange.commands.multirobot",
     "rearrange.commands.pebble",
     "rearrange.commands.schema",
+    "rearrange.commands.batch",
 ]
 
 
