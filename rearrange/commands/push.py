@@ -34,7 +34,12 @@ def solve_arguments(p) -> None:
                         "its bound drops, as one step")
     g.add_argument("--max-states", type=positive_int, default=None, metavar="N",
                    help="states the composite search may generate before it says limit "
-                        "(default 3000000; about 0.75 kB each at 20 bodies)")
+                        "(default: no cap; the memory budget holds it)")
+    g.add_argument("--max-memory", type=positive_int, default=None, metavar="MB",
+                   help="megabytes the process may hold before the composite search says "
+                        "limit (default 2048)")
+    g.add_argument("--no-deadlocks", action="store_true",
+                   help="composite search without the freeze-deadlock tests")
 
 
 def positive_int(text: str) -> int:

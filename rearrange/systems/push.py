@@ -30,12 +30,14 @@ def solve_options(args) -> dict:
                                                              "sat-linear", "astar"):
         opts["progress"] = True  # shown only on a terminal
     for name in ("jobs", "epsilon", "rounds", "max_plan_calls", "perturb_choice",
-                 "max_states"):
+                 "max_states", "max_memory"):
         v = getattr(args, name, None)
         if v is not None:
             opts[name] = v
     if getattr(args, "no_fallback", False):
         opts["fallback"] = False
+    if getattr(args, "no_deadlocks", False):
+        opts["deadlocks"] = False
     if getattr(args, "macros", False):
         opts["macros"] = True
     weight = getattr(args, "weight", None)

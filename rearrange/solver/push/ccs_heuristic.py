@@ -104,6 +104,8 @@ class PushLowerBound:
                     tables[key] = _reverse_distances(self.space[i], g, self.regions)
                 row.append(tables[key])
             self.table.append(row)
+        self._rows: dict = {}
+        self._assign: dict = {}
         self.singles = [i for i in range(world.n) if world.group_of[i] is None]
         self.position = {i: pos for pos, i in enumerate(self.singles)}
 
@@ -136,15 +138,41 @@ class PushLowerBound:
                 return None
             out[self.position[i]] = t
         for gi in todo_groups:
-            members = self.world.groups[gi]
-            cost = np.array([[self.term(i, anchors[i], robot, j)
-                              for j in range(len(self.goals[i]))] for i in members])
-            rows, cols = linear_sum_assignment(cost)
-            c = int(cost[rows, cols].sum())
+            c = self.group_cost(gi, anchors, robot)
             if c >= INF:
                 return None
             out[n_single + gi] = c
         return tuple(out)
+
+    def row(self, i: int, a: int, robot: int) -> tuple:
+        """Body i's distances from anchor a to each goal it may end on (cached per
+        placement and robot region: the rows of a group's assignment repeat)."""
+        sp = self.space[i]
+        k = int(sp.labels(a)[robot]) if self.regions else 0
+        key = (id(sp), self.goals[i], a, k)
+        r = self._rows.get(key)
+        if r is None:
+            r = tuple(self.term(i, a, robot, j) for j in range(len(self.goals[i])))
+            self._rows[key] = r
+        return r
+
+    def group_cost(self, gi: int, anchors, robot: int) -> int:
+        """The cheapest assignment of group gi's members to its goals (INF: none)."""
+        rows = [self.row(i, anchors[i], robot) for i in self.world.groups[gi]]
+        # the common case first: every member's nearest goal is a different one
+        best = [min(range(len(r)), key=r.__getitem__) for r in rows]
+        if len(set(best)) == len(best):
+            return sum(r[j] for r, j in zip(rows, best))
+        key = tuple(sorted(rows))
+        c = self._assign.get(key)
+        if c is None:
+            cost = np.array(rows)
+            rr, cc = linear_sum_assignment(cost)
+            c = int(cost[rr, cc].sum())
+            if len(self._assign) > 1 << 18:
+                self._assign.clear()  # a bounded memo: the queue holds the memory
+            self._assign[key] = c
+        return c
 
     def dead_bodies(self, anchors, robot: int) -> list[str]:
         """Names of the bodies that cannot reach any goal they may end on, even alone,

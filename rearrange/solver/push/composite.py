@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import gc
 import heapq
+import os
+from array import array
 
 import numpy as np
 from scipy import ndimage
@@ -31,6 +33,7 @@ from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import DIR_ORDER, contact_offsets
 
 _FOUR = ndimage.generate_binary_structure(2, 1)
+_PAGE = os.sysconf("SC_PAGE_SIZE") if hasattr(os, "sysconf") else 4096
 
 
 class _CCS:
@@ -164,37 +167,96 @@ class _CCS:
         return True
 
 
-def composite_search(world: GridWorld, budget, max_states: int = 3_000_000,
-                     heuristic=None, weight: float | None = 1.0, macros: bool = False,
-                     progress: bool = False):
+def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_000,
+                     heuristic=None, weight: float | str | None = 1.0, macros: bool = False,
+                     progress: bool = False, max_memory: float | None = None,
+                     deadlocks: bool = True):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
-    (the time or ``max_states`` generated states ran out: ``stats["limit"]`` says which).
+    (the time, ``max_states`` generated states or ``max_memory`` megabytes of the process
+    ran out: ``stats["limit"]`` says which).
 
     ``heuristic`` (a :class:`~rearrange.solver.push.ccs_heuristic.PushLowerBound`: per-body
     terms of a lower bound, None for a dead end) guides the search; without one it is
-    breadth-first.  ``weight``: a number (weighted A*), None (greedy) or ``"novelty"``.  OPTIMAL is claimed only when the search is
-    uninformed or A* with weight 1 (the heuristic must then be consistent).
+    breadth-first.  ``weight``: a number (weighted A*), None (greedy) or ``"novelty"``.
+    ``deadlocks`` adds the freeze and frozen-matching tests of
+    :mod:`~rearrange.solver.push.deadlock` (with a heuristic; they only cut states with no
+    plan, so every guarantee stays).  OPTIMAL is claimed only when the search is uninformed
+    or A* with weight 1 (the heuristic must then be consistent).
     """
-    # the search makes millions of tuples and no reference cycles: the cyclic collector
-    # would only walk them over and over (a third of the time at 20 bodies)
+    # the search makes millions of small objects and no reference cycles: the cyclic
+    # collector would only walk them over and over (a third of the time at 20 bodies)
     enabled = gc.isenabled()
     gc.disable()
-    # a terminal shows the states generated against max_states (the search's memory)
-    bar = Progress(max_states, "composite search, states", quiet=not progress)
+    # a terminal shows what holds the search: states generated against max_states, or
+    # else the process's megabytes against max_memory
+    by_states = max_states is not None or max_memory is None
+    bar = Progress(int(max_states or 0) if by_states else int(max_memory),
+                   "composite search, " + ("states" if by_states else "MB"),
+                   quiet=not progress)
+    bar.by_states = by_states
     try:
-        return _search(world, budget, max_states, heuristic, weight, macros, bar)
+        return _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory,
+                       deadlocks)
     finally:
         bar.close()
         if enabled:
             gc.enable()
 
 
-def _search(world, budget, max_states, heuristic, weight, macros, bar):
+def rss_mb() -> float:
+    """Resident memory of this process in megabytes (Linux ``/proc``; elsewhere the peak
+    from ``getrusage``, an upper bound of the current one)."""
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * _PAGE / 2 ** 20
+    except OSError:
+        import resource
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+class _Pack:
+    """States packed as bytes: anchors (and the robot's region or cell) as unsigned
+    integers of 2 or 4 bytes.  A tuple of 20 anchors above 256 holds about 760 bytes of
+    Python objects; its packing 73."""
+
+    def __init__(self, cells: int):
+        self.code = "H" if cells < 1 << 16 else "I"
+
+    def key(self, anchors, last: int) -> bytes:
+        a = array(self.code, anchors)
+        a.append(last)
+        return a.tobytes()
+
+    def anchors(self, key: bytes) -> tuple:
+        return tuple(array(self.code, key))[:-1]
+
+    def steps(self, steps) -> bytes:
+        return array(self.code, [x for p, name in steps
+                                 for x in (p, DIR_ORDER.index(name))]).tobytes()
+
+    def unsteps(self, packed: bytes) -> list:
+        a = array(self.code, packed)
+        return [(a[k], DIR_ORDER[a[k + 1]]) for k in range(0, len(a), 2)]
+
+
+def _pack_terms(terms) -> bytes:
+    """The bound's terms as 4-byte integers (a group's term is a sum: it may pass 2 ** 16)."""
+    return array("I", terms or ()).tobytes()
+
+
+def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks):
     ccs = _CCS(world)
     W = ccs.W
+    pack = _Pack(ccs.H * W)
     macros = macros and heuristic is not None  # a macro follows the bound
     start = tuple(a[0] * W + a[1] for a in world.start.anchors)
     robot0 = world.robot[0] * W + world.robot[1]
+    freeze = None
+    if deadlocks and heuristic is not None:
+        from rearrange.solver.push.deadlock import FreezeTest
+        freeze = FreezeTest(world, heuristic)
+        if not freeze.applies:
+            freeze = None
 
     if heuristic is None:
         order = _breadth_first
@@ -205,42 +267,54 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar):
         def order(g, anchors, h, moved=()):
             return ((h if weight is None else g + weight * h), h)
 
-    def priority(g, anchors, robot, old=None, moved=()):
-        """(priority, heuristic terms), or None for a dead end."""
+    stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
+    if freeze is not None:
+        stats["deadlocks_freeze"] = 0
+
+    def priority(g, anchors, robot, old=None, moved=(), frozen=0):
+        """(priority, heuristic terms, frozen bodies), or None for a dead end."""
         if heuristic is None:
-            return order(g, anchors, 0), None
+            return order(g, anchors, 0), None, 0
         terms = heuristic.terms(anchors, robot, old, moved)
         if terms is None:
             return None
-        return order(g, anchors, heuristic.bound(terms), moved), terms
+        if freeze is not None:
+            dead, frozen = freeze.dead(anchors, moved if old is not None else
+                                       range(len(anchors)), frozen, robot)
+            if dead:
+                stats["deadlocks_freeze"] += 1
+                return None
+        return order(g, anchors, heuristic.bound(terms), moved), terms, frozen
 
     pr0 = priority(0, start, robot0)
-    stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
     if pr0 is None:
         stats["dead_ends"] = 1
         return Status.INFEASIBLE, [], stats
-    # heap entries: (priority, tie, g, anchors, robot cell, heuristic terms, parent key,
-    # the pushes [(contact cell, direction), ...] from the parent)
-    heap = [(pr0[0], 0, 0, start, robot0, pr0[1], None, [])]
-    closed: dict = {}
+    # heap entries: (priority, tie, g, packed anchors + robot cell, packed terms, frozen
+    # bodies, parent key, the packed pushes [(contact cell, direction), ...] from it)
+    heap = [(pr0[0], 0, 0, pack.key(start, robot0), _pack_terms(pr0[1]), pr0[2],
+             None, b"")]
+    closed: dict = {}  # key (packed anchors + region) -> (parent key, packed pushes)
     touched: set = set()
     tie = 0
     goal_key = None
+    check_memory = max_memory is not None
+    max_memory = max_memory if check_memory else float("inf")
     while heap:
-        if budget.expired() or stats["generated"] > max_states:
-            # states are counted as generated: the queue, not the closed set, holds the
-            # memory (about 0.75 kB a state at 20 bodies)
+        if budget.expired() or (max_states is not None and stats["generated"] > max_states):
             stats["states"] = len(closed)
             stats["limit"] = "time" if budget.expired() else "states"
             return Status.LIMIT, [], stats
-        _, _, g, anchors, robot, terms, parent, steps = heapq.heappop(heap)
-        if (anchors, robot) in touched:
+        _, _, g, packed, pterms, frozen, parent, steps = heapq.heappop(heap)
+        if packed in touched:
             continue  # the same push reached again: its region is known to be closed
-        touched.add((anchors, robot))
+        touched.add(packed)
+        anchors = pack.anchors(packed)
+        robot = array(pack.code, packed)[-1]
         occ = ccs.occupancy(anchors)
         lab = ccs.labels(anchors)
         k = int(lab[robot])
-        key = (anchors, int(np.argmax(lab == k)))
+        key = pack.key(anchors, int(np.argmax(lab == k)))
         lab = lab.tolist()  # Python lists index faster than arrays, cell by cell
         if key in closed:
             continue
@@ -249,31 +323,48 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar):
             goal_key = key
             break
         stats["expanded"] += 1
-        if bar.enabled and stats["expanded"] % 1024 == 0:
-            bar.update(stats["generated"] - bar.done)
+        if stats["expanded"] % 1024 == 1:  # the first expansion, then every 1024
+            mb = rss_mb() if check_memory else 0.0
+            if bar.enabled:
+                bar.update((stats["generated"] if bar.by_states else int(mb)) - bar.done)
+            if mb > max_memory:
+                # the states held (queue, closed and seen sets) are the memory: stop before
+                # the operating system stops the process
+                stats["states"] = len(closed)
+                stats["limit"] = "memory"
+                return Status.LIMIT, [], stats
+        terms = tuple(array("I", pterms)) if heuristic is not None else None
         for p2, name2, new, q, moved in ccs.pushes(anchors, occ, lab, k):
-            pr = priority(g + 1, new, q, terms, moved)
+            pr = priority(g + 1, new, q, terms, moved, frozen)
             if pr is None:
                 stats["dead_ends"] += 1
                 continue
             tie += 1
             stats["generated"] += 1
-            heapq.heappush(heap, (pr[0], tie, g + 1, new, q, pr[1], key, [(p2, name2)]))
+            heapq.heappush(heap, (pr[0], tie, g + 1, pack.key(new, q),
+                                  _pack_terms(pr[1]), pr[2], key,
+                                  pack.steps([(p2, name2)])))
             if macros and len(moved) == 1:
                 roll = _rollout(ccs, heuristic, new, q, moved[0], pr[1])
                 if roll is not None:
-                    new2, q2, terms2, steps = roll
+                    new2, q2, terms2, more = roll
+                    fr2 = pr[2]
+                    if freeze is not None:
+                        dead, fr2 = freeze.dead(new2, moved, fr2, q2)
+                        if dead:
+                            continue
                     tie += 1
                     stats["macros"] = stats.get("macros", 0) + 1
-                    pr2 = order(g + 1 + len(steps), new2, heuristic.bound(terms2), moved)
-                    heapq.heappush(heap, (pr2, tie, g + 1 + len(steps), new2, q2, terms2, key,
-                                          [(p2, name2)] + steps))
+                    pr2 = order(g + 1 + len(more), new2, heuristic.bound(terms2), moved)
+                    heapq.heappush(heap, (pr2, tie, g + 1 + len(more), pack.key(new2, q2),
+                                          _pack_terms(terms2), fr2, key,
+                                          pack.steps([(p2, name2)] + more)))
     stats["states"] = len(closed)
     if goal_key is None:
         return Status.INFEASIBLE, [], stats
     optimal = heuristic is None or (weight == 1 and not macros)
-    return (Status.OPTIMAL if optimal else Status.SOLVED), [_rebuild(ccs, closed, goal_key)], \
-        stats
+    return (Status.OPTIMAL if optimal else Status.SOLVED), \
+        [_rebuild(ccs, closed, goal_key, pack)], stats
 
 
 def _rollout(ccs, heuristic, anchors, robot, i, terms):
@@ -343,13 +434,13 @@ class Novelty:
         return (2 if fresh else 3, h)
 
 
-def _rebuild(ccs: _CCS, closed: dict, goal_key) -> Segment:
+def _rebuild(ccs: _CCS, closed: dict, goal_key, pack: _Pack) -> Segment:
     """The moves of the path to ``goal_key``: walk to each contact, push; walk home."""
     pushes = []
     key = goal_key
     while closed[key][0] is not None:
         parent, steps = closed[key]
-        pushes[:0] = steps
+        pushes[:0] = pack.unsteps(steps)
         key = parent
     world, W = ccs.world, ccs.W
     anchors = tuple(a[0] * W + a[1] for a in world.start.anchors)

@@ -42,6 +42,9 @@ from rearrange.solver.push.relaxed import relaxed_infeasibility
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import frozen_blocked
 
+#: The composite search's default memory budget (megabytes of the whole process).
+MAX_MEMORY_MB = 2048.0
+
 #: what each method guarantees (cf. OMPL's PlannerSpecs)
 SPECS = {
     "elplan": {"complete": "with its fallback (default), within the time and state budget",
@@ -136,8 +139,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  flat_check: int = 4, prune: bool = True, linear: str = "dfs",
                  perturb_choice: str = "beta", persist: bool = False,
                  progress: bool = False, fallback: bool = True,
-                 weight: float | str | None = "novelty", max_states: int = 3_000_000,
-                 macros: bool = False, **_) -> Result:
+                 weight: float | str | None = "novelty", max_states: int | None = None,
+                 macros: bool = False, max_memory: float | None = MAX_MEMORY_MB,
+                 deadlocks: bool = True, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -151,8 +155,9 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
-    with ``weight``, default the novelty order, ``macros`` and ``max_states``) in the time
-    that is left; ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
+    with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``
+    and ``deadlocks``) in the time that is left; ``fallback=False`` is the paper's ELPLAN
+    (Tables II-IV)."""
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
     budget = Budget(time_limit)
@@ -164,7 +169,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     remaining = budget.remaining()
     # ELPLAN ran the static infeasibility test already
     alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states,
-                      macros=macros, progress=progress, static_test=False)
+                      macros=macros, progress=progress, static_test=False,
+                      max_memory=max_memory, deadlocks=deadlocks)
     stats = dict(res.stats)
     stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
     stats["time_astar"] = alt.stats["time_total"]
@@ -346,8 +352,9 @@ def solve_basic(world: GridWorld, *, time_limit=None, seed=0, max_states: int = 
 
 
 def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
-                weight: float | str | None = 1.0, max_states: int = 3_000_000,
+                weight: float | str | None = 1.0, max_states: int | None = None,
                 macros: bool = False, progress: bool = False, static_test: bool = True,
+                max_memory: float | None = MAX_MEMORY_MB, deadlocks: bool = True,
                 **_) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
@@ -357,7 +364,10 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     (:class:`~rearrange.solver.push.composite.Novelty`).  ``macros``: after a push, also
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
     no longer optimal).  An exhausted search proves the problem infeasible.
-    ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it)."""
+    ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
+    ``max_memory``: megabytes the process may hold before the search says limit (the
+    states it keeps are its memory); ``max_states``: a cap on generated states (None: none).
+    ``deadlocks``: cut freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`)."""
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
@@ -375,7 +385,8 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
                        SearchStats(), {"limit": "time"}, t0)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
-                                             weight=weight, macros=macros, progress=progress)
+                                             weight=weight, macros=macros, progress=progress,
+                                             max_memory=max_memory, deadlocks=deadlocks)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
@@ -388,7 +399,7 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
                 Status.INFEASIBLE: [_dead_start(world, h) or
                                     "composite A* exhausted every reachable live state"]
                 }.get(status, [f"composite search budget ran out "
-                               f"({'time' if extra.get('limit') == 'time' else 'states'})"])
+                               f"({extra.get('limit', 'time')})"])
     return _finish(world, "astar", status, cls, evidence, segments, [], SearchStats(), extra,
                    t0)
 
