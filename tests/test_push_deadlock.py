@@ -171,3 +171,64 @@ def test_the_packed_search_is_deterministic(weight, labelled):
     b = rearrange.solve(w, "astar", weight=weight)
     assert a.status == b.status and a.plan["moves"] == b.plan["moves"]
     assert a and rearrange.check(w, a)
+
+
+def _pushes_of(w, c, allowed):
+    """The successors of config c by the pushes ``allowed`` ((body, direction) pairs),
+    the robot walking to each push's contact cell first (brute force)."""
+    from rearrange.geometry.grid import DIRECTIONS, LETTER, apply_move
+
+    out = []
+    at = {x.robot: x for x in _walkable(w, c)}
+    for i, name in sorted(allowed):
+        d = DIRECTIONS[name]
+        a = c.anchors[i]
+        reach = at.get((a[0] - d[0], a[1] - d[1]))
+        if reach is not None:
+            out.append(apply_move(w, reach, LETTER[d].upper()))
+    return out
+
+
+def _walkable(w, c):
+    seen, dq = {c}, deque([c])
+    while dq:
+        x = dq.popleft()
+        for L, n in _moves(w, x):
+            if L.islower() and n not in seen:
+                seen.add(n)
+                dq.append(n)
+    return sorted(seen, key=lambda x: x.robot)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(sokoban_worlds(max_bodies=4))
+def test_pi_corral_pruning_keeps_a_plan_of_the_fewest_pushes(w):
+    """For reachable states with an unsettled PI-corral: the pushes it keeps hold a plan of
+    the fewest pushes (brute force from each successor), and none is kept only when no
+    plan exists (a corral deadlock)."""
+    from rearrange.solver.push.composite import _CCS
+    from rearrange.solver.push.corral import CorralPruning
+
+    ccs = _CCS(w)
+    prune = CorralPruning(w, ccs.contacts)
+    assert prune.applies
+    checked = 0
+    for c in _reachable(w, limit=1500):
+        if checked >= 4:
+            break
+        wc = _at(w, c)
+        anchors, robot = _flat(wc)
+        lab = ccs.labels(anchors)
+        k = int(lab[robot])
+        allowed = prune.restrict(anchors, ccs.occupancy(anchors), lab.tolist(), k)
+        if allowed is None:
+            continue
+        checked += 1
+        truth = min_pushes(wc)
+        kept = [min_pushes(_at(w, n)) for n in _pushes_of(w, c, allowed)]
+        kept = [1 + x for x in kept if x is not None]
+        if truth is None:
+            assert not kept
+        else:
+            assert kept and min(kept) == truth, (c, allowed)
+    target(float(checked))

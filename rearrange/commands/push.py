@@ -40,6 +40,8 @@ def solve_arguments(p) -> None:
                         "limit (default 2048)")
     g.add_argument("--no-deadlocks", action="store_true",
                    help="composite search without the freeze-deadlock tests")
+    g.add_argument("--no-corrals", action="store_true",
+                   help="composite search without PI-corral pruning and corral deadlocks")
 
 
 def positive_int(text: str) -> int:

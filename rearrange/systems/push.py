@@ -38,6 +38,8 @@ def solve_options(args) -> dict:
         opts["fallback"] = False
     if getattr(args, "no_deadlocks", False):
         opts["deadlocks"] = False
+    if getattr(args, "no_corrals", False):
+        opts["corrals"] = False
     if getattr(args, "macros", False):
         opts["macros"] = True
     weight = getattr(args, "weight", None)

@@ -105,6 +105,9 @@ class PushLowerBound:
                 row.append(tables[key])
             self.table.append(row)
         self._rows: dict = {}
+        kinds: dict = {}
+        self._rowkey = [kinds.setdefault((id(self.space[i]), self.goals[i]), len(kinds))
+                        for i in range(world.n)]
         self._assign: dict = {}
         self.singles = [i for i in range(world.n) if world.group_of[i] is None]
         self.position = {i: pos for pos, i in enumerate(self.singles)}
@@ -145,14 +148,16 @@ class PushLowerBound:
         return tuple(out)
 
     def row(self, i: int, a: int, robot: int) -> tuple:
-        """Body i's distances from anchor a to each goal it may end on (cached per
-        placement and robot region: the rows of a group's assignment repeat)."""
+        """``(distances, nearest goal)``: body i's distances from anchor a to each goal it
+        may end on, and the index of the least (cached per placement and robot region:
+        the rows of a group's assignment repeat)."""
         sp = self.space[i]
         k = int(sp.labels(a)[robot]) if self.regions else 0
-        key = (id(sp), self.goals[i], a, k)
+        key = (self._rowkey[i], a, k)
         r = self._rows.get(key)
         if r is None:
-            r = tuple(self.term(i, a, robot, j) for j in range(len(self.goals[i])))
+            d = tuple(self.term(i, a, robot, j) for j in range(len(self.goals[i])))
+            r = (d, min(range(len(d)), key=d.__getitem__))
             self._rows[key] = r
         return r
 
@@ -160,13 +165,13 @@ class PushLowerBound:
         """The cheapest assignment of group gi's members to its goals (INF: none)."""
         rows = [self.row(i, anchors[i], robot) for i in self.world.groups[gi]]
         # the common case first: every member's nearest goal is a different one
-        best = [min(range(len(r)), key=r.__getitem__) for r in rows]
-        if len(set(best)) == len(best):
-            return sum(r[j] for r, j in zip(rows, best))
-        key = tuple(sorted(rows))
+        best = {j for _, j in rows}
+        if len(best) == len(rows):
+            return sum(d[j] for d, j in rows)
+        key = tuple(sorted(d for d, _ in rows))
         c = self._assign.get(key)
         if c is None:
-            cost = np.array(rows)
+            cost = np.array(key)
             rr, cc = linear_sum_assignment(cost)
             c = int(cost[rr, cc].sum())
             if len(self._assign) > 1 << 18:

@@ -170,7 +170,7 @@ class _CCS:
 def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_000,
                      heuristic=None, weight: float | str | None = 1.0, macros: bool = False,
                      progress: bool = False, max_memory: float | None = None,
-                     deadlocks: bool = True):
+                     deadlocks: bool = True, corrals: bool = True):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
     (the time, ``max_states`` generated states or ``max_memory`` megabytes of the process
     ran out: ``stats["limit"]`` says which).
@@ -180,7 +180,9 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
     breadth-first.  ``weight``: a number (weighted A*), None (greedy) or ``"novelty"``.
     ``deadlocks`` adds the freeze and frozen-matching tests of
     :mod:`~rearrange.solver.push.deadlock` (with a heuristic; they only cut states with no
-    plan, so every guarantee stays).  OPTIMAL is claimed only when the search is uninformed
+    plan, so every guarantee stays); ``corrals`` expands only the pushes of an unsettled
+    PI-corral when there is one (:mod:`~rearrange.solver.push.corral`: a plan of the fewest
+    pushes survives, so every guarantee stays).  OPTIMAL is claimed only when the search is uninformed
     or A* with weight 1 (the heuristic must then be consistent).
     """
     # the search makes millions of small objects and no reference cycles: the cyclic
@@ -196,7 +198,7 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
     bar.by_states = by_states
     try:
         return _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory,
-                       deadlocks)
+                       deadlocks, corrals)
     finally:
         bar.close()
         if enabled:
@@ -244,7 +246,8 @@ def _pack_terms(terms) -> bytes:
     return array("I", terms or ()).tobytes()
 
 
-def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks):
+def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
+            corrals):
     ccs = _CCS(world)
     W = ccs.W
     pack = _Pack(ccs.H * W)
@@ -257,6 +260,12 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         freeze = FreezeTest(world, heuristic)
         if not freeze.applies:
             freeze = None
+    corral = None
+    if corrals:
+        from rearrange.solver.push.corral import CorralPruning
+        corral = CorralPruning(world, ccs.contacts)
+        if not corral.applies:
+            corral = None
 
     if heuristic is None:
         order = _breadth_first
@@ -270,6 +279,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
     if freeze is not None:
         stats["deadlocks_freeze"] = 0
+    if corral is not None:
+        stats["corral_pruned"] = stats["deadlocks_corral"] = 0
 
     def priority(g, anchors, robot, old=None, moved=(), frozen=0):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
@@ -334,7 +345,15 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                 stats["limit"] = "memory"
                 return Status.LIMIT, [], stats
         terms = tuple(array("I", pterms)) if heuristic is not None else None
+        allowed = None if corral is None else corral.restrict(anchors, occ, lab, k)
+        if allowed is not None:
+            stats["corral_pruned"] += 1
+            if not allowed:
+                stats["deadlocks_corral"] += 1
+                continue
         for p2, name2, new, q, moved in ccs.pushes(anchors, occ, lab, k):
+            if allowed is not None and (moved[0], name2) not in allowed:
+                continue
             pr = priority(g + 1, new, q, terms, moved, frozen)
             if pr is None:
                 stats["dead_ends"] += 1

@@ -141,7 +141,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
                  progress: bool = False, fallback: bool = True,
                  weight: float | str | None = "novelty", max_states: int | None = None,
                  macros: bool = False, max_memory: float | None = MAX_MEMORY_MB,
-                 deadlocks: bool = True, **_) -> Result:
+                 deadlocks: bool = True, corrals: bool = True, **_) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -155,8 +155,8 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
-    with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``
-    and ``deadlocks``) in the time that is left; ``fallback=False`` is the paper's ELPLAN
+    with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
+    ``deadlocks`` and ``corrals``) in the time that is left; ``fallback=False`` is the paper's ELPLAN
     (Tables II-IV)."""
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
@@ -170,7 +170,7 @@ def solve_elplan(world: GridWorld, *, time_limit=None, seed=0, epsilon: int = 3,
     # ELPLAN ran the static infeasibility test already
     alt = solve_astar(world, time_limit=remaining, weight=weight, max_states=max_states,
                       macros=macros, progress=progress, static_test=False,
-                      max_memory=max_memory, deadlocks=deadlocks)
+                      max_memory=max_memory, deadlocks=deadlocks, corrals=corrals)
     stats = dict(res.stats)
     stats.update({f"astar_{k}": v for k, v in alt.stats.items() if k != "time_total"})
     stats["time_astar"] = alt.stats["time_total"]
@@ -355,7 +355,7 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
                 weight: float | str | None = 1.0, max_states: int | None = None,
                 macros: bool = False, progress: bool = False, static_test: bool = True,
                 max_memory: float | None = MAX_MEMORY_MB, deadlocks: bool = True,
-                **_) -> Result:
+                corrals: bool = True, **_) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
@@ -367,7 +367,8 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
     ``max_memory``: megabytes the process may hold before the search says limit (the
     states it keeps are its memory); ``max_states``: a cap on generated states (None: none).
-    ``deadlocks``: cut freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`)."""
+    ``deadlocks``: cut freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`);
+    ``corrals``: PI-corral pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`)."""
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
 
@@ -386,7 +387,7 @@ def solve_astar(world: GridWorld, *, time_limit=None, seed=0,
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
                                              weight=weight, macros=macros, progress=progress,
-                                             max_memory=max_memory, deadlocks=deadlocks)
+                                             max_memory=max_memory, deadlocks=deadlocks, corrals=corrals)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(

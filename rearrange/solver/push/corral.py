@@ -1,0 +1,115 @@
+"""PI-corral pruning and corral deadlocks for the composite search (beyond the paper).
+
+A *corral* is a connected area ``K`` of free cells the robot cannot reach; its *barrier*
+``B`` is the set of bodies next to a cell of ``K`` (so ``K`` is enclosed by walls and ``B``).
+The technique is the Sokoban solvers' (Junghanns & Schaeffer 2001; Damgaard's YASS,
+"PI-corral pruning"), restated here with the conditions under which it is exact:
+
+* **I** (only inward pushes): every push of a barrier body the robot could ever make
+  before some barrier body moves -- from a cell that is not a wall, not in ``K`` and not a
+  barrier body -- ends in ``K``, on a wall or on a barrier body (so it is an inward push,
+  or impossible);
+* **P** (all of them now): every inward push of that kind can be made now: its robot cell
+  is in the robot's region.
+
+Claim: if a corral is PI and *unsettled* (a barrier body is off every goal it may end on,
+or ``K`` holds a goal or the robot's goal), then whenever a plan exists, one of that length
+begins with one of the corral's inward pushes.  Proof: every plan must move a barrier body
+(nothing else can change ``K`` or ``B``: a body enters ``K`` only from a cell next to it,
+and those are walls or ``B``; the robot enters it only through a moved barrier body).  The
+first push that moves a barrier body is, by I, inward, and by P it can be made now, into
+the same free cell of ``K`` (nothing entered ``K`` before).  Making it first leaves every
+earlier push legal (they touch neither ``K`` nor ``B``, and only a cell is freed), and the
+robot then walks to the cell the barrier body left, so the plans meet again with the same
+number of pushes.  So the search may expand only those pushes; A* stays optimal (by
+induction on the fewest pushes, every solvable state keeps an optimal successor).  When
+an unsettled PI-corral has no inward push at all, no plan exists: a *corral deadlock*.
+
+Where sound: one-cell bodies and one body a push (``max_chain`` 1), as for the freeze test;
+contact rules only remove pushes, and the I test is geometric, so it stays conservative.
+"""
+from __future__ import annotations
+
+from rearrange.geometry.grid import DIRECTIONS, GridWorld
+from rearrange.solver.push.space import DIR_ORDER
+
+
+class CorralPruning:
+    """``restrict(anchors, occ, lab, k)``: None (no unsettled PI-corral: expand every
+    push), or the set of ``(body, direction)`` pushes to expand (empty: a deadlock)."""
+
+    def __init__(self, world: GridWorld, contacts):
+        self.world = world
+        self.applies = world.max_chain == 1 and all(b.shape == ((0, 0),)
+                                                    for b in world.bodies)
+        if not self.applies:
+            return
+        H, W = world.shape
+        self.H, self.W = H, W
+        self.wall = [bool(x) for x in world.walls.ravel()]
+        self.steps = [(name, DIRECTIONS[name][0] * W + DIRECTIONS[name][1])
+                      for name in DIR_ORDER]
+        # per body, the directions its contact rule lets it be pushed in at all
+        self.pushable = [{name for name in DIR_ORDER if contacts[i][name]}
+                         for i in range(world.n)]
+        self.goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)}
+                      for i in range(world.n)]
+        self.all_goals = set().union(*self.goals) if self.goals else set()
+        rg = world.robot_goal
+        self.robot_goal = None if rg is None else rg[0] * W + rg[1]
+
+    def _cell(self, p: int, step: int) -> int | None:
+        """The neighbour of flat cell p, or None off the grid."""
+        q = p + step
+        if q < 0 or q >= self.H * self.W:
+            return None
+        if abs(step) == 1 and q // self.W != p // self.W:
+            return None
+        return q
+
+    def restrict(self, anchors, occ, lab, k):
+        # barrier bodies of each corral (label of a free component the robot is not in)
+        barrier: dict = {}
+        for i, a in enumerate(anchors):
+            for _, s in self.steps:
+                q = self._cell(a, s)
+                if q is not None and lab[q] and lab[q] != k:
+                    barrier.setdefault(lab[q], set()).add(i)
+        best = None
+        for K in sorted(barrier):
+            B = barrier[K]
+            pushes = self._pi_pushes(K, B, anchors, occ, lab, k)
+            if pushes is None or not self._unsettled(K, B, anchors, lab):
+                continue
+            if best is None or len(pushes) < len(best):
+                best = pushes
+                if not best:
+                    break  # a corral deadlock: nothing to expand
+        return best
+
+    def _pi_pushes(self, K, B, anchors, occ, lab, k):
+        """The corral's inward pushes if it is PI, else None."""
+        out = set()
+        for i in sorted(B):
+            a = anchors[i]
+            for name, s in self.steps:
+                if name not in self.pushable[i]:
+                    continue
+                r, t = self._cell(a, -s), self._cell(a, s)
+                if r is None or self.wall[r] or lab[r] == K or occ[r] in B:
+                    continue  # no push this way before a barrier body moves
+                if t is None or self.wall[t] or occ[t] in B:
+                    continue  # blocked until a barrier body moves
+                if lab[t] != K:
+                    return None  # a push out along the barrier: not I
+                if lab[r] != k:
+                    return None  # an inward push the robot cannot make now: not P
+                out.add((i, name))
+        return out
+
+    def _unsettled(self, K, B, anchors, lab) -> bool:
+        if any(anchors[i] not in self.goals[i] for i in B):
+            return True
+        if self.robot_goal is not None and lab[self.robot_goal] == K:
+            return True
+        return any(lab[g] == K for g in self.all_goals)
