@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, target
 from hypothesis import strategies as st
-from push_oracles import _moves, min_pushes
+from push_oracles import _moves, min_pushes, random_world
 
 import rearrange
 from rearrange.budget import Budget
@@ -175,18 +175,20 @@ def test_the_packed_search_is_deterministic(weight, labelled):
 
 def _pushes_of(w, c, allowed):
     """The successors of config c by the pushes ``allowed`` ((body, direction) pairs),
-    the robot walking to each push's contact cell first (brute force)."""
-    from rearrange.geometry.grid import DIRECTIONS, LETTER, apply_move
+    from every robot cell the robot can walk to (brute force, the reference semantics)."""
+    from rearrange.geometry.grid import DIRECTIONS, IllegalMove, apply_move, occupancy
 
-    out = []
-    at = {x.robot: x for x in _walkable(w, c)}
-    for i, name in sorted(allowed):
-        d = DIRECTIONS[name]
-        a = c.anchors[i]
-        reach = at.get((a[0] - d[0], a[1] - d[1]))
-        if reach is not None:
-            out.append(apply_move(w, reach, LETTER[d].upper()))
-    return out
+    out = set()
+    occ = occupancy(w, c.anchors)
+    for x in _walkable(w, c):
+        for i, name in sorted(allowed):
+            d = DIRECTIONS[name]
+            if occ.get((x.robot[0] + d[0], x.robot[1] + d[1])) == i:
+                try:
+                    out.add(apply_move(w, x, name.upper()))
+                except IllegalMove:
+                    pass
+    return sorted(out, key=lambda n: (n.anchors, n.robot))
 
 
 def _walkable(w, c):
@@ -200,12 +202,10 @@ def _walkable(w, c):
     return sorted(seen, key=lambda x: x.robot)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(sokoban_worlds(max_bodies=4))
-def test_pi_corral_pruning_keeps_a_plan_of_the_fewest_pushes(w):
+def _check_corral_pruning(w, states=4):
     """For reachable states with an unsettled PI-corral: the pushes it keeps hold a plan of
     the fewest pushes (brute force from each successor), and none is kept only when no
-    plan exists (a corral deadlock)."""
+    plan exists (a corral deadlock).  Returns how many states were checked."""
     from rearrange.solver.push.composite import _CCS
     from rearrange.solver.push.corral import CorralPruning
 
@@ -214,7 +214,7 @@ def test_pi_corral_pruning_keeps_a_plan_of_the_fewest_pushes(w):
     assert prune.applies
     checked = 0
     for c in _reachable(w, limit=1500):
-        if checked >= 4:
+        if checked >= states:
             break
         wc = _at(w, c)
         anchors, robot = _flat(wc)
@@ -231,4 +231,18 @@ def test_pi_corral_pruning_keeps_a_plan_of_the_fewest_pushes(w):
             assert not kept
         else:
             assert kept and min(kept) == truth, (c, allowed)
-    target(float(checked))
+    return checked
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(sokoban_worlds(max_bodies=4))
+def test_pi_corral_pruning_keeps_a_plan_of_the_fewest_pushes(w):
+    target(float(_check_corral_pruning(w)))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10 ** 9), st.booleans())
+def test_pi_corral_pruning_with_polyominoes_and_contact_rules(seed, cof):
+    # dominoes, cof contacts and robot goals: the general form of the corral test
+    w = random_world(seed, size=6, max_bodies=3, cof=cof)
+    target(float(_check_corral_pruning(w)))

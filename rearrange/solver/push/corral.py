@@ -25,8 +25,11 @@ number of pushes.  So the search may expand only those pushes; A* stays optimal 
 induction on the fewest pushes, every solvable state keeps an optimal successor).  When
 an unsettled PI-corral has no inward push at all, no plan exists: a *corral deadlock*.
 
-Where sound: one-cell bodies and one body a push (``max_chain`` 1), as for the freeze test;
-contact rules only remove pushes, and the I test is geometric, so it stays conservative.
+The same holds for polyominoes word for word, with "a push ends in ``K``" meaning every
+cell the body moves into is in ``K`` (then it frees only its own cells), and P asked of
+every contact cell of such a push (the robot's cell after it depends on the contact).
+Where sound: one body a push (``max_chain`` 1): a chain push could move a barrier body
+from outside.  Contact rules only remove pushes, so the tests stay conservative.
 """
 from __future__ import annotations
 
@@ -40,39 +43,55 @@ class CorralPruning:
 
     def __init__(self, world: GridWorld, contacts):
         self.world = world
-        self.applies = world.max_chain == 1 and all(b.shape == ((0, 0),)
-                                                    for b in world.bodies)
+        self.applies = world.max_chain == 1
         if not self.applies:
             return
         H, W = world.shape
         self.H, self.W = H, W
         self.wall = [bool(x) for x in world.walls.ravel()]
-        self.steps = [(name, DIRECTIONS[name][0] * W + DIRECTIONS[name][1])
-                      for name in DIR_ORDER]
-        # per body, the directions its contact rule lets it be pushed in at all
-        self.pushable = [{name for name in DIR_ORDER if contacts[i][name]}
-                         for i in range(world.n)]
+        self.shapes = [b.shape for b in world.bodies]
+        self.contacts = contacts
+        self._geo: dict = {}
+        # every cell a goal placement covers: a corral holding one must be entered
+        self.goal_cells = set()
+        for i, b in enumerate(world.bodies):
+            for g in world.goal_anchors(i):
+                self.goal_cells.update((g[0] + dr) * W + g[1] + dc for dr, dc in b.shape)
         self.goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)}
                       for i in range(world.n)]
-        self.all_goals = set().union(*self.goals) if self.goals else set()
         rg = world.robot_goal
         self.robot_goal = None if rg is None else rg[0] * W + rg[1]
 
-    def _cell(self, p: int, step: int) -> int | None:
-        """The neighbour of flat cell p, or None off the grid."""
-        q = p + step
-        if q < 0 or q >= self.H * self.W:
-            return None
-        if abs(step) == 1 and q // self.W != p // self.W:
-            return None
-        return q
+    def _flat(self, r: int, c: int) -> int | None:
+        return r * self.W + c if 0 <= r < self.H and 0 <= c < self.W else None
+
+    def geometry(self, i: int, a: int):
+        """Body i at anchor a: ``(cells next to it, [(direction, contact cells, cells it
+        moves into), ...])``, flat, None for a cell off the grid (cached)."""
+        out = self._geo.get((i, a))
+        if out is None:
+            ar, ac = divmod(a, self.W)
+            cells = {(ar + dr, ac + dc) for dr, dc in self.shapes[i]}
+            near = set()
+            pushes = []
+            for name in DIR_ORDER:
+                dr, dc = DIRECTIONS[name]
+                near.update((r + dr, c + dc) for r, c in cells)
+                contact = [self._flat(ar + o[0], ac + o[1]) for o in self.contacts[i][name]]
+                lead = [self._flat(r + dr, c + dc) for r, c in cells
+                        if (r + dr, c + dc) not in cells]
+                if contact:
+                    pushes.append((name, contact, lead))
+            near = [self._flat(r, c) for r, c in sorted(near - cells)]
+            out = (near, pushes)
+            self._geo[(i, a)] = out
+        return out
 
     def restrict(self, anchors, occ, lab, k):
         # barrier bodies of each corral (label of a free component the robot is not in)
         barrier: dict = {}
         for i, a in enumerate(anchors):
-            for _, s in self.steps:
-                q = self._cell(a, s)
+            for q in self.geometry(i, a)[0]:
                 if q is not None and lab[q] and lab[q] != k:
                     barrier.setdefault(lab[q], set()).add(i)
         best = None
@@ -90,21 +109,20 @@ class CorralPruning:
     def _pi_pushes(self, K, B, anchors, occ, lab, k):
         """The corral's inward pushes if it is PI, else None."""
         out = set()
+        wall = self.wall
         for i in sorted(B):
-            a = anchors[i]
-            for name, s in self.steps:
-                if name not in self.pushable[i]:
-                    continue
-                r, t = self._cell(a, -s), self._cell(a, s)
-                if r is None or self.wall[r] or lab[r] == K or occ[r] in B:
-                    continue  # no push this way before a barrier body moves
-                if t is None or self.wall[t] or occ[t] in B:
+            for name, contact, lead in self.geometry(i, anchors[i])[1]:
+                if any(t is None or wall[t] or occ[t] in B for t in lead):
                     continue  # blocked until a barrier body moves
-                if lab[t] != K:
-                    return None  # a push out along the barrier: not I
-                if lab[r] != k:
-                    return None  # an inward push the robot cannot make now: not P
-                out.add((i, name))
+                inward = all(lab[t] == K for t in lead)
+                for r in contact:
+                    if r is None or wall[r] or lab[r] == K or occ[r] in B:
+                        continue  # the robot cannot stand there before a barrier body moves
+                    if not inward:
+                        return None  # a push out along the barrier: not I
+                    if lab[r] != k:
+                        return None  # an inward push the robot cannot make now: not P
+                    out.add((i, name))
         return out
 
     def _unsettled(self, K, B, anchors, lab) -> bool:
@@ -112,4 +130,4 @@ class CorralPruning:
             return True
         if self.robot_goal is not None and lab[self.robot_goal] == K:
             return True
-        return any(lab[g] == K for g in self.all_goals)
+        return any(lab[g] == K for g in self.goal_cells)
