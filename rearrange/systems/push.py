@@ -19,6 +19,8 @@ _PRUNE = Option("prune", bool, True, "Plan() with nogood memoization and forward
                 "(false: the paper's Plan())", cli=False)
 _MAX_STATES = Option("max_states", int, 3_000_000, "states the composite search may generate "
                      "before it says limit (about 0.75 kB each at 20 bodies)", min=1)
+_MACROS = Option("macros", bool, False, "composite search: after a push, also keep pushing "
+                 "that body while its bound drops, as one step")
 # the informed search is held by memory, not a count: its states are packed bytes
 _MAX_STATES_OPT = Option("max_states", int, None, "a cap on the states the composite search "
                          "may generate (default none: --max-memory holds it)", min=1,
@@ -31,8 +33,6 @@ _DEADLOCKS = Option("deadlocks", bool, True, "composite search: cut freeze deadl
 _CORRALS = Option("corrals", bool, True, "composite search: PI-corral pruning and corral "
                   "deadlocks")
 _SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS)
-_MACROS = Option("macros", bool, False, "composite search: after a push, also keep pushing "
-                 "that body while its bound drops, as one step")
 
 
 def _weight(default):

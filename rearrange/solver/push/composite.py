@@ -276,11 +276,9 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         def order(g, anchors, h, moved=()):
             return ((h if weight is None else g + weight * h), h)
 
-    stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0}
-    if freeze is not None:
-        stats["deadlocks_freeze"] = 0
-    if corral is not None:
-        stats["corral_pruned"] = stats["deadlocks_corral"] = 0
+    # the tests' counters are kept (0) where a test does not apply: one set of keys
+    stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0,
+             "deadlocks_freeze": 0, "deadlocks_corral": 0, "corral_pruned": 0}
 
     def priority(g, anchors, robot, old=None, moved=(), frozen=0):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
