@@ -90,6 +90,16 @@ def main(argv=None):
     ap.add_argument("--first", type=int, default=None, help="only the first N levels")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     a = ap.parse_args(argv)
+    # every level runs in a fork of this process: import the planners once here, so that
+    # no level pays for loading numpy/scipy inside its time limit (seconds under load)
+    import importlib
+    for mod in ("rearrange.solver.push.planners", "rearrange.solver.push.composite",
+                "rearrange.solver.push.ccs_heuristic", "rearrange.solver.push.deadlock",
+                "rearrange.solver.push.corral"):
+        try:
+            importlib.import_module(mod)
+        except ImportError:  # an older tree without that module
+            pass
     levels = read_levels(a.levels)[: a.first]
     rows = []
     variants = [False, True] if a.labelled else [False]
