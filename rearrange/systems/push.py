@@ -26,8 +26,8 @@ _MAX_STATES_OPT = Option("max_states", int, None, "a cap on the states the compo
                          "may generate (default none: --max-memory holds it)", min=1,
                          nullable=True)
 _MAX_MEMORY = Option("max_memory", float, None, "megabytes the process may hold before the "
-                     "composite search says limit (default 9/10 of --memory-limit)", min=64,
-                     nullable=True)
+                     "composite search says limit (default 9/10 of --memory-limit; 2048 "
+                     "without one)", min=64, nullable=True)
 _DEADLOCKS = Option("deadlocks", bool, True, "composite search: cut freeze deadlocks "
                     "(one-cell bodies)")
 _CORRALS = Option("corrals", bool, True, "composite search: PI-corral pruning and corral "

@@ -42,6 +42,9 @@ from rearrange.solver.push.relaxed import relaxed_infeasibility
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import frozen_blocked
 
+#: The composite search's memory budget (MB, the whole process) when the budget sets none.
+DEFAULT_MAX_MEMORY_MB = 2048.0
+
 def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str | None:
     """A proof that no plan exists, when one body cannot reach any goal even alone.
 
@@ -365,8 +368,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     no longer optimal).  An exhausted search proves the problem infeasible.
     ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
     ``max_memory``: megabytes the process may hold before the search says limit (the
-    states it keeps are its memory; None: nine tenths of the budget's memory limit, if
-    any); ``max_states``: an optional cap on the states generated.  ``deadlocks``: cut
+    states it keeps are its memory; None: nine tenths of the budget's memory limit, or
+    :data:`DEFAULT_MAX_MEMORY_MB` without one); ``max_states``: an optional cap on the states generated.  ``deadlocks``: cut
     freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`); ``corrals``: PI-corral
     pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`)."""
     budget = Budget.of(budget)
@@ -385,9 +388,11 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
         return _finish(world, "astar", Status.LIMIT, "not shown", [str(exc)], [], [],
                        SearchStats(), {"limit": "time"}, t0)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
-    if max_memory is None and budget.memory_limit_mb is not None:
-        # stop before the operating system's limit does, with the states' count in stats
-        max_memory = 0.9 * budget.memory_limit_mb
+    if max_memory is None:
+        # stop before the operating system's limit does, with the states' count in stats;
+        # a caller that set no limit gets a modest one (a shared machine's share)
+        max_memory = (0.9 * budget.memory_limit_mb if budget.memory_limit_mb is not None
+                      else DEFAULT_MAX_MEMORY_MB)
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
                                              weight=weight, macros=macros, progress=progress,
                                              max_memory=max_memory, deadlocks=deadlocks,
