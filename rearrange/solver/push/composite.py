@@ -20,6 +20,7 @@ from __future__ import annotations
 import gc
 import heapq
 import os
+import struct
 from array import array
 
 import numpy as np
@@ -216,41 +217,56 @@ def rss_mb() -> float:
         return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-class _Pack:
-    """States packed as bytes: anchors (and the robot's region or cell) as unsigned
-    integers of 2 or 4 bytes.  A tuple of 20 anchors above 256 holds about 760 bytes of
-    Python objects; its packing 73."""
+_DIR_INDEX = {name: k for k, name in enumerate(DIR_ORDER)}
 
-    def __init__(self, cells: int):
-        self.code = "H" if cells < 1 << 16 else "I"
+
+class _Pack:
+    """States packed as bytes: anchors and the robot's region or cell as unsigned integers
+    of 2 or 4 bytes, the bound's terms as 4-byte ones (a group's term is a sum).  A tuple of
+    20 anchors above 256 holds about 760 bytes of Python objects; its packing 73.  One push
+    is an int (contact cell and direction), a macro's pushes bytes."""
+
+    def __init__(self, cells: int, n: int, n_terms: int):
+        code = "H" if cells < 1 << 16 else "I"
+        self.code = code
+        self._state = struct.Struct(f"<{n + 1}{code}")
+        self._terms = struct.Struct(f"<{n_terms}I")
 
     def key(self, anchors, last: int) -> bytes:
-        a = array(self.code, anchors)
-        a.append(last)
-        return a.tobytes()
+        return self._state.pack(*anchors, last)
 
-    def anchors(self, key: bytes) -> tuple:
-        return tuple(array(self.code, key))[:-1]
+    def unkey(self, key: bytes) -> tuple:
+        """``(anchors, last)`` of a packed state."""
+        t = self._state.unpack(key)
+        return t[:-1], t[-1]
+
+    def terms(self, terms) -> bytes:
+        return self._terms.pack(*terms) if terms else b""
+
+    def unterms(self, packed: bytes) -> tuple:
+        return self._terms.unpack(packed) if packed else ()
+
+    @staticmethod
+    def push(p: int, name: str) -> int:
+        return p << 2 | _DIR_INDEX[name]
 
     def steps(self, steps) -> bytes:
         return array(self.code, [x for p, name in steps
-                                 for x in (p, DIR_ORDER.index(name))]).tobytes()
+                                 for x in (p, _DIR_INDEX[name])]).tobytes()
 
-    def unsteps(self, packed: bytes) -> list:
+    def unsteps(self, packed) -> list:
+        if isinstance(packed, int):
+            return [(packed >> 2, DIR_ORDER[packed & 3])]
         a = array(self.code, packed)
         return [(a[k], DIR_ORDER[a[k + 1]]) for k in range(0, len(a), 2)]
-
-
-def _pack_terms(terms) -> bytes:
-    """The bound's terms as 4-byte integers (a group's term is a sum: it may pass 2 ** 16)."""
-    return array("I", terms or ()).tobytes()
 
 
 def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
             corrals):
     ccs = _CCS(world)
     W = ccs.W
-    pack = _Pack(ccs.H * W)
+    n_terms = len(heuristic.singles) + len(world.groups) if heuristic is not None else 0
+    pack = _Pack(ccs.H * W, world.n, n_terms)
     macros = macros and heuristic is not None  # a macro follows the bound
     start = tuple(a[0] * W + a[1] for a in world.start.anchors)
     robot0 = world.robot[0] * W + world.robot[1]
@@ -301,7 +317,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         return Status.INFEASIBLE, [], stats
     # heap entries: (priority, tie, g, packed anchors + robot cell, packed terms, frozen
     # bodies, parent key, the packed pushes [(contact cell, direction), ...] from it)
-    heap = [(pr0[0], 0, 0, pack.key(start, robot0), _pack_terms(pr0[1]), pr0[2],
+    heap = [(pr0[0], 0, 0, pack.key(start, robot0), pack.terms(pr0[1]), pr0[2],
              None, b"")]
     closed: dict = {}  # key (packed anchors + region) -> (parent key, packed pushes)
     touched: set = set()
@@ -318,8 +334,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if packed in touched:
             continue  # the same push reached again: its region is known to be closed
         touched.add(packed)
-        anchors = pack.anchors(packed)
-        robot = array(pack.code, packed)[-1]
+        anchors, robot = pack.unkey(packed)
         occ = ccs.occupancy(anchors)
         lab = ccs.labels(anchors)
         k = int(lab[robot])
@@ -342,7 +357,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                 stats["states"] = len(closed)
                 stats["limit"] = "memory"
                 return Status.LIMIT, [], stats
-        terms = tuple(array("I", pterms)) if heuristic is not None else None
+        terms = pack.unterms(pterms) if heuristic is not None else None
         allowed = None if corral is None else corral.restrict(anchors, occ, lab, k)
         if allowed is not None:
             stats["corral_pruned"] += 1
@@ -359,8 +374,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             tie += 1
             stats["generated"] += 1
             heapq.heappush(heap, (pr[0], tie, g + 1, pack.key(new, q),
-                                  _pack_terms(pr[1]), pr[2], key,
-                                  pack.steps([(p2, name2)])))
+                                  pack.terms(pr[1]), pr[2], key, pack.push(p2, name2)))
             if macros and len(moved) == 1:
                 roll = _rollout(ccs, heuristic, new, q, moved[0], pr[1])
                 if roll is not None:
@@ -374,7 +388,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                     stats["macros"] = stats.get("macros", 0) + 1
                     pr2 = order(g + 1 + len(more), new2, heuristic.bound(terms2), moved)
                     heapq.heappush(heap, (pr2, tie, g + 1 + len(more), pack.key(new2, q2),
-                                          _pack_terms(terms2), fr2, key,
+                                          pack.terms(terms2), fr2, key,
                                           pack.steps([(p2, name2)] + more)))
     stats["states"] = len(closed)
     if goal_key is None:
