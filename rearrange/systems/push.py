@@ -21,6 +21,18 @@ _MAX_STATES = Option("max_states", int, 3_000_000, "states the composite search 
                      "before it says limit (about 0.75 kB each at 20 bodies)", min=1)
 _MACROS = Option("macros", bool, False, "composite search: after a push, also keep pushing "
                  "that body while its bound drops, as one step")
+# the informed search is held by memory, not a count: its states are packed bytes
+_MAX_STATES_OPT = Option("max_states", int, None, "a cap on the states the composite search "
+                         "may generate (default none: --max-memory holds it)", min=1,
+                         nullable=True)
+_MAX_MEMORY = Option("max_memory", float, None, "megabytes the process may hold before the "
+                     "composite search says limit (default 9/10 of --memory-limit; 2048 "
+                     "without one)", min=64, nullable=True)
+_DEADLOCKS = Option("deadlocks", bool, True, "composite search: cut freeze deadlocks "
+                    "(one-cell bodies)")
+_CORRALS = Option("corrals", bool, True, "composite search: PI-corral pruning and corral "
+                  "deadlocks")
+_SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS)
 
 
 def _weight(default):
@@ -56,7 +68,7 @@ METHODS = {
                    "candidate when one has no admissible perturbation (the paper gives up)"),
             Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
                    "search the composite space (false: the paper's ELPLAN)"),
-            _weight("novelty"), _MAX_STATES, _MACROS),
+            _weight("novelty")) + _SEARCH,
         stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
     "lplan": Method(
         "lplan", KIND, "rearrange.solver.push.planners:solve_lplan",
@@ -82,7 +94,9 @@ METHODS = {
         "left, dead ends cut (beyond the paper)",
         Guarantees(complete=True, optimal="pushes at weight 1; within the weight otherwise",
                    proves_infeasibility=True),
-        options=(_weight(1.0), _MAX_STATES, _MACROS), stats=stats_keys("states", "expanded")),
+        options=(_weight(1.0),) + _SEARCH,
+        stats=stats_keys("states", "expanded", "generated", "dead_ends", "deadlocks_freeze",
+                         "deadlocks_corral", "corral_pruned")),
 }
 DEFAULT_METHOD = "elplan"
 

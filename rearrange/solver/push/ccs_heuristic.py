@@ -104,6 +104,11 @@ class PushLowerBound:
                     tables[key] = _reverse_distances(self.space[i], g, self.regions)
                 row.append(tables[key])
             self.table.append(row)
+        self._rows: dict = {}
+        kinds: dict = {}
+        self._rowkey = [kinds.setdefault((id(self.space[i]), self.goals[i]), len(kinds))
+                        for i in range(world.n)]
+        self._assign: dict = {}
         self.singles = [i for i in range(world.n) if world.group_of[i] is None]
         self.position = {i: pos for pos, i in enumerate(self.singles)}
 
@@ -136,17 +141,45 @@ class PushLowerBound:
                 return None
             out[self.position[i]] = t
         for gi in todo_groups:
-            members = self.world.groups[gi]
-            cost = np.array([[self.term(i, anchors[i], robot, j)
-                              for j in range(len(self.goals[i]))] for i in members])
-            from scipy.optimize import linear_sum_assignment  # only groups need it
-
-            rows, cols = linear_sum_assignment(cost)
-            c = int(cost[rows, cols].sum())
+            c = self.group_cost(gi, anchors, robot)
             if c >= INF:
                 return None
             out[n_single + gi] = c
         return tuple(out)
+
+    def row(self, i: int, a: int, robot: int) -> tuple:
+        """``(distances, nearest goal)``: body i's distances from anchor a to each goal it
+        may end on, and the index of the least (cached per placement and robot region:
+        the rows of a group's assignment repeat)."""
+        sp = self.space[i]
+        k = int(sp.labels(a)[robot]) if self.regions else 0
+        key = (self._rowkey[i], a, k)
+        r = self._rows.get(key)
+        if r is None:
+            d = tuple(self.term(i, a, robot, j) for j in range(len(self.goals[i])))
+            r = (d, min(range(len(d)), key=d.__getitem__))
+            self._rows[key] = r
+        return r
+
+    def group_cost(self, gi: int, anchors, robot: int) -> int:
+        """The cheapest assignment of group gi's members to its goals (INF: none)."""
+        rows = [self.row(i, anchors[i], robot) for i in self.world.groups[gi]]
+        # the common case first: every member's nearest goal is a different one
+        best = {j for _, j in rows}
+        if len(best) == len(rows):
+            return sum(d[j] for d, j in rows)
+        key = tuple(sorted(d for d, _ in rows))
+        c = self._assign.get(key)
+        if c is None:
+            from scipy.optimize import linear_sum_assignment  # only groups need it
+
+            cost = np.array(key)
+            rr, cc = linear_sum_assignment(cost)
+            c = int(cost[rr, cc].sum())
+            if len(self._assign) > 1 << 18:
+                self._assign.clear()  # a bounded memo: the queue holds the memory
+            self._assign[key] = c
+        return c
 
     def dead_bodies(self, anchors, robot: int) -> list[str]:
         """Names of the bodies that cannot reach any goal they may end on, even alone,

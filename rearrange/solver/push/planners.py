@@ -43,6 +43,9 @@ from rearrange.solver.push.relaxed import relaxed_infeasibility
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import frozen_blocked
 
+#: The composite search's memory budget (MB, the whole process) when the budget sets none.
+DEFAULT_MAX_MEMORY_MB = 2048.0
+
 def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str | None:
     """A proof that no plan exists, when one body cannot reach any goal even alone.
 
@@ -122,8 +125,9 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
                  linear: str = "dfs", perturb_choice: str = "beta", persist: bool = False,
                  fallback: bool = True, weight: float | str | None = "novelty",
-                 max_states: int = 3_000_000, macros: bool = False,
-                 perturb: bool = True) -> Result:
+                 max_states: int | None = None, macros: bool = False,
+                 max_memory: float | None = None, deadlocks: bool = True,
+                 corrals: bool = True, perturb: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -137,8 +141,9 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
-    with ``weight``, default the novelty order, ``macros`` and ``max_states``) in the time
-    that is left; ``fallback=False`` is the paper's ELPLAN (Tables II-IV)."""
+    with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
+    ``deadlocks`` and ``corrals``) in the time that is left; ``fallback=False`` is the
+    paper's ELPLAN (Tables II-IV)."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
@@ -150,7 +155,8 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     # ELPLAN ran the static infeasibility test already
     try:
         alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,
-                          macros=macros, progress=progress, static_test=False)
+                          macros=macros, progress=progress, static_test=False,
+                          max_memory=max_memory, deadlocks=deadlocks, corrals=corrals)
     except LimitReached:
         alt = Result(Status.LIMIT, {"evidence": ["composite search budget ran out (time)"]},
                      {"time_total": round(time.perf_counter() - t0, 6)})
@@ -349,8 +355,10 @@ def solve_basic(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
 
 
 def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
-                weight: float | str | None = 1.0, max_states: int = 3_000_000,
-                macros: bool = False, static_test: bool = True) -> Result:
+                weight: float | str | None = 1.0, max_states: int | None = None,
+                macros: bool = False, max_memory: float | None = None,
+                deadlocks: bool = True, corrals: bool = True,
+                static_test: bool = True) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
@@ -359,7 +367,12 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     (:class:`~rearrange.solver.push.composite.Novelty`).  ``macros``: after a push, also
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
     no longer optimal).  An exhausted search proves the problem infeasible.
-    ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it)."""
+    ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
+    ``max_memory``: megabytes the process may hold before the search says limit (the
+    states it keeps are its memory; None: nine tenths of the budget's memory limit, or
+    :data:`DEFAULT_MAX_MEMORY_MB` without one); ``max_states``: an optional cap on the states generated.  ``deadlocks``: cut
+    freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`); ``corrals``: PI-corral
+    pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`)."""
     budget = Budget.of(budget)
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
@@ -376,8 +389,15 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
         return _finish(world, "astar", Status.LIMIT, "not shown", [str(exc)], [], [],
                        SearchStats(), {"limit": "time"}, t0)
     extra = {"time_heuristic": round(time.perf_counter() - t0, 6)}
+    if max_memory is None:
+        # stop before the operating system's limit does, with the states' count in stats;
+        # a caller that set no limit gets a modest one (a shared machine's share)
+        max_memory = (0.9 * budget.memory_limit_mb if budget.memory_limit_mb is not None
+                      else DEFAULT_MAX_MEMORY_MB)
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
-                                             weight=weight, macros=macros, progress=progress)
+                                             weight=weight, macros=macros, progress=progress,
+                                             max_memory=max_memory, deadlocks=deadlocks,
+                                             corrals=corrals)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
@@ -390,7 +410,7 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
                 Status.INFEASIBLE: [_dead_start(world, h) or
                                     "composite A* exhausted every reachable live state"]
                 }.get(status, [f"composite search budget ran out "
-                               f"({'time' if extra.get('limit') == 'time' else 'states'})"])
+                               f"({extra.get('limit', 'time')})"])
     return _finish(world, "astar", status, cls, evidence, segments, [], SearchStats(), extra,
                    t0)
 
