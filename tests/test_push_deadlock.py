@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, target
 from hypothesis import strategies as st
-from push_oracles import _moves, min_pushes, random_world
+from oracles.push import _moves, min_pushes, random_world
 
 import rearrange
 from rearrange.budget import Budget
