@@ -13,13 +13,14 @@ Every way must give the same plans: the plan digests of the batch records and of
 loop's plan files are compared, and every plan was replayed by the checker.
 
     python benchmarks/batch.py --count 1000        # the issue's size
-    python benchmarks/batch.py --count 250         # the committed run (see results/batch.md)
+    python benchmarks/batch.py --count 100 --repeat 2     # the committed run (results/batch.md)
 """
 from __future__ import annotations
 
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -75,6 +76,8 @@ def main(argv=None) -> int:
     ap.add_argument("--time-limit", type=float, default=30.0, help="per instance, seconds")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "batch"))
     ap.add_argument("--workdir", default=None)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run the three batch ways this many times, interleaved (median)")
     a = ap.parse_args(argv)
     work = Path(a.workdir or tempfile.mkdtemp(prefix="batch_bench_"))
     mazes = work / "mazes"
@@ -83,18 +86,25 @@ def main(argv=None) -> int:
                                  "--out", mazes, "--quiet"), cwd=ROOT, env=ENV, check=True)
     files = sorted(mazes.glob("*.json"))
     load0 = os.getloadavg()
-    runs = {}
-    runs["batch --jobs 1"] = batch(mazes, work / "jobs1.jsonl", a.time_limit, "--jobs", 1)
-    print("jobs 1", f"{runs['batch --jobs 1'][0]:.1f} s", flush=True)
-    runs["batch --jobs 2"] = batch(mazes, work / "jobs2.jsonl", a.time_limit, "--jobs", 2)
-    print("jobs 2", f"{runs['batch --jobs 2'][0]:.1f} s", flush=True)
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster:
-        runs["batch --scheduler (LocalCluster, 2 workers)"] = batch(
-            mazes, work / "dask.jsonl", a.time_limit, "--scheduler", cluster.scheduler_address)
-    print("dask", f"{runs['batch --scheduler (LocalCluster, 2 workers)'][0]:.1f} s", flush=True)
+    DASK = "batch --scheduler (LocalCluster, 2 workers)"
+    walls: dict = {"batch --jobs 1": [], "batch --jobs 2": [], DASK: []}
+    runs = {}
+    for rep in range(a.repeat):  # interleaved, so that a burst of load hits every way
+        for name, how in (("batch --jobs 1", ("--jobs", 1)), ("batch --jobs 2", ("--jobs", 2))):
+            runs[name] = batch(mazes, work / f"{name[-1]}_{rep}.jsonl", a.time_limit, *how)
+            walls[name].append(runs[name][0])
+            print(name, f"{runs[name][0]:.1f} s", flush=True)
+        # a fresh cluster each time: its workers import the package in the run, as the
+        # pool's do
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          host="127.0.0.1", dashboard_address=None) as cluster:
+            runs[DASK] = batch(mazes, work / f"dask_{rep}.jsonl", a.time_limit, "--scheduler",
+                               cluster.scheduler_address)
+        walls[DASK].append(runs[DASK][0])
+        print("dask", f"{runs[DASK][0]:.1f} s", flush=True)
+    runs = {name: (statistics.median(walls[name]), d, r) for name, (_, d, r) in runs.items()}
     wall, digests = loop(files, work / "loop_plans", a.time_limit)
     runs = {"one `rearrange solve` process per instance": (wall, digests, None), **runs}
     print("loop", f"{wall:.1f} s", flush=True)
@@ -106,7 +116,7 @@ def main(argv=None) -> int:
     valid = sum(r["check"] == "valid" for r in ref)
     t_loop = runs["one `rearrange solve` process per instance"][0]
     t1, t2 = runs["batch --jobs 1"][0], runs["batch --jobs 2"][0]
-    td = runs["batch --scheduler (LocalCluster, 2 workers)"][0]
+    td = runs[DASK][0]
     cmd = "python benchmarks/batch.py " + " ".join(argv if argv is not None else sys.argv[1:])
     lines = [f"# Batch runs: {len(files)} small mazes", "", f"Command: `{cmd}`", "",
              f"`rearrange generate maze --movables {a.movables} --count {a.count} --seed "
@@ -115,7 +125,9 @@ def main(argv=None) -> int:
              f"{a.time_limit:g} s per instance. Whole commands, wall clock. Machine: "
              f"{os.cpu_count()} cores shared with other engineers' jobs (load average "
              f"{load0[0]:.1f} before, {load1[0]:.1f} after): the 2-worker figures are "
-             "depressed by the load.", "",
+             f"depressed by the load. Batch ways: median of {a.repeat} interleaved run(s) "
+             f"({'; '.join(f'{k}: ' + ', '.join(f'{w:.1f}' for w in v) for k, v in walls.items())}"
+             " s); the loop: one run.", "",
              "| way | wall s | ms per instance | vs the loop | speed-up over --jobs 1 | "
              "same plans |", "|---|---|---|---|---|---|"]
     for name, (wall, _, _) in runs.items():

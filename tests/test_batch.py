@@ -74,6 +74,11 @@ def test_the_dask_cluster_gives_the_pool_s_records(reference, cluster, tmp_path)
     replay_all(records)
     assert outcomes(records) == outcomes(reference)
     assert outcomes(read_records(out)) == outcomes(reference)  # the file says the same
+    # a memory share, set in the tasks' own worker processes, leaves the Dask workers be
+    shared = run_batch([t.with_(memory_limit_mb=4000) for t in make_tasks()], None,
+                       scheduler=cluster.scheduler_address)
+    assert [{**o, "key": None} for o in outcomes(shared).values()] == \
+        [{**o, "key": None} for o in outcomes(reference).values()]
     assert {r["status"] for r in records} == {"solved", "optimal", "infeasible"}
     assert all(r["wall"] > 0 and r["cpu"] >= 0 and r["peak_mb"] > 0 for r in records)
 

@@ -37,10 +37,15 @@ def _client(scheduler):
 
 class DaskExecutor:
     """``submit(tid, payload)`` / ``next_done()`` on a Dask cluster (an address such as
-    ``tcp://host:8786``, a ``distributed.Client`` or a cluster object)."""
+    ``tcp://host:8786``, a ``distributed.Client`` or a cluster object).  ``isolate=False``
+    runs the tasks in the Dask workers' own threads instead (no memory share, no hard
+    stop: a crash takes the Dask worker down and is left to the scheduler); measured on
+    this machine, the isolation costs nothing visible."""
 
-    def __init__(self, scheduler):
+    def __init__(self, scheduler, isolate: bool = True):
         from distributed import as_completed
+
+        self.isolate = isolate
 
         if hasattr(scheduler, "scheduler_address") and not hasattr(scheduler, "submit"):
             scheduler = scheduler.scheduler_address  # a cluster: connect a client to it
@@ -52,9 +57,11 @@ class DaskExecutor:
 
     def submit(self, tid, payload: dict) -> None:
         from rearrange.batch.pool import run_isolated
+        from rearrange.batch.worker import run_task
 
         n = self.attempt[tid] = self.attempt.get(tid, 0) + 1
-        fut = self.client.submit(run_isolated, payload, pure=False,
+        fut = self.client.submit(run_isolated if self.isolate else run_task, payload,
+                                 pure=False,
                                  key=f"rearrange-batch-{self.run}-{tid}-{n}")
         self.futures[fut.key] = tid
         self.stream.add(fut)

@@ -39,9 +39,8 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
     to a worker; ``on_record(record)``: called as each record is written; ``overwrite``:
     start ``out`` afresh (the benchmarks' raw records, rewritten by every run).
 
-    A task still running twice its time limit + 10 s after it started is stopped by the
-    local pool (its worker is killed): status ``limit``, not retried.  (On Dask, a task
-    cannot be stopped from outside; it is left to its own budget.)
+    A task still running twice its time limit + 10 s after it started is stopped (its
+    worker process is killed, on Dask too): status ``limit``, not retried.
     """
     check_unique(tasks)
     if retries < 0:

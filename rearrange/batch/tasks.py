@@ -13,7 +13,6 @@ import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from rearrange.errors import InstanceError
 
@@ -142,8 +141,3 @@ def plan_file_name(task_id: str) -> str:
     safe = "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in stem)[-80:]
     digest = hashlib.sha256(task_id.encode()).hexdigest()[:8]
     return f"{safe}.{digest}.plan.json"
-
-
-def describe_options(task: Task) -> dict[str, Any]:
-    """The record's ``options`` field: the solve options as given (JSON-safe)."""
-    return json.loads(json.dumps(task.options, sort_keys=True, default=str))

@@ -42,8 +42,8 @@ def register(sub, modules) -> None:
                    help="skip instances that --out already has a record of, with the same "
                    "method and options")
     p.add_argument("--memory-limit", type=float, default=None, metavar="MB",
-                   help="memory each solve may add to its worker's address space; beyond "
-                   "it the record is 'memory'")
+                   help="memory (data segment) each solve may add to its worker process; "
+                   "beyond it the record is 'memory'")
     p.add_argument("--retries", type=int, default=1, metavar="K",
                    help="runs more of an instance whose worker crashed or ran out of "
                    "memory (default 1)")
