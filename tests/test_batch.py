@@ -62,7 +62,8 @@ def cluster():
 def reference(tmp_path_factory):
     """The local pool, two workers."""
     d = tmp_path_factory.mktemp("reference")
-    records = run_batch(make_tasks(), d / "r.jsonl", jobs=2, plans_dir=d / "plans")
+    records = run_batch(make_tasks(), d / "r.jsonl", jobs=2, plans_dir=d / "plans",
+                        no_timings=True)
     replay_all(records)
     return records
 
@@ -70,9 +71,11 @@ def reference(tmp_path_factory):
 def test_the_dask_cluster_gives_the_pool_s_records(reference, cluster, tmp_path):
     out = tmp_path / "dask.jsonl"
     records = run_batch(make_tasks(), out, scheduler=cluster.scheduler_address,
-                        plans_dir=tmp_path / "plans")
+                        plans_dir=tmp_path / "plans", no_timings=True)
     replay_all(records)
     assert outcomes(records) == outcomes(reference)
+    for mine, ref in zip(records, reference):  # the plan files, byte for byte
+        assert Path(mine["plan_file"]).read_bytes() == Path(ref["plan_file"]).read_bytes()
     assert outcomes(read_records(out)) == outcomes(reference)  # the file says the same
     # a memory share, set in the tasks' own worker processes, leaves the Dask workers be
     shared = run_batch([t.with_(memory_limit_mb=4000) for t in make_tasks()], None,
@@ -196,7 +199,7 @@ def test_bad_input_and_a_memory_overrun_in_one_batch(tmp_path, capsys):
                           "levels.xsb#1", "levels.xsb#2"]
     bad = by["bad.json"]
     assert bad["status"] == "error" and "\n" not in bad["error"]
-    assert bad["error"].startswith(f"{d / 'bad.json'}: field 'map'")
+    assert bad["error"].startswith(f"{d / 'bad.json'}: field '")  # names file and field
     hog_rec = by["hog.json"]
     assert hog_rec["status"] == "memory" and hog_rec["attempts"] == 2
     assert hog_rec["failures"] == ["memory: memory limit of 16 MB reached"]

@@ -25,7 +25,7 @@ RETRIED = ("crashed", "memory")
 def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler=None,
               resume: bool = False, plans_dir=None, retries: int = 1,
               progress: bool = False, keep_plans: bool = False, on_start=None,
-              on_record=None, overwrite: bool = False) -> list[dict]:
+              on_record=None, overwrite: bool = False, no_timings: bool = False) -> list[dict]:
     """Solve every task; return one record per task, in the order of ``tasks``.
 
     ``out``: the JSON Lines results file, appended to as each task finishes (it must not
@@ -37,7 +37,8 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
     of memory is run; ``keep_plans``: also return each plan dict under ``"plan"`` (never
     written to ``out``); ``on_start(task, pid)``: called when the local pool hands a task
     to a worker; ``on_record(record)``: called as each record is written; ``overwrite``:
-    start ``out`` afresh (the benchmarks' raw records, rewritten by every run).
+    start ``out`` afresh (the benchmarks' raw records, rewritten by every run);
+    ``no_timings``: plan files without their timing stats (byte-identical across runs).
 
     A task still running twice its time limit + 10 s after it started is stopped (its
     worker process is killed, on Dask too): status ``limit``, not retried.
@@ -86,6 +87,10 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
                 from rearrange.io.files import write_json_atomic
 
                 path = Path(plans_dir) / plan_file_name(task.id)
+                if no_timings:
+                    from rearrange.io.plans import without_timings
+
+                    plan = without_timings(plan)
                 write_json_atomic(path, plan)
                 record["plan_file"] = str(path)
             if writer is not None:

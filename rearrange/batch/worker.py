@@ -115,7 +115,6 @@ def base_record(payload: dict) -> dict:
 def load_instance(payload: dict):
     """The task's instance: from its dict, its JSON file, or a level of its collection."""
     from rearrange.errors import InstanceError
-    from rearrange.systems import adapter
 
     data, source = payload.get("data"), payload.get("file") or payload["id"]
     if data is None and payload.get("level") is not None:
@@ -133,15 +132,9 @@ def load_instance(payload: dict):
 
         if not read_levels(source):
             raise InstanceError(source, None, "no Sokoban level in the file")
-    if data is None:
-        import rearrange
+    from rearrange.io import load, load_data
 
-        return rearrange.load(source)
-    if not isinstance(data, dict):
-        raise InstanceError(source, "top level", "expected a JSON object")
-    if "kind" not in data:
-        raise InstanceError(source, "top level", "missing field 'kind'")
-    return adapter(data["kind"], source).load(data, source)
+    return load(source) if data is None else load_data(data, source)
 
 
 def _solve(inst, payload: dict, record: dict):
@@ -154,14 +147,16 @@ def _solve(inst, payload: dict, record: dict):
                              seed=payload.get("seed") or 0, **(payload.get("options") or {}))
     plan = rearrange.plan_to_dict(inst, result)
     record["status"] = result.status.value
+    from rearrange.io.plans import check, is_timing
+
     for k, v in sorted(result.stats.items()):
-        if "time" in k.split("_") and isinstance(v, float):  # timings vary run to run
+        if is_timing(k) and isinstance(v, (int, float)):  # timings vary run to run
             record["times"][k] = round(v, 6)
         elif isinstance(v, (int, float, str, bool)) or v is None:
             record["counters"][k] = v
     if result:
         record["plan_length"] = plan_length(plan)
-        record["check"] = str(ad.check(inst, plan, source=payload["id"]))
+        record["check"] = str(check(inst, plan, payload["id"]))  # as `rearrange check`
     record["plan_sha256"] = plan_digest(plan)
     return plan
 
@@ -178,10 +173,12 @@ def plan_length(plan: dict) -> int | None:
 
 
 def plan_digest(plan: dict) -> str:
-    """SHA-256 of the plan without its stats (which hold timings): equal digests, the
-    same plan byte for byte."""
-    body = {k: v for k, v in plan.items() if k != "stats"}
-    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+    """SHA-256 of the plan file without its timings (``rearrange solve --no-timings``):
+    equal digests, the same plan file byte for byte."""
+    from rearrange.io.plans import without_timings
+
+    text = json.dumps(without_timings(plan), sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _data_bytes() -> int | None:

@@ -38,6 +38,9 @@ def register(sub, modules) -> None:
     g.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this Dask scheduler instead (pip install dask distributed)")
     p.add_argument("--plans", metavar="DIR", help="write every plan file into DIR")
+    p.add_argument("--no-timings", action="store_true",
+                   help="plan files without their timing stats: the same bytes on every "
+                   "run, executor and number of workers")
     p.add_argument("--resume", action="store_true",
                    help="skip instances that --out already has a record of, with the same "
                    "method and options")
@@ -151,7 +154,7 @@ def cmd_batch(args) -> int:
         raise RearrangeError("batch: no instance files (.json, .xsb) in the inputs")
     records = run_batch(tasks, args.out, jobs=args.jobs, scheduler=args.scheduler,
                         resume=args.resume, plans_dir=args.plans, retries=args.retries,
-                        progress=not args.quiet)
+                        progress=not args.quiet, no_timings=args.no_timings)
     if not args.quiet:
         sys.stdout.write(summary_text(records))
         sys.stdout.write(f"records in {args.out}\n")
