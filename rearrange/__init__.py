@@ -13,9 +13,12 @@ Errors form one tree: :class:`RearrangeError` <- :class:`InstanceError`, :class:
 """
 from __future__ import annotations
 
+import os
+from typing import Any
+
 from rearrange.budget import Budget, LimitReached
 from rearrange.errors import InstanceError, PlanError, RearrangeError
-from rearrange.options import OptionError
+from rearrange.options import Method, OptionError
 from rearrange.result import CheckReport, Result, Status
 
 __all__ = ["load", "solve", "check", "render", "draw", "plan_to_dict", "methods",
@@ -24,20 +27,20 @@ __all__ = ["load", "solve", "check", "render", "draw", "plan_to_dict", "methods"
 __version__ = "0.1.0"
 
 
-def _adapter(instance):
+def _adapter(instance: Any) -> Any:
     from rearrange.systems import adapter
 
     return adapter(instance.kind)
 
 
-def load(path):
+def load(path: str | os.PathLike[str]) -> Any:
     """Read an instance file (any registered ``kind``) into an immutable instance."""
     from rearrange.io import load as _load
 
     return _load(path)
 
 
-def methods(kind=None) -> list:
+def methods(kind: Any = None) -> list[Method]:
     """The registered methods (:class:`~rearrange.options.Method`: options, guarantees,
     stats keys), of every kind or of one (a kind name or an instance), defaults first."""
     from rearrange.systems import methods as _methods
@@ -47,8 +50,9 @@ def methods(kind=None) -> list:
     return _methods(kind)
 
 
-def solve(instance, method: str | None = None, *, time_limit: float | None = None,
-          budget=None, seed: int = 0, progress: bool = False, **options) -> Result:
+def solve(instance: Any, method: str | None = None, *, time_limit: float | None = None,
+          budget: Budget | None = None, seed: int = 0, progress: bool = False,
+          **options: Any) -> Result:
     """Solve an instance with the named method (default: the system's default).
 
     ``time_limit`` is in seconds (``None``: unlimited), or pass a
@@ -75,19 +79,21 @@ def solve(instance, method: str | None = None, *, time_limit: float | None = Non
     return run(instance, method, budget, seed, progress, options)
 
 
-def plan_to_dict(instance, result: Result) -> dict:
+def plan_to_dict(instance: Any, result: Result) -> dict[str, Any]:
     """The JSON plan-file form of a result."""
     return _adapter(instance).plan_to_dict(instance, result)
 
 
-def check(instance, plan) -> CheckReport:
+def check(instance: Any, plan: Result | dict[str, Any]) -> CheckReport:
     """Replay a plan (a :class:`Result` or a plan-file dict) in the world's own semantics."""
     if isinstance(plan, Result):
         plan = plan_to_dict(instance, plan)
     return _adapter(instance).check(instance, plan)
 
 
-def draw(instance, plan=None, out="out.png", **options):
+def draw(instance: Any, plan: Result | dict[str, Any] | None = None,
+         out: str | os.PathLike[str] = "out.png",
+         **options: Any) -> str | os.PathLike[str]:
     """Draw an instance (and a plan): ``.png``/``.svg`` still, ``.gif`` animation.
     Also available as ``rearrange.render(...)``."""
     if isinstance(plan, Result):

@@ -26,12 +26,13 @@ TICK = 1024
 class LimitReached(Exception):
     """The budget ran out (``what`` says which: ``"time"``, ``"memory"``, a count)."""
 
-    def __init__(self, what: str = "time", detail: str = ""):
+    def __init__(self, what: str = "time", detail: str = "") -> None:
         self.what = what
         self.detail = detail
         super().__init__(f"{what} limit reached" + (f" ({detail})" if detail else ""))
 
-    def __reduce__(self):  # crosses process boundaries (parallel precedence tests)
+    # crosses process boundaries (parallel precedence tests)
+    def __reduce__(self) -> tuple[type[LimitReached], tuple[str, str]]:
         return (LimitReached, (self.what, self.detail))
 
 
@@ -44,7 +45,7 @@ class Budget:
     """
 
     def __init__(self, time_limit: float | None = None, *, memory_limit_mb: float | None = None,
-                 start: float | None = None):
+                 start: float | None = None) -> None:
         self.time_limit = None if time_limit is None else float(time_limit)
         self.memory_limit_mb = memory_limit_mb
         self.start = time.perf_counter() if start is None else start

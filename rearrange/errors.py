@@ -17,7 +17,7 @@ class InstanceError(RearrangeError):
     'bad.json: map row 3: two robots'
     """
 
-    def __init__(self, source: str | None, where: str | None, problem: str):
+    def __init__(self, source: str | None, where: str | None, problem: str) -> None:
         self.source, self.where, self.problem = source, where, problem
         parts = [p for p in (source, where, problem) if p]
         super().__init__(": ".join(parts))
@@ -26,7 +26,7 @@ class InstanceError(RearrangeError):
 class PlanError(RearrangeError):
     """A bad plan file, or a plan that does not belong to the instance it is paired with."""
 
-    def __init__(self, source: str | None, where: str | None, problem: str):
+    def __init__(self, source: str | None, where: str | None, problem: str) -> None:
         self.source, self.where, self.problem = source, where, problem
         parts = [p for p in (source, where, problem) if p]
         super().__init__(": ".join(parts))

@@ -25,7 +25,7 @@ from rearrange.errors import RearrangeError
 class OptionError(RearrangeError):
     """An unknown, ill-typed or out-of-range option: names it, and the known ones."""
 
-    def __init__(self, where: str | None, option: str, problem: str):
+    def __init__(self, where: str | None, option: str, problem: str) -> None:
         self.where, self.option, self.problem = where, option, problem
         super().__init__(": ".join(p for p in (where, f"option {option!r}", problem) if p))
 
@@ -48,15 +48,15 @@ class Option:
     help: str
     min: float | None = None
     max: float | None = None
-    choices: tuple | None = None
+    choices: tuple[Any, ...] | None = None
     nullable: bool = False
-    words: tuple = ()
+    words: tuple[str, ...] = ()
     flag: str | None = None
     cli: bool = True
 
     def validate(self, value: Any, where: str | None = None) -> Any:
         """The value, checked (an ``int`` is accepted where a ``float`` is declared)."""
-        def bad(problem: str):
+        def bad(problem: str) -> OptionError:
             return OptionError(where, self.name, problem)
 
         if value is None:
@@ -143,7 +143,7 @@ class Guarantees:
     optimal: bool | str
     proves_infeasibility: bool | str
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, bool | str]:
         return {"complete": self.complete, "optimal": self.optimal,
                 "proves_infeasibility": self.proves_infeasibility}
 
@@ -188,13 +188,13 @@ class Method:
         return {name: o.validate(given[name], where) if name in given else o.default
                 for name, o in known.items()}
 
-    def resolve(self) -> Callable:
+    def resolve(self) -> Callable[..., Any]:
         import importlib
 
         mod, _, fn = self.function.partition(":")
         return getattr(importlib.import_module(mod), fn)
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         return {"name": self.name, "kind": self.kind, "summary": self.summary,
                 "guarantees": self.guarantees.as_dict(),
                 "options": [{"name": o.name, "type": o.type.__name__, "default": o.default,
