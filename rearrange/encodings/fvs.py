@@ -15,10 +15,14 @@ about pushing.
 """
 from __future__ import annotations
 
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Collection, Iterable
+
+if TYPE_CHECKING:
+    from pysat.formula import WCNF
 
 
-def build_fvs_model(nodes: Iterable, weights: dict | None = None, forbidden=()):
+def build_fvs_model(nodes: Iterable[Any], weights: dict[Any, float] | None = None,
+                    forbidden: Collection[Any] = ()) -> tuple[WCNF, dict[str, Any]]:
     """``(wcnf, varmap)``: one variable per node, soft "keep it" clauses."""
     from pysat.formula import WCNF, IDPool
 
@@ -34,12 +38,12 @@ def build_fvs_model(nodes: Iterable, weights: dict | None = None, forbidden=()):
     return wcnf, {"pool": pool, "nodes": nodes}
 
 
-def cycle_clause(varmap: dict, cycle: Iterable) -> list[int]:
+def cycle_clause(varmap: dict[str, Any], cycle: Iterable[Any]) -> list[int]:
     """The hard clause "remove one node of this cycle"."""
     return sorted({varmap["pool"].id(("remove", v)) for v in cycle})
 
 
-def decode_fvs(model: list[int] | None, varmap: dict) -> list[Any] | None:
+def decode_fvs(model: list[int] | None, varmap: dict[str, Any]) -> list[Any] | None:
     """The removed nodes of a MaxSAT model (sorted), or None for no model."""
     if model is None:
         return None

@@ -7,10 +7,14 @@ component ``c`` of its RPG, the objects on common poses of ``c`` equal the signa
 """
 from __future__ import annotations
 
+from typing import Any, Iterable, Mapping, Sequence
+
 from ortools.sat.python import cp_model
 
 
-def build_connect_node(common, comp_a: dict, sig_a, comp_b: dict, sig_b, k: int):
+def build_connect_node(common: Iterable[Any], comp_a: Mapping[Any, int], sig_a: Sequence[int],
+                       comp_b: Mapping[Any, int], sig_b: Sequence[int],
+                       k: int) -> tuple[cp_model.CpModel, dict[str, Any]]:
     """``common``: poses both RPGs hold; ``comp_a[p]``/``comp_b[p]``: the component of ``p`` in
     each RPG; ``sig_a``/``sig_b``: the signatures.  Returns ``(model, varmap)``."""
     model = cp_model.CpModel()
@@ -27,6 +31,6 @@ def build_connect_node(common, comp_a: dict, sig_a, comp_b: dict, sig_b, k: int)
     return model, {"x": x}
 
 
-def decode_connect_node(solver, varmap) -> tuple:
+def decode_connect_node(solver: cp_model.CpSolver, varmap: dict[str, Any]) -> tuple[Any, ...]:
     """The arrangement (sorted poses) of a feasible solution."""
     return tuple(sorted(p for p, v in varmap["x"].items() if solver.value(v)))

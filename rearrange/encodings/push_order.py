@@ -23,9 +23,15 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from typing import Iterable, Mapping, Sequence, cast
 
 from pysat.card import CardEnc, EncType
 from pysat.formula import CNF, IDPool
+
+#: A goal anchor (a cell): only compared, hashed and sorted here.
+Anchor = tuple[int, ...]
+#: ``("before", i, j)`` or ``("goal", i, anchor)``.
+Fact = tuple[str, int, int | Anchor]
 
 
 @dataclass
@@ -34,7 +40,7 @@ class OrderVars:
 
     n: int
     pool: IDPool = field(default_factory=IDPool)
-    goals: dict = field(default_factory=dict)  # body -> tuple of goal anchors (groups only)
+    goals: dict[int, tuple[Anchor, ...]] = field(default_factory=dict)  # groups only
 
     def before(self, i: int, j: int) -> int:
         """Literal 'body i is pushed before body j'."""
@@ -42,15 +48,20 @@ class OrderVars:
             return self.pool.id(("before", i, j))
         return -self.pool.id(("before", j, i))
 
-    def goal(self, i: int, g) -> int:
+    def goal(self, i: int, g: Iterable[int]) -> int:
         return self.pool.id(("goal", i, tuple(g)))
 
-    def literal(self, fact) -> int:
+    def literal(self, fact: Fact) -> int:
         kind, a, b = fact
-        return self.before(a, b) if kind == "before" else self.goal(a, b)
+        if kind == "before":
+            return self.before(a, cast(int, b))
+        return self.goal(a, cast(Anchor, b))
 
 
-def build_order_model(n: int, edges=(), groups=(), goal_options=None):
+def build_order_model(n: int, edges: Iterable[tuple[int, int]] = (),
+                      groups: Iterable[Sequence[int]] = (),
+                      goal_options: Mapping[int, Iterable[Anchor]] | None = None
+                      ) -> tuple[CNF, OrderVars]:
     """The order model: (CNF, OrderVars).
 
     ``edges``: pairs (i, j), i must precede j.  ``groups``: tuples of body indices that
@@ -73,7 +84,8 @@ def build_order_model(n: int, edges=(), groups=(), goal_options=None):
         goal_sets = {i: tuple(goal_options[i]) if goal_options else None for i in members}
         all_goals = sorted({g for gs in goal_sets.values() if gs for g in gs})
         for i in members:
-            opts = goal_sets[i] if goal_sets[i] is not None else all_goals
+            own = goal_sets[i]
+            opts: Sequence[Anchor] = own if own is not None else all_goals
             vm.goals[i] = tuple(opts)
             lits = [vm.goal(i, g) for g in opts]
             if not lits:
@@ -93,22 +105,23 @@ def build_order_model(n: int, edges=(), groups=(), goal_options=None):
     return cnf, vm
 
 
-def forbid(vm: OrderVars, facts) -> list[int]:
+def forbid(vm: OrderVars, facts: Iterable[Fact]) -> list[int]:
     """The clause 'not all of these facts hold' (facts as in the module docstring)."""
     return sorted({-vm.literal(f) for f in facts}, key=lambda x: (abs(x), x))
 
 
-def decode_order(model, vm: OrderVars):
+def decode_order(model: Iterable[int], vm: OrderVars
+                 ) -> tuple[list[int], dict[int, Anchor]]:
     """(order, goals) of a model: bodies sorted by how many bodies precede them (a
     transitive tournament has distinct counts), goals {body: anchor} for group bodies."""
     true = {lit for lit in model if lit > 0}
 
-    def holds(lit):
+    def holds(lit: int) -> bool:
         return lit in true if lit > 0 else -lit not in true
 
     preceded = [sum(holds(vm.before(j, i)) for j in range(vm.n) if j != i) for i in range(vm.n)]
     order = sorted(range(vm.n), key=lambda i: (preceded[i], i))
-    goals = {}
+    goals: dict[int, Anchor] = {}
     for i, opts in vm.goals.items():
         for g in opts:
             if holds(vm.goal(i, g)):
@@ -116,12 +129,12 @@ def decode_order(model, vm: OrderVars):
     return order, goals
 
 
-def order_facts(order) -> list:
+def order_facts(order: Sequence[int]) -> list[Fact]:
     """Facts that pin the relative order of the given bodies (a chain)."""
     return [("before", a, b) for a, b in zip(order, order[1:])]
 
 
-def prefix_facts(prefix, n: int) -> list:
+def prefix_facts(prefix: Sequence[int], n: int) -> list[Fact]:
     """Facts true exactly of the orders that begin with the sequence ``prefix``."""
     facts = order_facts(prefix)
     if prefix:

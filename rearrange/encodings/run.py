@@ -28,9 +28,13 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
-from typing import Any, Iterable, Sequence
+from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 from rearrange.budget import Budget, LimitReached
+
+if TYPE_CHECKING:
+    from ortools.sat.python.cp_model import CpModel, CpSolver
+    from pysat.formula import WCNF
 
 #: The least time a solver is handed, so that a nearly spent budget still gets a verdict
 #: on trivial models instead of an immediate UNKNOWN.
@@ -42,9 +46,9 @@ class CpOutcome:
     """What CP-SAT answered: ``status`` and the solver, to read values from."""
 
     status: str
-    solver: Any
+    solver: CpSolver
 
-    def value(self, var) -> int:
+    def value(self, var: Any) -> int:
         return self.solver.value(var)
 
     @property
@@ -52,7 +56,7 @@ class CpOutcome:
         return self.status in ("optimal", "feasible")
 
 
-def solve_cp_sat(model, budget: Budget | None = None, *, seed: int = 0, workers: int = 1,
+def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0, workers: int = 1,
                  on_limit: str = "raise") -> CpOutcome:
     """Solve a CP-SAT model within the budget (see the module docstring for the statuses).
 
@@ -98,7 +102,7 @@ class SatRun:
     """
 
     def __init__(self, clauses: Iterable[Sequence[int]] = (), budget: Budget | None = None,
-                 name: str = SAT_SOLVER):
+                 name: str = SAT_SOLVER) -> None:
         from pysat.solvers import Solver
 
         self.budget = Budget.of(budget)
@@ -134,7 +138,7 @@ class SatRun:
     def model(self) -> list[int]:
         return list(self.sat.get_model() or [])
 
-    def accum_stats(self) -> dict:
+    def accum_stats(self) -> dict[str, Any]:
         return dict(self.sat.accum_stats() or {})
 
     def close(self) -> None:
@@ -143,11 +147,11 @@ class SatRun:
     def __enter__(self) -> "SatRun":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
 
-def solve_maxsat(wcnf, budget: Budget | None = None) -> list[int] | None:
+def solve_maxsat(wcnf: WCNF, budget: Budget | None = None) -> list[int] | None:
     """An optimum model of a weighted MaxSAT formula (RC2), or None when the hard clauses
     are unsatisfiable; the budget is checked before the call (RC2 cannot be interrupted,
     so callers keep each call small and check between calls)."""

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 
 @dataclass(frozen=True)
@@ -43,11 +44,11 @@ class Gripper:
 
 @dataclass(frozen=True)
 class PlanarArm:
-    base: tuple
+    base: tuple[float, float]
     base_angle: float
-    lengths: tuple
-    widths: tuple
-    limits: tuple
+    lengths: tuple[float, ...]
+    widths: tuple[float, ...]
+    limits: tuple[tuple[float, float], ...]
     gripper: Gripper = Gripper()
 
     @property
@@ -62,7 +63,7 @@ class PlanarArm:
         return g.disc_radius + g.gap + max(g.finger_width, self.widths[-1]) / 2
 
     # ------------------------------------------------------------------ kinematics
-    def joint_positions(self, q):
+    def joint_positions(self, q: npt.ArrayLike) -> np.ndarray:
         """``q (..., n)`` -> joint positions ``(..., n + 1, 2)`` (base first, wrist last)."""
         q = np.asarray(q, dtype=float)
         theta = self.base_angle + np.cumsum(q, axis=-1)
@@ -70,16 +71,16 @@ class PlanarArm:
         base = np.broadcast_to(np.asarray(self.base, dtype=float), q.shape[:-1] + (1, 2))
         return np.concatenate([base, base + np.cumsum(steps, axis=-2)], axis=-2)
 
-    def approach(self, q):
+    def approach(self, q: npt.ArrayLike) -> np.ndarray:
         """Unit approach direction ``u`` of the gripper, ``(..., 2)``."""
         theta = self.base_angle + np.sum(np.asarray(q, dtype=float), axis=-1)
         return np.stack([np.cos(theta), np.sin(theta)], axis=-1)
 
-    def grasp_point(self, q):
+    def grasp_point(self, q: npt.ArrayLike) -> np.ndarray:
         """Where a grasped disc's centre is, ``(..., 2)``."""
         return self.joint_positions(q)[..., -1, :] + self.grasp_offset * self.approach(q)
 
-    def capsules(self, q):
+    def capsules(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Collision capsules of links, palm and fingers: ``(a, b, rad)`` with ``a, b`` of
         shape ``(..., n + 3, 2)`` and ``rad (n + 3,)``."""
         pts = self.joint_positions(q)
@@ -104,19 +105,19 @@ class PlanarArm:
         rest = np.cumsum(np.asarray(self.lengths, dtype=float)[::-1])[::-1]
         return rest + tip
 
-    def within_limits(self, q):
+    def within_limits(self, q: npt.ArrayLike) -> np.ndarray | np.bool_:
         q = np.asarray(q, dtype=float)
         lo = np.array([a for a, _ in self.limits])
         hi = np.array([b for _, b in self.limits])
         return np.all((q >= lo - 1e-12) & (q <= hi + 1e-12), axis=-1)
 
-    def sample(self, rng, count: int) -> np.ndarray:
+    def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         lo = np.array([a for a, _ in self.limits])
         hi = np.array([b for _, b in self.limits])
         return lo + (hi - lo) * rng.random((count, self.dof))
 
     # ------------------------------------------------------------------ inverse kinematics
-    def ik_grasp(self, point, approach_angle: float) -> list:
+    def ik_grasp(self, point: npt.ArrayLike, approach_angle: float) -> list[np.ndarray]:
         """Every configuration within the joint limits whose grasp point is ``point`` with the
         approach direction at ``approach_angle`` (radians, world frame).  Closed form for three
         joints (both elbow branches), numerical for other counts."""
@@ -126,14 +127,14 @@ class PlanarArm:
             sols = self._ik3(wrist - self.lengths[2] * u, approach_angle)
         else:
             sols = self._ik_numeric(wrist, approach_angle)
-        out = []
+        out: list[np.ndarray] = []
         for q in sols:
-            q = self._fit_limits(q)
-            if q is not None and not any(np.allclose(q, o, atol=1e-6) for o in out):
-                out.append(q)
+            fit = self._fit_limits(q)
+            if fit is not None and not any(np.allclose(fit, o, atol=1e-6) for o in out):
+                out.append(fit)
         return out
 
-    def _ik3(self, target, phi):
+    def _ik3(self, target: npt.ArrayLike, phi: float) -> list[np.ndarray]:
         l0, l1 = self.lengths[0], self.lengths[1]
         d = np.asarray(target, dtype=float) - np.asarray(self.base, dtype=float)
         r2 = float(d @ d)
@@ -149,14 +150,14 @@ class PlanarArm:
             sols.append(np.array([q0, q1, q2]))
         return sols
 
-    def _ik_numeric(self, wrist, phi):
+    def _ik_numeric(self, wrist: np.ndarray, phi: float) -> list[np.ndarray]:
         """Least squares on wrist position and heading from a deterministic set of starts."""
         from scipy.optimize import least_squares
 
         lo = np.array([a for a, _ in self.limits])
         hi = np.array([b for _, b in self.limits])
 
-        def residual(q):
+        def residual(q: np.ndarray) -> np.ndarray:
             pos = self.joint_positions(q)[-1]
             th = self.base_angle + q.sum() - phi
             return np.array([*(pos - wrist), math.sin(th) * 0.3, (1 - math.cos(th)) * 0.3])
@@ -172,7 +173,7 @@ class PlanarArm:
                 sols.append(res.x)
         return sols
 
-    def _fit_limits(self, q):
+    def _fit_limits(self, q: npt.ArrayLike) -> np.ndarray | None:
         """Wrap each joint by multiples of 2 pi into its limits, or ``None``."""
         q = np.array(q, dtype=float)
         for i, (lo, hi) in enumerate(self.limits):

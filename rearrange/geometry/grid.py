@@ -14,8 +14,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from rearrange.result import CheckReport
 
 #: Sokoban letters: step direction (d_row, d_col); upper case pushes.
 DIRECTIONS: dict[str, tuple[int, int]] = {"l": (0, -1), "u": (-1, 0), "r": (0, 1), "d": (1, 0)}
@@ -89,7 +93,7 @@ class GridWorld:
 
     @cached_property
     def group_of(self) -> tuple[int | None, ...]:
-        g = [None] * self.n
+        g: list[int | None] = [None] * self.n
         for gi, members in enumerate(self.groups):
             for i in members:
                 g[i] = gi
@@ -134,7 +138,7 @@ class IllegalMove(Exception):
     """A move that the world's semantics forbid (raised by :func:`apply_move`)."""
 
 
-def occupancy(world: GridWorld, anchors) -> dict[Cell, int]:
+def occupancy(world: GridWorld, anchors: Sequence[Cell]) -> dict[Cell, int]:
     """Map cell -> index of the body covering it."""
     occ: dict[Cell, int] = {}
     for i, (b, a) in enumerate(zip(world.bodies, anchors)):
@@ -228,7 +232,7 @@ def parse_moves(moves: str) -> str:
     return "".join(out)
 
 
-def replay(world: GridWorld, moves: str):
+def replay(world: GridWorld, moves: str) -> CheckReport:
     """The independent checker: replay a move string from the start configuration.
 
     Returns a :class:`~rearrange.result.CheckReport`: valid when every step is legal and

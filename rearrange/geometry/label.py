@@ -34,7 +34,7 @@ def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
     return _label_runs(np.asarray(free, dtype=bool))
 
 
-def _four():
+def _four() -> np.ndarray:
     from scipy import ndimage
 
     return ndimage.generate_binary_structure(2, 1)

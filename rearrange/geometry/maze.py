@@ -10,12 +10,13 @@ non-trivial problems lives in :mod:`rearrange.solver.push.generate`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from rearrange.geometry.grid import Body, GridWorld
+from rearrange.geometry.grid import Body, Cell, GridWorld
 
-SHAPES = {
+SHAPES: dict[str, tuple[Cell, ...]] = {
     "1": ((0, 0),),
     "2h": ((0, 0), (0, 1)),
     "2v": ((0, 0), (1, 0)),
@@ -33,14 +34,16 @@ class MazeSpec:
     movables: int = 5
     min_room: int = 4          # a region narrower than 2 * min_room + 1 is not split
     narrow_weight: float = 6.0
-    shapes: tuple = (("1", 0.5), ("2h", 0.15), ("2v", 0.15), ("L", 0.1), ("sq", 0.1))
+    shapes: tuple[tuple[str, float], ...] = (("1", 0.5), ("2h", 0.15), ("2v", 0.15), ("L", 0.1),
+                                             ("sq", 0.1))
     cof: bool = True           # pushes through the centre of friction (as the paper's PPP)
     extra_doors: float = 0.5   # chance of a second door in a dividing wall
-    door_widths: tuple = ((1, 0.5), (2, 0.35), (3, 0.15))  # (cells, probability)
+    # (cells, probability)
+    door_widths: tuple[tuple[int, float], ...] = ((1, 0.5), (2, 0.35), (3, 0.15))
 
 
 #: named parameter sets of :class:`MazeSpec` (the benchmarks' ``--family``)
-FAMILIES = {
+FAMILIES: dict[str, dict[str, Any]] = {
     # the experiment's mazes: narrow doors, mixed polyominoes, cof contacts
     "maze": {},
     # rooms with wide doors and unit bodies, placed uniformly: mostly linear problems
@@ -49,7 +52,7 @@ FAMILIES = {
 }
 
 
-def _door(rng, lo, hi, spec):
+def _door(rng: np.random.Generator, lo: int, hi: int, spec: MazeSpec) -> range:
     """Cells of one door of random width in the span lo..hi."""
     widths, probs = zip(*spec.door_widths)
     wdt = int(widths[int(rng.choice(len(widths), p=np.array(probs) / sum(probs)))])
@@ -57,7 +60,8 @@ def _door(rng, lo, hi, spec):
     return range(start, min(hi, start + wdt - 1) + 1)
 
 
-def _divide(walls, r0, c0, r1, c1, rng, spec: MazeSpec):
+def _divide(walls: np.ndarray, r0: int, c0: int, r1: int, c1: int, rng: np.random.Generator,
+            spec: MazeSpec) -> None:
     """Recursive division of the open box rows r0..r1, cols c0..c1 (inclusive)."""
     h, w = r1 - r0 + 1, c1 - c0 + 1
     can_h = h >= 2 * spec.min_room + 1
@@ -83,7 +87,7 @@ def _divide(walls, r0, c0, r1, c1, rng, spec: MazeSpec):
         _divide(walls, r0, c + 1, r1, c1, rng, spec)
 
 
-def maze_walls(spec: MazeSpec, rng) -> np.ndarray:
+def maze_walls(spec: MazeSpec, rng: np.random.Generator) -> np.ndarray:
     walls = np.zeros((spec.rows, spec.cols), dtype=bool)
     walls[0, :] = walls[-1, :] = walls[:, 0] = walls[:, -1] = True
     _divide(walls, 1, 1, spec.rows - 2, spec.cols - 2, rng, spec)
@@ -112,12 +116,14 @@ def narrowness(walls: np.ndarray) -> np.ndarray:
     return out
 
 
-def _weights(walls, spec):
+def _weights(walls: np.ndarray, spec: MazeSpec) -> np.ndarray:
     n = narrowness(walls)
     return np.where(n >= 1.5, spec.narrow_weight, 1.0) * (n > 0)
 
 
-def _place(shape, walls, taken, weights, rng, tries=200):
+def _place(shape: Sequence[Cell], walls: np.ndarray, taken: set[Cell], weights: np.ndarray,
+           rng: np.random.Generator, tries: int = 200
+           ) -> tuple[Cell, list[Cell]] | tuple[None, None]:
     H, W = walls.shape
     flat_w = weights.ravel()
     p = flat_w / flat_w.sum()
@@ -134,7 +140,9 @@ def _place(shape, walls, taken, weights, rng, tries=200):
     return None, None
 
 
-def random_maze_world(spec: MazeSpec, seed, movable=None) -> GridWorld | None:
+def random_maze_world(spec: MazeSpec, seed: int | Sequence[int] | None,
+                      movable: Callable[[np.ndarray, Body], bool] | None = None
+                      ) -> GridWorld | None:
     """One random world (or None when the bodies do not fit).
 
     ``movable(walls, body) -> bool`` (optional) vets each body: its goal is redrawn until
@@ -145,7 +153,9 @@ def random_maze_world(spec: MazeSpec, seed, movable=None) -> GridWorld | None:
     weights = _weights(walls, spec)
     names, probs = zip(*spec.shapes)
     probs = np.array(probs, dtype=float) / sum(probs)
-    taken, gtaken, bodies = set(), set(), []
+    taken: set[Cell] = set()
+    gtaken: set[Cell] = set()
+    bodies: list[Body] = []
     width = len(str(spec.movables))
     for k in range(spec.movables):
         shape = SHAPES[names[int(rng.choice(len(names), p=probs))]]
@@ -162,6 +172,7 @@ def random_maze_world(spec: MazeSpec, seed, movable=None) -> GridWorld | None:
             goal, gcells = _place(shape, walls, gtaken, weights, rng)
             if start is None or goal is None:
                 return None
+            assert cells is not None and gcells is not None  # placed with their anchors
             body = Body(name, tuple(sorted(shape)), start, goal, "cof" if spec.cof else "any",
                         centre)
             if movable is None or movable(walls, body):

@@ -16,8 +16,10 @@ import json
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any, Sequence, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from rearrange.geometry.arm import PlanarArm
 from rearrange.geometry.shelf_geom import PolygonSet, box_polygon, capsule_disc_hits
@@ -28,11 +30,11 @@ class Shelf:
     """Interior ``[xmin, ymin, xmax, ymax]`` (the front, open side is ``y = ymin``), wall
     thickness; ``sides=False`` is a platform with a back wall only."""
 
-    interior: tuple
+    interior: tuple[float, ...]
     wall: float = 0.02
     sides: bool = True
 
-    def walls(self) -> list:
+    def walls(self) -> list[np.ndarray]:
         x0, y0, x1, y1 = self.interior
         t = self.wall
         walls = [box_polygon([x0 - t, y1, x1 + t, y1 + t])]
@@ -57,9 +59,9 @@ class ShelfWorld:
     retract: float              # how far the gripper backs off along the approach
     margin: float = 0.004
     retract_levels: int = 2     # retraction states per grasp (a straight way out, Sec. VI)
-    roadmap: dict = field(default_factory=dict)   # PRM* parameters
+    roadmap: dict[str, Any] = field(default_factory=dict)   # PRM* parameters
     source: str | None = None
-    data: dict = field(default_factory=dict, repr=False)
+    data: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def k(self) -> int:
@@ -93,7 +95,8 @@ class ShelfWorld:
         return over
 
     # ---------------------------------------------------------------- discs
-    def disc_problem(self, point, margin: float = 0.0) -> str | None:
+    def disc_problem(self, point: Sequence[float] | np.ndarray,
+                     margin: float = 0.0) -> str | None:
         """Why a disc cannot rest at ``point`` (outside the shelf, in an obstacle), or None."""
         x, y = point
         x0, y0, x1, y1 = self.shelf.interior
@@ -108,7 +111,8 @@ class ShelfWorld:
         return None
 
     # ---------------------------------------------------------------- arm (manipulation model)
-    def arm_capsules(self, q, held: bool):
+    def arm_capsules(self, q: npt.ArrayLike, held: bool
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         a, b, rad = self.arm.capsules(q)
         if held:
             g = self.arm.grasp_point(q)[..., None, :]
@@ -117,7 +121,8 @@ class ShelfWorld:
             rad = np.concatenate([rad, [self.radius]])
         return a, b, rad
 
-    def config_free(self, q, held: bool, margin: float | None = None) -> np.ndarray:
+    def config_free(self, q: npt.ArrayLike, held: bool,
+                    margin: float | None = None) -> np.ndarray | np.bool_:
         """Static validity of configurations ``q (..., n)``: within joint limits and clear of
         the shelf walls and obstacles (the held disc too)."""
         m = self.margin if margin is None else margin
@@ -125,37 +130,41 @@ class ShelfWorld:
         hit = self.static.capsule_hits(a, b, rad + m).any(axis=-1)
         return ~hit & self.arm.within_limits(q)
 
-    def pose_hits(self, q, held: bool, margin: float | None = None) -> np.ndarray:
+    def pose_hits(self, q: npt.ArrayLike, held: bool, margin: float | None = None) -> np.ndarray:
         """``(..., P)`` bool: which stable poses' discs the arm (and held disc) would hit."""
         m = self.margin if margin is None else margin
         a, b, rad = self.arm_capsules(q, held)
-        return capsule_disc_hits(a, b, rad + m, self.pose_array, self.radius).any(axis=-2)
+        hits = capsule_disc_hits(a, b, rad + m, self.pose_array, self.radius)
+        return cast(np.ndarray, hits.any(axis=-2))  # the pose axis remains: never a scalar
 
-    def steps(self, q0, q1, held: bool, step: float | None = None) -> int:
+    def steps(self, q0: npt.ArrayLike, q1: npt.ArrayLike, held: bool,
+              step: float | None = None) -> int:
         """Samples needed so no point moves more than ``step`` (default ``margin``) between
         consecutive samples of the straight joint-space edge ``q0-q1``."""
         step = self.margin if step is None else step
         move = float(np.abs(np.asarray(q1) - np.asarray(q0)) @ self.arm.sweep_bound(held))
         return max(1, int(math.ceil(move / step)))
 
-    def grasps(self, point, levels: int | None = None) -> list:
+    def grasps(self, point: npt.ArrayLike, levels: int | None = None
+               ) -> list[tuple[np.ndarray, list[np.ndarray]]]:
         """Transition states of a pose (Sec. VI, Fig. 6): ``(q_grasp, [q_retract, ...])``, one
         per approach angle and IK branch, with every configuration collision-free (the disc at
         ``point`` included).  The retractions back the gripper off by ``retract``, ``2 retract``,
         ... along the approach (``levels`` of them, at least the first), so that the roadmap
         can leave deep, narrow places along a straight line."""
-        point = np.asarray(point, dtype=float)
+        centre = np.asarray(point, dtype=float)
         levels = self.retract_levels if levels is None else levels
-        out = []
+        out: list[tuple[np.ndarray, list[np.ndarray]]] = []
         for phi in self.approach_angles:
             u = np.array([math.cos(phi), math.sin(phi)])
-            for q in self.arm.ik_grasp(point, phi):
-                if not self._grasp_free(q, point):
+            for q in self.arm.ik_grasp(centre, phi):
+                if not self._grasp_free(q, centre):
                     continue
-                chain, prev = [], q
+                chain: list[np.ndarray] = []
+                prev = q
                 for level in range(1, levels + 1):
-                    back = point - level * self.retract * u
-                    rets = [r for r in self.arm.ik_grasp(back, phi) if self._grasp_free(r, point)]
+                    back = centre - level * self.retract * u
+                    rets = [r for r in self.arm.ik_grasp(back, phi) if self._grasp_free(r, centre)]
                     if not rets:
                         break
                     prev = min(rets, key=lambda r: float(np.abs(r - prev).sum()))
@@ -164,20 +173,20 @@ class ShelfWorld:
                     out.append((q, chain))
         return out
 
-    def _grasp_free(self, q, point) -> bool:
+    def _grasp_free(self, q: np.ndarray, point: np.ndarray) -> bool:
         if not self.config_free(q, held=False):
             return False
         a, b, rad = self.arm.capsules(q)
         return not capsule_disc_hits(a, b, rad + self.margin, point[None], self.radius).any()
 
     # ---------------------------------------------------------------- roadmap sampling
-    def sample_configs(self, rng, count: int, held: bool) -> np.ndarray:
+    def sample_configs(self, rng: np.random.Generator, count: int, held: bool) -> np.ndarray:
         """Free configurations for PRM* (Sec. VI): grasping configurations of discs at random
         places in and in front of the shelf ("the object is no longer required to be in a
         stable pose") and, for the transit subset, uniform joint-space samples too."""
         x0, y0, x1, y1 = self.shelf.interior
         lo_phi, hi_phi = min(self.approach_angles), max(self.approach_angles)
-        out = []
+        out: list[np.ndarray] = []
         tries = 0
         while len(out) < count and tries < 50 * count + 100:
             tries += 1

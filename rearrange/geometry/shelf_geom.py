@@ -14,10 +14,13 @@ the arm (each with several capsules) against all polygons or all stable poses.
 """
 from __future__ import annotations
 
+from typing import Iterable
+
 import numpy as np
+import numpy.typing as npt
 
 
-def point_segment_distance(p, a, b):
+def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Distance from points ``p`` to segments ``a-b`` (arrays ``(..., 2)``, broadcast)."""
     abx, aby = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
     apx, apy = p[..., 0] - a[..., 0], p[..., 1] - a[..., 1]
@@ -27,12 +30,13 @@ def point_segment_distance(p, a, b):
     return np.sqrt(dx * dx + dy * dy)
 
 
-def _cross(o, a, b):
+def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1]) \
         - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0])
 
 
-def segments_intersect(p0, p1, q0, q1):
+def segments_intersect(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray,
+                       q1: np.ndarray) -> np.ndarray:
     """Whether segments ``p0-p1`` and ``q0-q1`` cross (proper crossings; touching and
     collinear overlaps are caught by the distance terms of :func:`segment_distance`)."""
     d1 = _cross(q0, q1, p0)
@@ -42,7 +46,8 @@ def segments_intersect(p0, p1, q0, q1):
     return (d1 * d2 < 0) & (d3 * d4 < 0)
 
 
-def segment_distance(p0, p1, q0, q1):
+def segment_distance(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray,
+                     q1: np.ndarray) -> np.ndarray:
     """Exact distance between segments (in 2-D: zero if they cross, otherwise the least of
     the four endpoint-to-segment distances)."""
     d = np.minimum(np.minimum(point_segment_distance(p0, q0, q1),
@@ -58,9 +63,11 @@ class PolygonSet:
     ``polygons``: list of ``(m_i, 2)`` vertex arrays (any orientation, simple).
     """
 
-    def __init__(self, polygons):
+    def __init__(self, polygons: Iterable[npt.ArrayLike]) -> None:
         self.polygons = [np.asarray(p, dtype=float) for p in polygons]
-        e0, e1, owner = [], [], []
+        e0: list[np.ndarray] = []
+        e1: list[np.ndarray] = []
+        owner: list[int] = []
         for i, poly in enumerate(self.polygons):
             e0.append(poly)
             e1.append(np.roll(poly, -1, axis=0))
@@ -77,10 +84,10 @@ class PolygonSet:
         self.box_lo = np.asarray([p.min(axis=0) for p in self.polygons]).reshape(-1, 2)
         self.box_hi = np.asarray([p.max(axis=0) for p in self.polygons]).reshape(-1, 2)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.polygons)
 
-    def contains(self, pts):
+    def contains(self, pts: np.ndarray) -> np.ndarray | np.bool_:
         """Whether each point lies inside some polygon (even-odd rule, vectorized):
         ``pts (..., 2)`` -> ``(...)`` bool."""
         if not len(self.polygons):
@@ -98,7 +105,7 @@ class PolygonSet:
             inside[..., i] = (crossing[..., self.owner == i].sum(axis=-1) % 2) == 1
         return inside.any(axis=-1)
 
-    def capsule_hits(self, a, b, rad):
+    def capsule_hits(self, a: np.ndarray, b: np.ndarray, rad: npt.ArrayLike) -> np.ndarray:
         """Whether capsules ``a-b`` of radius ``rad`` (``(..., 2)``, ``(..., 2)``, ``(...)``)
         touch the interior of any polygon (distance < rad, or an end inside).  A bounding-box
         broad phase keeps the exact test to the few capsule-polygon pairs that are close."""
@@ -120,7 +127,7 @@ class PolygonSet:
             np.logical_or.at(out, ci, hit)
         return out.reshape(shape)
 
-    def _inside(self, pts, pi):
+    def _inside(self, pts: np.ndarray, pi: np.ndarray) -> np.ndarray:
         """Point ``pts[j]`` inside polygon ``pi[j]`` (even-odd rule over padded edges; the
         padding repeats a vertex, giving zero-length edges that never cross)."""
         e0, e1 = self.padded_e0[pi], self.padded_e1[pi]
@@ -132,14 +139,15 @@ class PolygonSet:
         return ((straddle & (x < xc)).sum(axis=-1) % 2) == 1
 
 
-def capsule_disc_hits(a, b, rad, centres, radius):
+def capsule_disc_hits(a: np.ndarray, b: np.ndarray, rad: npt.ArrayLike, centres: np.ndarray,
+                      radius: float) -> np.ndarray:
     """Which discs each capsule touches: ``a, b (..., 2)``, ``rad (...)``, ``centres (P, 2)``
     -> ``(..., P)`` bool (distance between centre and segment < rad + radius)."""
     d = point_segment_distance(centres, a[..., None, :], b[..., None, :])
     return d < (np.asarray(rad)[..., None] + radius)
 
 
-def box_polygon(box):
+def box_polygon(box: Iterable[float]) -> np.ndarray:
     """``[xmin, ymin, xmax, ymax]`` -> ``(4, 2)`` counter-clockwise vertices."""
     x0, y0, x1, y1 = map(float, box)
     return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])

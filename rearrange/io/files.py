@@ -5,11 +5,16 @@ import json
 import os
 import tempfile
 from pathlib import Path
+from types import TracebackType
+from typing import Any, Union
 
 from rearrange.errors import InstanceError
 
+#: A file name as the caller has it.
+StrPath = Union[str, "os.PathLike[str]"]
 
-def read_json(path):
+
+def read_json(path: StrPath) -> Any:
     """Parse a JSON file; a syntax error names the file, the line and the column."""
     path = Path(path)
     try:
@@ -25,7 +30,7 @@ def read_json(path):
                             f"invalid JSON: {exc.msg}") from None
 
 
-def write_text_atomic(path, text: str) -> None:
+def write_text_atomic(path: StrPath, text: str) -> None:
     """Write to a temporary file beside ``path`` and rename it into place."""
     path = Path(path)
     if path.parent and not path.parent.exists():
@@ -44,40 +49,41 @@ def write_text_atomic(path, text: str) -> None:
         raise
 
 
-def write_json_atomic(path, data) -> None:
+def write_json_atomic(path: StrPath, data: Any) -> None:
     write_text_atomic(path, json.dumps(data, indent=2) + "\n")
 
 
-def atomic_output(path):
+def atomic_output(path: StrPath) -> _AtomicPath:
     """A temporary path beside ``path`` for writers that want a file name (images,
     animations); call ``commit()`` to move it into place, ``discard()`` otherwise."""
     return _AtomicPath(Path(path))
 
 
 class _AtomicPath:
-    def __init__(self, path: Path):
+    def __init__(self, path: Path) -> None:
         self.path = path
         path.parent.mkdir(parents=True, exist_ok=True)
         self.tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
 
-    def commit(self):
+    def commit(self) -> None:
         os.replace(self.tmp, self.path)
 
-    def discard(self):
+    def discard(self) -> None:
         if self.tmp.exists():
             self.tmp.unlink()
 
-    def __enter__(self):
+    def __enter__(self) -> Path:
         return self.tmp
 
-    def __exit__(self, exc_type, exc, tb):
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
         if exc_type is None and self.tmp.exists():
             self.commit()
         else:
             self.discard()
 
 
-def check_output_path(path) -> None:
+def check_output_path(path: StrPath) -> None:
     """Refuse, before any work is done, an output path that cannot be written: a
     directory, or a path under an existing file."""
     p = Path(path)

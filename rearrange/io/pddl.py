@@ -38,16 +38,25 @@ import importlib.util
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 from rearrange.errors import PlanError
-from rearrange.geometry.grid import DIRECTIONS, LETTER, GridWorld
+from rearrange.geometry.grid import DIRECTIONS, LETTER, Cell, GridWorld
+
+if TYPE_CHECKING:
+    from rearrange.io.files import StrPath
 
 MAX_EXPORTED_CHAIN = 2
 COSTS = ("moves", "pushes")
 _DIRS = tuple(DIRECTIONS.values())
 
+#: One body line member of a ground push: (token, from anchor, to anchor, gat token | None).
+Moved = tuple[str, Cell, Cell, "str | None"]
+#: A fact: (predicate, argument, ...).
+Fact = tuple[str, ...]
 
-def cell_name(cell) -> str:
+
+def cell_name(cell: Cell) -> str:
     return f"c{cell[0]}_{cell[1]}"
 
 
@@ -59,7 +68,7 @@ class Token:
 
     name: str
     body: int            # a representative body (shape and contact rule)
-    members: tuple       # indices of the bodies behind the token
+    members: tuple[int, ...]  # indices of the bodies behind the token
     group: str | None = None
 
 
@@ -67,11 +76,11 @@ class Token:
 class GroundPush:
     """One ground push: robot rf -> rt; moved = ((token, from, to, gat token|None), ...)."""
 
-    rf: tuple
-    rt: tuple
-    moved: tuple
-    entering: tuple
-    leaving: tuple
+    rf: Cell
+    rt: Cell
+    moved: tuple[Moved, ...]
+    entering: tuple[Cell, ...]
+    leaving: tuple[Cell, ...]
 
     @property
     def schema(self) -> str:
@@ -91,9 +100,9 @@ class StripsModel:
     """The grounded-position STRIPS task of a world (what the PDDL files say)."""
 
     tokens: list[Token]
-    cells: list[tuple]               # every cell object (free cells and anchors)
-    init: list[tuple]                # fluent and static facts, as (pred, arg, ...)
-    goal: list[tuple]
+    cells: list[Cell]                # every cell object (free cells and anchors)
+    init: list[Fact]                 # fluent and static facts, as (pred, arg, ...)
+    goal: list[Fact]
     pushes: list[GroundPush] = field(default_factory=list)
     chain: int = 1
     notes: list[str] = field(default_factory=list)
@@ -105,7 +114,8 @@ class StripsModel:
 
 def _tokens(world: GridWorld) -> tuple[list[Token], dict[int, Token]]:
     """Labelled bodies ``b<i>``; an alike group ``g<j>``; a mixed group ``b<i>`` + ``gat``."""
-    tokens, of = [], {}
+    tokens: list[Token] = []
+    of: dict[int, Token] = {}
     for j, members in enumerate(world.groups):
         bodies = [world.bodies[i] for i in members]
         alike = len({(b.contact, b.cof if b.contact == "cof" else None) for b in bodies}) == 1
@@ -126,21 +136,21 @@ def _tokens(world: GridWorld) -> tuple[list[Token], dict[int, Token]]:
     return tokens, of
 
 
-def placements(world: GridWorld, shape) -> set:
+def placements(world: GridWorld, shape: Sequence[Cell]) -> set[Cell]:
     """Every anchor at which a body of this shape lies inside the walls."""
     H, W = world.shape
     return {(r, c) for r in range(H) for c in range(W)
             if all(world.is_free_static((r + dr, c + dc)) for dr, dc in shape)}
 
 
-def _shift(cells, d):
+def _shift(cells: Iterable[Cell], d: tuple[int, int]) -> set[Cell]:
     return {(r + d[0], c + d[1]) for r, c in cells}
 
 
-def ground_pushes(world: GridWorld, tokens, chain: int) -> list[GroundPush]:
+def ground_pushes(world: GridWorld, tokens: Sequence[Token], chain: int) -> list[GroundPush]:
     """Every legal push of a line of at most ``chain`` bodies (<= 2), by the rules of
     :func:`~rearrange.geometry.grid.apply_move`, positions grounded."""
-    out = []
+    out: list[GroundPush] = []
     places = {t.name: placements(world, world.bodies[t.body].shape) for t in tokens}
     for t in tokens:
         body = world.bodies[t.body]
@@ -156,7 +166,7 @@ def ground_pushes(world: GridWorld, tokens, chain: int) -> list[GroundPush]:
                     if not world.is_free_static(rf) or not body.allows(rf, a, d):
                         continue
                     rt = (rf[0] + d[0], rf[1] + d[1])
-                    first = (t.name, a, a2, t.group)
+                    first: Moved = (t.name, a, a2, t.group)
                     out.append(GroundPush(rf, rt, (first,), tuple(sorted(enter1)),
                                           tuple(sorted(old - _shift(old, d)))))
                     if chain >= 2:
@@ -165,9 +175,11 @@ def ground_pushes(world: GridWorld, tokens, chain: int) -> list[GroundPush]:
     return out
 
 
-def _second_bodies(world, tokens, places, t, first, old, enter1, rf, rt, d):
+def _second_bodies(world: GridWorld, tokens: Sequence[Token], places: dict[str, set[Cell]],
+                   t: Token, first: Moved, old: set[Cell], enter1: set[Cell], rf: Cell,
+                   rt: Cell, d: tuple[int, int]) -> list[GroundPush]:
     """Pushes where the first body runs into a second one that moves along (chain 2)."""
-    out = []
+    out: list[GroundPush] = []
     for t2 in tokens:
         if t2.name == t.name and len(t.members) < 2:
             continue
@@ -196,7 +208,7 @@ def build_model(world: GridWorld, cost: str = "moves") -> StripsModel:
         raise ValueError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})")
     tokens, of = _tokens(world)
     chain = min(world.max_chain, MAX_EXPORTED_CHAIN)
-    notes = []
+    notes: list[str] = []
     if world.max_chain > MAX_EXPORTED_CHAIN:
         notes.append(f"max_chain {world.max_chain} exported as {MAX_EXPORTED_CHAIN}: plans "
                      "needing longer chains of bodies are not in this task")
@@ -204,24 +216,24 @@ def build_model(world: GridWorld, cost: str = "moves") -> StripsModel:
     H, W = world.shape
     free = [(r, c) for r in range(H) for c in range(W) if not world.walls[r, c]]
     covered = {cell for b in world.bodies for cell in b.cells(b.start)}
-    init = [("robot-at", cell_name(world.robot))]
+    init: list[Fact] = [("robot-at", cell_name(world.robot))]
     init += [("at", of[i].name, cell_name(b.start)) for i, b in enumerate(world.bodies)]
-    init += [("gat", of[i].group, cell_name(b.start)) for i, b in enumerate(world.bodies)
-             if of[i].group]
+    init += [("gat", g, cell_name(b.start)) for i, b in enumerate(world.bodies)
+             if (g := of[i].group)]
     init += [("clear", cell_name(c)) for c in free if c not in covered]
     init += [("adj", cell_name(c), cell_name((c[0] + d[0], c[1] + d[1])))
              for c in free for d in _DIRS if world.is_free_static((c[0] + d[0], c[1] + d[1]))]
     init += [("ok-" + p.schema,) + tuple(p.args()) for p in pushes]
-    goal = set()
+    goals: set[Fact] = set()
     for i, b in enumerate(world.bodies):
         t = of[i]
-        goal.add(("gat", t.group, cell_name(b.goal)) if t.group else
-                 ("at", t.name, cell_name(b.goal)))
-    goal = sorted(goal)
+        goals.add(("gat", t.group, cell_name(b.goal)) if t.group else
+                  ("at", t.name, cell_name(b.goal)))
+    goal = sorted(goals)
     if world.robot_goal is not None:
         goal.append(("robot-at", cell_name(world.robot_goal)))
     cells = set(free) | {b.start for b in world.bodies} | {b.goal for b in world.bodies}
-    cells |= {m[k] for p in pushes for m in p.moved for k in (1, 2)}
+    cells |= {c for p in pushes for m in p.moved for c in (m[1], m[2])}
     return StripsModel(tokens, sorted(cells), init, goal, pushes, chain, notes, cost)
 
 
@@ -259,8 +271,9 @@ def _schema_text(key: str, cost: str = "moves") -> str:
 
 def _signature(key: str) -> str:
     """The static predicate's typed parameter list (the schema's own parameters)."""
-    text = _schema_text(key)
-    return re.search(r":parameters \((.*)\)\n", text).group(1)
+    found = re.search(r":parameters \((.*)\)\n", _schema_text(key))
+    assert found is not None  # every schema text has a parameter list
+    return found.group(1)
 
 
 def domain_text(model: StripsModel, name: str = "grid-push") -> str:
@@ -306,7 +319,7 @@ def problem_text(model: StripsModel, world: GridWorld, name: str = "world",
     return "\n".join(lines) + "\n"
 
 
-def write_pddl(world: GridWorld, outdir, name: str | None = None,
+def write_pddl(world: GridWorld, outdir: StrPath, name: str | None = None,
                cost: str = "moves") -> StripsModel:
     """Write ``outdir/domain.pddl`` and ``outdir/problem.pddl``; return the model."""
     from rearrange.io.files import write_text_atomic
@@ -328,7 +341,8 @@ def plan_to_moves(world: GridWorld, sas_plan_text: str, source: str = "sas_plan"
     Every action's first two arguments are the robot's cells before and after, so the
     letter is their difference; upper case for a push.  The move string is meant to be
     replayed by :func:`rearrange.check`, which is the judge of legality."""
-    robot, moves = world.robot, []
+    robot = world.robot
+    moves: list[str] = []
     for ln, line in enumerate(sas_plan_text.splitlines(), 1):
         line = line.strip()
         if not line or line.startswith(";"):
@@ -336,8 +350,8 @@ def plan_to_moves(world: GridWorld, sas_plan_text: str, source: str = "sas_plan"
         parts = line.strip("()").split()
         if len(parts) < 3 or not (parts[0] == "walk" or parts[0].startswith("push")):
             raise PlanError(source, f"line {ln}", f"not an action of the grid-push domain: {line}")
-        cells = [_CELL.match(p) for p in parts[1:3]]
-        if not all(cells):
+        cells = [m for m in (_CELL.match(p) for p in parts[1:3]) if m is not None]
+        if len(cells) < 2:
             raise PlanError(source, f"line {ln}", f"expected two cell names: {line}")
         rf, rt = [(int(m.group(1)), int(m.group(2))) for m in cells]
         if rf != robot:

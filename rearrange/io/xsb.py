@@ -20,8 +20,12 @@ from __future__ import annotations
 
 from collections import deque
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Sequence
 
 from rearrange.errors import InstanceError
+
+if TYPE_CHECKING:
+    from rearrange.io.files import StrPath
 
 BOARD = set("# @+$*.-_")
 #: collections whose header does not name the author (shared/data/sokoban/README.md)
@@ -33,7 +37,7 @@ def _is_board(line: str) -> bool:
     return bool(line.strip()) and "#" in line and set(line) <= BOARD
 
 
-def read_collection(path) -> tuple[str, list[tuple[str, list[str]]]]:
+def read_collection(path: StrPath) -> tuple[str, list[tuple[str, list[str]]]]:
     """``(credit, levels)`` of a level file: the credit line (collection and author, from
     the header comments) and every level as ``(title, rows)``, rows padded to one width
     with floor (:func:`level_to_instance` walls in whatever lies outside)."""
@@ -42,7 +46,10 @@ def read_collection(path) -> tuple[str, list[tuple[str, list[str]]]]:
         text = path.read_text(encoding="utf-8", errors="replace")
     except OSError as exc:
         raise InstanceError(str(path), None, f"cannot read: {exc}") from None
-    levels, run, title, header = [], [], None, []
+    levels: list[tuple[str, list[str]]] = []
+    run: list[str] = []
+    title: str | None = None
+    header: list[str] = []
     for raw in text.split("\n") + [""]:
         line = raw.rstrip("\r")
         if _is_board(line):
@@ -66,7 +73,7 @@ def read_collection(path) -> tuple[str, list[tuple[str, list[str]]]]:
     return _credit(path, header), levels
 
 
-def read_levels(path) -> list[tuple[str, list[str]]]:
+def read_levels(path: StrPath) -> list[tuple[str, list[str]]]:
     """Every level of an ``.xsb`` file as ``(title, rows)``."""
     return read_collection(path)[1]
 
@@ -87,7 +94,7 @@ def _credit(path: Path, header: list[str]) -> str:
     return f"{what}, by {author}" if author else what
 
 
-def _outside(rows: list[str], seeds) -> set[tuple[int, int]]:
+def _outside(rows: list[str], seeds: Sequence[tuple[int, int]]) -> set[tuple[int, int]]:
     """Cells not reachable through non-wall cells from the player, a box or a goal (the
     outside of the walled area, and sealed-off pockets); boxes do not stop the flood,
     since they stand inside."""
@@ -105,7 +112,7 @@ def _outside(rows: list[str], seeds) -> set[tuple[int, int]]:
 
 
 def level_to_instance(rows: list[str], title: str, *, labelled: bool = False,
-                      note: str = "", source: str | None = None) -> dict:
+                      note: str = "", source: str | None = None) -> dict[str, Any]:
     """One level -> a grid-push instance dict (for :func:`rearrange.io.grid_push.load_grid_push`).
 
     Boxes are bodies ``B1..Bn`` in row-major order, listed explicitly under ``bodies``;
@@ -118,7 +125,9 @@ def level_to_instance(rows: list[str], title: str, *, labelled: bool = False,
     where = f"level {title}"
     width = max(len(r) for r in rows)
     rows = [r.ljust(width) for r in rows]
-    players, boxes, goals = [], [], []
+    players: list[tuple[int, int]] = []
+    boxes: list[tuple[int, int]] = []
+    goals: list[tuple[int, int]] = []
     for r, row in enumerate(rows):
         for c, ch in enumerate(row):
             if ch not in BOARD:
@@ -143,7 +152,7 @@ def level_to_instance(rows: list[str], title: str, *, labelled: bool = False,
     start = [list(row) for row in grid]
     start[players[0][0]][players[0][1]] = "@"
     names = [f"B{k + 1}" for k in range(len(boxes))]
-    data = {"kind": "grid-push", "name": title, "map": ["".join(r) for r in start],
+    data: dict[str, Any] = {"kind": "grid-push", "name": title, "map": ["".join(r) for r in start],
             "goal": grid}
     if boxes:
         data["bodies"] = {n: [list(b)] for n, b in zip(names, boxes)}
@@ -161,7 +170,7 @@ def parse_level_ranges(spec: str, count: int, source: str | None = None) -> list
     >>> parse_level_ranges("2-4,7", 10)
     [1, 2, 3, 6]
     """
-    out = []
+    out: list[int] = []
     for part in spec.split(","):
         part = part.strip()
         lo, _, hi = part.partition("-")

@@ -146,7 +146,7 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
             if cs >= 12:
                 r, c = label_cell(cells)
                 _text(d, ((c + 0.5) * cs, (r + 0.5) * cs), b.name, i_white, label_font, "mm")
-        r, c = config.robot
+        r, c = timeline.robot_at(k)
         m = cs * 0.12
         d.ellipse([c * cs + m, r * cs + m, (c + 1) * cs - m, (r + 1) * cs - m], fill=i_robot,
                   outline=i_white)

@@ -10,10 +10,11 @@ one step per pushed body, so that its figure reads like the paper's Figs. 13-15 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from rearrange.errors import PlanError
-from rearrange.geometry.grid import Config, GridWorld, IllegalMove, apply_move, is_goal, \
-    parse_moves
+from rearrange.geometry.grid import Cell, Config, GridWorld, IllegalMove, apply_move, \
+    is_goal, parse_moves
 
 #: body colours (RGB), a qualitative palette that stays readable on the light floor
 PALETTE = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
@@ -29,8 +30,9 @@ PERTURB = (255, 200, 0)
 def body_colours(world: GridWorld) -> list[tuple[int, int, int]]:
     """One colour per body; interchangeable bodies share their group's colour, since any
     of them may take any of the group's goals."""
-    out, k = [], 0
-    group_colour = {}
+    out: list[tuple[int, int, int]] = []
+    k = 0
+    group_colour: dict[int, tuple[int, int, int]] = {}
     for i in range(world.n):
         g = world.group_of[i]
         if g is not None and g in group_colour:
@@ -104,19 +106,26 @@ class Timeline:
     def reached_goal(self) -> bool:
         return is_goal(self.world, self.final)
 
+    def robot_at(self, k: int) -> Cell:
+        """The robot's cell after ``k`` moves (a replayed configuration always has one)."""
+        robot = self.configs[k].robot
+        assert robot is not None
+        return robot
+
     def robot_path(self, step: Step, upto: int | None = None) -> list[tuple[int, int]]:
         end = step.end if upto is None else min(upto, step.end)
-        return [self.configs[k].robot for k in range(step.start, end + 1)]
+        return [self.robot_at(k) for k in range(step.start, end + 1)]
 
     def transit_paths(self, step: Step) -> list[list[tuple[int, int]]]:
         """The robot's transit paths in a step: its maximal runs of walking moves (the
         pushes show as the bodies' paths)."""
-        runs, run = [], None
+        runs: list[list[Cell]] = []
+        run: list[Cell] | None = None
         for k in range(step.start, step.end):
             if self.letters[k].islower():
                 if run is None:
-                    run = [self.configs[k].robot]
-                run.append(self.configs[k + 1].robot)
+                    run = [self.robot_at(k)]
+                run.append(self.robot_at(k + 1))
             elif run is not None:
                 runs.append(run)
                 run = None
@@ -131,7 +140,7 @@ class Timeline:
 
     def body_path(self, step: Step, i: int) -> list[tuple[int, int]]:
         """Anchors body ``i`` passes through during the step (repeats removed)."""
-        path = []
+        path: list[Cell] = []
         for k in range(step.start, step.end + 1):
             a = self.configs[k].anchors[i]
             if not path or path[-1] != a:
@@ -198,7 +207,8 @@ def replay_plan(world: GridWorld, plan: dict) -> Timeline:
                                          "moves": letters}]
     if not isinstance(segments, list):
         raise PlanError(None, "field 'segments'", "expected a list of segments")
-    raw, pos = [], 0
+    raw: list[tuple[str, Any, int, int]] = []
+    pos = 0
     for s, seg in enumerate(segments):
         if not isinstance(seg, dict):
             raise PlanError(None, f"segments[{s}]", "expected an object")

@@ -21,6 +21,7 @@ digraph precedence {
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import networkx as nx
 
@@ -88,7 +89,7 @@ def precedence_figure(graph: nx.DiGraph, out, title: str | None = None, dpi: int
     nx.draw_networkx_nodes(graph, pos, ax=ax, node_color="#f2f0e8", edgecolors="#333333",
                            node_size=node_size)
     nx.draw_networkx_labels(graph, pos, ax=ax, font_size=9 if n < 20 else 7)
-    kinds = {}
+    kinds: dict[str, list[tuple[Any, Any]]] = {}
     for u, v in graph.edges:
         kinds.setdefault(edge_kind(graph, u, v), []).append((u, v))
     for kind, edges in kinds.items():

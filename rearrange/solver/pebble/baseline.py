@@ -10,10 +10,14 @@ the search exhausts every reachable arrangement the answer is INFEASIBLE (on thi
 from __future__ import annotations
 
 from collections import deque
+from typing import TYPE_CHECKING
 
 from rearrange.budget import Budget
 from rearrange.result import Result, Status
 from rearrange.solver.pebble.plan import action_from_path, plan_length
+
+if TYPE_CHECKING:
+    from rearrange.solver.pebble.mcp import ConflictPath
 
 
 def solve_baseline(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
@@ -25,7 +29,7 @@ def solve_baseline(world, *, budget: Budget | None = None, seed: int = 0, progre
     rm = roadmap if roadmap is not None else roadmap_for(world, cache_dir, budget=budget)[0]
     search = ConflictSearch(rm)
     start, goal = frozenset(world.start), frozenset(world.goal)
-    parent = {start: None}
+    parent: dict[frozenset[int], tuple[frozenset[int], ConflictPath] | None] = {start: None}
     queue = deque([start])
     queries = 0
     found = start == goal
@@ -57,10 +61,12 @@ def solve_baseline(world, *, budget: Budget | None = None, seed: int = 0, progre
              **{f"roadmap_{k}": v for k, v in rm.summary().items()}}
     if not found:
         return Result(Status.INFEASIBLE, None, stats)
-    paths, s = [], goal
-    while parent[s] is not None:
-        s, path = parent[s]
+    paths: list[ConflictPath] = []
+    link = parent[goal]
+    while link is not None:
+        s, path = link
         paths.append(path)
+        link = parent[s]
     actions = [action_from_path(world, rm, p) for p in reversed(paths)]
     stats.update(actions=len(actions), length=plan_length(actions))
     return Result(Status.OPTIMAL, {"actions": actions}, stats)

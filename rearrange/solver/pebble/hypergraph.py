@@ -34,11 +34,11 @@ class HyperGraph:
         self.search, self.overlap, self.k = search, overlap, k
         self.rpgs: list[RPG] = []
         self.nodes: list[HyperNode] = []
-        self.index = {}                          # (rpg, signature) -> node id
-        self.by_rpg = defaultdict(list)          # rpg -> its nodes (siblings)
+        self.index: dict[tuple[int, tuple], int] = {}  # (rpg, signature) -> node id
+        self.by_rpg: defaultdict[int, list[int]] = defaultdict(list)  # rpg -> its nodes
         self.graph = nx.DiGraph()                # hyper-edges, both ways: data oriented u -> v
         self.trees = UnionFind()                 # nodes connected by hyper-edges
-        self.cache = {}                          # minimum-conflict paths already searched
+        self.cache: dict = {}                    # minimum-conflict paths already searched
         self.connect_calls = 0
         self.budget = None                       # set by grow(): CONNECT_NODE's CP-SAT calls
 

@@ -298,7 +298,7 @@ class ConflictSearch:
 
     def _path(self, p, p2, nodes, conflicts, length) -> ConflictPath:
         V = self.V
-        segs = ([], [], [])
+        segs: tuple[list[int], list[int], list[int]] = ([], [], [])
         for n in nodes:
             layer, v = divmod(int(n), V)
             if not segs[layer] or segs[layer][-1] != v:

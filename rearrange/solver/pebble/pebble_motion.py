@@ -21,6 +21,7 @@ search otherwise (graphs with cut vertices that are not trees; small instances o
 from __future__ import annotations
 
 from collections import deque
+from typing import Any
 
 import networkx as nx
 from networkx.utils import UnionFind
@@ -83,7 +84,7 @@ def tree_moves(tree: nx.DiGraph, root, start: set, goal: set) -> list:
         return excess
 
     subtree_excess(root)
-    out_edges = {}
+    out_edges: dict[Any, list[Any]] = {}
     for (u, v), f in flow.items():
         out_edges.setdefault(u, []).append(v)
 

@@ -19,6 +19,8 @@ runs once more at the end.  Every check uses the planner's margin and resolution
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from rearrange.solver.pebble.plan import action_from_path, plan_length
@@ -51,7 +53,7 @@ def arrangements(world, actions) -> list:
 
 # ---------------------------------------------------------------------- phase 1
 def merge_consecutive_grasps(actions) -> list:
-    out = []
+    out: list[dict[str, Any]] = []
     for a in actions:
         prev = out[-1] if out else None
         if prev is not None and prev["place_pose"] == a["pick_pose"] \

@@ -120,7 +120,8 @@ class PerturbConfiguration:
         w = self.world
         handled: set[int] = set()
         tried: set[int] = set()  # with persist: bodies Perturb() found no placement for
-        segments, perts = [], []
+        segments: list = []
+        perts: list = []
         first = True
         while True:
             if self.budget.expired():

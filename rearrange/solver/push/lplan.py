@@ -92,7 +92,7 @@ class Segment:
     goal: tuple | None = None
 
     def to_dict(self) -> dict:
-        d = {"kind": self.kind, "body": self.body, "moves": self.moves, "pushes": self.pushes}
+        d: dict = {"kind": self.kind, "body": self.body, "moves": self.moves, "pushes": self.pushes}
         if self.goal is not None:
             d["to"] = list(self.goal)
         return d
@@ -111,8 +111,9 @@ class LPlan:
     """One LPLAN run from a configuration (usually Q_0, or ELPLAN's Q_perturb)."""
 
     def __init__(self, world: GridWorld, config: Config, graph: nx.DiGraph | None,
-                 budget: Budget, max_plan_calls: int | None = None, stats: SearchStats = None,
-                 prune: bool = True, first_contact: bool = False, seed: int = 0):
+                 budget: Budget, max_plan_calls: int | None = None,
+                 stats: SearchStats | None = None, prune: bool = True,
+                 first_contact: bool = False, seed: int = 0):
         self.world = world
         self.config = config
         self.graph = graph if graph is not None else nx.DiGraph()
@@ -127,8 +128,8 @@ class LPlan:
         self._static_maps: dict = {}
         self._failed: set = set()
         self.seed = seed
-        self._rng = None          # None: the paper's order; a Random: a restart's jitter
-        self._restart_at = None   # plan_calls at which the current run restarts
+        self._rng: random.Random | None = None  # None: the paper's order; else restart jitter
+        self._restart_at: int | None = None     # plan_calls at which the current run restarts
         self._h: dict = {}
         self._depth: dict = {}      # push distance of each decided goal node
         self._fc_cache: dict = {}   # (body, goals, home) -> False: proved stuck
@@ -269,6 +270,7 @@ class LPlan:
             if k == len(decisions) - 1 and w.robot_goal is not None:
                 final = sp.flat(w.robot_goal)
             path = fs.path_to(a0, r0, node, final)
+            assert path is not None  # the DFS reached this node from here
             segs.append(Segment(w.bodies[i].name, path.moves, path.pushes, goal=goal))
             anchors[i] = goal
             robot = sp.cell(path.robot)

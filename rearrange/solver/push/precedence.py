@@ -130,7 +130,7 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
             raise LimitReached("time", "building the precedence graph") from None
         finally:
             ex.shutdown(wait=False, cancel_futures=True)
-        results = {}
+        results: dict = {}
         for chunk, (vals, st) in zip(chunks, parts):
             results.update(zip(chunk, vals))
             for k, v in st.items():

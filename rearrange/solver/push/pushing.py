@@ -131,6 +131,7 @@ def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) ->
     for a, p, q, a2 in steps:
         if robot is not None and robot != p:
             walk = walk_moves(sp.labels(a) > 0, sp.W, robot, p)
+            assert walk is not None  # the path's next contact lies in the robot's region
             cells.update(_walk_cells(robot, walk, sp.W))
         cells.add(p)
         cells.update(sp.body_cells(a).tolist())

@@ -28,7 +28,7 @@ def relaxed_reach(world: GridWorld):
     clear = {(r, c) for r in range(H) for c in range(W)
              if not world.walls[r, c] and (r, c) not in occupied}
     robot: set = set()
-    at = [set() for _ in world.bodies]
+    at: list[set] = [set() for _ in world.bodies]
     wait_clear: dict = defaultdict(list)
     wait_robot: dict = defaultdict(list)
     queue: deque = deque()

@@ -163,7 +163,7 @@ class OrderCheck:
     def robot_free_failures(self, order, goals) -> list[list]:
         """The facts of a geometric clause for every push of the order that fails even
         ignoring the robot."""
-        out = []
+        out: list[list] = []
         for k, m in enumerate(order):
             if self.budget.expired():
                 raise LimitReached("time", "Plan() calls or time")

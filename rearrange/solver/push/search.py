@@ -98,7 +98,7 @@ class CostMap:
     def __init__(self, space: PushSpace, goal_anchors, robot_goal: int | None = None):
         self.space = space
         self.cost: dict[tuple[int, int], int] = {}
-        dq = deque()
+        dq: deque[tuple[int, int]] = deque()
         for g in goal_anchors:
             if not space.can_place(g):
                 continue
@@ -145,7 +145,7 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
     W = space.W
     start = (anchor, robot)
     best = {start: 0}
-    parent = {start: None}
+    parent: dict[tuple[int, int], tuple[tuple[int, int], str, int] | None] = {start: None}
     heap = [(0, anchor, robot)]
     done = None
     while heap:
@@ -180,17 +180,18 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
     # rebuild the moves: walk to each contact, push, ...
     _, a, r = done
     steps = []
-    state = (a, r)
-    while parent[state] is not None:
-        prev, name, p = parent[state]
+    link = parent[(a, r)]
+    while link is not None:
+        prev, name, p = link
         steps.append((prev, name, p))
-        state = prev
+        link = parent[prev]
     steps.reverse()
     moves, anchors, cells = [], [anchor], [robot]
     cur_r = robot
     for (pa, pr), name, p in steps:
         lab = space.labels(pa)
         w = walk_moves(lab > 0, W, cur_r, p)
+        assert w is not None  # the contact is in the robot's region: its distance was found
         moves.append(w)
         cells.extend(_trace(cur_r, w, W))
         moves.append(name.upper())
@@ -201,6 +202,7 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
     if final_robot is not None:
         lab = space.labels(a_end)
         w = walk_moves(lab > 0, W, cur_r, final_robot)
+        assert w is not None  # final_robot was in the robot's region (checked above)
         moves.append(w)
         cells.extend(_trace(cur_r, w, W))
         cur_r = final_robot
@@ -234,7 +236,7 @@ class ForwardSearch:
         self.cells: dict[tuple[int, int], int] = {}  # robot cell of the discovering push
         goals = set(goal_anchors or ())
         self.reached_goal = False
-        dq = deque()
+        dq: deque[tuple[int, int]] = deque()
         for node in sources:
             if node not in self.dist:
                 self.dist[node] = 0
