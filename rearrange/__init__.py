@@ -84,11 +84,16 @@ def plan_to_dict(instance: Any, result: Result) -> dict[str, Any]:
     return _adapter(instance).plan_to_dict(instance, result)
 
 
-def check(instance: Any, plan: Result | dict[str, Any]) -> CheckReport:
-    """Replay a plan (a :class:`Result` or a plan-file dict) in the world's own semantics."""
+def check(instance: Any, plan: Result | dict[str, Any], *,
+          time_limit: float | None = None) -> CheckReport:
+    """Replay a plan (a :class:`Result` or a plan-file dict) in the world's own semantics:
+    validated like a plan file, then replayed by the kind's independent checker
+    (:func:`rearrange.io.plans.check`)."""
+    from rearrange.io.plans import check as _check
+
     if isinstance(plan, Result):
         plan = plan_to_dict(instance, plan)
-    return _adapter(instance).check(instance, plan)
+    return _check(instance, plan, budget=time_limit)
 
 
 def draw(instance: Any, plan: Result | dict[str, Any] | None = None,
