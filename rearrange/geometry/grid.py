@@ -15,8 +15,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from rearrange.budget import Budget
+    from rearrange.result import CheckReport
 
 #: Sokoban letters: step direction (d_row, d_col); upper case pushes.
 DIRECTIONS: dict[str, tuple[int, int]] = {"l": (0, -1), "u": (-1, 0), "r": (0, 1), "d": (1, 0)}
@@ -90,7 +95,7 @@ class GridWorld:
 
     @cached_property
     def group_of(self) -> tuple[int | None, ...]:
-        g = [None] * self.n
+        g: list[int | None] = [None] * self.n
         for gi, members in enumerate(self.groups):
             for i in members:
                 g[i] = gi
@@ -135,7 +140,7 @@ class IllegalMove(Exception):
     """A move that the world's semantics forbid (raised by :func:`apply_move`)."""
 
 
-def occupancy(world: GridWorld, anchors) -> dict[Cell, int]:
+def occupancy(world: GridWorld, anchors: Sequence[Cell]) -> dict[Cell, int]:
     """Map cell -> index of the body covering it."""
     occ: dict[Cell, int] = {}
     for i, (b, a) in enumerate(zip(world.bodies, anchors)):
@@ -253,7 +258,7 @@ def parse_moves(moves: str, limit: int = MAX_MOVES) -> str:
     return "".join(letter * n for letter, n in runs)
 
 
-def replay(world: GridWorld, moves: str):
+def replay(world: GridWorld, moves: str) -> CheckReport:
     """The independent checker: replay a move string from the start configuration.
 
     Returns a :class:`~rearrange.result.CheckReport`: valid when every step is legal and
@@ -268,7 +273,7 @@ def replay(world: GridWorld, moves: str):
     return replay_letters(world, letters)
 
 
-def replay_letters(world: GridWorld, letters: str, budget=None):
+def replay_letters(world: GridWorld, letters: str, budget: Budget | None = None) -> CheckReport:
     """:func:`replay` of moves already expanded (by :func:`rearrange.io.grid_push.parse_moves`);
     ``budget`` (a :class:`~rearrange.budget.Budget`) is ticked once a step."""
     from rearrange.result import CheckReport

@@ -22,8 +22,15 @@ import os
 import re
 import tempfile
 from pathlib import Path
+from types import TracebackType
+from typing import Any, Callable, Collection, Iterable, Optional, Union
 
 from rearrange.errors import InstanceError
+
+#: A file name as the caller has it.
+StrPath = Union[str, "os.PathLike[str]"]
+#: What an input problem is raised as: ``error(source, where, problem)`` (an error class).
+ErrorFactory = Callable[[Optional[str], Optional[str], str], Exception]
 
 #: Largest file read (bytes): plan files of long pebble trajectories are a few MB.
 MAX_FILE_BYTES = 64 * 1024 * 1024
@@ -31,7 +38,7 @@ MAX_FILE_BYTES = 64 * 1024 * 1024
 MAX_DEPTH = 32
 
 
-def read_json(path, error=InstanceError):
+def read_json(path: StrPath, error: ErrorFactory = InstanceError) -> Any:
     """Parse a JSON file; every problem is one ``error(file, place, problem)``."""
     path = Path(path)
     source = str(path)
@@ -55,7 +62,8 @@ def read_json(path, error=InstanceError):
     return parse_json_text(text, source, error)
 
 
-def parse_json_text(text: str, source=None, error=InstanceError):
+def parse_json_text(text: str, source: str | None = None,
+                    error: ErrorFactory = InstanceError) -> Any:
     """:func:`read_json` on a string already read."""
     try:
         data = json.loads(text)  # NaN, Infinity and 1e400 parse; refused below by field
@@ -75,7 +83,7 @@ def parse_json_text(text: str, source=None, error=InstanceError):
     return data
 
 
-def _line_col(text: str, pos: int | None):
+def _line_col(text: str, pos: int | None) -> tuple[int, int]:
     pos = len(text) if pos is None else pos
     line = text.count("\n", 0, pos) + 1
     return line, pos - (text.rfind("\n", 0, pos) + 1) + 1
@@ -107,7 +115,7 @@ def _too_deep(text: str) -> int | None:
     return None
 
 
-def pointer(path) -> str:
+def pointer(path: Iterable[str | int]) -> str:
     """A JSON path as the package writes it: ``('object', 'start', 1)`` ->
     ``field 'object.start[1]'`` (``top level`` for the empty path).
 
@@ -132,12 +140,12 @@ def printable(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
-def first_bad_value(data):
+def first_bad_value(data: Any) -> tuple[str, str] | None:
     """``(place, problem)`` for the first non-finite number or string that is not valid
     Unicode (a lone surrogate) anywhere in ``data``, or ``None``.  Iterative, so that any
     depth is safe; a Python dict handed to :func:`rearrange.check` gets the same test as
     a file."""
-    stack = [((), data)]
+    stack: list[tuple[tuple[str | int, ...], Any]] = [((), data)]
     while stack:
         path, v = stack.pop()
         if isinstance(v, float):
@@ -171,7 +179,8 @@ def _valid_unicode(s: str) -> bool:
 
 # ------------------------------------------------------------------------------ writing
 
-def check_output_path(path, suffixes=None, what: str = "output") -> Path:
+def check_output_path(path: StrPath, suffixes: Collection[str] | None = None,
+                      what: str = "output") -> Path:
     """Refuse, before any work, an output path that cannot be written: a directory, a
     file under a path that is a file, an unwritable folder, or (``suffixes`` given) an
     unknown suffix.  One :class:`InstanceError` naming the path."""
@@ -213,7 +222,7 @@ def _umask_mode(tmp: str) -> None:
     os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
 
 
-def write_text_atomic(path, text: str) -> None:
+def write_text_atomic(path: StrPath, text: str) -> None:
     """Write to a unique temporary file beside ``path`` and rename it into place."""
     path = Path(path)
     if path.is_dir():
@@ -231,11 +240,11 @@ def write_text_atomic(path, text: str) -> None:
         raise
 
 
-def write_json_atomic(path, data) -> None:
+def write_json_atomic(path: StrPath, data: Any) -> None:
     write_text_atomic(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
 
 
-def atomic_output(path):
+def atomic_output(path: StrPath) -> _AtomicPath:
     """A unique temporary path beside ``path`` for writers that want a file name
     (images, animations), used as a context manager: on success the file is renamed
     into place, on an exception it is removed.  The name keeps ``path``'s suffix, since
@@ -244,7 +253,7 @@ def atomic_output(path):
 
 
 class _AtomicPath:
-    def __init__(self, path: Path):
+    def __init__(self, path: Path) -> None:
         self.path = path
         if path.is_dir():
             raise InstanceError(str(path), None, "is a directory; expected a file name")
@@ -254,18 +263,19 @@ class _AtomicPath:
         os.close(fd)  # the writer opens it by name; O_EXCL made it ours, not a symlink's
         self.tmp = Path(tmp)
 
-    def commit(self):
+    def commit(self) -> None:
         _umask_mode(str(self.tmp))
         os.replace(self.tmp, self.path)
 
-    def discard(self):
+    def discard(self) -> None:
         if self.tmp.exists():
             self.tmp.unlink()
 
-    def __enter__(self):
+    def __enter__(self) -> Path:
         return self.tmp
 
-    def __exit__(self, exc_type, exc, tb):
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
         if exc_type is None and self.tmp.exists() and self.tmp.stat().st_size > 0:
             self.commit()
         else:
