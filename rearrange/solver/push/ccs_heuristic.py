@@ -26,7 +26,6 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from rearrange.budget import LimitReached
 from rearrange.geometry.grid import GridWorld
@@ -172,6 +171,8 @@ class PushLowerBound:
         key = tuple(sorted(d for d, _ in rows))
         c = self._assign.get(key)
         if c is None:
+            from scipy.optimize import linear_sum_assignment  # only groups need it
+
             cost = np.array(key)
             rr, cc = linear_sum_assignment(cost)
             c = int(cost[rr, cc].sum())

@@ -35,7 +35,6 @@ freeze test (``FreezeTest.applies`` is False); their dead ends are the bound's a
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from rearrange.geometry.grid import GridWorld
 
@@ -127,6 +126,8 @@ class FreezeTest:
         return False, new
 
     def _group_assignable(self, gi, anchors, frozen, robot) -> bool:
+        from scipy.optimize import linear_sum_assignment  # only groups need it
+
         members = self.world.groups[gi]
         goals = self.bound.goals[members[0]]
         taken = {anchors[i] for i in members if frozen >> i & 1}
