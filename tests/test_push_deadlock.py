@@ -3,7 +3,7 @@
 Worlds are drawn as structure: a walled board, a list of interior wall cells, cells of
 one-cell bodies and of their goals (labelled, or one interchangeable group), and the robot's
 cell.  A state the freeze test calls dead must have no plan (brute force over robot moves
-and pushes, :func:`push_oracles.min_pushes`); A* with the tests on stays push-optimal.
+and pushes, :func:`oracles.push.min_pushes`); A* with the tests on stays push-optimal.
 """
 import dataclasses
 from collections import deque
@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, target
 from hypothesis import strategies as st
-from push_oracles import _moves, min_pushes, random_world
+from oracles import WORLDS
+from oracles.push import _moves, min_pushes, random_world
 
 import rearrange
 from rearrange.budget import Budget
@@ -241,7 +242,7 @@ def test_pi_corral_pruning_keeps_a_plan_of_the_fewest_pushes(w):
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 10 ** 9), st.booleans())
+@given(WORLDS, st.booleans())
 def test_pi_corral_pruning_with_polyominoes_and_contact_rules(seed, cof):
     # dominoes, cof contacts and robot goals: the general form of the corral test
     w = random_world(seed, size=6, max_bodies=3, cof=cof)
