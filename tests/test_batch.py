@@ -28,7 +28,7 @@ OUTCOME = ("id", "key", "kind", "method", "status", "plan_length", "plan_sha256"
 
 def make_tasks() -> list[Task]:
     tasks = [Task(f"push/{n}", file=str(PUSH / f"{n}.json"), time_limit=120) for n in QUICK]
-    # about a second of A* (optimal, so the same plan every run): the one to kill mid-run
+    # A* (optimal, so the same plan every run): the one whose worker is killed mid-run
     tasks.insert(3, Task("push/p4_eps_linear:astar", file=str(PUSH / "p4_eps_linear.json"),
                          method="astar", time_limit=120))
     return tasks
@@ -92,7 +92,7 @@ def test_a_pool_worker_killed_mid_run_is_retried(reference, tmp_path):
     def on_start(task, pid):
         if task.id == reference[SLOW]["id"] and not killed:
             killed.append(pid)
-            threading.Timer(0.4, os.kill, (pid, signal.SIGKILL)).start()
+            os.kill(pid, signal.SIGKILL)  # at once: the composite search is fast now
 
     out = tmp_path / "r.jsonl"
     records = run_batch(make_tasks(), out, jobs=2, plans_dir=tmp_path / "plans",

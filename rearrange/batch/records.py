@@ -31,17 +31,19 @@ class RecordWriter:
         self.path = Path(path)
         if self.path.parent and not self.path.parent.exists():
             self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
+        self.fd: int | None = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
         self.sync_every = sync_every
         self.synced = time.monotonic()
 
     def write(self, record: dict) -> None:
+        fd = self.fd
+        assert fd is not None, "a closed writer takes no records"
         line = (json.dumps(record, separators=(", ", ": ")) + "\n").encode()
-        written = os.write(self.fd, line)
+        written = os.write(fd, line)
         while written < len(line):  # a short write (a full disk, a signal): finish it
-            written += os.write(self.fd, line[written:])
+            written += os.write(fd, line[written:])
         if time.monotonic() - self.synced >= self.sync_every:
-            os.fsync(self.fd)
+            os.fsync(fd)
             self.synced = time.monotonic()
 
     def close(self) -> None:

@@ -59,7 +59,7 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
     by_tid = dict(enumerate(tasks))
     todo = [tid for tid, t in by_tid.items() if t.key not in done]
     records: dict[int, dict] = {tid: done[t.key] for tid, t in by_tid.items() if t.key in done}
-    plans: dict[int, dict] = {}
+    plans: dict[int, dict | None] = {}
     if plans_dir is not None:
         Path(plans_dir).mkdir(parents=True, exist_ok=True)
     writer = RecordWriter(out) if out is not None else None
@@ -69,10 +69,12 @@ def run_batch(tasks: list[Task], out=None, *, jobs: int | None = None, scheduler
     failures: dict[int, list[str]] = {tid: [] for tid in todo}
     try:
         for tid in todo:
+            assert executor is not None  # made whenever there is a task to do
             attempts[tid] += 1
             executor.submit(tid, by_tid[tid].payload())
         left = len(todo)
         while left:
+            assert executor is not None
             tid, outcome = executor.next_done()
             task = by_tid[tid]
             record, plan = _record_of(task, outcome)

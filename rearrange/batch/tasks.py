@@ -124,7 +124,7 @@ def tasks_for(inputs, *, recursive: bool = False, method: str | None = None,
 
 def check_unique(tasks: list[Task]) -> None:
     """Two tasks with one key would share a record: a caller's mistake, said early."""
-    seen = {}
+    seen: dict = {}
     for t in tasks:
         if t.key in seen:
             raise InstanceError(t.id, None, f"given twice (also as {seen[t.key]!r}) with the "

@@ -76,7 +76,7 @@ def add_solve_flags(p) -> None:
     """The flags of ``rearrange solve`` generated from the methods' declared options, but
     those that would shadow a batch flag (``--jobs``: reach it with ``-o jobs=N``)."""
     taken = set(p._option_string_actions)
-    groups = {}
+    groups: dict = {}
     for flag, o in _declared()[0].items():
         if flag in taken:
             continue

@@ -1,6 +1,7 @@
 """``rearrange solve | check | render``: shared by every system, dispatched by ``kind``."""
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 
@@ -55,7 +56,7 @@ def add_method_options(p) -> None:
     from rearrange.systems import methods
 
     seen: dict[str, object] = {}
-    groups: dict[str, object] = {}
+    groups: dict[str, argparse._ArgumentGroup] = {}
     for m in methods():
         for o in m.options:
             if not o.cli:

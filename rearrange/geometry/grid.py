@@ -162,6 +162,7 @@ def apply_move(world: GridWorld, config: Config, letter: str) -> Config:
         raise IllegalMove(f"unknown move letter {letter!r}")
     d = DIRECTIONS[letter.lower()]
     r0 = config.robot
+    assert r0 is not None, "a configuration a move is applied to has the robot on the grid"
     target = (r0[0] + d[0], r0[1] + d[1])
     if not world.is_free_static(target):
         raise IllegalMove(f"robot steps into a wall at {target}")

@@ -5,6 +5,8 @@ the place (``map row 3 col 7``, ``field 'contacts'``) and what is wrong.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from rearrange.errors import InstanceError
@@ -80,7 +82,7 @@ def _normalize(cells):
 
 
 def _check_disjoint(bodies: dict, robot, what, source):
-    seen = {}
+    seen: dict = {}
     for name, cells in bodies.items():
         for cell in cells:
             if cell in seen:
@@ -221,7 +223,7 @@ def to_dict(world: GridWorld) -> dict:
     grid[world.robot[0]][world.robot[1]] = "@"
     if world.robot_goal is not None:
         goal[world.robot_goal[0]][world.robot_goal[1]] = "@"
-    out = {"kind": "grid-push", "map": ["".join(r) for r in grid],
+    out: dict[str, Any] = {"kind": "grid-push", "map": ["".join(r) for r in grid],
            "goal": ["".join(r) for r in goal]}
     if extra:
         out["bodies"], out["goal_bodies"] = extra, gextra

@@ -19,6 +19,8 @@ Plan files (``rearrange solve --out``) are read by :func:`parse_plan`, which rai
 """
 from __future__ import annotations
 
+from typing import Any
+
 import math
 from numbers import Real
 
@@ -261,15 +263,15 @@ def _step(source, where, st, robots):
 
 def to_dict(world: BoxWorld) -> dict:
     """The instance-file form of a world (inverse of :func:`parse`)."""
-    obj = {"size": list(world.object_size), "start": list(world.object_start)}
+    obj: dict[str, Any] = {"size": list(world.object_size), "start": list(world.object_start)}
     if world.object_goal is not None:
         obj["goal"] = list(world.object_goal)
-    rob = {"size": list(world.robot_size)}
+    rob: dict[str, Any] = {"size": list(world.robot_size)}
     if world.robot_count is not None:
         rob["count"] = world.robot_count
     if world.robot_starts is not None:
         rob["start"] = [list(p) for p in world.robot_starts]
-    out = {"kind": world.kind, "workspace": list(world.workspace),
+    out: dict[str, Any] = {"kind": world.kind, "workspace": list(world.workspace),
            "obstacles": [list(o) for o in world.obstacles], "object": obj, "robots": rob}
     if world.tolerance != 1e-6:
         out["tolerance"] = world.tolerance
@@ -310,13 +312,14 @@ def from_ascii(rows, name: str = "", note: str = "", object_size=(1, 1)) -> dict
                 robots.append([x, y])
             x += 1
     # merge vertically stacked runs of the same extent (fewer, larger boxes)
-    merged = []
+    merged: list[list] = []
     for b in sorted(obstacles, key=lambda b: (b[0], b[2], b[1])):
         if merged and merged[-1][0] == b[0] and merged[-1][2] == b[2] and merged[-1][3] == b[1]:
             merged[-1][3] = b[3]
         else:
             merged.append(list(b))
-    out = {"kind": "multirobot-boxes", "workspace": [0, 0, w, h], "obstacles": merged,
+    out: dict[str, Any] = {"kind": "multirobot-boxes", "workspace": [0, 0, w, h],
+                           "obstacles": merged,
            "object": {"size": list(object_size), "start": start}, "robots": {"size": [1, 1]}}
     if goal is not None:
         out["object"]["goal"] = goal

@@ -28,6 +28,8 @@ Schema (defaults in brackets)::
 """
 from __future__ import annotations
 
+from typing import NoReturn
+
 import math
 
 import numpy as np
@@ -39,7 +41,7 @@ from rearrange.geometry.shelf_geom import box_polygon
 
 
 def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
-    def fail(where, problem):
+    def fail(where, problem) -> NoReturn:
         raise InstanceError(source, where, problem)
 
     def num_list(value, where, length=None):
@@ -159,7 +161,7 @@ def load_pebble(data: dict, source: str | None = None) -> ShelfWorld:
             poses.append(p)
     else:
         fail("field 'poses'", "expected a list of [x, y] or {\"count\": n, \"seed\": s}")
-    index = {}
+    index: dict = {}
     for p in poses + arrangements["start"] + arrangements["goal"]:
         key = (round(p[0], 9), round(p[1], 9))
         index.setdefault(key, len(index))

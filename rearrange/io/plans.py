@@ -87,16 +87,16 @@ def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
 
             return replay_letters(instance, parse_moves(plan["moves"], source), budget)
         if kind == "multirobot-boxes":
-            from rearrange.geometry.boxes_check import replay
+            from rearrange.geometry.boxes_check import replay as replay_boxes
             from rearrange.io.multirobot import parse_plan
 
             starts, steps = parse_plan(plan, source)
-            return replay(instance, starts, steps, budget)
+            return replay_boxes(instance, starts, steps, budget)
         if kind == "pebble-shelf":
-            from rearrange.geometry.shelf_check import replay
+            from rearrange.geometry.shelf_check import replay as replay_shelf
             from rearrange.io.pebble import parse_actions
 
-            return replay(instance, parse_actions(instance, plan, source), budget)
+            return replay_shelf(instance, parse_actions(instance, plan, source), budget)
     except LimitReached as exc:
         return CheckReport(False, None, f"undecided: the check's {exc.what} limit ran out")
     from rearrange.systems import adapter

@@ -142,6 +142,7 @@ def draw_config(ax, world: GridWorld, config: Config, colours, cell_in: float,
         r, c = world.robot_goal
         ax.add_patch(Circle((c + 0.5, r + 0.5), 0.33, facecolor="none", edgecolor=_rgb(ROBOT),
                             lw=lw, zorder=7))
+    assert config.robot is not None, "a drawn configuration has the robot on the grid"
     r, c = config.robot
     ax.add_patch(Circle((c + 0.5, r + 0.5), 0.36, facecolor=_rgb(ROBOT), edgecolor="white",
                         lw=lw * 0.5, zorder=8))
@@ -219,10 +220,11 @@ def _still(timeline: Timeline, plan, view, path: Path, dpi: int = 100, max_panel
                          if a.kind == "perturb" and b.kind != "perturb"}
         for step, omitted in chosen:
             perturbed = step.number in after_perturb
+            def panel(ax, s=step, f=perturbed) -> None:
+                draw_step(ax, timeline, s, colours, cell_in, f)
+
             panels.append((("·· " if omitted else "") + step.title +
-                           (" (perturbed Q)" if perturbed else ""),
-                           lambda ax, s=step, f=perturbed: draw_step(ax, timeline, s, colours,
-                                                                    cell_in, f)))
+                           (" (perturbed Q)" if perturbed else ""), panel))
         last = len(timeline.steps) + 1
         panels.append((f"{last}. " + ("goal reached" if timeline.reached_goal else
                                       "final (not the goal)"),
