@@ -64,3 +64,32 @@ def test_component_tracking_follows_robots_that_stay_put():
                 assert pair in inc.relation
                 checked += 1
     assert checked > 100
+
+
+def test_tandem_team_needs_two_robots_and_both_end_where_their_contacts_lie():
+    # a team of two pushers from component 0, ending in components 0 and 1 of v
+    tandem = FTGEdge(0, 1, (1, 0), pushers=(((0, 0), (0, 1)),), relation=((0, 0),),
+                     length=1)
+    assert successors(tandem, 2, (1,)) == {}  # one robot cannot push in tandem
+    assert set(successors(tandem, 2, (2,))) == {(1, 1)}
+    assert set(successors(tandem, 2, (3,))) == {(2, 1)}
+    assert set(abstract_successors(tandem, 2, (1,))) == {(1, 1)}
+    # two teams: one from each component, or both from component 1
+    mixed = FTGEdge(0, 1, (1, 0), pushers=(((0, 0), (1, 0)), ((1, 0), (1, 0))),
+                    relation=((0, 0), (1, 0)), length=1)
+    assert set(successors(mixed, 1, (1, 1))) == {(2,)}
+    assert set(successors(mixed, 1, (0, 2))) == {(2,)}
+    assert successors(mixed, 1, (2, 0)) == {}
+    assert FTGEdge(0, 1, (1, 0), ((0, 0),), (), 1).pushers == (((0, 0),),)
+
+
+def test_box_preparation_implements_the_protocol_and_labels_node_components():
+    from rearrange.solver.multirobot.prepare import PreparedProblem, prepare
+
+    w = BoxWorld((0, 0, 6, 4), ((3, 0, 4, 2),), (1, 1), (0, 0), (5, 3), (1, 1))
+    prep = prepare(w)
+    assert isinstance(prep, PreparedProblem)
+    for node, data in prep.ftg.nodes(data=True):
+        assert data["ncomp"] == prep.dec.strata[node].ncomp
+    start, goal = prep.nodes
+    assert prep.locate(w.object_start) == start and prep.node_point(start) == [0.0, 0.0]

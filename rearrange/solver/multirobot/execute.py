@@ -36,9 +36,12 @@ def execute(dec, walk, robots: list) -> tuple[list, list]:
     steps: list = []
     uw = dec.uw
     object_path = [uw.world(dec.strata[walk[0][0][0]].rep)]
-    for state, edge, pusher, flow in walk:
+    for state, edge, team, flow in walk:
         if edge is None:
             break
+        if len(team) != 1:
+            raise ExecutionError(f"a box world push has one pusher, not {len(team)}")
+        pusher = team[0]
         q1, q2 = dec.strata[edge.u].rep, dec.strata[edge.v].rep
         g1 = dec.grid(q1)
         comps = [g1.component_of(p) - 1 for p in robots]

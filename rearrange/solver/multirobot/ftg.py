@@ -20,7 +20,11 @@ import networkx as nx
 class FTGEdge:
     """A push from stratum ``u`` to stratum ``v`` in direction ``d`` (unit axis vector).
 
-    ``pushers``: (start component of u, end component of v) of a robot able to push;
+    ``pushers``: the *pusher teams* that can make the push, a tuple of options, each a
+    tuple of (start component of u, end component of v) pairs, one per pushing robot.  A
+    box world's push needs one robot (teams of length 1); a disc world's tandem push needs
+    two (length 2, possibly from one component, which then needs two robots).  A bare
+    (b, c) pair is accepted for a one-robot team.
     ``relation``: (component of u, component of v) pairs robots may move between.
     """
 
@@ -30,6 +34,12 @@ class FTGEdge:
     pushers: tuple
     relation: tuple
     length: int
+
+    def __post_init__(self):
+        teams = tuple(tuple(sorted((int(p[0]), int(p[1])) for p in t))
+                      if t and isinstance(t[0], (tuple, list))
+                      else ((int(t[0]), int(t[1])),) for t in self.pushers)
+        object.__setattr__(self, "pushers", tuple(sorted(set(teams))))
 
     @property
     def rights(self) -> dict:
@@ -44,7 +54,7 @@ def feasible_transition_graph(dec) -> nx.DiGraph:
     (an :class:`FTGEdge`); parallel pushes do not occur (one direction per incidence)."""
     g = nx.DiGraph()
     for s in dec.strata:
-        g.add_node(s.sid, rep=s.rep, ec=s.ec, dim=s.dim)
+        g.add_node(s.sid, rep=s.rep, ec=s.ec, dim=s.dim, ncomp=s.ncomp)
     for inc in dec.incidences:
         lo, hi = dec.strata[inc.low], dec.strata[inc.high]
         length = abs(lo.rep[0] - hi.rep[0]) + abs(lo.rep[1] - hi.rep[1])
@@ -60,10 +70,12 @@ def feasible_transition_graph(dec) -> nx.DiGraph:
 
 
 def manipulation_constraint(dec, edge: FTGEdge) -> list:
-    """The components of ``edge.u`` of which one must be occupied (a disjunction)."""
+    """The disjunction over pusher teams: the components of ``edge.u`` of which one must be
+    occupied (a team of two is written ``B1&B2``, ``B1&B1`` when both come from B1)."""
     from rearrange.solver.multirobot.eg import component_name
 
-    return sorted({component_name(dec, edge.u, b) for b, _ in edge.pushers})
+    return sorted({"&".join(component_name(dec, edge.u, b) for b, _ in team)
+                   for team in edge.pushers})
 
 
 def edge_label(dec, edge: FTGEdge) -> dict:

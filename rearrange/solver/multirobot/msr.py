@@ -6,8 +6,8 @@ robots any path between them needs.  Constraints are propagated from every node,
 from a goal, and joined over all outgoing edges, over the FTG condensed into its strongly
 connected components so that one pass over the acyclic condensation makes it consistent:
 
-* for a team size n, the state graph (node, assignment) is condensed (scipy's strong
-  components); in reverse topological order each condensed node gets the set of FTG nodes
+* for a team size n, the state graph (node, assignment) is condensed (networkx's
+  condensation into strong components); in reverse topological order each condensed node gets the set of FTG nodes
   reachable from it, the union of its own and of all its successors' (the conjunction of
   what every outgoing edge allows, kept as a bitset);
 * R_n(s), the goals reachable from s with n robots, is the union over assignments at s;
@@ -21,17 +21,14 @@ does agree with the propagation.
 """
 from __future__ import annotations
 
-import numpy as np
-from ortools.sat.python import cp_model
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
+import networkx as nx
 
 from rearrange.budget import Budget
-from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
+from rearrange.encodings.run import solve_cp_sat
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import limited, prepared
+from rearrange.solver.multirobot.prepare import limited, ncomp, prepared
 
 
 def reach_sets(prep, n, budget, quiet=True):
@@ -39,45 +36,31 @@ def reach_sets(prep, n, budget, quiet=True):
     occupancy abstraction), or ``None`` when the budget runs out."""
     from rearrange.progress import Progress
 
-    dec, ftg = prep.dec, prep.ftg
-    states, index, rows, cols = [], {}, [], []
-    for s in dec.strata:
-        for c in S.initial_assignments(s.ncomp, n):
-            index[(s.sid, c)] = len(states)
-            states.append((s.sid, c))
+    ftg = prep.ftg
+    states, index = [], {}
+    for sid in sorted(ftg.nodes):
+        for c in S.initial_assignments(ncomp(prep, sid), n):
+            index[(sid, c)] = len(states)
+            states.append((sid, c))
+    graph = nx.DiGraph()
+    graph.add_nodes_from(range(len(states)))
     label = "P4 any team" if n is None else f"P4 team of {n}"
     with Progress(len(states), label, quiet=quiet) as bar:
         for k, st in enumerate(states):
-            for _, new, _, _ in S.step(ftg, dec, st, n):
-                rows.append(k)
-                cols.append(index[new])
+            graph.add_edges_from((k, index[new]) for _, new, _, _ in S.step(ftg, st, n))
             if k % 512 == 0:
                 bar.update(min(512, len(states) - k))
                 if budget.expired():
                     return None
-    m = len(states)
-    graph = csr_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(m, m))
-    ncomp, label = connected_components(graph, directed=True, connection="strong")
-    bits = [0] * ncomp
+    cond = nx.condensation(graph)  # a DAG of strong components, "mapping": state -> one
+    member = cond.graph["mapping"]
+    bits = {c: 0 for c in cond.nodes}
     for k, (sid, _) in enumerate(states):
-        bits[label[k]] |= 1 << sid
-    succ = [set() for _ in range(ncomp)]
-    indeg = [0] * ncomp
-    for a, b in zip(rows, cols):
-        la, lb = label[a], label[b]
-        if la != lb and lb not in succ[la]:
-            succ[la].add(lb)
-            indeg[lb] += 1
-    order = [c for c in range(ncomp) if indeg[c] == 0]
-    for c in order:  # Kahn: a topological order of the condensation
-        for d in succ[c]:
-            indeg[d] -= 1
-            if indeg[d] == 0:
-                order.append(d)
-    for c in reversed(order):
-        for d in succ[c]:
+        bits[member[k]] |= 1 << sid
+    for c in reversed(list(nx.topological_sort(cond))):
+        for d in cond.successors(c):
             bits[c] |= bits[d]
-    return {st: bits[label[k]] for k, st in enumerate(states)}
+    return {st: bits[member[k]] for k, st in enumerate(states)}
 
 
 def _per_node(prep, reach, n):
@@ -103,9 +86,9 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     if full is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
     if points is None:
-        sids = [s.sid for s in prep.dec.strata]
+        sids = sorted(prep.ftg.nodes)
     else:
-        sids = sorted({prep.dec.locate(prep.uw.point(p)) for p in points} - {None})
+        sids = sorted({prep.locate(p) for p in points} - {None})
     mask = sum(1 << sid for sid in sids)
     target = {sid: b & mask for sid, b in _per_node(prep, full, None).items()}
     layers, prev, n = [], {sid: 1 << sid for sid in sids}, 0
@@ -128,8 +111,7 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     goal = (new & -new).bit_length() - 1
     bound = _cp_sat_bound(prep, layers, start, goal, seed, budget)
     stats.update(time=budget.elapsed(), msr_team_sizes_tried=n)
-    uw = prep.uw
-    pair = [uw.world(prep.dec.strata[start].rep), uw.world(prep.dec.strata[goal].rep)]
+    pair = [prep.node_point(start), prep.node_point(goal)]
     return Result(Status.OPTIMAL, {"msr": bound, "pair": pair, "stats": stats}, stats)
 
 
@@ -137,7 +119,7 @@ def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
     """min sum_k m_k over assignments at ``start`` that reach ``goal`` (CP-SAT)."""
     allowed = sorted({c for reach in layers for (sid, c), b in reach.items()
                       if sid == start and b >> goal & 1})
-    model, vm = build_assignment_model(prep.dec.strata[start].ncomp, allowed, minimize=True)
+    model, vm = build_assignment_model(ncomp(prep, start), allowed, minimize=True)
     out = solve_cp_sat(model, budget, seed=seed)
     if not out.feasible:  # the layers hold an assignment at start that reaches goal
         raise ValueError("CP-SAT found no assignment the propagation holds")

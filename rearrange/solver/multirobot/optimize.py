@@ -12,23 +12,23 @@ from __future__ import annotations
 
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import (limited, plan_for_team, setup,
-                                                 start_states)
+from rearrange.solver.multirobot.planner import plan_for_team, start_states
+from rearrange.solver.multirobot.prepare import limited, setup
 
 
 def min_robots_prepared(prep, start, goal, budget):
     """("found", k), ("none", None) or ("limit", None)."""
     if start == goal:
         return "found", 0
-    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
+    found, walk = S.search(prep.ftg, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
         return found, None
-    bound = S.walk_robot_count(prep.ftg, prep.dec, [s[0][0] for s in walk], budget)
+    bound = S.walk_robot_count(prep.ftg, [s[0][0] for s in walk], budget)
     if bound is None:
         return "limit", None
     for n in range(1, bound):
-        found, _ = S.search(prep.ftg, prep.dec, start_states(prep, start, n), goal, n, budget)
+        found, _ = S.search(prep.ftg, start_states(prep, start, n), goal, n, budget)
         if found == "limit":
             return "limit", None
         if found == "found":
@@ -58,12 +58,12 @@ def shortest_path(world, *, time_limit=None, seed=0, **_) -> Result:
     """P3: the shortest feasible object path over the FTG, and the robots it needs."""
     budget, prep, start, goal = setup(world, time_limit)
     stats = prep.stats()
-    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
+    found, walk = S.search(prep.ftg, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
         stats["time"] = budget.elapsed()
         return Result(Status.LIMIT if found == "limit" else Status.INFEASIBLE, None, stats)
-    k = S.walk_robot_count(prep.ftg, prep.dec, [s[0][0] for s in walk], budget)
+    k = S.walk_robot_count(prep.ftg, [s[0][0] for s in walk], budget)
     if k is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
     plan = plan_for_team(prep, start, goal, k, budget, "P3-shortest", stats, shortest=True)

@@ -10,76 +10,18 @@ returned is complete: a robot placement and trajectories that ``check`` replays.
 """
 from __future__ import annotations
 
-import functools
-import time
 from collections import deque
 
-from ortools.sat.python import cp_model
-
 from rearrange.budget import Budget, LimitReached
-from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
-from rearrange.geometry.boxes_decomposition import Decomposition, DecompositionLimit
+from rearrange.encodings.run import solve_cp_sat
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.eg import component_name, ec_name
-from rearrange.solver.multirobot.execute import execute
-from rearrange.solver.multirobot.ftg import feasible_transition_graph
+from rearrange.solver.multirobot.prepare import (Prepared, PreparedProblem,  # noqa: F401
+                                                 limited, ncomp, prepare, prepared, setup)
 
 
-class Prepared:
-    """Decomposition and FTG cut through the query's start and goal (Sec. 7.3)."""
-
-    def __init__(self, world, points=(), budget=None):
-        self.world = world
-        self.uw = world.units
-        pts = [self.uw.point(p) for p in points]
-        self.dec = Decomposition(self.uw, pts, budget)
-        self.ftg = feasible_transition_graph(self.dec)
-        self.nodes = [self.dec.locate(p) for p in pts]
-
-    def stats(self) -> dict:
-        d = self.dec
-        return {"tiles": len(d.tiles), "strata": len(d.strata), "ecs": len(d.ecs),
-                "ftg_nodes": self.ftg.number_of_nodes(),
-                "ftg_edges": self.ftg.number_of_edges()}
-
-
-_CACHE: dict = {}
-_CACHE_SIZE = 8
-
-
-def prepared(world, points=(), budget=None) -> Prepared:
-    """The decomposition and FTG of ``world`` cut through ``points``, remembered for the
-    last few worlds (instances are immutable), so that several questions about one world
-    share one decomposition."""
-    key = (world, tuple(tuple(p) for p in points))
-    if key not in _CACHE:
-        prep = Prepared(world, points, budget)
-        if len(_CACHE) >= _CACHE_SIZE:
-            _CACHE.pop(next(iter(_CACHE)))
-        _CACHE[key] = prep
-    return _CACHE[key]
-
-
-def prepare(world, with_goal: bool = True, budget=None) -> Prepared:
-    pts = [world.object_start] + ([world.object_goal] if with_goal else [])
-    return prepared(world, pts, budget)
-
-
-def limited(query):
-    """A query whose decomposition ran out of time returns ``Status.LIMIT``."""
-    @functools.wraps(query)
-    def wrapper(world, *args, **kwargs):
-        t0 = time.perf_counter()
-        try:
-            return query(world, *args, **kwargs)
-        except DecompositionLimit:
-            return Result(Status.LIMIT, None, {"time": time.perf_counter() - t0})
-    return wrapper
-
-
-def backpropagate(prep: Prepared, goal: int, n, budget, start: int | None = None):
+def backpropagate(prep: PreparedProblem, goal: int, n, budget, start: int | None = None):
     """C(v) for every node, extensionally: the states (v, m) from which the goal node is
     reachable (``None`` when the budget runs out).  ``n`` robots, or the occupancy
     abstraction for ``n=None``.  Given ``start``, only nodes on some FTG path from start
@@ -88,20 +30,19 @@ def backpropagate(prep: Prepared, goal: int, n, budget, start: int | None = None
     nodes cannot matter)."""
     import networkx as nx
 
-    dec, ftg = prep.dec, prep.ftg
-    nodes = range(len(dec.strata))
+    ftg = prep.ftg
+    nodes = sorted(ftg.nodes)
     if start is not None:
         nodes = sorted(({start} | nx.descendants(ftg, start)) &
                        ({goal} | nx.ancestors(ftg, goal)))
     preds: dict = {}
     for sid in nodes:
-        s = dec.strata[sid]
-        for counts in S.initial_assignments(s.ncomp, n):
-            for _, new, _, _ in S.step(ftg, dec, (s.sid, counts), n):
-                preds.setdefault(new, []).append((s.sid, counts))
+        for counts in S.initial_assignments(ncomp(prep, sid), n):
+            for _, new, _, _ in S.step(ftg, (sid, counts), n):
+                preds.setdefault(new, []).append((sid, counts))
         if budget.expired():
             return None
-    good = {(goal, c) for c in S.initial_assignments(dec.strata[goal].ncomp, n)}
+    good = {(goal, c) for c in S.initial_assignments(ncomp(prep, goal), n)}
     queue = deque(good)
     while queue:
         for p in preds.get(queue.popleft(), ()):
@@ -114,8 +55,7 @@ def backpropagate(prep: Prepared, goal: int, n, budget, start: int | None = None
 def decide_start(prep, good, start, n, seed, time_limit, minimize=False):
     """CP-SAT over the start node's backpropagated constraint C(start)."""
     allowed = sorted(c for v, c in good if v == start)
-    ncomp = prep.dec.strata[start].ncomp
-    model, vm = build_assignment_model(ncomp, allowed, total=n, minimize=minimize)
+    model, vm = build_assignment_model(ncomp(prep, start), allowed, total=n, minimize=minimize)
     try:
         out = solve_cp_sat(model, Budget.of(time_limit), seed=seed)
     except LimitReached:
@@ -126,57 +66,34 @@ def decide_start(prep, good, start, n, seed, time_limit, minimize=False):
 
 
 def place_robots(prep, node, counts) -> list:
-    """Concrete start positions (units) realising an assignment: robots of a component
-    are spread over distinct strata of it (several may share one; packing is not
-    limiting, Sec. 3)."""
-    grid = prep.dec.grid(prep.dec.strata[node].rep)
-    lab = grid.labels(0)
-    out = []
-    for k, m in enumerate(counts):
-        cells = [(i, j) for i in range(lab.shape[0]) for j in range(lab.shape[1])
-                 if lab[i, j] == k + 1]
-        cells.sort(key=lambda c: (-(c[0] % 2 + c[1] % 2), c))  # tile centroids first
-        out += [grid.rep(*cells[r % len(cells)]) for r in range(m)]
-    return out
+    """Concrete start positions realising an assignment (the problem's own hook)."""
+    return prep.place_robots(node, counts)
 
 
 def plan_dict(prep, walk, robots, question, stats) -> dict:
-    steps, path = execute(prep.dec, walk, robots)
-    dec = prep.dec
+    steps, path = prep.execute(walk, robots)
     assignments, last = [], None
     for (node, counts), _, _, _ in walk:
-        s = dec.strata[node]
-        if s.ec != last:
-            assignments.append({"ec": ec_name(s.ec), "counts": {
-                component_name(dec, node, k): int(m) for k, m in enumerate(counts)}})
-            last = s.ec
+        ec, names = prep.node_names(node)
+        if ec != last:
+            assignments.append({"ec": ec, "counts": {
+                names[k]: int(m) for k, m in enumerate(counts)}})
+            last = ec
     return {"question": question, "robot_count": len(robots),
             "placement": "given" if question == "P2" else "chosen",
-            "robots_start": [prep.uw.world(p) for p in robots], "object_path": path,
+            "robots_start": [prep.to_world(p) for p in robots], "object_path": path,
             "assignments": assignments, "steps": steps, "stats": stats}
-
-
-def setup(world, time_limit):
-    """(budget, prepared world, start node, goal node) for a start-to-goal question."""
-    if world.object_goal is None:
-        from rearrange.errors import InstanceError
-
-        raise InstanceError(world.source, "field 'object.goal'", "this question needs a goal")
-    budget = Budget(time_limit)
-    prep = prepare(world, budget=budget)
-    start, goal = prep.nodes
-    return budget, prep, start, goal
 
 
 def start_states(prep, node, n):
     """Every state at ``node`` with ``n`` robots (``None``: every occupancy pattern)."""
-    return [(node, c) for c in S.initial_assignments(prep.dec.strata[node].ncomp, n)]
+    return [(node, c) for c in S.initial_assignments(ncomp(prep, node), n)]
 
 
 def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False):
     """A plan for ``n`` robots placed as the search finds best (every assignment at the
     start node is a source), or ``None`` when the budget runs out."""
-    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, n), goal, n, budget,
+    found, walk = S.search(prep.ftg, start_states(prep, start, n), goal, n, budget,
                            shortest=shortest)
     if found != "found":
         return None
@@ -190,13 +107,9 @@ def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
     if world.robot_starts is None:
         return exist(world, time_limit=time_limit, seed=seed, **options)
     budget, prep, start, goal = setup(world, time_limit)
-    robots = [prep.uw.point(p) for p in world.robot_starts]
-    grid = prep.dec.grid(prep.dec.strata[start].rep)
-    counts = [0] * prep.dec.strata[start].ncomp
-    for p in robots:
-        counts[grid.component_of(p) - 1] += 1
-    state = (start, tuple(counts))
-    found, walk = S.search(prep.ftg, prep.dec, [state], goal, len(robots), budget)
+    robots = prep.given_robots()
+    state = (start, prep.counts_of(start, robots))
+    found, walk = S.search(prep.ftg, [state], goal, len(robots), budget)
     stats = dict(prep.stats(), time=budget.elapsed())
     if found == "limit":
         return Result(Status.LIMIT, None, stats)
@@ -228,7 +141,7 @@ def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
             return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
         plan = plan_for_team(prep, start, goal, n, budget, "P1", stats)
     else:
-        found, walk = S.search(prep.ftg, prep.dec, [(start, counts)], goal, n, budget)
+        found, walk = S.search(prep.ftg, [(start, counts)], goal, n, budget)
         plan = None if found != "found" else plan_dict(
             prep, walk, place_robots(prep, start, counts), "P1", stats)
     stats["time"] = budget.elapsed()
