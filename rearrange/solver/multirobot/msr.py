@@ -74,14 +74,19 @@ def _per_node(prep, reach, n):
 
 @limited
 def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, quiet=True,
-                              **_) -> Result:
+                              engine="auto", **_) -> Result:
     """P4: the MSR bound of the world and a (start, goal) pair that needs it.
 
     ``points``: optionally, object positions to restrict starts and goals to (the strata
-    containing them); by default every position of Q_M^free counts."""
+    containing them); by default every position of Q_M^free counts.  ``engine``:
+    propagation (default) or the CP-SAT walk model, pair by pair."""
+    from rearrange.solver.multirobot.planner import pick_engine
+
     budget = Budget(time_limit)
     prep = prepared(world, (), budget)
     stats = prep.stats()
+    if pick_engine(engine, "p4") == "cpsat":
+        return _msr_cp(prep, points, budget, seed, stats)
     full = reach_sets(prep, None, budget, quiet)
     if full is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
@@ -124,3 +129,31 @@ def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
     if not out.feasible:  # the layers hold an assignment at start that reaches goal
         raise ValueError("CP-SAT found no assignment the propagation holds")
     return int(sum(decode_assignment(out.solver, vm)))
+
+
+def _msr_cp(prep, points, budget, seed, stats) -> Result:
+    """P4 by the CP-SAT walk model.  The bilevel max-min is split soundly into one
+    minimisation per (start, goal) pair: MSR = max over pairs joined for some team of the
+    pair's exact minimum (``walk.cp_walk`` with ``minimize``), 0 when no pair is joined.
+    Pairs whose goal no FTG path reaches are skipped without a model."""
+    import networkx as nx
+
+    from rearrange.solver.multirobot.walk import cp_walk
+
+    if points is None:
+        sids = sorted(prep.ftg.nodes)
+    else:
+        sids = sorted({prep.locate(p) for p in points} - {None})
+    best, pair, models = 0, None, 0
+    for s in sids:
+        below = nx.descendants(prep.ftg, s)
+        for g in sids:
+            if g == s or g not in below:
+                continue
+            found, _, n, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats)
+            models += 1
+            if found == "found" and n > best:
+                best, pair = n, (s, g)
+    stats.update(time=budget.elapsed(), msr_pairs_solved=models)
+    where = None if pair is None else [prep.node_point(pair[0]), prep.node_point(pair[1])]
+    return Result(Status.OPTIMAL, {"msr": best, "pair": where, "stats": stats}, stats)

@@ -37,9 +37,20 @@ def min_robots_prepared(prep, start, goal, budget):
 
 
 @limited
-def min_robots(world, *, time_limit=None, seed=0, **_) -> Result:
-    """P3: the fewest robots that can push the object from start to goal, with a plan."""
+def min_robots(world, *, time_limit=None, seed=0, engine="auto", **_) -> Result:
+    """P3: the fewest robots that can push the object from start to goal, with a plan
+    (``engine``: explicit propagation, or the CP-SAT walk model minimising the team)."""
+    from rearrange.solver.multirobot.planner import _cp_plan, pick_engine
+
     budget, prep, start, goal = setup(world, time_limit)
+    if pick_engine(engine, "p3") == "cpsat":
+        stats = prep.stats()
+        status, plan = _cp_plan(prep, start, goal, budget, seed, "P3-min", stats,
+                                minimize=True)
+        if plan is None:
+            return Result(status, {"min_robots": None}, stats)
+        plan["min_robots"] = plan["robot_count"]
+        return Result(status, plan, stats)
     status, k = min_robots_prepared(prep, start, goal, budget)
     stats = dict(prep.stats(), time=budget.elapsed())
     if status == "limit":

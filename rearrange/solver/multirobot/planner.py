@@ -101,14 +101,60 @@ def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False)
     return plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), question, stats)
 
 
+#: The engine each question uses by default ("auto"): the faster one in
+#: ``benchmarks/multirobot.py --scale``; see docs/multirobot.md.
+ENGINES = ("auto", "propagation", "cpsat")
+
+
+def pick_engine(engine: str, question: str, team: int | None = None) -> str:
+    """Resolve ``"auto"``: explicit propagation while a team's assignments are few to
+    enumerate, the CP-SAT walk model for large fixed teams (P1/P2 with n robots)."""
+    if engine not in ENGINES:
+        from rearrange.options import OptionError
+
+        raise OptionError(question, "engine", f"must be one of {', '.join(ENGINES)}, "
+                          f"got {engine!r}")
+    if engine != "auto":
+        return engine
+    if question in ("p1", "p2") and team is not None and team >= CPSAT_TEAM:
+        return "cpsat"
+    return "propagation"
+
+
+#: From this team size on, "auto" decides P1/P2 with the CP-SAT walk model.
+CPSAT_TEAM = 6
+
+
+def _cp_plan(prep, start, goal, budget, seed, question, stats, team=None,
+             start_counts=None, robots=None, minimize=False, prove=True):
+    """(status, plan) from the CP-SAT walk model (``walk.cp_walk``)."""
+    from rearrange.solver.multirobot.walk import cp_walk
+
+    found, walk, n, proven = cp_walk(prep, start, goal, budget, seed, team=team,
+                                     start_counts=start_counts, minimize=minimize,
+                                     prove=prove, stats=stats)
+    stats["time"] = budget.elapsed()
+    if found != "found":
+        return Status.INFEASIBLE, None
+    if robots is None:
+        robots = place_robots(prep, start, walk[0][0][1])
+    plan = plan_dict(prep, walk, robots, question, stats)
+    return (Status.OPTIMAL if minimize and proven else Status.SOLVED), plan
+
+
 @limited
-def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
+def synthesize(world, *, time_limit=None, seed=0, engine="auto", **options) -> Result:
     """P2: a plan from the given robot starts (P1 when the instance gives none)."""
     if world.robot_starts is None:
-        return exist(world, time_limit=time_limit, seed=seed, **options)
+        return exist(world, time_limit=time_limit, seed=seed, engine=engine, **options)
     budget, prep, start, goal = setup(world, time_limit)
     robots = prep.given_robots()
     state = (start, prep.counts_of(start, robots))
+    if pick_engine(engine, "p2", len(robots)) == "cpsat":
+        stats = prep.stats()
+        status, plan = _cp_plan(prep, start, goal, budget, seed, "P2", stats,
+                                team=len(robots), start_counts=state[1], robots=robots)
+        return Result(status, plan, stats)
     found, walk = S.search(prep.ftg, [state], goal, len(robots), budget)
     stats = dict(prep.stats(), time=budget.elapsed())
     if found == "limit":
@@ -119,13 +165,17 @@ def synthesize(world, *, time_limit=None, seed=0, **options) -> Result:
 
 
 @limited
-def exist(world, *, time_limit=None, seed=0, robots=None, **_) -> Result:
+def exist(world, *, time_limit=None, seed=0, robots=None, engine="auto", **_) -> Result:
     """P1: does a feasible object path exist for some placement of ``robots`` robots (the
     instance's count, or any number when neither is given)?  The plan found uses the
     fewest robots that the decision needed: the given count, else the minimum (P3)."""
     n = robots if robots is not None else world.robot_count
     budget, prep, start, goal = setup(world, time_limit)
     stats = prep.stats()
+    if pick_engine(engine, "p1", n) == "cpsat":
+        status, plan = _cp_plan(prep, start, goal, budget, seed, "P1", stats, team=n,
+                                minimize=n is None, prove=False)
+        return Result(Status.SOLVED if status is Status.OPTIMAL else status, plan, stats)
     good = backpropagate(prep, goal, n, budget, start)
     if good is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))

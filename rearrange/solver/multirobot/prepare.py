@@ -196,7 +196,9 @@ def setup(world, budget):
 
 
 def limited(query):
-    """A query whose decomposition ran out of time returns ``Status.LIMIT``."""
+    """A query whose decomposition or constraint model ran out of time returns
+    ``Status.LIMIT``."""
+    from rearrange.budget import LimitReached
     from rearrange.geometry.boxes_decomposition import DecompositionLimit
 
     @functools.wraps(query)
@@ -204,6 +206,6 @@ def limited(query):
         t0 = time.perf_counter()
         try:
             return query(world, *args, **kwargs)
-        except DecompositionLimit:
+        except (DecompositionLimit, LimitReached):
             return Result(Status.LIMIT, None, {"time": time.perf_counter() - t0})
     return wrapper

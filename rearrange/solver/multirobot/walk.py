@@ -1,0 +1,113 @@
+"""P1-P3 decided by the CP-SAT walk model (``encodings.multirobot_walk``) instead of by
+enumerating robot assignments (Lindzey et al. 2014, Sec. 5-6).
+
+The model asks for a walk of at most T steps with symbolic robot counts.  It is solved for
+growing T (iterative deepening: the FTG distance from start to goal, then doubling), until a
+walk is found or T reaches a length every shortest walk fits in:
+
+* a team of fixed size n: a shortest walk in the state graph (node, assignment) visits no
+  state twice, so it has fewer steps than there are states on start-to-goal nodes,
+  ``B(n) = sum_v C(n + ncomp(v) - 1, ncomp(v) - 1)``.  This is where walks that revisit a
+  node with the robots redistributed are counted: each visit of v is a different
+  assignment of v, at most C(n + ncomp(v) - 1, ncomp(v) - 1) of them;
+* some team (P1 without a team size, P3): a walk exists for some team iff one exists in
+  the occupancy abstraction (``search``), and the team realising an abstract walk follows
+  the same node sequence, so a walk of fewer than ``B_occ = sum_v (2^ncomp(v) - 1)`` steps
+  exists if any does; no walk of T >= B_occ - 1 steps proves that no team can do it;
+* the fewest robots (P3): the minimum N_T over walks of at most T steps is exact once
+  T >= B(N_T - 1) - 1 (every walk of a smaller team then fits in the horizon: B grows with
+  n).  A walk of T pushes never needs more than one robot per pusher (a robot that never
+  pushes can be taken out: its flow is removed unit by unit), so N <= T * team size.
+
+The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
+"""
+from __future__ import annotations
+
+from math import comb
+
+from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk, distances
+from rearrange.encodings.run import solve_cp_sat
+from rearrange.solver.multirobot.prepare import ncomp
+
+
+def relevant(prep, start, goal):
+    """(nodes on some start-to-goal FTG walk, distances from start, distances to goal)."""
+    ds = distances(prep.ftg, start)
+    dg = distances(prep.ftg, goal, reverse=True)
+    return sorted(v for v in ds if v in dg), ds, dg
+
+
+def state_bound(prep, nodes, n: int) -> int:
+    """Number of states (node, assignment of n robots) over ``nodes``."""
+    return sum(comb(n + k - 1, k - 1) if k else int(n == 0)
+               for k in (ncomp(prep, v) for v in nodes))
+
+
+def occupancy_bound(prep, nodes) -> int:
+    return sum(max(1, 2 ** ncomp(prep, v) - 1) for v in nodes)
+
+
+def _team_size(prep) -> int:
+    return max([len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers]
+               + [1])
+
+
+def _to_walk(prep, decoded):
+    """The model's walk in the format of ``search.search`` (for ``plan_dict``)."""
+    out = []
+    for node, counts, move in decoded["steps"]:
+        if move is None:
+            out.append(((node, counts), None, None, None))
+        else:
+            _, (u, v), team, flow = move
+            out.append(((node, counts), prep.ftg.edges[u, v]["edge"], team, flow))
+    return out
+
+
+def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
+            minimize=False, prove=True, stats=None):
+    """("found", walk, N, proven), ("none", None, None, True).  ``team``: fixed N (else
+    free); ``minimize``: fewest robots, ``proven`` says whether that minimum is exact
+    (``prove=False``: the fewest over the first horizon that has a walk).
+    Raises ``LimitReached`` when the budget ends first."""
+    stats = {} if stats is None else stats
+    if start == goal:
+        counts = start_counts if start_counts is not None else \
+            tuple([team or 0] + [0] * (ncomp(prep, start) - 1))
+        return "found", [((start, tuple(counts)), None, None, None)], team or 0, True
+    nodes, ds, dg = relevant(prep, start, goal)
+    if goal not in ds:
+        return "none", None, None, True
+    size = _team_size(prep)
+    if team is not None:
+        bound = state_bound(prep, nodes, team) - 1
+    else:
+        bound = occupancy_bound(prep, nodes) - 1
+    T = max(1, ds[goal])
+    best = None
+    while True:
+        budget.check("CP-SAT walk model")
+        team_max = team if team is not None else size * T
+        if best is not None:
+            team_max = min(team_max, best[2] - 1)
+        model, vm = build_walk_model(prep.ftg, start, goal, T, team=team, team_max=team_max,
+                                     minimize_team=minimize, start_counts=start_counts,
+                                     dist_from=ds, dist_to=dg)
+        out = solve_cp_sat(model, budget, seed=seed)
+        stats["cp_models"] = stats.get("cp_models", 0) + 1
+        stats["cp_horizon"] = T
+        stats["cp_variables"] = stats.get("cp_variables", 0) + len(model.proto.variables)
+        if out.feasible:
+            dec = decode_walk(out.solver, vm)
+            best = ("found", _to_walk(prep, dec), dec["team"])
+            if not minimize or dec["team"] <= 1:
+                return best + (True,)
+            if not prove:
+                return best + (False,)
+        if best is not None:  # minimising: exact once smaller teams' walks all fit
+            if T >= state_bound(prep, nodes, best[2] - 1) - 1:
+                return best + (True,)
+        elif T >= bound:
+            return "none", None, None, True
+        target = state_bound(prep, nodes, best[2] - 1) - 1 if best else bound
+        T = min(2 * T, target)
