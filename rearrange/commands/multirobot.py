@@ -19,12 +19,18 @@ def register(sub, modules) -> None:
     p.add_argument("--time-limit", type=float, default=None, metavar="S")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--engine", choices=("auto", "propagation", "cpsat"), default="auto",
+                   help="explicit propagation, the CP-SAT walk model, or the faster per "
+                        "question (default)")
     p.set_defaults(func=cmd_robots)
 
 
 def solve_arguments(parser) -> None:
     parser.add_argument("--team-size", type=int, default=None, metavar="N",
                         help="multirobot worlds: ask P1 for N robots (method p1)")
+    parser.add_argument("--engine", choices=("auto", "propagation", "cpsat"), default=None,
+                        help="multirobot worlds: decide by explicit propagation or by the "
+                             "CP-SAT walk model (default: the faster per question)")
 
 
 def cmd_robots(args) -> int:
@@ -37,8 +43,9 @@ def cmd_robots(args) -> int:
         raise InstanceError(args.instance, "field 'kind'",
                             "`rearrange robots` needs a multirobot-boxes instance")
     method = "msr" if args.msr else "min-robots"
+    extra = {"quiet": args.quiet} if args.msr else {}
     result = rearrange.solve(inst, method, time_limit=args.time_limit, seed=args.seed,
-                             quiet=args.quiet)
+                             engine=args.engine, **extra)
     plan = result.plan or {}
     if result.status.value == "limit":
         out = {"status": "limit"}

@@ -9,14 +9,44 @@ from __future__ import annotations
 from rearrange.errors import PlanError
 from rearrange.result import CheckReport, Result
 
+from rearrange.options import Guarantees, Method, Option, stats_keys
+
 KIND = "multirobot-boxes"
-METHODS = {
-    "ftg": "rearrange.solver.multirobot.planner:synthesize",
-    "p1": "rearrange.solver.multirobot.planner:exist",
-    "min-robots": "rearrange.solver.multirobot.optimize:min_robots",
-    "shortest": "rearrange.solver.multirobot.optimize:shortest_path",
-    "msr": "rearrange.solver.multirobot.msr:minimum_sufficient_robots",
+
+#: Which reasoning decides the question: the explicit propagation of robot assignments,
+#: the CP-SAT walk model with symbolic counts, or ``auto`` (the faster one per question,
+#: measured by ``benchmarks/multirobot.py --scale``; see docs/multirobot.md).
+ENGINE = Option("engine", str, "auto", "propagation (explicit assignments), cpsat (walk "
+                "model with symbolic robot counts) or auto (the faster per question)",
+                choices=("auto", "propagation", "cpsat"))
+ROBOTS = Option("robots", int, None, "team size for P1 (default: the instance's count, "
+                "else any number)", min=0, max=1000, nullable=True, flag="--team-size")
+_STATS = stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges", "cp_models",
+                    "cp_horizon", "cp_variables")
+_MR = "rearrange.solver.multirobot."
+
+#: The methods in the declared form (name, function, guarantees, options, stats).  The
+#: CP-SAT engine is complete by its horizon bounds (docs/multirobot.md) but proves
+#: infeasibility only once the horizon reaches them; before that a budget gives LIMIT.
+SPECS = {
+    "ftg": Method("ftg", KIND, _MR + "planner:synthesize",
+                  "P2 synthesis from the instance's robot starts (P1 when it gives none)",
+                  Guarantees(True, False, True), (ENGINE,), _STATS),
+    "p1": Method("p1", KIND, _MR + "planner:exist",
+                 "P1 existence for some placement of a team (or of any number)",
+                 Guarantees(True, False, True), (ROBOTS, ENGINE), _STATS),
+    "min-robots": Method("min-robots", KIND, _MR + "optimize:min_robots",
+                         "P3 the fewest robots that push the object to the goal",
+                         Guarantees(True, "robots", True), (ENGINE,), _STATS),
+    "shortest": Method("shortest", KIND, _MR + "optimize:shortest_path",
+                       "P3 the shortest object path over FTG walks, and its robots",
+                       Guarantees(True, "path length over FTG walks", True), (), _STATS),
+    "msr": Method("msr", KIND, _MR + "msr:minimum_sufficient_robots",
+                  "P4 the minimum sufficient robots for every feasible motion",
+                  Guarantees(True, "exact bound", True), (ENGINE,),
+                  stats_keys(*_STATS, "msr_team_sizes_tried", "msr_pairs_solved")),
 }
+METHODS = {name: m.function for name, m in SPECS.items()}
 DEFAULT_METHOD = "ftg"
 
 #: What each method guarantees (cf. OMPL's PlannerSpecs), within the model of Sec. 7
@@ -101,4 +131,6 @@ def solve_options(args) -> dict:
     out = {"quiet": bool(getattr(args, "quiet", False))}
     if n is not None:
         out["robots"] = n
+    if getattr(args, "engine", None) is not None:
+        out["engine"] = args.engine
     return out
