@@ -3,17 +3,25 @@
 oracle (P3 minimum robots) on the worlds where it finishes.
 
     python benchmarks/multirobot.py [--quick] [--seed S]
+    python benchmarks/multirobot.py --scale [--quick] [--seed S]
 
-Prints a table and writes benchmarks/results/multirobot.json.
+Prints a table and writes benchmarks/results/multirobot.json.  ``--scale`` compares the two
+engines (explicit propagation, CP-SAT walk model) on generated worlds with 5-60 obstacles
+and teams of 2-30 robots: P1 for the team, P2 from given starts of the team, P3 (fewest
+robots) and P4 (MSR); writes benchmarks/results/multirobot_scale.json.
 """
 from __future__ import annotations
 
 import argparse
+
+import dataclasses
 import json
 import os
 import random
 import sys
 import time
+
+import networkx as nx
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
@@ -122,6 +130,151 @@ def run(quick=False, seed=0, limit=30.0):
     return rows
 
 
+SCALE_WORLDS = ((5, 12, 8), (20, 20, 12), (40, 24, 16), (60, 30, 20))
+SCALE_TEAMS = (2, 5, 10, 20, 30)
+
+
+def _run(fn, w, limit, **kw):
+    t = time.perf_counter()
+    r = fn(w, time_limit=limit, **kw)
+    return r, time.perf_counter() - t
+
+
+def _answer(r, key=None):
+    if r.status.value == "limit":
+        return "limit"
+    if key and r.plan:
+        return r.plan.get(key)
+    return r.status.value
+
+
+def scale(quick=False, seed=0, limit=20.0):
+    """Both engines on worlds with growing obstacles and teams (see the module doc)."""
+    rng = random.Random(seed)
+    worlds = SCALE_WORLDS[:2] if quick else SCALE_WORLDS
+    teams = SCALE_TEAMS[:3] if quick else SCALE_TEAMS
+    rows = []
+    for k, w_, h_ in worlds:
+        for rep in range(1 if quick else 2):
+            while True:  # a world whose goal some FTG path reaches (else all is trivial)
+                w = random_world(rng, k, w_, h_)
+                prep, t_prep = timed(prepare, w)
+                if prep.nodes[1] in nx.descendants(prep.ftg, prep.nodes[0]):
+                    break
+            prepared(w, ())
+            row = {"obstacles": k, "world": rep, "ftg_nodes": prep.ftg.number_of_nodes(),
+                   "ftg_edges": prep.ftg.number_of_edges(), "t_prepare": t_prep}
+            for eng in ("propagation", "cpsat"):
+                r, t = _run(min_robots, w, limit, engine=eng)
+                row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
+                r, t = _run(minimum_sufficient_robots, w, limit, engine=eng)
+                row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
+            rows.append(dict(row, question="P3/P4", team=None))
+            for n in teams:
+                trow = {"obstacles": k, "world": rep, "question": "P1/P2", "team": n}
+                starts = _starts(w, prep, n, rng)
+                wn = dataclasses.replace(w, robot_count=n, robot_starts=starts)
+                for eng in ("propagation", "cpsat"):
+                    r, t = _run(exist, wn, limit, robots=n, engine=eng)
+                    trow[f"p1_{eng}"], trow[f"t_p1_{eng}"] = _answer(r), t
+                    r, t = _run(synthesize, wn, limit, engine=eng)
+                    trow[f"p2_{eng}"], trow[f"t_p2_{eng}"] = _answer(r), t
+                rows.append(trow)
+    return rows
+
+
+def staircase(corners):
+    """A unit corridor leaving a 3x3 room down a staircase with ``corners`` turns, a nook
+    behind every turn (instances/multirobot/make_instances.py): each turn needs a robot
+    already waiting in its nook, so the world needs about one robot per turn."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
+                                    "instances", "multirobot"))
+    from make_instances import carve, room, rows_of
+
+    from rearrange.io.multirobot import from_ascii, parse
+
+    top = 2 * corners + 4
+    free = room(1, top - 1, 3, top + 1)
+    steps = ([("D", 2), ("E", 2)] * (corners // 2 + 1))[:corners]
+    end = carve(free, (3, top), [("E", 2)] + steps)
+    return parse(from_ascii(rows_of(free, (2, top), end), f"staircase{corners}", ""))
+
+
+STAIRS = (1, 4, 9, 19, 29)
+
+
+def stairs(quick=False, limit=20.0):
+    """P1 for the needed team and one fewer, P3 and P4, both engines, on staircases that
+    need 2-30 robots."""
+    rows = []
+    for c in (STAIRS[:3] if quick else STAIRS):
+        w = staircase(c)
+        prep, t_prep = timed(prepare, w)
+        prepared(w, ())
+        row = {"question": "stairs", "corners": c, "obstacles": len(w.obstacles),
+               "ftg_nodes": prep.ftg.number_of_nodes(), "t_prepare": t_prep}
+        for eng in ("propagation", "cpsat"):
+            r, t = _run(min_robots, w, limit, engine=eng)
+            row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
+            r, t = _run(minimum_sufficient_robots, w, limit, engine=eng)
+            row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
+        need = row["p3_propagation"]
+        if isinstance(need, int):
+            for n, key in ((need, "p1_enough"), (need - 1, "p1_fewer")):
+                for eng in ("propagation", "cpsat"):
+                    r, t = _run(exist, w, limit, robots=n, engine=eng)
+                    row[f"{key}_{eng}"], row[f"t_{key}_{eng}"] = _answer(r), t
+        rows.append(row)
+    return rows
+
+
+def stairs_table(rows):
+    head = ("turns", "obs", "nodes", "P3 prop", "s", "P3 cp", "s", "P4 prop", "s", "P4 cp",
+            "s", "P1(n) prop", "s", "P1(n) cp", "s", "P1(n-1) prop", "s", "P1(n-1) cp", "s")
+    lines = [" ".join(f"{h:>8}" for h in head)]
+    for r in rows:
+        vals = [r["corners"], r["obstacles"], r["ftg_nodes"]]
+        for key in ("p3", "p4", "p1_enough", "p1_fewer"):
+            for eng in ("propagation", "cpsat"):
+                v = r.get(f"{key}_{eng}", "-")
+                t = r.get(f"t_{key}_{eng}")
+                vals += [v, "-" if t is None else f"{t:.2f}"]
+        lines.append(" ".join(f"{str(v):>8}" for v in vals))
+    return "\n".join(lines)
+
+
+def _starts(w, prep, n, rng):
+    """``n`` robot starts on free cells with the object at its start (world units)."""
+    cells = sorted(Oracle(w).free(tuple(int(v) for v in w.object_start)))
+    return tuple(rng.choice(cells) for _ in range(n))
+
+
+def scale_table(rows):
+    lines = []
+    head = ("obs", "nodes", "edges", "P3 prop", "s", "P3 cp", "s", "P4 prop", "s", "P4 cp",
+            "s")
+    lines.append(" ".join(f"{h:>8}" for h in head))
+    for r in rows:
+        if r["question"] != "P3/P4":
+            continue
+        vals = (r["obstacles"], r["ftg_nodes"], r["ftg_edges"], r["p3_propagation"],
+                f"{r['t_p3_propagation']:.2f}", r["p3_cpsat"], f"{r['t_p3_cpsat']:.2f}",
+                r["p4_propagation"], f"{r['t_p4_propagation']:.2f}", r["p4_cpsat"],
+                f"{r['t_p4_cpsat']:.2f}")
+        lines.append(" ".join(f"{str(v):>8}" for v in vals))
+    lines.append("")
+    head = ("obs", "team", "P1 prop", "s", "P1 cp", "s", "P2 prop", "s", "P2 cp", "s")
+    lines.append(" ".join(f"{h:>10}" for h in head))
+    for r in rows:
+        if r["question"] != "P1/P2":
+            continue
+        vals = (r["obstacles"], r["team"], r["p1_propagation"], f"{r['t_p1_propagation']:.2f}",
+                r["p1_cpsat"], f"{r['t_p1_cpsat']:.2f}", r["p2_propagation"],
+                f"{r['t_p2_propagation']:.2f}", r["p2_cpsat"], f"{r['t_p2_cpsat']:.2f}")
+        lines.append(" ".join(f"{str(v):>10}" for v in vals))
+    return "\n".join(lines)
+
+
 def table(rows):
     head = ("world", "obs", "tiles", "strata", "ECs", "edges", "dec s", "ftg s", "P1 s", "P2 s",
             "P3 s", "P4 s", "brute s", "min", "brute", "msr")
@@ -141,9 +294,26 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                  "results", "multirobot.json"))
+    ap.add_argument("--scale", action="store_true", help="both engines, teams of 2-30")
+    ap.add_argument("--limit", type=float, default=20.0, help="seconds per query (--scale)")
+    ap.add_argument("--out", default=None)
     args = ap.parse_args(argv)
+    results = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results")
+    if args.scale:
+        rows = scale(args.quick, args.seed, args.limit)
+        print(scale_table(rows))
+        print()
+        srows = stairs(args.quick, args.limit)
+        print(stairs_table(srows))
+        rows += srows
+        out = args.out or os.path.join(results, "multirobot_scale.json")
+        os.makedirs(os.path.dirname(out), exist_ok=True)
+        with open(out, "w") as fh:
+            json.dump({"seed": args.seed, "quick": args.quick, "limit": args.limit,
+                       "note": "2 cores shared with other engineers' jobs", "rows": rows},
+                      fh, indent=1)
+        return 0
+    args.out = args.out or os.path.join(results, "multirobot.json")
     rows = run(args.quick, args.seed)
     print(table(rows))
     disagree = [r for r in rows if r["agree"] is False]

@@ -114,3 +114,34 @@ def test_a_spent_budget_gives_limit_not_a_wrong_answer():
     assert exist(world, robots=2, engine="propagation").status is Status.INFEASIBLE
     r = exist(world, robots=2, engine="cpsat", time_limit=1)
     assert r.status in (Status.LIMIT, Status.INFEASIBLE)
+
+
+@settings(max_examples=15, **SETTINGS)
+@given(st.one_of(integer_worlds(with_starts=True), corridor_worlds(with_starts=True)))
+def test_synthesis_by_the_model_agrees_with_brute_force(world):
+    from rearrange.solver.multirobot.planner import synthesize
+
+    if not _usable(world) or world.robot_starts is None:
+        return
+    expected = Oracle(world).reachable(len(world.robot_starts), world.robot_starts)
+    r = _cp(synthesize, world)
+    if expected:
+        assert r is not None and r.status is Status.SOLVED
+        assert check_plan(world, r.plan)
+    elif r is not None:
+        assert r.status is Status.INFEASIBLE
+
+
+@settings(max_examples=8, **SETTINGS)
+@given(st.one_of(integer_worlds(), corridor_worlds()))
+def test_msr_by_the_model_agrees_with_propagation_on_lattice_points(world):
+    from rearrange.solver.multirobot.bruteforce import Oracle as O
+    from rearrange.solver.multirobot.msr import minimum_sufficient_robots
+
+    spots = sorted(O(world).objects)
+    if len(spots) > 6:
+        return
+    prop = minimum_sufficient_robots(world, points=spots, engine="propagation")
+    r = _cp(minimum_sufficient_robots, world, points=spots)
+    if r is not None:
+        assert r.plan["msr"] == prop.plan["msr"]

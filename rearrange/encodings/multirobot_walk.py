@@ -2,11 +2,12 @@
 (Lindzey et al. 2014, Sec. 5-6: conservation of robots, manipulation constraints, the
 team size as "a constrained integer minimization problem with bounded variables").
 
-The object's walk has ``T`` steps; step ``t`` either pushes along one FTG edge or waits
-(robots and object stay: walks shorter than ``T`` are padded).  Variables, all named:
+The object's walk has ``T`` steps; step ``t`` either pushes along one FTG edge or, once the
+goal is reached, waits there.  Variables, all named:
 
 * ``at[t,v]`` (bool): the object is at FTG node v after t steps;
-* ``e[t,j]`` (bool): step t pushes along edge j; ``w[t,v]`` (bool): step t waits at v;
+* ``e[t,j]`` (bool): step t pushes along edge j; ``w[t,goal]`` (bool): step t waits at
+  the goal (a walk that has arrived stays: shorter walks are padded at the end only);
 * ``y[t,j,i]`` (bool): step t uses pusher team i of edge j (exactly one when ``e[t,j]``);
 * ``m[t,k]`` (int): robots in component k of the node at step t (0 beyond its ncomp);
 * ``f[t,a,b]`` (int >= 0): robots other than the pushers moving from component a at step t
@@ -64,6 +65,7 @@ class WalkVars:
 
     horizon: int
     nodes: list                       # nodes[t]: the nodes allowed after t steps
+    goal: int = -1
     at: dict = field(default_factory=dict)      # (t, v) -> bool var
     moves: dict = field(default_factory=dict)   # t -> [(var, kind, payload)]
     teams: dict = field(default_factory=dict)   # (t, u, v) -> [(var, team)]
@@ -89,7 +91,7 @@ def build_walk_model(ftg, start: int, goal: int, horizon: int, *, team: int | No
     model = cp_model.CpModel()
     layers = [sorted(v for v in ds if v in dg and ds[v] <= t and dg[v] <= T - t)
               for t in range(T + 1)]
-    vm = WalkVars(T, layers)
+    vm = WalkVars(T, layers, goal=goal)
     ncomp = {v: ftg.nodes[v]["ncomp"] for layer in layers for v in layer}
     vm.ncomp = ncomp
     width = [max([ncomp[v] for v in layer] + [0]) for layer in layers]
@@ -150,13 +152,17 @@ def _step(model, vm, ftg, t, ncomp, width, nmax):
             if len(opts) > 1:
                 model.add(sum(y for y, _ in opts) == x)
             vm.teams[t, u, v] = opts
-    for v in sorted(here & there):
-        x = model.new_bool_var(f"w[{t},{v}]")
-        moves.append((x, "wait", v))
-        out_of.setdefault(v, []).append(x)
-        into.setdefault(v, []).append(x)
-        for a in range(ncomp[v]):
+    goal = vm.goal
+    if goal in here and goal in there:
+        # waiting is only needed once the goal is reached (elsewhere it changes nothing),
+        # and the walk stops there: no waits to place anywhere else, no symmetric models
+        x = model.new_bool_var(f"w[{t},{goal}]")
+        moves.append((x, "wait", goal))
+        out_of.setdefault(goal, []).append(x)
+        into.setdefault(goal, []).append(x)
+        for a in range(ncomp[goal]):
             related.setdefault((a, a), []).append(x)
+        model.add_implication(vm.at[t, goal], x)
     vm.moves[t] = moves
     model.add_exactly_one(x for x, _, _ in moves)
     for u in here:

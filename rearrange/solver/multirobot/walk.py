@@ -16,7 +16,8 @@ walk is found or T reaches a length every shortest walk fits in:
   exists if any does; no walk of T >= B_occ - 1 steps proves that no team can do it;
 * the fewest robots (P3): the minimum N_T over walks of at most T steps is exact once
   T >= B(N_T - 1) - 1 (every walk of a smaller team then fits in the horizon: B grows with
-  n).  A walk of T pushes never needs more than one robot per pusher (a robot that never
+  n).  Where more robots never hurt (:func:`monotone`, true of box worlds) the proof
+  model fixes the team to N_T - 1 instead of bounding it.  A walk of T pushes never needs more than one robot per pusher (a robot that never
   pushes can be taken out: its flow is removed unit by unit), so N <= T * team size.
 
 The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
@@ -52,6 +53,14 @@ def _team_size(prep) -> int:
                + [1])
 
 
+def monotone(prep) -> bool:
+    """Do more robots never hurt?  True when every pusher may also move as a plain robot
+    (each team pair is in the edge's relation): an extra robot then shadows one already
+    there, pushers included, so a walk for n robots is one for n + 1."""
+    return all(p in set(d["edge"].relation) for _, _, d in prep.ftg.edges(data=True)
+               for t in d["edge"].pushers for p in t)
+
+
 def _to_walk(prep, decoded):
     """The model's walk in the format of ``search.search`` (for ``plan_dict``)."""
     out = []
@@ -72,9 +81,16 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     Raises ``LimitReached`` when the budget ends first."""
     stats = {} if stats is None else stats
     if start == goal:
-        counts = start_counts if start_counts is not None else \
-            tuple([team or 0] + [0] * (ncomp(prep, start) - 1))
-        return "found", [((start, tuple(counts)), None, None, None)], team or 0, True
+        k, n = ncomp(prep, start), team or 0
+        if start_counts is not None:
+            counts = tuple(start_counts)
+        elif k == 0:  # no room for a robot with the object there: only an empty team
+            if n:
+                return "none", None, None, True
+            counts = ()
+        else:
+            counts = tuple([n] + [0] * (k - 1))
+        return "found", [((start, counts), None, None, None)], n, True
     nodes, ds, dg = relevant(prep, start, goal)
     if goal not in ds:
         return "none", None, None, True
@@ -84,30 +100,49 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     else:
         bound = occupancy_bound(prep, nodes) - 1
     T = max(1, ds[goal])
-    best = None
+    best = None  # (walk, N) of the best walk found
+    mono = monotone(prep)
     while True:
         budget.check("CP-SAT walk model")
-        team_max = team if team is not None else size * T
-        if best is not None:
-            team_max = min(team_max, best[2] - 1)
-        model, vm = build_walk_model(prep.ftg, start, goal, T, team=team, team_max=team_max,
-                                     minimize_team=minimize, start_counts=start_counts,
-                                     dist_from=ds, dist_to=dg)
-        out = solve_cp_sat(model, budget, seed=seed)
-        stats["cp_models"] = stats.get("cp_models", 0) + 1
-        stats["cp_horizon"] = T
-        stats["cp_variables"] = stats.get("cp_variables", 0) + len(model.proto.variables)
-        if out.feasible:
-            dec = decode_walk(out.solver, vm)
-            best = ("found", _to_walk(prep, dec), dec["team"])
-            if not minimize or dec["team"] <= 1:
-                return best + (True,)
-            if not prove:
-                return best + (False,)
-        if best is not None:  # minimising: exact once smaller teams' walks all fit
-            if T >= state_bound(prep, nodes, best[2] - 1) - 1:
-                return best + (True,)
-        elif T >= bound:
-            return "none", None, None, True
-        target = state_bound(prep, nodes, best[2] - 1) - 1 if best else bound
-        T = min(2 * T, target)
+        if best is None:  # search: a walk of at most T steps (the fewest robots if asked)
+            out, dec = _solve(prep, start, goal, T, budget, seed, stats, ds, dg, team=team,
+                              team_max=team if team is not None else size * T,
+                              minimize=minimize, start_counts=start_counts)
+            was_min = minimize and team is None
+            if dec is None:
+                if T >= bound:
+                    return "none", None, None, True
+                T = min(2 * T, bound)
+                continue
+        else:  # proof: no walk of at most T steps for fewer robots than the best
+            n = best[1] - 1
+            out, dec = _solve(prep, start, goal, T, budget, seed, stats, ds, dg,
+                              team=n if mono else None, team_max=n, minimize=not mono,
+                              start_counts=start_counts)
+            was_min = not mono
+            if dec is None:
+                if T >= state_bound(prep, nodes, n) - 1:
+                    return "found", best[0], best[1], True
+                T = min(2 * T, state_bound(prep, nodes, n) - 1)
+                continue
+        best = (_to_walk(prep, dec), dec["team"])
+        if not minimize or best[1] <= 1:
+            return "found", best[0], best[1], True
+        if not prove:
+            return "found", best[0], best[1], False
+        if was_min and out.status == "optimal" and \
+                T >= state_bound(prep, nodes, best[1] - 1) - 1:
+            return "found", best[0], best[1], True
+
+
+def _solve(prep, start, goal, T, budget, seed, stats, ds, dg, *, team, team_max, minimize,
+           start_counts):
+    """One walk model: (outcome, decoded walk or None when infeasible)."""
+    model, vm = build_walk_model(prep.ftg, start, goal, T, team=team, team_max=team_max,
+                                 minimize_team=minimize and team is None,
+                                 start_counts=start_counts, dist_from=ds, dist_to=dg)
+    out = solve_cp_sat(model, budget, seed=seed)
+    stats["cp_models"] = stats.get("cp_models", 0) + 1
+    stats["cp_horizon"] = T
+    stats["cp_variables"] = stats.get("cp_variables", 0) + len(model.proto.variables)
+    return out, (decode_walk(out.solver, vm) if out.feasible else None)
