@@ -6,8 +6,8 @@ robots any path between them needs.  Constraints are propagated from every node,
 from a goal, and joined over all outgoing edges, over the FTG condensed into its strongly
 connected components so that one pass over the acyclic condensation makes it consistent:
 
-* for a team size n, the state graph (node, assignment) is condensed (networkx's
-  condensation into strong components); in reverse topological order each condensed node gets the set of FTG nodes
+* for a team size n, the state graph (node, assignment) is condensed into its strong
+  components (scipy); in reverse topological order (networkx) of the condensation each condensed node gets the set of FTG nodes
   reachable from it, the union of its own and of all its successors' (the conjunction of
   what every outgoing edge allows, kept as a bitset);
 * R_n(s), the goals reachable from s with n robots, is the union over assignments at s;
@@ -22,6 +22,9 @@ does agree with the propagation.
 from __future__ import annotations
 
 import networkx as nx
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from rearrange.budget import Budget
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
@@ -37,24 +40,32 @@ def reach_sets(prep, n, budget, quiet=True):
     from rearrange.progress import Progress
 
     ftg = prep.ftg
-    states, index = [], {}
+    states, index, rows, cols = [], {}, [], []
     for sid in sorted(ftg.nodes):
         for c in S.initial_assignments(ncomp(prep, sid), n):
             index[(sid, c)] = len(states)
             states.append((sid, c))
-    graph = nx.DiGraph()
-    graph.add_nodes_from(range(len(states)))
     label = "P4 any team" if n is None else f"P4 team of {n}"
     with Progress(len(states), label, quiet=quiet) as bar:
         for k, st in enumerate(states):
-            graph.add_edges_from((k, index[new]) for _, new, _, _ in S.step(ftg, st, n))
+            for _, new, _, _ in S.step(ftg, st, n):
+                rows.append(k)
+                cols.append(index[new])
             if k % 512 == 0:
                 bar.update(min(512, len(states) - k))
                 if budget.expired():
                     return None
-    cond = nx.condensation(graph)  # a DAG of strong components, "mapping": state -> one
-    member = cond.graph["mapping"]
-    bits = {c: 0 for c in cond.nodes}
+    m = len(states)
+    # strong components of the state graph (scipy: the graph has 10^5-10^6 edges), then
+    # the condensation, a DAG far smaller, ordered topologically by networkx
+    graph = csr_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(m, m))
+    _, member = connected_components(graph, directed=True, connection="strong")
+    la, lb = member[np.asarray(rows, dtype=np.int64)], member[np.asarray(cols, dtype=np.int64)]
+    keep = la != lb
+    cond = nx.DiGraph()
+    cond.add_nodes_from(range(int(member.max()) + 1 if m else 0))
+    cond.add_edges_from(set(zip(la[keep].tolist(), lb[keep].tolist())))
+    bits = [0] * cond.number_of_nodes()
     for k, (sid, _) in enumerate(states):
         bits[member[k]] |= 1 << sid
     for c in reversed(list(nx.topological_sort(cond))):
