@@ -17,7 +17,9 @@ walk is found or T reaches a length every shortest walk fits in:
 * the fewest robots (P3): the minimum N_T over walks of at most T steps is exact once
   T >= B(N_T - 1) - 1 (every walk of a smaller team then fits in the horizon: B grows with
   n).  Where more robots never hurt (:func:`monotone`, true of box worlds) the proof
-  model fixes the team to N_T - 1 instead of bounding it.  A walk of T pushes never needs more than one robot per pusher (a robot that never
+  model fixes the team to N_T - 1 instead of bounding it.  No walk needs fewer robots
+  than the smallest pusher team of an edge on a start-to-goal path (its first push takes
+  a whole team), so N_T equal to that is exact at once: 1 in box worlds, 2 with tandems.  A walk of T pushes never needs more than one robot per pusher (a robot that never
   pushes can be taken out: its flow is removed unit by unit), so N <= T * team size.
 
 The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
@@ -95,6 +97,10 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     if goal not in ds:
         return "none", None, None, True
     size = _team_size(prep)
+    # the first push takes a whole team: no walk has fewer robots than the smallest team
+    # of an edge on a start-to-goal path (2 in a world of tandem pushes)
+    least = min((len(t) for u in nodes for v in prep.ftg.successors(u) if v in dg
+                 for t in prep.ftg.edges[u, v]["edge"].pushers), default=1)
     if team is not None:
         bound = state_bound(prep, nodes, team) - 1
     else:
@@ -126,7 +132,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                 T = min(2 * T, state_bound(prep, nodes, n) - 1)
                 continue
         best = (_to_walk(prep, dec), dec["team"])
-        if not minimize or best[1] <= 1:
+        if not minimize or best[1] <= least:
             return "found", best[0], best[1], True
         if not prove:
             return "found", best[0], best[1], False
