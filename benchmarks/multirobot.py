@@ -301,11 +301,12 @@ def main(argv=None):
     results = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results")
     if args.scale:
         rows = scale(args.quick, args.seed, args.limit)
-        print(scale_table(rows))
-        print()
         srows = stairs(args.quick, args.limit)
-        print(stairs_table(srows))
+        text = scale_table(rows) + "\n\n" + stairs_table(srows)
+        print(text)
         rows += srows
+        with open(os.path.join(results, "multirobot_scale.txt"), "w") as fh:
+            fh.write(text + "\n")
         out = args.out or os.path.join(results, "multirobot_scale.json")
         os.makedirs(os.path.dirname(out), exist_ok=True)
         with open(out, "w") as fh:

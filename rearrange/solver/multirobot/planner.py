@@ -107,8 +107,9 @@ ENGINES = ("auto", "propagation", "cpsat")
 
 
 def pick_engine(engine: str, question: str, team: int | None = None) -> str:
-    """Resolve ``"auto"``: explicit propagation while a team's assignments are few to
-    enumerate, the CP-SAT walk model for large fixed teams (P1/P2 with n robots)."""
+    """Resolve ``"auto"``: ``"portfolio"`` for P1 with a large fixed team (the CP-SAT walk
+    model finds walks fast but proves infeasibility slowly; propagation enumerates
+    C(n+k-1, k-1) assignments per node), explicit propagation otherwise."""
     if engine not in ENGINES:
         from rearrange.options import OptionError
 
@@ -116,13 +117,16 @@ def pick_engine(engine: str, question: str, team: int | None = None) -> str:
                           f"got {engine!r}")
     if engine != "auto":
         return engine
-    if question in ("p1", "p2") and team is not None and team >= CPSAT_TEAM:
-        return "cpsat"
+    if question == "p1" and team is not None and team >= CPSAT_TEAM:
+        return "portfolio"
     return "propagation"
 
 
-#: From this team size on, "auto" decides P1/P2 with the CP-SAT walk model.
+#: From this team size on, "auto" asks P1 of the CP-SAT walk model first.
 CPSAT_TEAM = 6
+#: The portfolio's share for the walk model: this many seconds at most, and at most this
+#: fraction of the time left; then explicit propagation takes the rest.
+PORTFOLIO_SECONDS, PORTFOLIO_SHARE = 2.0, 0.25
 
 
 def _cp_plan(prep, start, goal, budget, seed, question, stats, team=None,
@@ -172,10 +176,22 @@ def exist(world, *, time_limit=None, seed=0, robots=None, engine="auto", **_) ->
     n = robots if robots is not None else world.robot_count
     budget, prep, start, goal = setup(world, time_limit)
     stats = prep.stats()
-    if pick_engine(engine, "p1", n) == "cpsat":
-        status, plan = _cp_plan(prep, start, goal, budget, seed, "P1", stats, team=n,
-                                minimize=n is None, prove=False)
-        return Result(Status.SOLVED if status is Status.OPTIMAL else status, plan, stats)
+    chosen = pick_engine(engine, "p1", n)
+    if chosen in ("cpsat", "portfolio"):
+        share = budget
+        if chosen == "portfolio":
+            rem = budget.remaining()
+            share = budget.sub(PORTFOLIO_SECONDS if rem is None else
+                               min(PORTFOLIO_SECONDS, PORTFOLIO_SHARE * rem))
+        try:
+            status, plan = _cp_plan(prep, start, goal, share, seed, "P1", stats, team=n,
+                                    minimize=n is None, prove=False)
+            stats["engine"] = "cpsat"
+            return Result(Status.SOLVED if status is Status.OPTIMAL else status, plan, stats)
+        except LimitReached:
+            if chosen == "cpsat" or budget.expired():
+                raise
+        stats["engine"] = "propagation"  # the model's share ran out: enumerate
     good = backpropagate(prep, goal, n, budget, start)
     if good is None:
         return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
