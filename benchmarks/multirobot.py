@@ -29,10 +29,8 @@ from rearrange.geometry.boxes import BoxWorld  # noqa: E402
 from rearrange.geometry.boxes_decomposition import Decomposition  # noqa: E402
 from rearrange.solver.multirobot.bruteforce import Oracle  # noqa: E402
 from rearrange.solver.multirobot.ftg import feasible_transition_graph  # noqa: E402
-from rearrange.solver.multirobot.msr import minimum_sufficient_robots  # noqa: E402
-from rearrange.solver.multirobot.optimize import min_robots  # noqa: E402
-from rearrange.solver.multirobot.planner import (exist, prepare, prepared,  # noqa: E402
-                                                 synthesize)
+import rearrange  # noqa: E402
+from rearrange.solver.multirobot.planner import prepare, prepared  # noqa: E402
 
 
 def random_world(rng, k, w=12, h=8):
@@ -92,8 +90,6 @@ def run(quick=False, seed=0, limit=30.0):
         worlds += [("float", k, float_world(rng, k)) for k in (2, 4, 6)]
         import glob
 
-        import rearrange
-
         here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "instances",
                             "multirobot")
         for path in sorted(glob.glob(os.path.join(here, "*.json"))):
@@ -105,10 +101,10 @@ def run(quick=False, seed=0, limit=30.0):
         dec, t_dec = timed(Decomposition, uw, pts)
         ftg, t_ftg = timed(feasible_transition_graph, dec)
         prepare(w), prepared(w, ())  # warm the cache: query times below exclude building
-        p1, t_p1 = timed(exist, w, robots=1, time_limit=limit)
-        p2, t_p2 = timed(synthesize, w, time_limit=limit)
-        p3, t_p3 = timed(min_robots, w, time_limit=limit)
-        p4, t_p4 = timed(minimum_sufficient_robots, w, time_limit=limit)
+        p1, t_p1 = timed(rearrange.solve, w, "p1", robots=1, time_limit=limit)
+        p2, t_p2 = timed(rearrange.solve, w, "ftg", time_limit=limit)
+        p3, t_p3 = timed(rearrange.solve, w, "min-robots", time_limit=limit)
+        p4, t_p4 = timed(rearrange.solve, w, "msr", time_limit=limit)
         if family != "float":
             oracle, t_or = timed(Oracle(w).min_robots, 2, max_states=150000)
         else:
@@ -134,9 +130,9 @@ SCALE_WORLDS = ((5, 12, 8), (20, 20, 12), (40, 24, 16), (60, 30, 20))
 SCALE_TEAMS = (2, 5, 10, 20, 30)
 
 
-def _run(fn, w, limit, **kw):
+def _run(method, w, limit, **kw):
     t = time.perf_counter()
-    r = fn(w, time_limit=limit, **kw)
+    r = rearrange.solve(w, method, time_limit=limit, **kw)
     return r, time.perf_counter() - t
 
 
@@ -165,9 +161,9 @@ def scale(quick=False, seed=0, limit=20.0):
             row = {"obstacles": k, "world": rep, "ftg_nodes": prep.ftg.number_of_nodes(),
                    "ftg_edges": prep.ftg.number_of_edges(), "t_prepare": t_prep}
             for eng in ("propagation", "cpsat"):
-                r, t = _run(min_robots, w, limit, engine=eng)
+                r, t = _run("min-robots", w, limit, engine=eng)
                 row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
-                r, t = _run(minimum_sufficient_robots, w, limit, engine=eng)
+                r, t = _run("msr", w, limit, engine=eng)
                 row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
             rows.append(dict(row, question="P3/P4", team=None))
             for n in teams:
@@ -175,9 +171,9 @@ def scale(quick=False, seed=0, limit=20.0):
                 starts = _starts(w, prep, n, rng)
                 wn = dataclasses.replace(w, robot_count=n, robot_starts=starts)
                 for eng in ("propagation", "cpsat"):
-                    r, t = _run(exist, wn, limit, robots=n, engine=eng)
+                    r, t = _run("p1", wn, limit, robots=n, engine=eng)
                     trow[f"p1_{eng}"], trow[f"t_p1_{eng}"] = _answer(r), t
-                    r, t = _run(synthesize, wn, limit, engine=eng)
+                    r, t = _run("ftg", wn, limit, engine=eng)
                     trow[f"p2_{eng}"], trow[f"t_p2_{eng}"] = _answer(r), t
                 rows.append(trow)
     return rows
@@ -214,15 +210,15 @@ def stairs(quick=False, limit=20.0):
         row = {"question": "stairs", "corners": c, "obstacles": len(w.obstacles),
                "ftg_nodes": prep.ftg.number_of_nodes(), "t_prepare": t_prep}
         for eng in ("propagation", "cpsat"):
-            r, t = _run(min_robots, w, limit, engine=eng)
+            r, t = _run("min-robots", w, limit, engine=eng)
             row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
-            r, t = _run(minimum_sufficient_robots, w, limit, engine=eng)
+            r, t = _run("msr", w, limit, engine=eng)
             row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
         need = row["p3_propagation"]
         if isinstance(need, int):
             for n, key in ((need, "p1_enough"), (need - 1, "p1_fewer")):
                 for eng in ("propagation", "cpsat"):
-                    r, t = _run(exist, w, limit, robots=n, engine=eng)
+                    r, t = _run("p1", w, limit, robots=n, engine=eng)
                     row[f"{key}_{eng}"], row[f"t_{key}_{eng}"] = _answer(r), t
         rows.append(row)
     return rows

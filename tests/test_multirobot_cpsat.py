@@ -4,10 +4,11 @@ import networkx as nx
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import rearrange
+
 from rearrange.budget import Budget
 from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk
 from rearrange.encodings.run import solve_cp_sat
-from rearrange.geometry.boxes_check import check_plan
 from rearrange.result import Status
 from rearrange.solver.multirobot.bruteforce import Oracle
 from rearrange.solver.multirobot.ftg import FTGEdge
@@ -60,9 +61,14 @@ def test_one_step_of_the_model_is_exactly_the_enumerated_successors(case):
     assert found == expected
 
 
-def _cp(fn, world, **kw):
+METHOD = {"exist": "p1", "min_robots": "min-robots", "synthesize": "ftg",
+          "minimum_sufficient_robots": "msr"}
+
+
+def _cp(fn, world, limit=8, **kw):
     """The CP-SAT engine's answer, or None when it cannot prove it in the budget."""
-    r = fn(world, engine="cpsat", time_limit=8, **kw)
+
+    r = rearrange.solve(world, METHOD[fn.__name__], engine="cpsat", time_limit=limit, **kw)
     return None if r.status is Status.LIMIT else r
 
 
@@ -77,7 +83,7 @@ def test_existence_by_the_model_agrees_with_propagation_and_brute_force(world, n
     if expected:
         assert r is not None and r.status is Status.SOLVED  # walks are found fast
         assert r.plan["robot_count"] == n
-        assert check_plan(world, r.plan)
+        assert rearrange.check(world, r)
     elif r is not None:
         assert r.status is Status.INFEASIBLE
 
@@ -94,25 +100,23 @@ def test_min_robots_by_the_model_agrees_with_propagation(world):
     assert r.status is prop.status
     if prop.status is Status.OPTIMAL:
         assert r.plan["min_robots"] == prop.plan["min_robots"]
-        assert check_plan(world, r.plan)
+        assert rearrange.check(world, r)
 
 
 def test_model_decides_a_world_needing_two_robots_and_proves_one_too_few():
-    import rearrange
 
     world = rearrange.load("instances/multirobot/fig4_halves.json")
-    r = min_robots(world, engine="cpsat", time_limit=30)
+    r = _cp(min_robots, world, limit=30)
     assert r.status is Status.OPTIMAL and r.plan["min_robots"] == 2
-    assert check_plan(world, r.plan)
-    assert exist(world, robots=1, engine="cpsat", time_limit=30).status is Status.INFEASIBLE
+    assert rearrange.check(world, r)
+    assert _cp(exist, world, limit=30, robots=1).status is Status.INFEASIBLE
 
 
 def test_a_spent_budget_gives_limit_not_a_wrong_answer():
-    import rearrange
 
     world = rearrange.load("instances/multirobot/fig5_4_6_9.json")
     assert exist(world, robots=2, engine="propagation").status is Status.INFEASIBLE
-    r = exist(world, robots=2, engine="cpsat", time_limit=1)
+    r = rearrange.solve(world, "p1", robots=2, engine="cpsat", time_limit=1)
     assert r.status in (Status.LIMIT, Status.INFEASIBLE)
 
 
@@ -127,7 +131,7 @@ def test_synthesis_by_the_model_agrees_with_brute_force(world):
     r = _cp(synthesize, world)
     if expected:
         assert r is not None and r.status is Status.SOLVED
-        assert check_plan(world, r.plan)
+        assert rearrange.check(world, r)
     elif r is not None:
         assert r.status is Status.INFEASIBLE
 

@@ -78,7 +78,7 @@ CASES = [
     (bad(map=["##########", "#@ A  B @#", "#        #", "##########"]), "two robots"),
     (bad(goal=["##########", "#    A  B#", "#       B#", "##########"]), "not a translation"),
     (bad(contacts={"Q": "cof"}), "contacts.Q"),
-    (bad(contacts={"A": "side"}), "unknown contact mode"),
+    (bad(contacts={"A": "side"}), 'field \'contacts.A\': expected one of "any", "cof"'),
     (bad(bodies={"XY": [[1, 3]]}, goal_bodies={"XY": [[2, 2]]}), "overlap"),
     (bad(kind="grid-pull"), "unknown kind"),
     (bad(max_chain=0), "max_chain"),
@@ -117,7 +117,7 @@ def test_unsolved_exit_code_and_plan_file(tmp_path):
     assert r.returncode == 1 and "status: infeasible" in r.stdout
     assert json.loads(out.read_text())["status"] == "infeasible"
     r = run("check", inst, out)
-    assert r.returncode == 1 and "no moves" in r.stdout
+    assert r.returncode == 1 and "status 'infeasible': the file holds no solution" in r.stdout
 
 
 def test_plan_file_json_error_names_line_and_column(tmp_path):
@@ -147,7 +147,7 @@ def test_composite_search_options(tmp_path):
     assert run("check", inst, plan).stdout.strip() == "valid"
     r = run("solve", inst, "--method", "astar", "--weight", "0.5")
     assert r.returncode == 2 and r.stderr.count("\n") == 1
-    assert "--weight: a weight below 1 is not allowed" in r.stderr
+    assert "option '--weight': must be at least 1, got 0.5" in r.stderr
 
 
 @pytest.mark.parametrize("option", [["--max-states", "0"], ["--jobs", "x"], ["--rounds", "-1"],
@@ -155,4 +155,4 @@ def test_composite_search_options(tmp_path):
 def test_count_options_must_be_positive_whole_numbers(tmp_path, option):
     r = run("solve", write(tmp_path, GOOD), *option)
     assert r.returncode == 2 and r.stderr.count("\n") == 1
-    assert f"argument {option[0]}:" in r.stderr
+    assert f"option '{option[0]}':" in r.stderr

@@ -14,9 +14,10 @@ from rearrange.io.grid_push import load_grid_push
 from rearrange.solver.push.precedence import maximal_precedence_graph
 from rearrange.solver.push.pushing import is_pushable, push_c_path
 
-from push_oracles import linear_orders, min_pushes, random_world, single_body_costs
+from oracles import WORLDS
+from oracles.push import linear_orders, min_pushes, random_world, single_body_costs
 
-SEEDS = st.integers(0, 10 ** 9)
+SEEDS = WORLDS
 FAST = settings(max_examples=60, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow])
 
@@ -178,9 +179,11 @@ def test_static_trap_is_proved_infeasible():
 
 def test_budget_returns_a_status():
     w = random_world(7, size=6, max_bodies=3)
-    res = rearrange.solve(w, "lplan", max_plan_calls=0)
-    assert res.status in (rearrange.Status.LIMIT, rearrange.Status.INFEASIBLE)
+    res = rearrange.solve(w, "lplan", time_limit=0)
+    assert res.status == rearrange.Status.LIMIT and res.stats["limit"] == "time"
     assert not res
+    with pytest.raises(rearrange.OptionError, match="'max_plan_calls': must be at least 1"):
+        rearrange.solve(w, "lplan", max_plan_calls=0)
 
 
 def test_start_already_at_goal_and_no_bodies():
@@ -216,7 +219,7 @@ def test_flat_class_agrees_with_brute_force(seed):
     """'flat' is claimed only when every permutation works (Def. 2), checked by brute force."""
     import math
 
-    w = random_world(seed, size=6 + seed % 2, max_bodies=3)
+    w = random_world(seed, size=6 + seed.randint(0, 1), max_bodies=3)
     res = rearrange.solve(w, "elplan")
     orders = linear_orders(w)
     if res.plan["class"] == "flat":
@@ -248,7 +251,8 @@ def test_relaxed_infeasibility_is_sound(seed):
     """A proof from the delete relaxation is never wrong: brute force finds no plan."""
     from rearrange.solver.push.relaxed import relaxed_infeasibility
 
-    w = random_world(seed, size=5 + seed % 2, max_bodies=3, cof=True, movable=seed % 3 != 0)
+    w = random_world(seed, size=5 + seed.randint(0, 1), max_bodies=3, cof=True,
+                     movable=seed.randint(0, 2) != 0)
     if relaxed_infeasibility(w):
         assert min_pushes(w) is None
 

@@ -7,59 +7,59 @@ any number), ``min-robots`` and ``shortest`` (P3), ``msr`` (P4).
 from __future__ import annotations
 
 from rearrange.errors import PlanError
-from rearrange.result import CheckReport, Result
-
 from rearrange.options import Guarantees, Method, Option, stats_keys
+from rearrange.result import CheckReport, Result
 
 KIND = "multirobot-boxes"
 
+_ROBOTS = Option("robots", int, None, "ask for this many robots (default: the instance's "
+                 "robots.count, or any number)", min=1, max=10_000, nullable=True,
+                 flag="--team-size")
 #: Which reasoning decides the question: the explicit propagation of robot assignments,
-#: the CP-SAT walk model with symbolic counts, or ``auto`` (the faster one per question,
-#: measured by ``benchmarks/multirobot.py --scale``; see docs/multirobot.md).
-ENGINE = Option("engine", str, "auto", "propagation (explicit assignments), cpsat (walk "
-                "model with symbolic robot counts) or auto (the faster per question)",
-                choices=("auto", "propagation", "cpsat"))
-ROBOTS = Option("robots", int, None, "team size for P1 (default: the instance's count, "
-                "else any number)", min=0, max=1000, nullable=True, flag="--team-size")
-_STATS = stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges", "cp_models",
-                    "cp_horizon", "cp_variables")
-_MR = "rearrange.solver.multirobot."
+#: the CP-SAT walk model with symbolic counts, or ``auto``, the faster per question as
+#: measured by ``benchmarks/multirobot.py --scale`` (docs/multirobot.md).
+_ENGINE = Option("engine", str, "auto", "propagation (explicit assignments), cpsat (walk "
+                 "model with symbolic robot counts) or auto (the faster per question)",
+                 choices=("auto", "propagation", "cpsat"))
+#: (with engine="cpsat" the results also carry cp_models, cp_horizon and cp_variables)
+_STATS = stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges")
 
-#: The methods in the declared form (name, function, guarantees, options, stats).  The
-#: CP-SAT engine is complete by its horizon bounds (docs/multirobot.md) but proves
-#: infeasibility only once the horizon reaches them; before that a budget gives LIMIT.
-SPECS = {
-    "ftg": Method("ftg", KIND, _MR + "planner:synthesize",
-                  "P2 synthesis from the instance's robot starts (P1 when it gives none)",
-                  Guarantees(True, False, True), (ENGINE,), _STATS),
-    "p1": Method("p1", KIND, _MR + "planner:exist",
-                 "P1 existence for some placement of a team (or of any number)",
-                 Guarantees(True, False, True), (ROBOTS, ENGINE), _STATS),
-    "min-robots": Method("min-robots", KIND, _MR + "optimize:min_robots",
-                         "P3 the fewest robots that push the object to the goal",
-                         Guarantees(True, "robots", True), (ENGINE,), _STATS),
-    "shortest": Method("shortest", KIND, _MR + "optimize:shortest_path",
-                       "P3 the shortest object path over FTG walks, and its robots",
-                       Guarantees(True, "path length over FTG walks", True), (), _STATS),
-    "msr": Method("msr", KIND, _MR + "msr:minimum_sufficient_robots",
-                  "P4 the minimum sufficient robots for every feasible motion",
-                  Guarantees(True, "exact bound", True), (ENGINE,),
-                  stats_keys(*_STATS, "msr_team_sizes_tried", "msr_pairs_solved")),
+# What each method guarantees holds within the model of Sec. 7 (robots free in their
+# components, packing not limiting); ``shortest`` is optimal over walks of the FTG, whose
+# nodes are the strata's representatives, not over all paths.  With engine="cpsat" the
+# guarantees hold by the walk model's horizon bounds (docs/multirobot.md): infeasibility
+# and P3 optimality are proved once the horizon reaches them, else the budget gives LIMIT.
+METHODS = {
+    "ftg": Method(
+        "ftg", KIND, "rearrange.solver.multirobot.planner:synthesize",
+        "P2 synthesis from the instance's robot starts (P1 existence when it gives none)",
+        Guarantees(complete=True, optimal=False, proves_infeasibility=True),
+        options=(_ROBOTS, _ENGINE), stats=_STATS),
+    "p1": Method(
+        "p1", KIND, "rearrange.solver.multirobot.planner:exist",
+        "P1 existence for some placement of robots.count robots (or of any number)",
+        Guarantees(complete=True, optimal=False, proves_infeasibility=True),
+        options=(_ROBOTS, _ENGINE), stats=_STATS),
+    "min-robots": Method(
+        "min-robots", KIND, "rearrange.solver.multirobot.optimize:min_robots",
+        "P3: the fewest robots that can push the object from start to goal",
+        Guarantees(complete=True, optimal="robots", proves_infeasibility=True),
+        options=(_ENGINE,), stats=_STATS),
+    "shortest": Method(
+        "shortest", KIND, "rearrange.solver.multirobot.optimize:shortest_path",
+        "P3: the shortest feasible object path over the FTG and the robots it needs",
+        Guarantees(complete=True, optimal="path length over FTG walks",
+                   proves_infeasibility=True),
+        stats=_STATS),
+    "msr": Method(
+        "msr", KIND, "rearrange.solver.multirobot.msr:minimum_sufficient_robots",
+        "P4: minimum sufficient robots over every feasible start/goal pair",
+        Guarantees(complete=True, optimal="exact bound", proves_infeasibility=True),
+        options=(Option("points", object, None, "object positions to restrict starts and "
+                        "goals to (Python only)", cli=False), _ENGINE),
+        stats=stats_keys(*_STATS, "msr_team_sizes_tried")),
 }
-METHODS = {name: m.function for name, m in SPECS.items()}
 DEFAULT_METHOD = "ftg"
-
-#: What each method guarantees (cf. OMPL's PlannerSpecs), within the model of Sec. 7
-#: (robots free in their components, packing not limiting).  ``shortest`` is optimal over
-#: walks of the FTG, whose nodes are the strata's representatives, not over all paths.
-GUARANTEES = {
-    "ftg": {"complete": True, "proves_infeasibility": True, "optimal": False},
-    "p1": {"complete": True, "proves_infeasibility": True, "optimal": False},
-    "min-robots": {"complete": True, "proves_infeasibility": True, "optimal": "robots"},
-    "shortest": {"complete": True, "proves_infeasibility": True,
-                 "optimal": "path length over FTG walks"},
-    "msr": {"complete": True, "proves_infeasibility": True, "optimal": "exact bound"},
-}
 
 
 def load(data: dict, source: str | None = None):
@@ -116,7 +116,7 @@ def report(instance, result: Result) -> str:
         for a in plan["assignments"]:
             counts = ", ".join(f"m_{k}={v}" for k, v in a["counts"].items())
             lines.append(f"  {a['ec']}: {counts}")
-    lines.append(f"time: {st.get('time', 0):.3f}s")
+    lines.append(f"time: {st.get('time_total', 0):.3f}s")
     return "\n".join(lines) + "\n"
 
 
@@ -124,13 +124,3 @@ def render(instance, plan, out, view=None, **options):
     from rearrange.render.multirobot import render as _render
 
     return _render(instance, plan, out, view=view, **options)
-
-
-def solve_options(args) -> dict:
-    n = getattr(args, "team_size", None)
-    out = {"quiet": bool(getattr(args, "quiet", False))}
-    if n is not None:
-        out["robots"] = n
-    if getattr(args, "engine", None) is not None:
-        out["engine"] = args.engine
-    return out

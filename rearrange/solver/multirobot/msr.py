@@ -31,7 +31,7 @@ from rearrange.encodings.multirobot import build_assignment_model, decode_assign
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.prepare import limited, ncomp, prepared
+from rearrange.solver.multirobot.prepare import ncomp, prepared
 
 
 def reach_sets(prep, n, budget, quiet=True):
@@ -83,9 +83,9 @@ def _per_node(prep, reach, n):
     return out
 
 
-@limited
-def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, quiet=True,
-                              engine="auto", **_) -> Result:
+def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int = 0,
+                              progress: bool = False, points=None,
+                              engine: str = "auto") -> Result:
     """P4: the MSR bound of the world and a (start, goal) pair that needs it.
 
     ``points``: optionally, object positions to restrict starts and goals to (the strata
@@ -93,14 +93,15 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     propagation (default) or the CP-SAT walk model, pair by pair."""
     from rearrange.solver.multirobot.planner import pick_engine
 
-    budget = Budget(time_limit)
+    budget = Budget.of(budget)
+    quiet = not progress
     prep = prepared(world, (), budget)
     stats = prep.stats()
     if pick_engine(engine, "p4") == "cpsat":
         return _msr_cp(prep, points, budget, seed, stats)
     full = reach_sets(prep, None, budget, quiet)
     if full is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        return Result(Status.LIMIT, None, stats)
     if points is None:
         sids = sorted(prep.ftg.nodes)
     else:
@@ -109,13 +110,12 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     target = {sid: b & mask for sid, b in _per_node(prep, full, None).items()}
     layers, prev, n = [], {sid: 1 << sid for sid in sids}, 0
     if all(target.get(sid, 1 << sid) | (1 << sid) == 1 << sid for sid in sids):
-        stats["time"] = budget.elapsed()
         return Result(Status.OPTIMAL, {"msr": 0, "pair": None, "stats": stats}, stats)
     while True:
         n += 1
         reach = reach_sets(prep, n, budget, quiet)
         if reach is None:
-            return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+            return Result(Status.LIMIT, None, stats)
         now = {sid: b & mask for sid, b in _per_node(prep, reach, n).items()}
         layers.append(reach)
         if all(now.get(sid, 0) | (1 << sid) == target.get(sid, 0) | (1 << sid)
@@ -126,7 +126,7 @@ def minimum_sufficient_robots(world, *, time_limit=None, seed=0, points=None, qu
     new = now[start] & ~prev.get(start, 0) & ~(1 << start)
     goal = (new & -new).bit_length() - 1
     bound = _cp_sat_bound(prep, layers, start, goal, seed, budget)
-    stats.update(time=budget.elapsed(), msr_team_sizes_tried=n)
+    stats.update(msr_team_sizes_tried=n)
     pair = [prep.node_point(start), prep.node_point(goal)]
     return Result(Status.OPTIMAL, {"msr": bound, "pair": pair, "stats": stats}, stats)
 
@@ -165,6 +165,6 @@ def _msr_cp(prep, points, budget, seed, stats) -> Result:
             models += 1
             if found == "found" and n > best:
                 best, pair = n, (s, g)
-    stats.update(time=budget.elapsed(), msr_pairs_solved=models)
+    stats.update(msr_pairs_solved=models, msr_team_sizes_tried=0)
     where = None if pair is None else [prep.node_point(pair[0]), prep.node_point(pair[1])]
     return Result(Status.OPTIMAL, {"msr": best, "pair": where, "stats": stats}, stats)

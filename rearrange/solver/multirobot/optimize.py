@@ -10,10 +10,11 @@ walk's robot count returns a plan of the same length.
 """
 from __future__ import annotations
 
+from rearrange.budget import Budget
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.planner import plan_for_team, start_states
-from rearrange.solver.multirobot.prepare import limited, setup
+from rearrange.solver.multirobot.prepare import setup
 
 
 def min_robots_prepared(prep, start, goal, budget):
@@ -36,13 +37,13 @@ def min_robots_prepared(prep, start, goal, budget):
     return "found", bound
 
 
-@limited
-def min_robots(world, *, time_limit=None, seed=0, engine="auto", **_) -> Result:
+def min_robots(world, *, budget: Budget | None = None, seed: int = 0,
+               progress: bool = False, engine: str = "auto") -> Result:
     """P3: the fewest robots that can push the object from start to goal, with a plan
     (``engine``: explicit propagation, or the CP-SAT walk model minimising the team)."""
     from rearrange.solver.multirobot.planner import _cp_plan, pick_engine
 
-    budget, prep, start, goal = setup(world, time_limit)
+    budget, prep, start, goal = setup(world, Budget.of(budget))
     if pick_engine(engine, "p3") == "cpsat":
         stats = prep.stats()
         status, plan = _cp_plan(prep, start, goal, budget, seed, "P3-min", stats,
@@ -52,7 +53,7 @@ def min_robots(world, *, time_limit=None, seed=0, engine="auto", **_) -> Result:
         plan["min_robots"] = plan["robot_count"]
         return Result(status, plan, stats)
     status, k = min_robots_prepared(prep, start, goal, budget)
-    stats = dict(prep.stats(), time=budget.elapsed())
+    stats = prep.stats()
     if status == "limit":
         return Result(Status.LIMIT, None, stats)
     if status == "none":
@@ -64,22 +65,21 @@ def min_robots(world, *, time_limit=None, seed=0, engine="auto", **_) -> Result:
     return Result(Status.OPTIMAL, plan, stats)
 
 
-@limited
-def shortest_path(world, *, time_limit=None, seed=0, **_) -> Result:
+def shortest_path(world, *, budget: Budget | None = None, seed: int = 0,
+                  progress: bool = False) -> Result:
     """P3: the shortest feasible object path over the FTG, and the robots it needs."""
-    budget, prep, start, goal = setup(world, time_limit)
+    budget, prep, start, goal = setup(world, Budget.of(budget))
     stats = prep.stats()
     found, walk = S.search(prep.ftg, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
-        stats["time"] = budget.elapsed()
         return Result(Status.LIMIT if found == "limit" else Status.INFEASIBLE, None, stats)
     k = S.walk_robot_count(prep.ftg, [s[0][0] for s in walk], budget)
     if k is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        return Result(Status.LIMIT, None, stats)
     plan = plan_for_team(prep, start, goal, k, budget, "P3-shortest", stats, shortest=True)
     if plan is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+        return Result(Status.LIMIT, None, stats)
     plan["length"] = sum(abs(a[0] - b[0]) + abs(a[1] - b[1])
                          for a, b in zip(plan["object_path"], plan["object_path"][1:]))
     plan["robot_count"] = k

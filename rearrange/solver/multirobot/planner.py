@@ -18,7 +18,7 @@ from rearrange.encodings.run import solve_cp_sat
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.prepare import (Prepared, PreparedProblem,  # noqa: F401
-                                                 limited, ncomp, prepare, prepared, setup)
+                                                 ncomp, prepare, prepared, setup)
 
 
 def backpropagate(prep: PreparedProblem, goal: int, n, budget, start: int | None = None):
@@ -52,12 +52,12 @@ def backpropagate(prep: PreparedProblem, goal: int, n, budget, start: int | None
     return good
 
 
-def decide_start(prep, good, start, n, seed, time_limit, minimize=False):
+def decide_start(prep, good, start, n, seed, budget, minimize=False):
     """CP-SAT over the start node's backpropagated constraint C(start)."""
     allowed = sorted(c for v, c in good if v == start)
     model, vm = build_assignment_model(ncomp(prep, start), allowed, total=n, minimize=minimize)
     try:
-        out = solve_cp_sat(model, Budget.of(time_limit), seed=seed)
+        out = solve_cp_sat(model, budget, seed=seed)
     except LimitReached:
         return "limit", None
     if out.feasible:
@@ -97,7 +97,6 @@ def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False)
                            shortest=shortest)
     if found != "found":
         return None
-    stats["time"] = budget.elapsed()
     return plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), question, stats)
 
 
@@ -137,7 +136,6 @@ def _cp_plan(prep, start, goal, budget, seed, question, stats, team=None,
     found, walk, n, proven = cp_walk(prep, start, goal, budget, seed, team=team,
                                      start_counts=start_counts, minimize=minimize,
                                      prove=prove, stats=stats)
-    stats["time"] = budget.elapsed()
     if found != "found":
         return Status.INFEASIBLE, None
     if robots is None:
@@ -146,12 +144,14 @@ def _cp_plan(prep, start, goal, budget, seed, question, stats, team=None,
     return (Status.OPTIMAL if minimize and proven else Status.SOLVED), plan
 
 
-@limited
-def synthesize(world, *, time_limit=None, seed=0, engine="auto", **options) -> Result:
+def synthesize(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+               robots: int | None = None, engine: str = "auto") -> Result:
     """P2: a plan from the given robot starts (P1 when the instance gives none)."""
+    budget = Budget.of(budget)
     if world.robot_starts is None:
-        return exist(world, time_limit=time_limit, seed=seed, engine=engine, **options)
-    budget, prep, start, goal = setup(world, time_limit)
+        return exist(world, budget=budget, seed=seed, progress=progress, robots=robots,
+                     engine=engine)
+    budget, prep, start, goal = setup(world, budget)
     robots = prep.given_robots()
     state = (start, prep.counts_of(start, robots))
     if pick_engine(engine, "p2", len(robots)) == "cpsat":
@@ -160,7 +160,7 @@ def synthesize(world, *, time_limit=None, seed=0, engine="auto", **options) -> R
                                 team=len(robots), start_counts=state[1], robots=robots)
         return Result(status, plan, stats)
     found, walk = S.search(prep.ftg, [state], goal, len(robots), budget)
-    stats = dict(prep.stats(), time=budget.elapsed())
+    stats = prep.stats()
     if found == "limit":
         return Result(Status.LIMIT, None, stats)
     if found == "none":
@@ -168,13 +168,14 @@ def synthesize(world, *, time_limit=None, seed=0, engine="auto", **options) -> R
     return Result(Status.SOLVED, plan_dict(prep, walk, robots, "P2", stats), stats)
 
 
-@limited
-def exist(world, *, time_limit=None, seed=0, robots=None, engine="auto", **_) -> Result:
+def exist(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
+          robots: int | None = None, engine: str = "auto") -> Result:
     """P1: does a feasible object path exist for some placement of ``robots`` robots (the
     instance's count, or any number when neither is given)?  The plan found uses the
     fewest robots that the decision needed: the given count, else the minimum (P3)."""
+    budget = Budget.of(budget)
     n = robots if robots is not None else world.robot_count
-    budget, prep, start, goal = setup(world, time_limit)
+    budget, prep, start, goal = setup(world, budget)
     stats = prep.stats()
     chosen = pick_engine(engine, "p1", n)
     if chosen in ("cpsat", "portfolio"):
@@ -194,9 +195,8 @@ def exist(world, *, time_limit=None, seed=0, robots=None, engine="auto", **_) ->
         stats["engine"] = "propagation"  # the model's share ran out: enumerate
     good = backpropagate(prep, goal, n, budget, start)
     if good is None:
-        return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
-    verdict, counts = decide_start(prep, good, start, n, seed, budget.remaining())
-    stats["time"] = budget.elapsed()
+        return Result(Status.LIMIT, None, stats)
+    verdict, counts = decide_start(prep, good, start, n, seed, budget)
     if verdict != "sat":
         return Result(Status.LIMIT if verdict == "limit" else Status.INFEASIBLE, None, stats)
     if n is None:  # some number suffices: realise it with the fewest (P3)
@@ -204,13 +204,12 @@ def exist(world, *, time_limit=None, seed=0, robots=None, engine="auto", **_) ->
 
         status, n = min_robots_prepared(prep, start, goal, budget)
         if status != "found":
-            return Result(Status.LIMIT, None, dict(stats, time=budget.elapsed()))
+            return Result(Status.LIMIT, None, stats)
         plan = plan_for_team(prep, start, goal, n, budget, "P1", stats)
     else:
         found, walk = S.search(prep.ftg, [(start, counts)], goal, n, budget)
         plan = None if found != "found" else plan_dict(
             prep, walk, place_robots(prep, start, counts), "P1", stats)
-    stats["time"] = budget.elapsed()
     if plan is None:
         return Result(Status.LIMIT, None, stats)
     return Result(Status.SOLVED, plan, stats)

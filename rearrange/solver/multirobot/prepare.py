@@ -39,12 +39,9 @@ instances are immutable, and several questions about one world share one decompo
 """
 from __future__ import annotations
 
-import functools
-import time
 from typing import Any, Callable, Protocol, Sequence, runtime_checkable
 
 from rearrange.budget import Budget
-from rearrange.result import Result, Status
 
 
 @runtime_checkable
@@ -194,18 +191,3 @@ def setup(world, budget):
     start, goal = prep.nodes
     return budget, prep, start, goal
 
-
-def limited(query):
-    """A query whose decomposition or constraint model ran out of time returns
-    ``Status.LIMIT``."""
-    from rearrange.budget import LimitReached
-    from rearrange.geometry.boxes_decomposition import DecompositionLimit
-
-    @functools.wraps(query)
-    def wrapper(world, *args, **kwargs):
-        t0 = time.perf_counter()
-        try:
-            return query(world, *args, **kwargs)
-        except (DecompositionLimit, LimitReached):
-            return Result(Status.LIMIT, None, {"time": time.perf_counter() - t0})
-    return wrapper

@@ -40,16 +40,18 @@ from dataclasses import dataclass, field
 
 import networkx as nx
 
-from rearrange.budget import Budget
+from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import Config, GridWorld
+from rearrange.solver.push.matching import matchable
 from rearrange.solver.push.pushing import push_heuristic, sweep_in
-from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, walk_distances,
-                                          walk_moves)
+from rearrange.solver.push.search import (
+    CostMap,
+    ForwardSearch,
+    GoalSearch,
+    walk_distances,
+    walk_moves,
+)
 from rearrange.solver.push.space import PushSpace, frozen_blocked
-
-
-class BudgetExhausted(Exception):
-    """Raised inside the DFS when the Plan() budget or the time limit runs out."""
 
 
 class _Restart(Exception):
@@ -103,23 +105,6 @@ class SearchStats:
     contacts_tried: int = 0
     backtracks: int = 0
     extra: dict = field(default_factory=dict)
-
-
-def _matchable(adj: dict[int, set], goals: set) -> bool:
-    """Kuhn's augmenting paths: does every body in ``adj`` get a distinct goal in ``goals``?"""
-    owner: dict = {}
-
-    def try_assign(b, seen):
-        for g in sorted(adj[b] & goals):
-            if g in seen:
-                continue
-            seen.add(g)
-            if g not in owner or try_assign(owner[g], seen):
-                owner[g] = b
-                return True
-        return False
-
-    return all(try_assign(b, set()) for b in sorted(adj))
 
 
 class LPlan:
@@ -183,7 +168,7 @@ class LPlan:
                 continue
             goals = free_goals[gi]
             adj = {i: {g for g in goals if self._static_reach(i, anchors[i], g)} for i in rest}
-            if not _matchable(adj, goals):
+            if not matchable(adj, goals):
                 return False
         return True
 
@@ -296,7 +281,7 @@ class LPlan:
         st = self.stats
         st.plan_calls += 1
         if st.plan_calls > self.max_calls or self.budget.expired():
-            raise BudgetExhausted()
+            raise LimitReached("time", "Plan() calls or time")
         if self._restart_at is not None and st.plan_calls > self._restart_at:
             raise _Restart()
         w = self.world
@@ -368,6 +353,6 @@ def lplan_from(world: GridWorld, config: Config, graph, budget: Budget,
                seed)
     try:
         segs = lp.run()
-    except BudgetExhausted:
+    except LimitReached:
         return None, True
     return segs, False
