@@ -301,9 +301,9 @@ def main(argv=None):
         text = scale_table(rows) + "\n\n" + stairs_table(srows)
         print(text)
         rows += srows
-        with open(os.path.join(results, "multirobot_scale.txt"), "w") as fh:
-            fh.write(text + "\n")
         out = args.out or os.path.join(results, "multirobot_scale.json")
+        with open(os.path.splitext(out)[0] + ".txt", "w") as fh:
+            fh.write(text + "\n")
         os.makedirs(os.path.dirname(out), exist_ok=True)
         with open(out, "w") as fh:
             json.dump({"seed": args.seed, "quick": args.quick, "limit": args.limit,
