@@ -21,6 +21,9 @@ def register(sub, modules) -> None:
     add_budget_arguments(p)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--engine", choices=("auto", "propagation", "cpsat"), default="auto",
+                   help="explicit propagation, the CP-SAT walk model, or the faster per "
+                        "question (default)")
     p.set_defaults(func=cmd_robots)
 
 
@@ -37,7 +40,7 @@ def cmd_robots(args) -> int:
                             "`rearrange robots` needs a multirobot-boxes instance")
     method = "msr" if args.msr else "min-robots"
     result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
-                             progress=not (args.quiet or args.json))
+                             progress=not (args.quiet or args.json), engine=args.engine)
     plan = result.plan or {}
     if result.status.value == "limit":
         out = {"status": "limit"}

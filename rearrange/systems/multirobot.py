@@ -15,27 +15,36 @@ KIND = "multirobot-boxes"
 _ROBOTS = Option("robots", int, None, "ask for this many robots (default: the instance's "
                  "robots.count, or any number)", min=1, max=10_000, nullable=True,
                  flag="--team-size")
+#: Which reasoning decides the question: the explicit propagation of robot assignments,
+#: the CP-SAT walk model with symbolic counts, or ``auto``, the faster per question as
+#: measured by ``benchmarks/multirobot.py --scale`` (docs/multirobot.md).
+_ENGINE = Option("engine", str, "auto", "propagation (explicit assignments), cpsat (walk "
+                 "model with symbolic robot counts) or auto (the faster per question)",
+                 choices=("auto", "propagation", "cpsat"))
+#: (with engine="cpsat" the results also carry cp_models, cp_horizon and cp_variables)
 _STATS = stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges")
 
 # What each method guarantees holds within the model of Sec. 7 (robots free in their
 # components, packing not limiting); ``shortest`` is optimal over walks of the FTG, whose
-# nodes are the strata's representatives, not over all paths.
+# nodes are the strata's representatives, not over all paths.  With engine="cpsat" the
+# guarantees hold by the walk model's horizon bounds (docs/multirobot.md): infeasibility
+# and P3 optimality are proved once the horizon reaches them, else the budget gives LIMIT.
 METHODS = {
     "ftg": Method(
         "ftg", KIND, "rearrange.solver.multirobot.planner:synthesize",
         "P2 synthesis from the instance's robot starts (P1 existence when it gives none)",
         Guarantees(complete=True, optimal=False, proves_infeasibility=True),
-        options=(_ROBOTS,), stats=_STATS),
+        options=(_ROBOTS, _ENGINE), stats=_STATS),
     "p1": Method(
         "p1", KIND, "rearrange.solver.multirobot.planner:exist",
         "P1 existence for some placement of robots.count robots (or of any number)",
         Guarantees(complete=True, optimal=False, proves_infeasibility=True),
-        options=(_ROBOTS,), stats=_STATS),
+        options=(_ROBOTS, _ENGINE), stats=_STATS),
     "min-robots": Method(
         "min-robots", KIND, "rearrange.solver.multirobot.optimize:min_robots",
         "P3: the fewest robots that can push the object from start to goal",
         Guarantees(complete=True, optimal="robots", proves_infeasibility=True),
-        stats=_STATS),
+        options=(_ENGINE,), stats=_STATS),
     "shortest": Method(
         "shortest", KIND, "rearrange.solver.multirobot.optimize:shortest_path",
         "P3: the shortest feasible object path over the FTG and the robots it needs",
@@ -47,9 +56,8 @@ METHODS = {
         "P4: minimum sufficient robots over every feasible start/goal pair",
         Guarantees(complete=True, optimal="exact bound", proves_infeasibility=True),
         options=(Option("points", object, None, "object positions to restrict starts and "
-                        "goals to (Python only)", cli=False),),
-        stats=stats_keys("tiles", "strata", "ecs", "ftg_nodes", "ftg_edges",
-                         "msr_team_sizes_tried")),
+                        "goals to (Python only)", cli=False), _ENGINE),
+        stats=stats_keys(*_STATS, "msr_team_sizes_tried")),
 }
 DEFAULT_METHOD = "ftg"
 

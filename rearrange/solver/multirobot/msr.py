@@ -6,8 +6,8 @@ robots any path between them needs.  Constraints are propagated from every node,
 from a goal, and joined over all outgoing edges, over the FTG condensed into its strongly
 connected components so that one pass over the acyclic condensation makes it consistent:
 
-* for a team size n, the state graph (node, assignment) is condensed (scipy's strong
-  components); in reverse topological order each condensed node gets the set of FTG nodes
+* for a team size n, the state graph (node, assignment) is condensed into its strong
+  components (scipy); in reverse topological order (networkx) of the condensation each condensed node gets the set of FTG nodes
   reachable from it, the union of its own and of all its successors' (the conjunction of
   what every outgoing edge allows, kept as a bitset);
 * R_n(s), the goals reachable from s with n robots, is the union over assignments at s;
@@ -21,16 +21,17 @@ does agree with the propagation.
 """
 from __future__ import annotations
 
+import networkx as nx
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from rearrange.budget import Budget
-from rearrange.encodings.run import solve_cp_sat
 from rearrange.encodings.multirobot import build_assignment_model, decode_assignment
+from rearrange.encodings.run import solve_cp_sat
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import prepared
+from rearrange.solver.multirobot.prepare import ncomp, prepared
 
 
 def reach_sets(prep, n, budget, quiet=True):
@@ -38,16 +39,16 @@ def reach_sets(prep, n, budget, quiet=True):
     occupancy abstraction), or ``None`` when the budget runs out."""
     from rearrange.progress import Progress
 
-    dec, ftg = prep.dec, prep.ftg
+    ftg = prep.ftg
     states, index, rows, cols = [], {}, [], []
-    for s in dec.strata:
-        for c in S.initial_assignments(s.ncomp, n):
-            index[(s.sid, c)] = len(states)
-            states.append((s.sid, c))
+    for sid in sorted(ftg.nodes):
+        for c in S.initial_assignments(ncomp(prep, sid), n):
+            index[(sid, c)] = len(states)
+            states.append((sid, c))
     label = "P4 any team" if n is None else f"P4 team of {n}"
     with Progress(len(states), label, quiet=quiet) as bar:
         for k, st in enumerate(states):
-            for _, new, _, _ in S.step(ftg, dec, st, n):
+            for _, new, _, _ in S.step(ftg, st, n):
                 rows.append(k)
                 cols.append(index[new])
             if k % 512 == 0:
@@ -55,28 +56,22 @@ def reach_sets(prep, n, budget, quiet=True):
                 if budget.expired():
                     return None
     m = len(states)
+    # strong components of the state graph (scipy: the graph has 10^5-10^6 edges), then
+    # the condensation, a DAG far smaller, ordered topologically by networkx
     graph = csr_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(m, m))
-    ncomp, label = connected_components(graph, directed=True, connection="strong")
-    bits = [0] * ncomp
+    _, member = connected_components(graph, directed=True, connection="strong")
+    la, lb = member[np.asarray(rows, dtype=np.int64)], member[np.asarray(cols, dtype=np.int64)]
+    keep = la != lb
+    cond = nx.DiGraph()
+    cond.add_nodes_from(range(int(member.max()) + 1 if m else 0))
+    cond.add_edges_from(set(zip(la[keep].tolist(), lb[keep].tolist())))
+    bits = [0] * cond.number_of_nodes()
     for k, (sid, _) in enumerate(states):
-        bits[label[k]] |= 1 << sid
-    succ = [set() for _ in range(ncomp)]
-    indeg = [0] * ncomp
-    for a, b in zip(rows, cols):
-        la, lb = label[a], label[b]
-        if la != lb and lb not in succ[la]:
-            succ[la].add(lb)
-            indeg[lb] += 1
-    order = [c for c in range(ncomp) if indeg[c] == 0]
-    for c in order:  # Kahn: a topological order of the condensation
-        for d in succ[c]:
-            indeg[d] -= 1
-            if indeg[d] == 0:
-                order.append(d)
-    for c in reversed(order):
-        for d in succ[c]:
+        bits[member[k]] |= 1 << sid
+    for c in reversed(list(nx.topological_sort(cond))):
+        for d in cond.successors(c):
             bits[c] |= bits[d]
-    return {st: bits[label[k]] for k, st in enumerate(states)}
+    return {st: bits[member[k]] for k, st in enumerate(states)}
 
 
 def _per_node(prep, reach, n):
@@ -88,23 +83,29 @@ def _per_node(prep, reach, n):
     return out
 
 
-def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
-                              points=None) -> Result:
+def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int = 0,
+                              progress: bool = False, points=None,
+                              engine: str = "auto") -> Result:
     """P4: the MSR bound of the world and a (start, goal) pair that needs it.
 
     ``points``: optionally, object positions to restrict starts and goals to (the strata
-    containing them); by default every position of Q_M^free counts."""
+    containing them); by default every position of Q_M^free counts.  ``engine``:
+    propagation (default) or the CP-SAT walk model, pair by pair."""
+    from rearrange.solver.multirobot.planner import pick_engine
+
     budget = Budget.of(budget)
     quiet = not progress
     prep = prepared(world, (), budget)
     stats = prep.stats()
+    if pick_engine(engine, "p4") == "cpsat":
+        return _msr_cp(prep, points, budget, seed, stats)
     full = reach_sets(prep, None, budget, quiet)
     if full is None:
         return Result(Status.LIMIT, None, stats)
     if points is None:
-        sids = [s.sid for s in prep.dec.strata]
+        sids = sorted(prep.ftg.nodes)
     else:
-        sids = sorted({prep.dec.locate(prep.uw.point(p)) for p in points} - {None})
+        sids = sorted({prep.locate(p) for p in points} - {None})
     mask = sum(1 << sid for sid in sids)
     target = {sid: b & mask for sid, b in _per_node(prep, full, None).items()}
     layers, prev, n = [], {sid: 1 << sid for sid in sids}, 0
@@ -126,8 +127,7 @@ def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int 
     goal = (new & -new).bit_length() - 1
     bound = _cp_sat_bound(prep, layers, start, goal, seed, budget)
     stats.update(msr_team_sizes_tried=n)
-    uw = prep.uw
-    pair = [uw.world(prep.dec.strata[start].rep), uw.world(prep.dec.strata[goal].rep)]
+    pair = [prep.node_point(start), prep.node_point(goal)]
     return Result(Status.OPTIMAL, {"msr": bound, "pair": pair, "stats": stats}, stats)
 
 
@@ -135,8 +135,36 @@ def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
     """min sum_k m_k over assignments at ``start`` that reach ``goal`` (CP-SAT)."""
     allowed = sorted({c for reach in layers for (sid, c), b in reach.items()
                       if sid == start and b >> goal & 1})
-    model, vm = build_assignment_model(prep.dec.strata[start].ncomp, allowed, minimize=True)
+    model, vm = build_assignment_model(ncomp(prep, start), allowed, minimize=True)
     out = solve_cp_sat(model, budget, seed=seed)
     if not out.feasible:  # the layers hold an assignment at start that reaches goal
         raise ValueError("CP-SAT found no assignment the propagation holds")
     return int(sum(decode_assignment(out.solver, vm)))
+
+
+def _msr_cp(prep, points, budget, seed, stats) -> Result:
+    """P4 by the CP-SAT walk model.  The bilevel max-min is split soundly into one
+    minimisation per (start, goal) pair: MSR = max over pairs joined for some team of the
+    pair's exact minimum (``walk.cp_walk`` with ``minimize``), 0 when no pair is joined.
+    Pairs whose goal no FTG path reaches are skipped without a model."""
+    import networkx as nx
+
+    from rearrange.solver.multirobot.walk import cp_walk
+
+    if points is None:
+        sids = sorted(prep.ftg.nodes)
+    else:
+        sids = sorted({prep.locate(p) for p in points} - {None})
+    best, pair, models = 0, None, 0
+    for s in sids:
+        below = nx.descendants(prep.ftg, s)
+        for g in sids:
+            if g == s or g not in below:
+                continue
+            found, _, n, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats)
+            models += 1
+            if found == "found" and n > best:
+                best, pair = n, (s, g)
+    stats.update(msr_pairs_solved=models, msr_team_sizes_tried=0)
+    where = None if pair is None else [prep.node_point(pair[0]), prep.node_point(pair[1])]
+    return Result(Status.OPTIMAL, {"msr": best, "pair": where, "stats": stats}, stats)

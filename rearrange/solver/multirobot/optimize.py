@@ -13,22 +13,23 @@ from __future__ import annotations
 from rearrange.budget import Budget
 from rearrange.result import Result, Status
 from rearrange.solver.multirobot import search as S
-from rearrange.solver.multirobot.planner import plan_for_team, setup, start_states
+from rearrange.solver.multirobot.planner import plan_for_team, start_states
+from rearrange.solver.multirobot.prepare import setup
 
 
 def min_robots_prepared(prep, start, goal, budget):
     """("found", k), ("none", None) or ("limit", None)."""
     if start == goal:
         return "found", 0
-    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
+    found, walk = S.search(prep.ftg, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
         return found, None
-    bound = S.walk_robot_count(prep.ftg, prep.dec, [s[0][0] for s in walk], budget)
+    bound = S.walk_robot_count(prep.ftg, [s[0][0] for s in walk], budget)
     if bound is None:
         return "limit", None
     for n in range(1, bound):
-        found, _ = S.search(prep.ftg, prep.dec, start_states(prep, start, n), goal, n, budget)
+        found, _ = S.search(prep.ftg, start_states(prep, start, n), goal, n, budget)
         if found == "limit":
             return "limit", None
         if found == "found":
@@ -37,10 +38,20 @@ def min_robots_prepared(prep, start, goal, budget):
 
 
 def min_robots(world, *, budget: Budget | None = None, seed: int = 0,
-               progress: bool = False) -> Result:
-    """P3: the fewest robots that can push the object from start to goal, with a plan."""
-    budget = Budget.of(budget)
-    budget, prep, start, goal = setup(world, budget)
+               progress: bool = False, engine: str = "auto") -> Result:
+    """P3: the fewest robots that can push the object from start to goal, with a plan
+    (``engine``: explicit propagation, or the CP-SAT walk model minimising the team)."""
+    from rearrange.solver.multirobot.planner import _cp_plan, pick_engine
+
+    budget, prep, start, goal = setup(world, Budget.of(budget))
+    if pick_engine(engine, "p3") == "cpsat":
+        stats = prep.stats()
+        status, plan = _cp_plan(prep, start, goal, budget, seed, "P3-min", stats,
+                                minimize=True)
+        if plan is None:
+            return Result(status, {"min_robots": None}, stats)
+        plan["min_robots"] = plan["robot_count"]
+        return Result(status, plan, stats)
     status, k = min_robots_prepared(prep, start, goal, budget)
     stats = prep.stats()
     if status == "limit":
@@ -57,14 +68,13 @@ def min_robots(world, *, budget: Budget | None = None, seed: int = 0,
 def shortest_path(world, *, budget: Budget | None = None, seed: int = 0,
                   progress: bool = False) -> Result:
     """P3: the shortest feasible object path over the FTG, and the robots it needs."""
-    budget = Budget.of(budget)
-    budget, prep, start, goal = setup(world, budget)
+    budget, prep, start, goal = setup(world, Budget.of(budget))
     stats = prep.stats()
-    found, walk = S.search(prep.ftg, prep.dec, start_states(prep, start, None), goal, None,
+    found, walk = S.search(prep.ftg, start_states(prep, start, None), goal, None,
                            budget, shortest=True)
     if found != "found":
         return Result(Status.LIMIT if found == "limit" else Status.INFEASIBLE, None, stats)
-    k = S.walk_robot_count(prep.ftg, prep.dec, [s[0][0] for s in walk], budget)
+    k = S.walk_robot_count(prep.ftg, [s[0][0] for s in walk], budget)
     if k is None:
         return Result(Status.LIMIT, None, stats)
     plan = plan_for_team(prep, start, goal, k, budget, "P3-shortest", stats, shortest=True)
