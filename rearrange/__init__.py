@@ -54,7 +54,17 @@ def solve(instance, method: str | None = None, *, time_limit: float | None = Non
     if name not in ad.METHODS:
         raise ValueError(f"unknown method {name!r} for {instance.kind} "
                          f"(known: {', '.join(ad.METHODS)})")
-    return resolve(ad.METHODS[name])(instance, time_limit=time_limit, seed=seed, **options)
+    spec = ad.METHODS[name]
+    from rearrange.options import Method
+
+    if isinstance(spec, Method):  # the declared form: options checked, one Budget
+        from rearrange.budget import Budget
+
+        quiet = options.pop("quiet", True)
+        bound = spec.bind(options)
+        return spec.resolve()(instance, budget=Budget(time_limit), seed=seed,
+                              progress=not quiet, **bound)
+    return resolve(spec)(instance, time_limit=time_limit, seed=seed, **options)
 
 
 def plan_to_dict(instance, result: Result) -> dict:

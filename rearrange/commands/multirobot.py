@@ -33,9 +33,10 @@ def cmd_robots(args) -> int:
     from rearrange.systems import adapter
 
     inst = rearrange.load(args.instance)
-    if inst.kind != "multirobot-boxes":
+    if inst.kind not in ("multirobot-boxes", "multirobot-discs"):
         raise InstanceError(args.instance, "field 'kind'",
-                            "`rearrange robots` needs a multirobot-boxes instance")
+                            "`rearrange robots` needs a multirobot-boxes or "
+                            "multirobot-discs instance")
     method = "msr" if args.msr else "min-robots"
     result = rearrange.solve(inst, method, time_limit=args.time_limit, seed=args.seed,
                              quiet=args.quiet)

@@ -20,6 +20,7 @@ import importlib
 SYSTEMS: dict[str, str] = {
     "grid-push": "rearrange.systems.push",
     "multirobot-boxes": "rearrange.systems.multirobot",
+    "multirobot-discs": "rearrange.systems.multirobot_discs",
     "pebble-shelf": "rearrange.systems.pebble",
 }
 

@@ -1,0 +1,234 @@
+"""Robot trajectories for a walk on the PRM FTG of a disc world (Sec. 7.2: transit and
+transfer tasks of the MM-PRM reduction).
+
+For each FTG edge of the walk, whose labels say which components supply the two pushers
+and where every other robot must end up:
+
+1. every other robot that must move goes, inside its component, to a *safe* spot: a
+   region of F_R that neither the object nor the pushers sweep, lying in its component at
+   both ends of the push and in the component its assignment sends it to (robots already in
+   such a region stay);
+2. the pushers go to their stand-off points, step in to contact together, push in tandem
+   (object and pushers translate together), and step back;
+3. robots move one at a time along paths that avoid the other robots (discs of twice the
+   radius around them), so the replay has no robot-robot contact.
+
+When no safe region exists for a long push (a robot must follow the object through a
+deforming component), the push is halved and each half executed in turn, as the relation
+itself was refined (``geometry.discs.relation``).
+"""
+from __future__ import annotations
+
+import math
+
+import shapely
+from shapely.geometry import LineString, Point
+
+from rearrange.geometry.discs import (ARC, QUAD_SEGS, component_of, parts, relation,
+                                      robot_components, spaces)
+from rearrange.geometry.discs_paths import transit_path
+from rearrange.solver.multirobot.ftg_prm import pusher_geometry, pusher_teams
+
+MAX_DEPTH = 6
+
+
+class ExecutionError(RuntimeError):
+    """The walk could not be turned into trajectories (never an expected outcome)."""
+
+
+class Executor:
+    """Replays a walk on robot positions, recording every step."""
+
+    def __init__(self, world, ftg, robots):
+        self.world = world
+        self.ftg = ftg
+        self.robots = [tuple(map(float, p)) for p in robots]
+        self.steps: list = []
+        self.q = None
+        self.h = world.robot_radius / 2
+
+    # -- recording ---------------------------------------------------------------------
+    def _record(self):
+        self.steps.append({"object": list(self.q), "robots": [list(p) for p in self.robots]})
+
+    def _others(self, r, extra=()):
+        pts = [p for k, p in enumerate(self.robots) if k != r] + list(extra)
+        if not pts:
+            return None
+        return shapely.union_all([Point(p).buffer(2 * self.world.robot_radius * ARC, quad_segs=QUAD_SEGS)
+                                  for p in pts])
+
+    def transit(self, r, target, comps):
+        """Move robot ``r`` to ``target`` inside its component, avoiding other robots."""
+        a = self.robots[r]
+        if math.dist(a, target) < 1e-12:
+            return
+        k = component_of(comps, a)
+        if k is None:
+            raise ExecutionError(f"robot {r} at {a} is outside Q_R^free")
+        region = comps[k]
+        others = self._others(r)
+        if others is not None:
+            region = region.difference(others)
+        part = next((p for p in parts(region) if p.covers(Point(a))), None)
+        if part is None:
+            raise ExecutionError(f"robot {r} is boxed in by other robots")
+        path = transit_path(part, a, target, self.h)
+        if path is None:
+            raise ExecutionError(f"robot {r} cannot reach {target}")
+        for p in path[1:]:
+            self.robots[r] = tuple(p)
+            self._record()
+
+    # -- one push ----------------------------------------------------------------------
+    def push(self, q1, q2, pushers, normals, targets, depth=0):
+        """Push q1 -> q2 with robots ``pushers`` (contact normals ``normals``); every other
+        robot r in ``targets`` must end in component ``targets[r]`` of Q_R^free(q2)."""
+        w = self.world
+        comps1, comps2 = robot_components(w, q1), robot_components(w, q2)
+        geo = [pusher_geometry(w, q1, q2, n) for n in normals]
+        blocked = [LineString([q1, q2]).buffer(w.rm + w.rr, quad_segs=QUAD_SEGS)]
+        blocked += [LineString([s1, c1, c2, s2]).buffer(2 * w.rr, quad_segs=QUAD_SEGS)
+                    for c1, c2, s1, s2 in geo]
+        safe = parts(spaces(w).robot_free.difference(shapely.union_all(blocked)))
+        regions = {}
+        for r, t in sorted(targets.items()):
+            k = component_of(comps1, self.robots[r])
+            fit = [s for s in safe if _inside(s, comps1, k) and _inside(s, comps2, t)]
+            if not fit:
+                regions = None
+                break
+            regions[r] = fit
+        if regions is None:
+            return self._halve(q1, q2, pushers, normals, targets, depth)
+        spots = {}
+        for r in sorted(regions):
+            p = self.robots[r]
+            if any(s.buffer(-w.tolerance).covers(Point(p)) for s in regions[r]) and \
+                    self._clear(r, p, spots) and \
+                    all(math.dist(p, g[2]) >= 2 * w.rr * 1.01 for g in geo):
+                spots[r] = p
+        for r in sorted(regions):
+            if r in spots:
+                continue
+            spot = self._spot(r, regions[r], spots, geo)
+            spots[r] = spot
+            self.transit(r, spot, comps1)
+        d = 2 * w.robot_radius * ARC
+        blocks = lambda a, b: math.dist(geo[b][2], self.robots[pushers[a]]) < d
+        if len(set(component_of(comps1, self.robots[r]) for r in pushers)) == 1 and \
+                blocks(0, 1) + blocks(1, 0) > (
+                    math.dist(geo[1][2], self.robots[pushers[1]]) < d) + (
+                    math.dist(geo[0][2], self.robots[pushers[0]]) < d):
+            pushers = pushers[::-1]  # same component: swap who takes which contact
+        order = list(zip(pushers, geo))
+        if blocks(1, 0) if order[0][0] == pushers[0] else blocks(0, 1):
+            order.reverse()  # the second pusher stands where the first must go
+        first, second = order[0][0], order[1][0]
+        if math.dist(order[0][1][2], self.robots[second]) < d:
+            k = component_of(comps1, self.robots[second])
+            aside = self._spot(second, [comps1[k]], spots, geo)
+            self.transit(second, aside, comps1)
+        for r, (c1, c2, s1, s2) in order:
+            self.transit(r, s1, comps1)
+        for r, (c1, c2, s1, s2) in zip(pushers, geo):  # step in together
+            self.robots[r] = c1
+        self._record()
+        self.q = tuple(q2)
+        for r, (c1, c2, s1, s2) in zip(pushers, geo):
+            self.robots[r] = c2
+        self._record()
+        for r, (c1, c2, s1, s2) in zip(pushers, geo):  # step back together
+            self.robots[r] = s2
+        self._record()
+
+    def _clear(self, r, p, spots):
+        d = 2 * self.world.rr + 1e-9
+        return all(math.dist(p, self.robots[k]) >= d for k in range(len(self.robots))
+                   if k != r and k not in spots) and \
+            all(math.dist(p, s) >= d for k, s in spots.items() if k != r)
+
+    def _spot(self, r, regions, spots, geo):
+        """A point of ``regions`` nearest robot ``r``, clear of every other robot and spot."""
+        w = self.world
+        avoid = [self.robots[k] for k in range(len(self.robots))
+                 if k != r and k not in spots] + list(spots.values())
+        avoid += [s1 for _, _, s1, _ in geo]
+        here = Point(self.robots[r])
+        best = None
+        for s in regions:
+            room = s.buffer(-max(w.tolerance * 10, 1e-6 * w.robot_radius))
+            if avoid:
+                room = room.difference(shapely.union_all([
+                    Point(p).buffer(2 * w.rr * 1.01, quad_segs=QUAD_SEGS) for p in avoid]))
+            if room.is_empty:
+                continue
+            p = shapely.ops.nearest_points(room, here)[0] if not room.covers(here) else here
+            cand = room.representative_point() if not room.covers(p) else p
+            d = cand.distance(here)
+            if best is None or d < best[0]:
+                best = (d, (cand.x, cand.y))
+        if best is None:
+            raise ExecutionError(f"no room for robot {r} to wait")
+        return best[1]
+
+    def _halve(self, q1, q2, pushers, normals, targets, depth):
+        w = self.world
+        if depth >= MAX_DEPTH:
+            raise ExecutionError(f"no safe region for the robots pushing {q1} -> {q2}")
+        m = ((q1[0] + q2[0]) / 2, (q1[1] + q2[1]) / 2)
+        c1, cm, c2 = robot_components(w, q1), robot_components(w, m), robot_components(w, q2)
+        r1, r2 = relation(w, q1, m, c1, cm), relation(w, m, q2, cm, c2)
+        mid = {}
+        for r, t in targets.items():
+            k = component_of(c1, self.robots[r])
+            options = sorted(b for a, b in r1 if a == k and (b, t) in r2)
+            if not options:
+                raise ExecutionError(f"robot {r} cannot follow the relation")
+            mid[r] = options[0]
+        self.push(q1, m, pushers, normals, mid, depth + 1)
+        self.push(m, q2, pushers, normals, targets, depth + 1)
+
+
+def _inside(s, comps, k):
+    return k is not None and component_of(comps, s.representative_point()) == k
+
+
+def execute(world, ftg, walk, robots) -> tuple[list, list]:
+    """(steps, object_path) for ``walk`` from robot positions ``robots``."""
+    ex = Executor(world, ftg, robots)
+    first = walk[0][0][0]
+    ex.q = tuple(ftg.nodes[first]["pos"])
+    path = [list(ex.q)]
+    for (node, counts), edge, team, flow in walk:
+        if edge is None:
+            break
+        comps1 = ftg.nodes[edge.u]["comps"]
+        comps2 = ftg.nodes[edge.v]["comps"]
+        where = [component_of(comps1, p) for p in ex.robots]
+        have = tuple(where.count(k) for k in range(len(comps1)))
+        if have != tuple(counts):
+            raise ExecutionError(f"robots {where} do not match assignment {counts}")
+        normals = ftg.edges[edge.u, edge.v]["normals"][team]
+        q1, q2 = ftg.nodes[edge.u]["pos"], ftg.nodes[edge.v]["pos"]
+        pushers, used = [], set()
+        for (b, _), n in zip(team, normals):
+            s1 = pusher_geometry(world, q1, q2, n)[2]
+            cands = [r for r in range(len(ex.robots)) if where[r] == b and r not in used]
+            r = min(cands, key=lambda r: (math.dist(ex.robots[r], s1), r))
+            pushers.append(r)
+            used.add(r)
+        pool: dict = {}
+        for r in range(len(ex.robots)):
+            if r not in used:
+                pool.setdefault(where[r], []).append(r)
+        targets = {}
+        for k, t, n in flow:
+            for _ in range(n):
+                targets[pool[k].pop(0)] = t
+        ex.push(q1, q2, pushers, normals, targets)
+        path.append(list(q2))
+    return ex.steps, path
+
+
+__all__ = ["execute", "ExecutionError", "pusher_teams"]

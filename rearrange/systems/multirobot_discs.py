@@ -1,0 +1,169 @@
+"""Adapter of the multirobot FTG planner to polygonal disc worlds (Lindzey et al. 2014,
+Sec. 7 "Polygonal Obstacles"): ``kind: "multirobot-discs"``.
+
+The questions are the box worlds' (P1-P4 in ``solver.multirobot``), asked of the disc
+world's exact EC decomposition and PRM FTG (``solver.multirobot.discs_prepare``).  Their
+guarantees are those of a PRM: probabilistically complete (a larger ``samples`` never
+loses a solution), and infeasibility is proved only for the roadmap.
+"""
+from __future__ import annotations
+
+from rearrange.errors import PlanError
+from rearrange.options import Guarantees, Method, Option, stats_keys
+from rearrange.result import CheckReport, Result, Status
+
+KIND = "multirobot-discs"
+
+_PRM = (
+    Option("samples", int, None, "PRM samples of Q_M^free (default: about a dozen "
+           "neighbours each)", min=2, max=5000, nullable=True),
+    Option("radius", float, None, "PRM connection radius (default: 2 (R_M + R_R))",
+           min=1e-6, nullable=True),
+)
+_STATS = stats_keys("tiles", "ecs", "wedges", "prm_samples", "ftg_nodes", "ftg_edges")
+_PROB = Guarantees(complete="probabilistically (PRM)", optimal=False,
+                   proves_infeasibility="on the roadmap only")
+
+
+def _method(name, fn, summary, optimal=False, extra=()):
+    g = Guarantees(_PROB.complete, optimal, _PROB.proves_infeasibility)
+    return Method(name, KIND, f"rearrange.systems.multirobot_discs:{fn}", summary, g,
+                  options=_PRM + tuple(extra), stats=_STATS, randomized=True)
+
+
+METHODS = {
+    "ftg": _method("ftg", "solve_ftg", "P2 synthesis from the robots' starts (P1 without)"),
+    "p1": _method("p1", "solve_p1", "P1: does some placement of robots push it to the goal",
+                  extra=(Option("team_size", int, None, "number of robots (default: the "
+                                "instance's, else any)", min=0, max=64, nullable=True),)),
+    "min-robots": _method("min-robots", "solve_min_robots", "P3: fewest robots, with a plan",
+                          optimal="robots, over the roadmap"),
+    "shortest": _method("shortest", "solve_shortest", "P3: shortest object path over the "
+                        "roadmap", optimal="path length over FTG walks"),
+    "msr": _method("msr", "solve_msr", "P4: minimum sufficient robots over the roadmap",
+                   optimal="exact bound over the roadmap"),
+}
+DEFAULT_METHOD = "ftg"
+
+
+def _run(query, instance, budget, seed, samples, radius, **kw) -> Result:
+    from rearrange.budget import LimitReached
+    from rearrange.solver.multirobot.discs_execute import ExecutionError
+    from rearrange.solver.multirobot.discs_prepare import with_prm
+
+    pw = with_prm(instance, samples, radius, seed)
+    try:
+        return query(pw, time_limit=budget.remaining(), seed=seed, **kw)
+    except LimitReached as exc:
+        return Result(Status.LIMIT, None, {"time": budget.elapsed(), "limit": exc.what})
+    except ExecutionError as exc:  # a walk the executor could not realise: say so
+        return Result(Status.UNKNOWN, None, {"time": budget.elapsed(),
+                                             "execution_error": str(exc)})
+
+
+def solve_ftg(instance, *, budget, seed: int = 0, progress: bool = False, samples=None,
+              radius=None) -> Result:
+    from rearrange.solver.multirobot.planner import synthesize
+
+    return _run(synthesize, instance, budget, seed, samples, radius)
+
+
+def solve_p1(instance, *, budget, seed: int = 0, progress: bool = False, samples=None,
+             radius=None, team_size=None) -> Result:
+    from rearrange.solver.multirobot.planner import exist
+
+    return _run(exist, instance, budget, seed, samples, radius, robots=team_size)
+
+
+def solve_min_robots(instance, *, budget, seed: int = 0, progress: bool = False,
+                     samples=None, radius=None) -> Result:
+    from rearrange.solver.multirobot.optimize import min_robots
+
+    return _run(min_robots, instance, budget, seed, samples, radius)
+
+
+def solve_shortest(instance, *, budget, seed: int = 0, progress: bool = False,
+                   samples=None, radius=None) -> Result:
+    from rearrange.solver.multirobot.optimize import shortest_path
+
+    return _run(shortest_path, instance, budget, seed, samples, radius)
+
+
+def solve_msr(instance, *, budget, seed: int = 0, progress: bool = False, samples=None,
+              radius=None) -> Result:
+    from rearrange.solver.multirobot.msr import minimum_sufficient_robots
+
+    return _run(minimum_sufficient_robots, instance, budget, seed, samples, radius,
+                quiet=not progress)
+
+
+def load(data: dict, source: str | None = None):
+    from rearrange.io.multirobot_discs import parse
+
+    return parse(data, source)
+
+
+def check(instance, plan: dict, source=None) -> CheckReport:
+    from rearrange.geometry.discs_check import check_plan
+    from rearrange.io.multirobot_discs import parse_plan
+
+    status = plan.get("status")
+    if not isinstance(status, str):
+        raise PlanError(source, "field 'status'", f"expected a status string, got {status!r}")
+    if status not in ("solved", "optimal"):
+        return CheckReport(False, None, f"plan has no trajectories (status {status!r})")
+    starts, steps = parse_plan(instance, plan, source)
+    return check_plan(instance, starts, steps)
+
+
+def plan_to_dict(instance, result: Result) -> dict:
+    from rearrange.systems.multirobot import plan_to_dict as boxes
+
+    out = boxes(instance, result)
+    out["kind"] = KIND
+    return out
+
+
+def report(instance, result: Result) -> str:
+    plan = result.plan or {}
+    st = result.stats
+    lines = [f"status: {result.status.value}"]
+    if "ecs" in st:
+        lines.append(f"decomposition: {st['tiles']} tiles, {st['ecs']} equivalence classes, "
+                     f"{st['wedges']} wedges; PRM FTG {st['ftg_nodes']} nodes, "
+                     f"{st['ftg_edges']} edges")
+    if "msr" in plan:
+        lines.append(f"minimum sufficient robots: {plan['msr']}" + (
+            f" (needed from {plan['pair'][0]} to {plan['pair'][1]})" if plan.get("pair")
+            else ""))
+    if "min_robots" in plan:
+        k = plan["min_robots"]
+        lines.append(f"minimum robots: {k}" if k is not None else
+                     "minimum robots: none (no number of robots can push it there)")
+    if "steps" in plan:
+        steps = plan["steps"]
+        prev = [plan["robots_start"]] + [s["robots"] for s in steps]
+        objs = [instance.object_start] + [s["object"] for s in steps]
+        pushes = sum(1 for a, b in zip(objs, objs[1:]) if list(a) != list(b))
+        lines.append(f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
+                     f"tandem pushes, {len(steps) - pushes} transit steps")
+        lines.append("ECs traversed: " + " -> ".join(a["ec"] for a in plan["assignments"]))
+        for a in plan["assignments"]:
+            lines.append(f"  {a['ec']}: " + ", ".join(f"m_{k}={v}" for k, v in
+                                                     a["counts"].items()))
+        del prev
+    if "execution_error" in st:
+        lines.append(f"execution: {st['execution_error']}")
+    lines.append(f"time: {st.get('time_total', st.get('time', 0)):.3f}s")
+    return "\n".join(lines) + "\n"
+
+
+def render(instance, plan, out, view=None, **options):
+    from rearrange.render.multirobot_discs import render as _render
+
+    return _render(instance, plan, out, view=view)
+
+
+def solve_options(args) -> dict:
+    n = getattr(args, "team_size", None)
+    return {} if n is None else {"team_size": n}
