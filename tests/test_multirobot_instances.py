@@ -17,7 +17,8 @@ from rearrange.solver.multirobot.optimize import min_robots, shortest_path
 from rearrange.solver.multirobot.planner import prepare
 
 HERE = os.path.join(os.path.dirname(__file__), "..", "instances", "multirobot")
-FILES = sorted(glob.glob(os.path.join(HERE, "*.json")))
+FILES = sorted(f for f in glob.glob(os.path.join(HERE, "*.json"))
+               if json.load(open(f)).get("kind") == "multirobot-boxes")  # discs: own tests
 
 
 def load(name):

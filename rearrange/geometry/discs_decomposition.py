@@ -133,8 +133,11 @@ def candidate_curves(world: DiscWorld) -> dict:
         cut = shapely.intersection(shapely.union_all(stadia), zone)
         conn += [g for g in shapely.get_parts(cut) if g.geom_type == "LineString"]
     wedges = wedge_positions(world)
-    exist = [Point(w).buffer(world.rm + world.rr, quad_segs=QUAD_SEGS).exterior
-             for w in wedges]
+    exist = []
+    for w in wedges:
+        arc = shapely.intersection(
+            Point(w).buffer(world.rm + world.rr, quad_segs=QUAD_SEGS).exterior, zone)
+        exist += [g for g in shapely.get_parts(arc) if g.geom_type == "LineString"]
     return {"free": rings(sp.object_free), "connectivity": conn, "existence": exist}
 
 

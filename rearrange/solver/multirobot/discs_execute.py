@@ -51,34 +51,55 @@ class Executor:
     def _record(self):
         self.steps.append({"object": list(self.q), "robots": [list(p) for p in self.robots]})
 
-    def _others(self, r, extra=()):
-        pts = [p for k, p in enumerate(self.robots) if k != r] + list(extra)
+    def _others(self, r, extra=(), skip=None):
+        pts = [p for k, p in enumerate(self.robots) if k not in (r, skip)] + list(extra)
         if not pts:
             return None
         return shapely.union_all([Point(p).buffer(2 * self.world.robot_radius * ARC, quad_segs=QUAD_SEGS)
                                   for p in pts])
 
-    def transit(self, r, target, comps):
-        """Move robot ``r`` to ``target`` inside its component, avoiding other robots."""
+    def transit(self, r, target, comps, depth=0):
+        """Move robot ``r`` to ``target`` inside its component, avoiding other robots; a
+        robot standing in the way is first moved aside (packing is not limiting, Sec. 3,
+        but robots must still not collide)."""
         a = self.robots[r]
         if math.dist(a, target) < 1e-12:
             return
         k = component_of(comps, a)
         if k is None:
             raise ExecutionError(f"robot {r} at {a} is outside Q_R^free")
-        region = comps[k]
-        others = self._others(r)
-        if others is not None:
-            region = region.difference(others)
-        part = next((p for p in parts(region) if p.covers(Point(a))), None)
-        if part is None:
-            raise ExecutionError(f"robot {r} is boxed in by other robots")
-        path = transit_path(part, a, target, self.h)
+        path = self._path(r, target, comps[k], self._others(r))
+        if path is None and depth < 2:
+            near = sorted((math.dist(a, p), o) for o, p in enumerate(self.robots) if o != r)
+            for _, o in near:
+                rest = self._others(r, skip=o)
+                free_path = self._path(r, target, comps[k], rest)
+                if free_path is None:
+                    continue
+                corridor = LineString(free_path).buffer(2 * self.world.rr * 1.05) \
+                    if len(free_path) > 1 else Point(free_path[0]).buffer(2 * self.world.rr)
+                ko = component_of(comps, self.robots[o])
+                room = comps[ko].difference(corridor)
+                if room.is_empty:
+                    continue
+                spot = self._spot(o, parts(room), {}, [])
+                self.transit(o, spot, comps, depth + 1)
+                path = self._path(r, target, comps[k], self._others(r))
+                break
         if path is None:
             raise ExecutionError(f"robot {r} cannot reach {target}")
         for p in path[1:]:
             self.robots[r] = tuple(p)
             self._record()
+
+    def _path(self, r, target, region, others):
+        a = self.robots[r]
+        if others is not None:
+            region = region.difference(others)
+        part = next((p for p in parts(region) if p.covers(Point(a))), None)
+        if part is None:
+            return None
+        return transit_path(part, a, target, self.h)
 
     # -- one push ----------------------------------------------------------------------
     def push(self, q1, q2, pushers, normals, targets, depth=0):

@@ -49,7 +49,8 @@ class DiscPrepared:
         self.pw = pw
         self.world = w = pw.world
         self.dec = decompose(w, budget)
-        self.ftg = build_prm_ftg(w, points, pw.samples, pw.radius, pw.seed, budget)
+        self.ftg = build_prm_ftg(w, points, pw.samples, pw.radius, pw.seed, budget,
+                                 fixed=_narrow_tiles(self.dec, pw))
         self.nodes = list(range(len(points)))
         for v, data in self.ftg.nodes(data=True):
             ec, comp = node_labels(self.dec, data["pos"], data["comps"], budget)
@@ -118,6 +119,15 @@ class DiscPrepared:
         e = ec_name(data["ec"])
         return e, [f"{e}{c + 1}" if c is not None else f"{e}?{k + 1}"
                    for k, c in enumerate(data["ec_comp"])]
+
+
+def _narrow_tiles(dec, pw) -> list:
+    """Points of the tiles smaller than the area a sample stands for on average: random
+    samples miss them, and every EC must be reachable by the roadmap."""
+    from rearrange.solver.multirobot.ftg_prm import default_radius
+
+    r = default_radius(pw.world) if pw.radius is None else pw.radius
+    return [t.rep for t in dec.tiles if t.polygon.area < math.pi * r * r / 12]
 
 
 def _grid_points(region, pitch) -> list:

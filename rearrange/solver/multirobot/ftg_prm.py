@@ -49,7 +49,8 @@ def default_radius(world: DiscWorld) -> float:
 
 
 def default_samples(world: DiscWorld, radius: float) -> int:
-    """About a dozen neighbours per sample on average, at least 60."""
+    """About a dozen neighbours per sample on average, at least 60 (the tiles' points are
+    nodes too)."""
     area = spaces(world).object_free.area
     return int(min(MAX_SAMPLES, max(60, math.ceil(12 * area / (math.pi * radius ** 2)))))
 
@@ -149,13 +150,16 @@ def pusher_teams(world: DiscWorld, q1, q2, comps1, comps2) -> dict:
 
 
 def build_prm_ftg(world: DiscWorld, points=(), samples=None, radius=None, seed=0,
-                  budget=None) -> nx.DiGraph:
+                  budget=None, fixed=()) -> nx.DiGraph:
     """The PRM FTG: node attributes ``pos``, ``ncomp``, ``comps`` (the polygons of
     Q_R^free there); edge attributes ``edge`` (:class:`FTGEdge`, teams of two) and
-    ``normals`` ({team: (n1, n2)}).  Nodes 0 .. len(points)-1 are ``points``."""
+    ``normals`` ({team: (n1, n2)}).  Nodes 0 .. len(points)-1 are ``points``, then the
+    ``fixed`` configurations (the tiles' points: every tile of the decomposition, however
+    narrow, has a node, as in the axis-aligned FTG of Sec. 7.2), then the samples."""
     radius = default_radius(world) if radius is None else float(radius)
     n = default_samples(world, radius) if samples is None else int(samples)
-    pts = [tuple(map(float, p)) for p in points] + sample_stream(world, n, seed, budget)
+    pts = [tuple(map(float, p)) for p in points] + [tuple(map(float, p)) for p in fixed] + \
+        sample_stream(world, n, seed, budget)
     g = nx.DiGraph(radius=radius, samples=n, seed=seed)
     for i, q in enumerate(pts):
         if budget is not None:

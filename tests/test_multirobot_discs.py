@@ -1,0 +1,190 @@
+"""Disc worlds (Lindzey et al. 2014, Sec. 7 "Polygonal Obstacles"): parsing, the exact
+decomposition against sampling, the PRM FTG's monotonicity, plans replayed by the checker."""
+import json
+import math
+import os
+
+import pytest
+from hypothesis import given, settings, strategies as st
+from shapely.geometry import Point
+
+import rearrange
+from rearrange.budget import Budget
+from rearrange.errors import InstanceError, PlanError
+from rearrange.geometry.discs import DiscWorld, is_bijection, relation, robot_components
+from rearrange.geometry.discs_decomposition import decompose
+from rearrange.io.multirobot_discs import parse
+from rearrange.solver.multirobot.discs_prepare import DiscPrepared, with_prm
+from rearrange.systems import multirobot_discs as MD
+
+HERE = os.path.join(os.path.dirname(__file__), "..", "instances", "multirobot")
+
+BASE = {"kind": "multirobot-discs", "workspace": [[0, 0], [6, 0], [6, 3], [0, 3]],
+        "obstacles": [[[3, 0], [3.5, 0], [3.5, 1.2], [3, 1.2]]],
+        "object": {"radius": 0.5, "start": [1, 1.5], "goal": [5, 1.5]},
+        "robots": {"radius": 0.25, "start": [[0.3, 0.3], [0.3, 2.7]]}}
+
+
+def world(**changes):
+    d = json.loads(json.dumps(BASE))
+    for k, v in changes.items():
+        d[k] = v
+    return parse(d, "t.json")
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"workspace": [[0, 0], [2, 2], [2, 0], [0, 2]]}, "invalid polygon"),
+    ({"obstacles": ["POLYGON ((0 0, 1 0"]}, "bad WKT"),
+    ({"object": {"radius": 0, "start": [1, 1.5]}}, "radius must be positive"),
+    ({"object": {"radius": 0.5, "start": [3.2, 1.0]}}, "overlaps an obstacle"),
+    ({"object": {"radius": 0.5, "start": [0.2, 1.5]}}, "overlaps an obstacle"),
+    ({"robots": {"radius": 0.25, "start": [[0.3, 0.3], [0.5, 0.3]]}}, "overlaps robot 0"),
+    ({"robots": {"radius": 0.25, "start": [[1.2, 1.5]]}}, "overlaps the object"),
+    ({"tolerance": 0.5}, "tolerance"),
+    ({"object": {"radius": 0.5, "start": [1e300, 1.5]}}, "limit"),
+    ({"obstacles": [[[0, 0]] * 3]}, "invalid polygon"),
+    ({"obstacles": [[[0, 0], [1, 0]]]}, "at least 3"),
+])
+def test_bad_instances_are_one_line_errors(change, message):
+    with pytest.raises(InstanceError) as exc:
+        world(**change)
+    assert message in str(exc.value) and "\n" not in str(exc.value)
+    assert str(exc.value).startswith("t.json: field")
+
+
+def test_nan_and_too_many_vertices():
+    d = json.loads(json.dumps(BASE))
+    d["object"]["start"] = [float("nan"), 1.0]
+    with pytest.raises(InstanceError, match="finite"):
+        parse(d, "t.json")
+    d = json.loads(json.dumps(BASE))
+    ring = [[3 + 0.2 * math.cos(k * 2 * math.pi / 21000), 2 + 0.2 * math.sin(
+        k * 2 * math.pi / 21000)] for k in range(21000)]
+    d["obstacles"] = [ring]
+    with pytest.raises(InstanceError, match="vertices, above the limit"):
+        parse(d, "t.json")
+
+
+def test_wkt_with_hole_is_accepted():
+    w = world(obstacles=["POLYGON ((2.5 0.9, 4 0.9, 4 2.1, 2.5 2.1, 2.5 0.9), "
+                         "(2.9 1.3, 3.6 1.3, 3.6 1.7, 2.9 1.7, 2.9 1.3))"])
+    assert len(w.obstacles) == 1
+
+
+SMALL = DiscWorld.make([[0, 0], [6, 0], [6, 3.5], [0, 3.5]],
+                       [[[2.8, 0], [3.4, 0], [3.4, 1.3], [2.8, 1.3]]], 0.5, (1, 1.75),
+                       (5, 1.75), 0.3)
+
+
+@pytest.fixture(scope="module")
+def dec():
+    return decompose(SMALL, Budget(60))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.data())
+def test_points_of_a_tile_share_its_components(dec, data):
+    """N(q) and the component structure are the tile's for points inside it."""
+    tile = data.draw(st.sampled_from(dec.tiles))
+    inner = tile.polygon.buffer(-0.02)
+    if inner.is_empty:
+        return
+    x0, y0, x1, y1 = inner.bounds
+    fx = data.draw(st.floats(0, 1))
+    fy = data.draw(st.floats(0, 1))
+    q = (x0 + fx * (x1 - x0), y0 + fy * (y1 - y0))
+    if not inner.contains(Point(q)):
+        return
+    comps = robot_components(SMALL, q)
+    assert len(comps) == tile.ncomp
+    rel = relation(SMALL, q, tile.rep, comps, tile.comps)
+    from shapely.geometry import LineString
+    if tile.polygon.contains(LineString([q, tile.rep])):
+        assert is_bijection(rel, len(comps), tile.ncomp)
+
+
+def test_neighbouring_ecs_could_not_be_merged(dec):
+    """Across every boundary between two ECs the components do not correspond one to
+    one; tiles joined into one EC do."""
+    assert dec.adjacency
+    for (t, u), rel in dec.adjacency.items():
+        a, b = dec.tiles[t], dec.tiles[u]
+        if a.ec != b.ec:
+            assert not is_bijection(rel, a.ncomp, b.ncomp)
+    assert len(dec.ecs) > 1 and dec.wedges
+
+
+def test_more_samples_never_lose_a_solution():
+    """The FTG of n samples is a subgraph of the FTG of more (same seed)."""
+    pts = [SMALL.object_start, SMALL.object_goal]
+    small = DiscPrepared(with_prm(SMALL, samples=25, seed=3), pts).ftg
+    big = DiscPrepared(with_prm(SMALL, samples=50, seed=3), pts).ftg
+    for v in small.nodes:
+        assert small.nodes[v]["pos"] == big.nodes[v]["pos"]
+    for u, v, d in small.edges(data=True):
+        assert big.has_edge(u, v) and big.edges[u, v]["edge"] == d["edge"]
+
+
+def _solve_and_check(name, method=None, **opts):
+    w = rearrange.load(os.path.join(HERE, name + ".json"))
+    assert w.note
+    r = rearrange.solve(w, method, time_limit=240, **opts)
+    if r:
+        report = rearrange.check(w, r)
+        assert report, report
+    return w, r
+
+
+def test_wedge_corner_is_solved_and_replays():
+    w, r = _solve_and_check("discs_wedge_corner")
+    assert r.status.value == "solved"
+    assert r.stats["wedges"] >= 4
+
+
+def test_plan_is_deterministic_and_checker_rejects_tampering():
+    w = rearrange.load(os.path.join(HERE, "discs_wedge_corner.json"))
+    a = rearrange.plan_to_dict(w, rearrange.solve(w, time_limit=240))
+    b = rearrange.plan_to_dict(w, rearrange.solve(w, time_limit=240))
+    assert a["steps"] == b["steps"]
+    bad = json.loads(json.dumps(a))
+    k = next(i for i, s in enumerate(bad["steps"]) if i and s["object"] !=
+             bad["steps"][i - 1]["object"])
+    bad["steps"][k]["object"][0] += 0.3  # the object leaves its pushers
+    assert not rearrange.check(w, bad)
+    bad = json.loads(json.dumps(a))
+    bad["robots_start"][0] = [1.0, 1.0]
+    with pytest.raises(PlanError, match="instance fixes"):
+        rearrange.check(w, bad)
+    bad = json.loads(json.dumps(a))
+    bad["steps"][0]["robots"][0] = [float("inf"), 0]
+    with pytest.raises(PlanError, match="finite"):
+        rearrange.check(w, bad)
+    bad = json.loads(json.dumps(a))
+    bad["steps"][-1]["robots"][0] = list(bad["steps"][-1]["object"])
+    assert not rearrange.check(w, bad)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, robots", [("discs_two_pushers", 2),
+                                          ("discs_corridor_pinch", 2),
+                                          ("discs_wedge_corner", 2)])
+def test_designed_instances(name, robots):
+    w, r = _solve_and_check(name)
+    assert r.status.value == "solved"
+    _, m = _solve_and_check(name, "min-robots")
+    assert m.plan["min_robots"] == robots
+
+
+@pytest.mark.slow
+def test_no_solution_instance():
+    w, r = _solve_and_check("discs_no_solution")
+    assert r.status.value == "infeasible"
+    _, m = _solve_and_check("discs_no_solution", "min-robots")
+    assert m.plan["min_robots"] is None
+
+
+def test_corridor_pinch_separates_robots():
+    """Inside the corridor no robot passes the object: N = 2 there."""
+    w = rearrange.load(os.path.join(HERE, "discs_corridor_pinch.json"))
+    assert len(robot_components(w, (6.0, 2.5))) == 2
+    assert len(robot_components(w, (2.0, 2.5))) == 1
