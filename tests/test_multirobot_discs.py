@@ -119,10 +119,14 @@ def test_more_samples_never_lose_a_solution():
     pts = [SMALL.object_start, SMALL.object_goal]
     small = DiscPrepared(with_prm(SMALL, samples=25, seed=3), pts).ftg
     big = DiscPrepared(with_prm(SMALL, samples=50, seed=3), pts).ftg
-    for v in small.nodes:
-        assert small.nodes[v]["pos"] == big.nodes[v]["pos"]
+    where = {big.nodes[v]["pos"]: v for v in big.nodes}
+    assert all(small.nodes[v]["pos"] in where for v in small.nodes)
+    assert small.number_of_edges() < big.number_of_edges()
     for u, v, d in small.edges(data=True):
-        assert big.has_edge(u, v) and big.edges[u, v]["edge"] == d["edge"]
+        bu, bv = where[small.nodes[u]["pos"]], where[small.nodes[v]["pos"]]
+        e = big.edges[bu, bv]["edge"]
+        assert (e.pushers, e.relation, e.length) == (d["edge"].pushers, d["edge"].relation,
+                                                     d["edge"].length)
 
 
 def _solve_and_check(name, method=None, **opts):

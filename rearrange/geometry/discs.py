@@ -114,6 +114,8 @@ def spaces(world: DiscWorld) -> Spaces:
     free = shapely.set_precision(free, world.tolerance)
     qm = free.buffer(-world.rm, quad_segs=QUAD_SEGS)
     fr = free.buffer(-world.rr, quad_segs=QUAD_SEGS)
+    shapely.prepare(qm)
+    shapely.prepare(fr)
     return Spaces(free, qm, fr, tuple(parts(fr)), prep(qm), prep(fr), prep(free))
 
 
@@ -187,6 +189,8 @@ def relation(world: DiscWorld, q1, q2, comps1=None, comps2=None, min_step=None,
     (default R_R / 4), below which an unmatched component is taken to vanish (or appear)."""
     comps1 = robot_components(world, q1) if comps1 is None else comps1
     comps2 = robot_components(world, q2) if comps2 is None else comps2
+    if len(comps1) == len(comps2) == 1 and _sweep_leaves_room(world, q1, q2):
+        return {(0, 0)}  # any point the sweep leaves free is in the one component of each
     rel = sweep_relation(world, q1, q2, comps1, comps2)
     min_step = world.robot_radius / 4 if min_step is None else min_step
     if budget is not None:
@@ -204,6 +208,14 @@ def relation(world: DiscWorld, q1, q2, comps1=None, comps2=None, min_step=None,
     r1 = relation(world, q1, m, comps1, cm, min_step, budget)
     r2 = relation(world, m, q2, cm, comps2, min_step, budget)
     return rel | {(a, c) for a, b in r1 for b2, c in r2 if b == b2}
+
+
+def _sweep_leaves_room(world, q1, q2) -> bool:
+    """Is some of F_R outside the stadium swept by the object's disc?  (By area: the
+    stadium is smaller than F_R.)"""
+    d = world.rm + world.rr
+    stadium = math.pi * d * d + 2 * d * math.dist(q1, q2)
+    return spaces(world).robot_free.area > stadium
 
 
 def is_bijection(rel: set, n1: int, n2: int) -> bool:

@@ -76,8 +76,9 @@ class Executor:
                 free_path = self._path(r, target, comps[k], rest)
                 if free_path is None:
                     continue
-                corridor = LineString(free_path).buffer(2 * self.world.rr * 1.05) \
-                    if len(free_path) > 1 else Point(free_path[0]).buffer(2 * self.world.rr)
+                margin = 2 * self.world.rr + self.world.robot_radius / 2
+                corridor = LineString(free_path).buffer(margin) if len(free_path) > 1 \
+                    else Point(free_path[0]).buffer(margin)
                 ko = component_of(comps, self.robots[o])
                 room = comps[ko].difference(corridor)
                 if room.is_empty:
@@ -85,12 +86,19 @@ class Executor:
                 spot = self._spot(o, parts(room), {}, [])
                 self.transit(o, spot, comps, depth + 1)
                 path = self._path(r, target, comps[k], self._others(r))
+                if path is None:  # the way found without the blocker is clear now
+                    path = free_path if self._clear_path(r, free_path) else None
                 break
         if path is None:
             raise ExecutionError(f"robot {r} cannot reach {target}")
         for p in path[1:]:
             self.robots[r] = tuple(p)
             self._record()
+
+    def _clear_path(self, r, path) -> bool:
+        line = LineString(path) if len(path) > 1 else Point(path[0])
+        d = 2 * self.world.robot_radius * ARC
+        return all(line.distance(Point(p)) >= d for k, p in enumerate(self.robots) if k != r)
 
     def _path(self, r, target, region, others):
         a = self.robots[r]

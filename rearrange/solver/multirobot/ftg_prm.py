@@ -15,14 +15,23 @@ distinct ((b1, c1), (b2, c2)) of the kept placements (start component at u, end 
 at v of each pusher), its relation the conservation of robots of the motion
 (:func:`rearrange.geometry.discs.relation`).
 
+Narrow passages.  Besides the uniform samples, the narrow part of Q_M^free (what an
+opening by R_R removes: corridors with less than a robot diameter of play, where the
+object's path is forced) gets its own stream at :data:`NARROW_BOOST` times the density,
+and every tile of the decomposition smaller than the area a sample stands for gets its
+point as a node (``fixed``), as the axis-aligned FTG has a node per tile.
+
 Determinism and monotonicity.  Candidates are drawn in fixed batches from
-``numpy.random.default_rng(seed)`` and the accepted ones form one stream, so ``n`` samples
-are always a prefix of ``n + 1``.  Edges join *all* pairs within the radius (no k-nearest
-cut), and an edge's presence and labels depend on its two ends only, so the FTG of ``n``
-samples is a subgraph of the FTG of more: more samples never lose a solution.
+``numpy.random.default_rng(seed)`` (and ``seed + 1`` for the narrow stream) and the
+accepted ones form one stream each, so ``n`` samples are always a prefix of ``n + 1``.
+Edges join *all* pairs within the radius (no k-nearest cut), and an edge's presence and
+labels depend on its two ends only, so the FTG of ``n`` samples is a subgraph of the FTG
+of more (as sets of configurations; node numbers shift): more samples never lose a
+solution.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import networkx as nx
@@ -39,6 +48,8 @@ from rearrange.solver.multirobot.ftg import FTGEdge
 ANGLES = (15.0, 30.0, 45.0, 60.0)
 #: Candidates drawn per batch of the sample stream (fixed: the stream must not depend on n).
 BATCH = 256
+#: Density of samples in narrow passages relative to the uniform samples.
+NARROW_BOOST = 8
 #: Most samples a roadmap may ask for (a documented limit, not a tuning knob).
 MAX_SAMPLES = 5000
 
@@ -55,10 +66,13 @@ def default_samples(world: DiscWorld, radius: float) -> int:
     return int(min(MAX_SAMPLES, max(60, math.ceil(12 * area / (math.pi * radius ** 2)))))
 
 
-def sample_stream(world: DiscWorld, n: int, seed: int, budget=None) -> list:
-    """The first ``n`` configurations of the seeded stream of samples of Q_M^free."""
-    sp = spaces(world)
-    x0, y0, x1, y1 = sp.object_free.bounds
+def sample_stream(world: DiscWorld, n: int, seed: int, budget=None, region=None) -> list:
+    """The first ``n`` configurations of the seeded stream of samples of ``region``
+    (default Q_M^free)."""
+    region = spaces(world).object_free if region is None else region
+    if n <= 0 or region.is_empty:
+        return []
+    x0, y0, x1, y1 = region.bounds
     rng = np.random.default_rng(seed)
     out: list = []
     tries = 0
@@ -67,12 +81,29 @@ def sample_stream(world: DiscWorld, n: int, seed: int, budget=None) -> list:
             budget.check("PRM sampling")
         xy = rng.random((BATCH, 2))
         xs, ys = x0 + xy[:, 0] * (x1 - x0), y0 + xy[:, 1] * (y1 - y0)
-        ok = shapely.contains_xy(sp.object_free, xs, ys)
+        ok = shapely.contains_xy(region, xs, ys)
         out += [(float(x), float(y)) for x, y, k in zip(xs, ys, ok) if k]
         tries += 1
         if tries > 10_000 and not out:
             break
     return out[:n]
+
+
+@functools.lru_cache(maxsize=16)
+def narrow_region(world: DiscWorld):
+    """The narrow passages of Q_M^free: what a morphological opening by R_R removes
+    (corridors where the object has less than a robot diameter of play).  Uniform
+    sampling rarely lands there, and they are where the object's path is forced."""
+    qm = spaces(world).object_free
+    opened = qm.buffer(-world.robot_radius).buffer(world.robot_radius)
+    return qm.difference(opened)
+
+
+def narrow_samples(world: DiscWorld, n: int) -> int:
+    """Samples of the narrow region: NARROW_BOOST times the density of the uniform ones."""
+    area = spaces(world).object_free.area
+    return int(min(MAX_SAMPLES, math.ceil(NARROW_BOOST * n * narrow_region(world).area /
+                                          area))) if area > 0 else 0
 
 
 def _rot(v, deg):
@@ -93,19 +124,26 @@ def tandem_coefficients(v, n1, n2):
 def placements(world: DiscWorld, v) -> list:
     """Contact normal pairs (n1, n2) for motion direction ``v`` (unit) that the tandem
     model allows and that keep the two pushers apart."""
+    return [(_rot(v, al), _rot(v, -be)) for al, be in angle_pairs(world)]
+
+
+@functools.lru_cache(maxsize=64)
+def angle_pairs(world: DiscWorld) -> tuple:
+    """The (alpha, beta) of :data:`ANGLES` whose normals n1 = v turned by alpha, n2 = v
+    turned by -beta satisfy 0 < a, b < 1 and keep the pushers a robot diameter apart;
+    both conditions are invariant under rotation, so they are decided once."""
     d = world.object_radius + world.robot_radius
     out = []
     for al in ANGLES:
         for be in ANGLES:
-            n1, n2 = _rot(v, al), _rot(v, -be)
-            ab = tandem_coefficients(v, n1, n2)
+            n1, n2 = _rot((1.0, 0.0), al), _rot((1.0, 0.0), -be)
+            ab = tandem_coefficients((1.0, 0.0), n1, n2)
             if ab is None or not (0 < ab[0] < 1 and 0 < ab[1] < 1):
                 continue
-            chord = d * math.dist(n1, n2)
-            if chord < 2 * world.rr:
+            if d * math.dist(n1, n2) < 2 * world.rr:
                 continue
-            out.append((n1, n2))
-    return out
+            out.append((al, be))
+    return tuple(out)
 
 
 def standoff(world: DiscWorld) -> float:
@@ -127,26 +165,43 @@ def pusher_geometry(world: DiscWorld, q1, q2, n):
 
 
 def pusher_teams(world: DiscWorld, q1, q2, comps1, comps2) -> dict:
-    """{team: (n1, n2) aligned with the team's pairs} for the push q1 -> q2."""
+    """{team: (n1, n2) aligned with the team's pairs} for the push q1 -> q2.  The swept
+    paths of all candidate placements are tested at once (vectorised shapely)."""
     length = math.dist(q1, q2)
     v = ((q2[0] - q1[0]) / length, (q2[1] - q1[1]) / length)
-    pr = spaces(world).robot_prep
+    cands = placements(world, v)
+    if not cands:
+        return {}
+    normals = np.array([n for pair in cands for n in pair])          # (2K, 2)
+    d = world.object_radius + world.robot_radius
+    so = standoff(world)
+    a, b = np.array(q1), np.array(q2)
+    s1, c1 = a - so * normals, a - d * normals
+    c2, s2 = b - d * normals, b - so * normals
+    paths = shapely.linestrings(np.stack([s1, c1, c2, s2], axis=1))
+    ok = shapely.contains(spaces(world).robot_free, paths)
+    comp1 = _components_at(comps1, s1)
+    comp2 = _components_at(comps2, s2)
     teams: dict = {}
-    for n1, n2 in placements(world, v):
-        pairs = []
-        for n in (n1, n2):
-            c1, c2, s1, s2 = pusher_geometry(world, q1, q2, n)
-            if not (pr.contains(LineString([s1, c1, c2, s2]))):
-                break
-            b, c = component_of(comps1, s1), component_of(comps2, s2)
-            if b is None or c is None:
-                break
-            pairs.append(((b, c), n))
-        else:
-            pairs.sort(key=lambda x: x[0])
-            team = tuple(p for p, _ in pairs)
-            teams.setdefault(team, tuple(n for _, n in pairs))
+    for k in range(len(cands)):
+        i, j = 2 * k, 2 * k + 1
+        if not (ok[i] and ok[j]) or min(comp1[i], comp1[j], comp2[i], comp2[j]) < 0:
+            continue
+        pairs = sorted([((int(comp1[i]), int(comp2[i])), cands[k][0]),
+                        ((int(comp1[j]), int(comp2[j])), cands[k][1])], key=lambda x: x[0])
+        teams.setdefault(tuple(p for p, _ in pairs), tuple(n for _, n in pairs))
     return teams
+
+
+def _components_at(comps, pts) -> np.ndarray:
+    """Index of the component containing each point (-1: none)."""
+    out = np.full(len(pts), -1)
+    if len(comps) == 1:  # stand-offs are in F_R outside the object's disc: in Q_R^free
+        out[:] = 0
+        return out
+    for k, c in enumerate(comps):
+        out[shapely.contains_xy(c, pts[:, 0], pts[:, 1]) & (out < 0)] = k
+    return out
 
 
 def build_prm_ftg(world: DiscWorld, points=(), samples=None, radius=None, seed=0,
@@ -158,8 +213,11 @@ def build_prm_ftg(world: DiscWorld, points=(), samples=None, radius=None, seed=0
     narrow, has a node, as in the axis-aligned FTG of Sec. 7.2), then the samples."""
     radius = default_radius(world) if radius is None else float(radius)
     n = default_samples(world, radius) if samples is None else int(samples)
-    pts = [tuple(map(float, p)) for p in points] + [tuple(map(float, p)) for p in fixed] + \
-        sample_stream(world, n, seed, budget)
+    pts = [tuple(map(float, p)) for p in points] + [tuple(map(float, p)) for p in fixed]
+    uniform = sample_stream(world, n, seed, budget)
+    narrow = sample_stream(world, narrow_samples(world, n), seed + 1, budget,
+                           narrow_region(world))
+    pts += uniform + narrow  # each stream a prefix of its stream for larger n
     g = nx.DiGraph(radius=radius, samples=n, seed=seed)
     for i, q in enumerate(pts):
         if budget is not None:
