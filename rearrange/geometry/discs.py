@@ -134,6 +134,15 @@ def object_disc(world: DiscWorld, q, extra: float = 0.0) -> Polygon:
     return Point(q).buffer(world.rm + world.rr + extra, quad_segs=QUAD_SEGS)
 
 
+def swept_object(world: DiscWorld, q1, q2) -> Polygon:
+    """The robot centres the object's disc (radius R_M + R_R) covers moving q1 -> q2.  The
+    radius is inflated once more (ARC), so that the polygon contains the object's disc
+    polygon at every position: its polygonal caps and the disc's are rotated differently."""
+    if q1 == q2:
+        return object_disc(world, q1, (world.rm + world.rr) * (ARC - 1))
+    return LineString([q1, q2]).buffer((world.rm + world.rr) * ARC, quad_segs=QUAD_SEGS)
+
+
 def robot_components(world: DiscWorld, q) -> list:
     """The connected components of Q_R^free(q), canonically ordered."""
     return parts(spaces(world).robot_free.difference(object_disc(world, q)))
@@ -170,8 +179,7 @@ def sweep_relation(world: DiscWorld, q1, q2, comps1=None, comps2=None) -> set:
     any step; complete for steps short against the geometry (see :func:`relation`)."""
     comps1 = robot_components(world, q1) if comps1 is None else comps1
     comps2 = robot_components(world, q2) if comps2 is None else comps2
-    stadium = LineString([q1, q2]).buffer(world.rm + world.rr, quad_segs=QUAD_SEGS) \
-        if q1 != q2 else object_disc(world, q1)
+    stadium = swept_object(world, q1, q2)
     out = set()
     for s in parts(spaces(world).robot_free.difference(stadium)):
         p = s.representative_point()

@@ -5,11 +5,12 @@ Candidate EC boundaries (Fig. 6a, 6c):
 
 * the boundary of Q_M^free itself;
 * *connectivity* changes: a robot can pass between the object and an obstacle exactly when
-  the gap is a robot's width, i.e. where the disc of radius R_M + R_R at q_M touches the
-  boundary of F_R.  Those object positions are the boundary of F eroded by R_M + 2 R_R (the
-  C-obstacles of a disc of that radius).  Sec. 7.1 writes the radius as R_R + 2 R_M; both
-  curves are used (they coincide when R_M = R_R), since an extra candidate curve only cuts
-  a tile that the EC merge then joins again;
+  the gap is a robot's width ("the object's edge is exactly a robot width away from an
+  obstacle"), i.e. where the disc of radius R_M + R_R at q_M touches the boundary of F_R.
+  Those object positions are on the C-obstacles of a disc of radius R_M + 2 R_R, taken per
+  convex piece of the obstacles (see :func:`candidate_curves`).  Sec. 7.1 prints the
+  radius as R_R + 2 R_M; the two agree when R_M = R_R, and the property tests (N constant
+  on every tile, against sampling) confirm R_M + 2 R_R for unequal radii;
 * *existence* changes: a component of Q_R^free disappears when the object reaches a robot
   wedged into a corner, a convex vertex of F_R (Fig. 6c).  Its boundary is the circle of
   radius R_M + R_R around that wedge position.
@@ -104,34 +105,62 @@ def wedge_positions(world: DiscWorld) -> list:
     return sorted(set(out))
 
 
-def boundary_edges(world: DiscWorld) -> list:
-    """The edges of the obstacles' and the workspace's boundaries, as segments."""
+def convex_pieces(world: DiscWorld) -> list:
+    """The blocked region (obstacles and outside of the workspace) as convex pieces, each
+    given as a polygon or, for a half-plane beyond an edge of a convex workspace, as that
+    edge (a LineString)."""
     ws, obs = geometry(world)
-    out = []
-    for poly in [ws, *obs]:
-        for ring in [poly.exterior, *poly.interiors]:
-            c = list(ring.coords)
-            out += [LineString([c[i], c[i + 1]]) for i in range(len(c) - 1)]
+    out: list = []
+    for o in obs:
+        if o.convex_hull.area - o.area <= world.tolerance * max(1.0, o.length):
+            out.append(o)
+        else:  # a non-convex obstacle: its constrained triangulation
+            out += [t for t in shapely.get_parts(shapely.constrained_delaunay_triangles(o))
+                    if t.area > 0]
+    if ws.convex_hull.area - ws.area <= world.tolerance * max(1.0, ws.length):
+        c = list(ws.exterior.coords)
+        out += [LineString([c[i], c[i + 1]]) for i in range(len(c) - 1)]
+    else:
+        x0, y0, x1, y1 = ws.bounds
+        m = 4 * (world.rr + world.rm) + 1
+        outside = shapely.box(x0 - m, y0 - m, x1 + m, y1 + m).difference(ws)
+        out += [t for t in shapely.get_parts(shapely.constrained_delaunay_triangles(outside))
+                if t.area > 0]
     return out
 
 
 def candidate_curves(world: DiscWorld) -> dict:
     """The candidate EC boundaries of Sec. 7.1 as linework, by kind.
 
-    Connectivity: the disc at q_M touches the part of the boundary of F_R that comes from
-    one obstacle edge while it may overlap another (a robot squeezed into a corner is cut
-    off when the object touches either wall), so the curves are the C-obstacle boundaries
-    of every edge separately (stadiums), not only of their union."""
+    Connectivity: the disc of radius R_M + R_R at q_M touches the boundary of F_R.  For
+    two convex sets the complement of their union changes topology only when they start
+    or stop overlapping, so it suffices to take the C-obstacle boundary (distance
+    R_M + 2 R_R) of every *convex piece* of the blocked region (a convex obstacle is one
+    piece; a non-convex one is triangulated; the outside of a convex workspace is one
+    half-plane per edge, whose curve is the edge's parallel line).  The union of all the
+    C-obstacles is not enough: a robot squeezed into a corner is cut off when the object
+    touches either wall, and one wall's curve lies inside the other's C-obstacle."""
     sp = spaces(world)
     rings = lambda g: [LineString(r.coords) for p in parts(g) for r in
                        [p.exterior, *p.interiors]]
-    edges = boundary_edges(world)
-    conn = []
+    radius = world.rm + 2 * world.rr
     zone = sp.object_free.buffer(world.tolerance * 10)
-    for radius in sorted({world.rm + 2 * world.rr, world.rr + 2 * world.rm}):
-        stadia = [e.buffer(radius, quad_segs=QUAD_SEGS).exterior for e in edges]
-        cut = shapely.intersection(shapely.union_all(stadia), zone)
-        conn += [g for g in shapely.get_parts(cut) if g.geom_type == "LineString"]
+    curves = []
+    for piece in convex_pieces(world):
+        if piece.geom_type == "LineString":  # a workspace edge: its parallel, inside
+            (ax, ay), (bx, by) = piece.coords
+            n = math.hypot(bx - ax, by - ay)
+            ux, uy = (bx - ax) / n, (by - ay) / n
+            ext = 4 * max(sp.free.bounds[2] - sp.free.bounds[0],
+                          sp.free.bounds[3] - sp.free.bounds[1])
+            for sgn in (1, -1):  # both sides: the zone keeps the one inside
+                ox, oy = -uy * radius * sgn, ux * radius * sgn
+                curves.append(LineString([(ax - ux * ext + ox, ay - uy * ext + oy),
+                                          (bx + ux * ext + ox, by + uy * ext + oy)]))
+        else:
+            curves.append(piece.buffer(radius, quad_segs=QUAD_SEGS).exterior)
+    cut = shapely.intersection(shapely.union_all(curves), zone)
+    conn = [g for g in shapely.get_parts(cut) if g.geom_type == "LineString"]
     wedges = wedge_positions(world)
     exist = []
     for w in wedges:

@@ -25,7 +25,7 @@ import shapely
 from shapely.geometry import LineString, Point
 
 from rearrange.geometry.discs import (ARC, QUAD_SEGS, component_of, parts, relation,
-                                      robot_components, spaces)
+                                      robot_components, spaces, swept_object)
 from rearrange.geometry.discs_paths import transit_path
 from rearrange.solver.multirobot.ftg_prm import pusher_geometry, pusher_teams
 
@@ -116,7 +116,7 @@ class Executor:
         w = self.world
         comps1, comps2 = robot_components(w, q1), robot_components(w, q2)
         geo = [pusher_geometry(w, q1, q2, n) for n in normals]
-        blocked = [LineString([q1, q2]).buffer(w.rm + w.rr, quad_segs=QUAD_SEGS)]
+        blocked = [swept_object(w, q1, q2)]
         blocked += [LineString([s1, c1, c2, s2]).buffer(2 * w.rr, quad_segs=QUAD_SEGS)
                     for c1, c2, s1, s2 in geo]
         safe = parts(spaces(w).robot_free.difference(shapely.union_all(blocked)))
