@@ -130,11 +130,17 @@ def test_more_samples_never_lose_a_solution():
 
 
 def _solve_and_check(name, method=None, **opts):
+    """Solve and replay; a question that chooses the robots (P3) is checked against the
+    world without the instance's robot starts (the plan may not change them)."""
+    import dataclasses
+
     w = rearrange.load(os.path.join(HERE, name + ".json"))
     assert w.note
     r = rearrange.solve(w, method, time_limit=240, **opts)
     if r:
-        report = rearrange.check(w, r)
+        free = w if r.plan.get("placement") == "given" else \
+            dataclasses.replace(w, robot_starts=None, robot_count=None)
+        report = rearrange.check(free, r)
         assert report, report
     return w, r
 
@@ -180,6 +186,14 @@ def test_designed_instances(name, robots):
 
 
 @pytest.mark.slow
+def test_stranded_pushers_need_three():
+    _, m = _solve_and_check("discs_stranded_pushers", "min-robots")
+    assert m.plan["min_robots"] == 3
+    _, p1 = _solve_and_check("discs_stranded_pushers", "p1", team_size=2)
+    assert p1.status.value == "infeasible"
+
+
+@pytest.mark.slow
 def test_no_solution_instance():
     w, r = _solve_and_check("discs_no_solution")
     assert r.status.value == "infeasible"
@@ -192,3 +206,32 @@ def test_corridor_pinch_separates_robots():
     w = rearrange.load(os.path.join(HERE, "discs_corridor_pinch.json"))
     assert len(robot_components(w, (6.0, 2.5))) == 2
     assert len(robot_components(w, (2.0, 2.5))) == 1
+
+
+def test_schemas_accept_the_instances_and_a_plan(tmp_path):
+    jsonschema = pytest.importorskip("jsonschema")
+    base = os.path.join(os.path.dirname(rearrange.__file__), "io", "schemas")
+    inst = json.load(open(os.path.join(base, "multirobot-discs.json")))
+    plan = json.load(open(os.path.join(base, "plan-multirobot-discs.json")))
+    import glob
+    for f in glob.glob(os.path.join(HERE, "discs_*.json")):
+        jsonschema.validate(json.load(open(f)), inst)
+    w = rearrange.load(os.path.join(HERE, "discs_wedge_corner.json"))
+    d = rearrange.plan_to_dict(w, rearrange.solve(w, time_limit=240))
+    jsonschema.validate(json.loads(json.dumps(d)), plan)
+
+
+def test_render_tiling_and_animation(tmp_path):
+    w = rearrange.load(os.path.join(HERE, "discs_wedge_corner.json"))
+    d = rearrange.plan_to_dict(w, rearrange.solve(w, time_limit=240))
+    png = rearrange.render(w, d, tmp_path / "t.png", view="tiling")
+    gif = rearrange.render(w, d, tmp_path / "a.gif")
+    assert os.path.getsize(png) > 1000 and os.path.getsize(gif) > 1000
+
+
+def test_cli_robots_min_json(capsys):
+    from rearrange.cli import main
+
+    assert main(["robots", os.path.join(HERE, "discs_wedge_corner.json"), "--min",
+                 "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == {"min_robots": 2}

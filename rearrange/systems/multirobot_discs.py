@@ -165,5 +165,14 @@ def render(instance, plan, out, view=None, **options):
 
 
 def solve_options(args) -> dict:
-    n = getattr(args, "team_size", None)
-    return {} if n is None else {"team_size": n}
+    out = {"quiet": bool(getattr(args, "quiet", False))}
+    for name in ("samples", "radius"):
+        if getattr(args, name, None) is not None:
+            out[name] = getattr(args, name)
+    if getattr(args, "team_size", None) is not None:
+        if getattr(args, "method", None) != "p1":
+            from rearrange.errors import InstanceError
+
+            raise InstanceError(None, "option --team-size", "needs --method p1")
+        out["team_size"] = args.team_size
+    return out
