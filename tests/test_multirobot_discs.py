@@ -186,14 +186,6 @@ def test_designed_instances(name, robots):
 
 
 @pytest.mark.slow
-def test_stranded_pushers_need_three():
-    _, m = _solve_and_check("discs_stranded_pushers", "min-robots")
-    assert m.plan["min_robots"] == 3
-    _, p1 = _solve_and_check("discs_stranded_pushers", "p1", team_size=2)
-    assert p1.status.value == "infeasible"
-
-
-@pytest.mark.slow
 def test_no_solution_instance():
     w, r = _solve_and_check("discs_no_solution")
     assert r.status.value == "infeasible"

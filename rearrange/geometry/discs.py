@@ -38,7 +38,7 @@ from shapely.geometry import LineString, MultiPolygon, Point, Polygon
 from shapely.prepared import prep
 
 #: Segments a quarter circle in every buffer (shapely's default is 8).
-QUAD_SEGS = 16
+QUAD_SEGS = 8
 #: Factor making an inscribed polygonal circle of ``QUAD_SEGS`` contain the true circle.
 ARC = 1.0 / math.cos(math.pi / (4 * QUAD_SEGS))
 
