@@ -25,10 +25,6 @@ def register(sub, modules) -> None:
 def solve_arguments(parser) -> None:
     parser.add_argument("--team-size", type=int, default=None, metavar="N",
                         help="multirobot worlds: ask P1 for N robots (method p1)")
-    parser.add_argument("--samples", type=int, default=None, metavar="N",
-                        help="multirobot disc worlds: PRM samples (default: automatic)")
-    parser.add_argument("--radius", type=float, default=None, metavar="R",
-                        help="multirobot disc worlds: PRM connection radius")
 
 
 def cmd_robots(args) -> int:

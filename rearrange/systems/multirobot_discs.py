@@ -51,9 +51,16 @@ def _run(query, instance, budget, seed, samples, radius, **kw) -> Result:
     from rearrange.solver.multirobot.discs_execute import ExecutionError
     from rearrange.solver.multirobot.discs_prepare import with_prm
 
+    import inspect
+
     pw = with_prm(instance, samples, radius, seed)
+    params = inspect.signature(query).parameters
+    if "quiet" in kw and "quiet" not in params:  # the declared form says ``progress``
+        kw["progress"] = not kw.pop("quiet")
+    # the P1-P4 functions take the one Budget in the declared form, seconds before it
+    timing = {"budget": budget} if "budget" in params else {"time_limit": budget.remaining()}
     try:
-        return query(pw, time_limit=budget.remaining(), seed=seed, **kw)
+        return query(pw, seed=seed, **timing, **kw)
     except LimitReached as exc:
         return Result(Status.LIMIT, None, {"time": budget.elapsed(), "limit": exc.what})
     except ExecutionError as exc:  # a walk the executor could not realise: say so
