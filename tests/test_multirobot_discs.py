@@ -174,7 +174,6 @@ def test_plan_is_deterministic_and_checker_rejects_tampering():
     assert not rearrange.check(w, bad)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name, robots", [("discs_two_pushers", 2),
                                           ("discs_corridor_pinch", 2),
                                           ("discs_wedge_corner", 2)])
@@ -185,7 +184,6 @@ def test_designed_instances(name, robots):
     assert m.plan["min_robots"] == robots
 
 
-@pytest.mark.slow
 def test_no_solution_instance():
     w, r = _solve_and_check("discs_no_solution")
     assert r.status.value == "infeasible"
@@ -227,3 +225,13 @@ def test_cli_robots_min_json(capsys):
     assert main(["robots", os.path.join(HERE, "discs_wedge_corner.json"), "--min",
                  "--json"]) == 0
     assert json.loads(capsys.readouterr().out) == {"min_robots": 2}
+
+
+def test_cli_robots_msr_json(capsys):
+    """P4 on the roadmap: every push is a tandem push, so the bound is at least 2."""
+    from rearrange.cli import main
+
+    assert main(["robots", os.path.join(HERE, "discs_wedge_corner.json"), "--msr",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["msr"] >= 2 and len(out["pair"]) == 2
