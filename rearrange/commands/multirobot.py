@@ -35,9 +35,10 @@ def cmd_robots(args) -> int:
 
     budget = command_budget(args)
     inst = rearrange.load(args.instance)
-    if inst.kind != "multirobot-boxes":
+    if inst.kind not in ("multirobot-boxes", "multirobot-discs"):
         raise InstanceError(args.instance, "field 'kind'",
-                            "`rearrange robots` needs a multirobot-boxes instance")
+                            "`rearrange robots` needs a multirobot-boxes or "
+                            "multirobot-discs instance")
     method = "msr" if args.msr else "min-robots"
     result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
                              progress=not (args.quiet or args.json), engine=args.engine)

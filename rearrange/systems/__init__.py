@@ -26,6 +26,7 @@ from typing import Any
 SYSTEMS: dict[str, str] = {
     "grid-push": "rearrange.systems.push",
     "multirobot-boxes": "rearrange.systems.multirobot",
+    "multirobot-discs": "rearrange.systems.multirobot_discs",
     "pebble-shelf": "rearrange.systems.pebble",
 }
 
