@@ -21,9 +21,9 @@ def register(sub, modules) -> None:
     add_budget_arguments(p)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--engine", choices=("auto", "propagation", "cpsat"), default="auto",
+    p.add_argument("--engine", choices=("auto", "propagation", "cpsat"), default=None,
                    help="explicit propagation, the CP-SAT walk model, or the faster per "
-                        "question (default)")
+                        "question (default: auto; box worlds only)")
     p.set_defaults(func=cmd_robots)
 
 
@@ -40,8 +40,9 @@ def cmd_robots(args) -> int:
                             "`rearrange robots` needs a multirobot-boxes or "
                             "multirobot-discs instance")
     method = "msr" if args.msr else "min-robots"
+    options = {} if args.engine is None else {"engine": args.engine}  # box worlds only
     result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
-                             progress=not (args.quiet or args.json), engine=args.engine)
+                             progress=not (args.quiet or args.json), **options)
     plan = result.plan or {}
     if result.status.value == "limit":
         out = {"status": "limit"}
