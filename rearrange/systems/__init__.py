@@ -21,6 +21,7 @@ SYSTEMS: dict[str, str] = {
     "grid-push": "rearrange.systems.push",
     "multirobot-boxes": "rearrange.systems.multirobot",
     "pebble-shelf": "rearrange.systems.pebble",
+    "pebble-arm": "rearrange.systems.pebble_arm",
 }
 
 
@@ -34,7 +35,29 @@ def adapter(kind: str, source: str | None = None):
     return importlib.import_module(SYSTEMS[kind])
 
 
-def resolve(spec: str):
-    """``"package.module:function"`` -> the function."""
+def resolve(spec):
+    """``"package.module:function"`` -> the function; a typed
+    :class:`~rearrange.options.Method` -> a function taking ``time_limit`` that calls it with
+    a :class:`~rearrange.budget.Budget` and its bound options (a run out of budget is
+    ``Status.LIMIT``)."""
+    if hasattr(spec, "resolve"):
+        return _budgeted(spec)
     mod, _, fn = spec.partition(":")
     return getattr(importlib.import_module(mod), fn)
+
+
+def _budgeted(method):
+    def call(instance, *, time_limit=None, seed: int = 0, progress: bool = False, **options):
+        from rearrange.budget import Budget, LimitReached
+        from rearrange.result import Result, Status
+
+        budget = Budget(time_limit)
+        try:
+            result = method.resolve()(instance, budget=budget, seed=seed, progress=progress,
+                                      **method.bind(options))
+        except LimitReached as exc:
+            result = Result(Status.LIMIT, None, {"limit": exc.what})
+        result.stats["time_total"] = budget.elapsed()
+        return result
+
+    return call

@@ -2,12 +2,15 @@
 of the roadmap parameters, so that online planning loads R instead of rebuilding it.
 
 The cache directory is ``$REARRANGE_CACHE`` if set, else ``.cache`` in the current directory
-(gitignored).  Files are written atomically; a file that cannot be read is rebuilt.
+(gitignored).  Files are written atomically and carry a digest of their arrays; on load the
+digest and the arrays' shapes are verified against the world, and a file that cannot be read
+or fails the check is deleted and rebuilt.
 """
 from __future__ import annotations
 
 import hashlib
 import os
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -37,29 +40,57 @@ def save_roadmap(rm: Roadmap, path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
     np.savez_compressed(tmp, key=np.array(rm.key), build_time=np.array(rm.build_time),
+                        digest=np.array(digest(rm)),
                         hits=np.packbits(rm.hits, axis=1), n_poses=np.array(rm.hits.shape[1]),
                         **{k: v for k, v in rm.arrays().items() if k != "hits"})
     os.replace(tmp, path)
 
 
+def digest(rm: Roadmap) -> str:
+    """SHA-256 over the roadmap's arrays (values, dtypes and shapes)."""
+    h = hashlib.sha256()
+    for name, a in sorted(rm.arrays().items()):
+        a = np.ascontiguousarray(a)
+        h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
 def load_roadmap(path) -> Roadmap:
     with np.load(path) as z:
         hits = np.unpackbits(z["hits"], axis=1, count=int(z["n_poses"])).astype(bool)
-        return Roadmap(z["q"], z["mode"], z["role"], z["pose"], z["edges"], z["kind"],
-                       z["length"], hits, key=str(z["key"]), build_time=float(z["build_time"]))
+        rm = Roadmap(z["q"], z["mode"], z["role"], z["pose"], z["edges"], z["kind"],
+                     z["length"], hits, key=str(z["key"]), build_time=float(z["build_time"]))
+        stored = str(z["digest"]) if "digest" in z.files else None
+    if stored is not None and stored != digest(rm):
+        raise ValueError("roadmap cache digest mismatch")
+    return rm
 
 
-def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None):
+def verify(rm: Roadmap, world) -> bool:
+    """The cached roadmap fits the world: its key, the number of stable poses, the arm's
+    dimension (from q_s), and edges naming existing vertices."""
+    V = len(rm.q)
+    return (rm.key == world.key and rm.hits.shape == (len(rm.edges), len(world.pose_array))
+            and rm.q.ndim == 2 and rm.q.shape[1] == len(world.safe)
+            and all(len(a) == V for a in (rm.mode, rm.role, rm.pose))
+            and len(rm.kind) == len(rm.edges) == len(rm.length)
+            and (len(rm.edges) == 0 or (rm.edges.min() >= 0 and rm.edges.max() < V))
+            and bool(np.all(np.isfinite(rm.q))))
+
+
+def roadmap_for(world, cache_dir=None, use_cache: bool = True, progress=None, budget=None):
     """The world's roadmap, from the cache when it is there: ``(roadmap, cached: bool)``."""
     path = cache_path(world, cache_dir)
     if use_cache and path.exists():
         try:
             rm = load_roadmap(path)
-            if rm.key == world.key:
+            if verify(rm, world):
                 return rm, True
-        except (OSError, ValueError, KeyError):
-            pass                       # a damaged cache file is rebuilt below
-    rm = build_roadmap(world, progress=progress, **roadmap_params(world))
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+            pass                       # a damaged cache file is discarded and rebuilt below
+        path.unlink(missing_ok=True)
+    rm = build_roadmap(world, progress=progress, budget=budget, **roadmap_params(world))
     if use_cache:
         save_roadmap(rm, path)
     return rm, False

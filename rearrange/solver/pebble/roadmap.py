@@ -76,8 +76,13 @@ def prm_star_k(n: int, d: int) -> int:
 
 
 def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 120,
-                  seed: int = 0, progress=None) -> Roadmap:
-    """Build R for a :class:`~rearrange.solver.pebble.model.ManipulationModel`."""
+                  seed: int = 0, progress=None, budget=None) -> Roadmap:
+    """Build R for a :class:`~rearrange.solver.pebble.model.ManipulationModel`.
+
+    ``model.grasps`` gives ``(q, chain)`` (one chain of retraction states, used in both
+    modes) or ``(q, transit_chain, transfer_chain)`` (the paper's retraction and "raised"
+    states apart).  ``budget`` (a :class:`~rearrange.budget.Budget`) is checked per pose and
+    per batch of edges."""
     import time
 
     from scipy.spatial import cKDTree
@@ -95,16 +100,27 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
         return len(qs) - 1
 
     for p, point in enumerate(model.pose_array):
-        for qg, chain in model.grasps(point):
+        if budget is not None:
+            budget.check("roadmap: grasps")
+        for qg, *chains in model.grasps(point):
             t = add(qg, TRANSIT, GRASP, p)
             f = add(qg, TRANSFER, GRASP, p)
             fixed.append((t, f, SWITCH))
-            for qr in chain:
-                r = add(qr, TRANSIT, RETRACT, p)
-                fr = add(qr, TRANSFER, RETRACT, p)
-                fixed += [(t, r, MOVE), (f, fr, MOVE)]
-                t, f = r, fr
+            if len(chains) == 1:               # one chain: the same states in both modes
+                for qr in chains[0]:
+                    r = add(qr, TRANSIT, RETRACT, p)
+                    fr = add(qr, TRANSFER, RETRACT, p)
+                    fixed += [(t, r, MOVE), (f, fr, MOVE)]
+                    t, f = r, fr
+                continue
+            for mode, chain, prev in ((TRANSIT, chains[0], t), (TRANSFER, chains[1], f)):
+                for qr in chain:
+                    r = add(qr, mode, RETRACT, p)
+                    fixed.append((prev, r, MOVE))
+                    prev = r
     for mode, count in ((TRANSIT, transit_samples), (TRANSFER, transfer_samples)):
+        if budget is not None:
+            budget.check("roadmap: samples")
         for q in model.sample_configs(rng, count, held=mode == TRANSFER):
             add(q, mode, SAMPLE, -1)
     q = np.asarray(qs)
@@ -122,7 +138,7 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
                 if i != j:
                     candidates.add((int(min(i, j)), int(max(i, j))))
     candidates = sorted(candidates)
-    ok, hits = check_edges(model, q, mode, candidates, progress)
+    ok, hits = check_edges(model, q, mode, candidates, progress, budget=budget)
     kept = [c for c, good in zip(candidates, ok) if good]
     hit_rows = [h for h, good in zip(hits, ok) if good]
 
@@ -140,7 +156,7 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
     return rm
 
 
-def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000):
+def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000, budget=None):
     """Collision-check straight edges at the model's resolution and compute each one's conflict
     set, many samples per numpy call.  Returns ``(ok (E,), hits (E, P))``."""
     P = len(model.pose_array)
@@ -148,6 +164,18 @@ def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000):
         progress.total = max(1, len(pairs))
     ok = np.zeros(len(pairs), dtype=bool)
     hits = np.zeros((len(pairs), P), dtype=bool)
+    if hasattr(model, "check_edge"):
+        # a model whose queries are one configuration at a time checks edge by edge (and
+        # can stop at the first collision)
+        for e, (u, v) in enumerate(pairs):
+            if budget is not None:
+                budget.tick("roadmap: edges", 64)
+            good, hit = model.check_edge(q[u], q[v], mode[u] == TRANSFER)
+            ok[e] = good
+            hits[e, sorted(hit)] = True
+            if progress is not None:
+                progress.update(1)
+        return ok, hits
     for m in (TRANSIT, TRANSFER):
         ids = [e for e, (u, v) in enumerate(pairs) if mode[u] == m]
         held = m == TRANSFER
@@ -160,6 +188,8 @@ def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000):
             owners.append(e)
             count += n + 1
             if count >= chunk or pos == len(ids) - 1:
+                if budget is not None:
+                    budget.check("roadmap: edges")
                 sizes = np.array([len(b) for b in batch])
                 starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
                 Q = np.concatenate(batch)

@@ -1,0 +1,340 @@
+"""A URDF arm, a shelf of boxes and upright cylinders in one PyBullet world (DIRECT mode, no
+window): forward kinematics, collision queries with a distance margin, inverse kinematics for
+side grasps (Krontiris et al. 2014, Sec. VI-VII: a 7-DOF arm over a 3-D shelf).
+
+PyBullet reads the URDF (meshes, joint limits) and does the narrow-phase collision tests
+(``getClosestPoints`` with a distance threshold gives the planner's margin).  Three extra
+bodies make the queries cheap: the static geometry as *one* multibody of box links, every
+stable pose's cylinder as *one* multibody whose link index is the pose index (one query says
+which poses an arm configuration hits), and a single cylinder that follows the gripper when
+an object is held.
+
+The fingers stay open: a grasp is the open gripper around a cylinder with clearance, as in the
+planar world, and the held object moves rigidly with the tool frame.
+"""
+from __future__ import annotations
+
+import math
+import weakref
+
+import numpy as np
+
+#: the held cylinder's frame in the tool frame: its axis along the tool's x axis (a side grasp
+#: holds the hand with x vertical), its centre at the tool point
+HELD_IN_TOOL = (0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5))    # 90 degrees about y
+#: how far the held cylinder's lowest point may be below the board's top (resting contact)
+REST_TOL = 1e-4
+
+
+def quat_matrix(quat) -> np.ndarray:
+    import pybullet as pb
+
+    return np.asarray(pb.getMatrixFromQuaternion(quat), dtype=float).reshape(3, 3)
+
+
+def matrix_quat(R) -> tuple:
+    """Rotation matrix -> (x, y, z, w) quaternion (Shepperd's method)."""
+    R = np.asarray(R, dtype=float)
+    t = np.trace(R)
+    if t > 0:
+        s = math.sqrt(t + 1.0) * 2
+        return ((R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4)
+    i = int(np.argmax(np.diag(R)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k]) * 2
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[i] = s / 4
+    q[j] = (R[j, i] + R[i, j]) / s
+    q[k] = (R[k, i] + R[i, k]) / s
+    q[3] = (R[k, j] - R[j, k]) / s
+    return tuple(q)
+
+
+def _boxes_body(pb, cid, boxes, rgba=None):
+    """One static multibody with a box link per ``(lo, hi)``; returns its id."""
+    n = len(boxes)
+    cols, vis, pos = [], [], []
+    for lo, hi in boxes:
+        half = [(b - a) / 2 for a, b in zip(lo, hi)]
+        cols.append(pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=cid))
+        vis.append(pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba,
+                                        physicsClientId=cid) if rgba else -1)
+        pos.append([(a + b) / 2 for a, b in zip(lo, hi)])
+    return _multibody(pb, cid, cols, vis, pos)
+
+
+def _multibody(pb, cid, cols, vis, pos):
+    n = len(cols)
+    return pb.createMultiBody(0, -1, -1, [0, 0, 0], linkMasses=[0] * n,
+                              linkCollisionShapeIndices=cols, linkVisualShapeIndices=vis,
+                              linkPositions=pos, linkOrientations=[[0, 0, 0, 1]] * n,
+                              linkInertialFramePositions=[[0, 0, 0]] * n,
+                              linkInertialFrameOrientations=[[0, 0, 0, 1]] * n,
+                              linkParentIndices=[0] * n, linkJointTypes=[pb.JOINT_FIXED] * n,
+                              linkJointAxis=[[0, 0, 1]] * n, physicsClientId=cid)
+
+
+class ArmScene:
+    """The PyBullet world of one :class:`~rearrange.geometry.shelf3d.ArmWorld`.
+
+    ``robot``: the resolved URDF path, base position and yaw, the arm joints' names (``None``:
+    every revolute joint), the tool link and the finger joints with their open positions.
+    """
+
+    def __init__(self, urdf, base, base_yaw, joints, tool_link, fingers, boxes, pose_xyz,
+                 radius, height, visual=False):
+        import pybullet as pb
+
+        self.pb = pb
+        self.cid = cid = pb.connect(pb.DIRECT)
+        weakref.finalize(self, _disconnect, pb, cid)
+        self.radius, self.height = float(radius), float(height)
+        orn = pb.getQuaternionFromEuler([0, 0, base_yaw])
+        self.robot = pb.loadURDF(str(urdf), list(base), orn, useFixedBase=True,
+                                 physicsClientId=cid)
+        names, kinds, movable, self.limits = {}, {}, [], {}
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=cid)):
+            info = pb.getJointInfo(self.robot, j, physicsClientId=cid)
+            name, link = info[1].decode(), info[12].decode()
+            names[name] = j
+            names.setdefault(link, j)                      # a link's index is its joint's
+            kinds[j] = info[2]
+            if info[2] != pb.JOINT_FIXED:
+                movable.append(j)
+            self.limits[j] = (info[8], info[9])
+        self.names = names
+        if joints is None:
+            joints = [j for j in movable if kinds[j] == pb.JOINT_REVOLUTE
+                      and not any(j == names.get(f) for f in fingers)]
+        else:
+            joints = [names[n] for n in joints]
+        self.joints = list(joints)
+        self.movable = movable
+        self.tool = names[tool_link]
+        self.lo = np.array([self.limits[j][0] for j in self.joints])
+        self.hi = np.array([self.limits[j][1] for j in self.joints])
+        for f, value in fingers.items():
+            pb.resetJointState(self.robot, names[f], value, physicsClientId=cid)
+        self.finger_state = {names[f]: v for f, v in fingers.items()}
+        rgba_shelf = [0.55, 0.43, 0.39, 1] if visual else None
+        self.static = _boxes_body(pb, cid, boxes, rgba_shelf)
+        cyl = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=radius, height=height,
+                                      physicsClientId=cid)
+        P = len(pose_xyz)
+        self.n_poses = P
+        self.poses_body = _multibody(pb, cid, [cyl] * P, [-1] * P,
+                                     [list(map(float, p)) for p in pose_xyz]) if P else None
+        self.held = pb.createMultiBody(0, cyl, -1, [0, 0, -10], physicsClientId=cid)
+        # the hand's links (rigid with the last arm joint); self-collision is checked between
+        # the largest of them (the palm) and the base's two links, the one self-collision a
+        # side-grasping arm in front of a shelf risks (adjacent links' meshes touch by design)
+        last = self.joints[-1]
+        self.hand_links = [j for j in range(pb.getNumJoints(self.robot, physicsClientId=cid))
+                           if j >= last]
+        shaped = [j for j in self.hand_links
+                  if pb.getCollisionShapeData(self.robot, j, physicsClientId=cid)]
+        self.palm = max(shaped, key=lambda j: _aabb_volume(pb, cid, self.robot, j)) \
+            if shaped else last
+        self.base_links = [-1, self.joints[0]]
+        self._q = None
+        self.board_link = 0                    # the first static box is board-and-cabinet
+        self.board_z = float(boxes[0][1][2])
+        self.self_margin = 0.0
+
+    # ------------------------------------------------------------------ state
+    def set_q(self, q) -> None:
+        q = [float(v) for v in q]
+        if self._q == q:
+            return
+        self.pb.resetJointStatesMultiDof(self.robot, self.joints, [[v] for v in q],
+                                         physicsClientId=self.cid)
+        self._q = q
+
+    def tool_pose(self, q):
+        """Tool frame at ``q``: ``(position (3,), rotation (3, 3))``."""
+        self.set_q(q)
+        s = self.pb.getLinkState(self.robot, self.tool, computeForwardKinematics=True,
+                                 physicsClientId=self.cid)
+        return np.asarray(s[4], dtype=float), quat_matrix(s[5])
+
+    def link_frame(self, link):
+        s = self.pb.getLinkState(self.robot, link, computeForwardKinematics=True,
+                                 physicsClientId=self.cid)
+        return np.asarray(s[4], dtype=float)
+
+    def within_limits(self, q) -> bool:
+        q = np.asarray(q, dtype=float)
+        return bool(np.all(q >= self.lo - 1e-9) and np.all(q <= self.hi + 1e-9))
+
+    # ------------------------------------------------------------------ collisions
+    def _near(self, a, b, margin, link_a=None):
+        kw = {} if link_a is None else {"linkIndexA": link_a}
+        return self.pb.getClosestPoints(a, b, margin, physicsClientId=self.cid, **kw)
+
+    def place_held(self, q, rel=HELD_IN_TOOL, rel_pos=(0.0, 0.0, 0.0)):
+        """Move the held cylinder to the tool frame at ``q`` times ``(rel_pos, rel)``."""
+        self.set_q(q)
+        s = self.pb.getLinkState(self.robot, self.tool, computeForwardKinematics=True,
+                                 physicsClientId=self.cid)
+        pos, orn = self.pb.multiplyTransforms(s[4], s[5], list(rel_pos), rel)
+        self.pb.resetBasePositionAndOrientation(self.held, pos, orn, physicsClientId=self.cid)
+        return pos, orn
+
+    def clearance_static(self, q, held: bool, probe: float) -> float:
+        """Distance from the arm (and the held cylinder) to the static geometry, capped at
+        ``probe``; ``-1`` when the hand is within ``probe`` of the links at the base or the
+        held cylinder dips below the board.  The board is not a collision body for the held
+        cylinder: it stands on it at a grasp, so it is tested analytically (its lowest point
+        not below the board's top, within :data:`REST_TOL`)."""
+        self.set_q(q)
+        d = min([probe] + [c[8] for c in self._near(self.robot, self.static, probe)])
+        for b in self.base_links:
+            if self.pb.getClosestPoints(self.robot, self.robot, self.self_margin,
+                                        linkIndexA=self.palm, linkIndexB=b,
+                                        physicsClientId=self.cid):
+                return -1.0
+        if held:
+            pos, orn = self.place_held(q)
+            d = min([d] + [c[8] for c in self._near(self.held, self.static, probe)
+                           if c[4] != self.board_link])
+            if self.held_lowest(pos, orn) < self.board_z - REST_TOL:
+                return -1.0
+        return float(d)
+
+    def add_cylinders(self, n: int) -> list:
+        """``n`` free cylinder bodies (parked below the floor), for the checker's objects."""
+        cyl = self.pb.createCollisionShape(self.pb.GEOM_CYLINDER, radius=self.radius,
+                                           height=self.height, physicsClientId=self.cid)
+        return [self.pb.createMultiBody(0, cyl, -1, [0, 0, -10 - i], physicsClientId=self.cid)
+                for i in range(n)]
+
+    def touching(self, a, b, margin: float = 0.0, **kw) -> bool:
+        return bool(self.pb.getClosestPoints(a, b, margin, physicsClientId=self.cid, **kw))
+
+    def held_lowest(self, pos, orn) -> float:
+        """Lowest point of the held cylinder with centre ``pos`` and orientation ``orn``."""
+        a = quat_matrix(orn)[:, 2]
+        az = min(1.0, abs(float(a[2])))
+        return float(pos[2]) - self.height / 2 * az - self.radius * math.sqrt(1 - az * az)
+
+    def hits_static(self, q, held: bool, margin: float) -> bool:
+        return self.clearance_static(q, held, margin + 1e-6) <= margin
+
+    def pose_distances(self, q, held: bool, probe: float) -> dict:
+        """``{pose: distance}`` of the stable poses' cylinders within ``probe`` of the arm
+        (and of the held cylinder)."""
+        out = {}
+        if self.poses_body is None:
+            return out
+        self.set_q(q)
+        found = self._near(self.robot, self.poses_body, probe)
+        if held:
+            self.place_held(q)
+            found = list(found) + list(self._near(self.held, self.poses_body, probe))
+        for c in found:
+            if c[8] < out.get(c[4], math.inf):
+                out[c[4]] = c[8]
+        return out
+
+    def pose_hits(self, q, held: bool, margin: float) -> set:
+        """Indices of the stable poses whose cylinders are within ``margin`` of the arm (and of
+        the held cylinder); touching counts when ``margin`` is 0."""
+        return {p for p, d in self.pose_distances(q, held, margin + 1e-6).items()
+                if d <= margin}
+
+    # ------------------------------------------------------------------ kinematics
+    def sweep_bound(self, q_ref, held: bool) -> np.ndarray:
+        """Per arm joint ``i``, a bound on the distance from joint ``i``'s axis to any point of
+        the links it moves (and of a held cylinder): a joint step ``dq`` moves no point farther
+        than ``sum |dq_i| bound_i``.  Joint-to-joint distances are rigid, and every link's
+        geometry lies within its AABB's farthest corner from its own frame, so the sum along
+        the chain plus that extent bounds it in every configuration."""
+        pb, cid = self.pb, self.cid
+        self.set_q(q_ref)
+        origins = [self.link_frame(j) for j in self.joints]
+        last = self.joints[-1]
+        ext = []
+        for j in self.joints:
+            group = [j] if j != last else self.hand_links
+            e = 0.0
+            for link in group:
+                lo, hi = pb.getAABB(self.robot, link, physicsClientId=cid)
+                corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                                    for z in (lo[2], hi[2])])
+                e = max(e, float(np.linalg.norm(corners - self.link_frame(j), axis=1).max()))
+            if j == last and held:
+                tool, _ = self.tool_pose(q_ref)
+                e = max(e, float(np.linalg.norm(tool - origins[-1]))
+                        + math.hypot(self.radius, self.height / 2))
+            ext.append(e)
+        n = len(self.joints)
+        out = np.zeros(n)
+        for i in range(n):
+            run, best = 0.0, 0.0
+            for j in range(i, n):
+                if j > i:
+                    run += float(np.linalg.norm(origins[j] - origins[j - 1]))
+                best = max(best, run + ext[j])
+            out[i] = best
+        return out
+
+    def ik(self, pos, R, seeds, tol: float = 1e-5, iters: int = 60) -> list:
+        """Configurations within the joint limits putting the tool at ``pos`` with rotation
+        ``R``: PyBullet's IK from each seed (null-space rest pose = the seed), refined by
+        damped least squares on the full 6-D error.  Distinct solutions, in seed order."""
+        pb, cid = self.pb, self.cid
+        pos = np.asarray(pos, dtype=float)
+        R = np.asarray(R, dtype=float)
+        quat = matrix_quat(R)
+        lo, hi = list(self.lo), list(self.hi)
+        idx = [self.movable.index(j) for j in self.joints]
+        out = []
+        for seed in seeds:
+            seed = np.clip(np.asarray(seed, dtype=float), self.lo, self.hi)
+            self.set_q(seed)
+            sol = pb.calculateInverseKinematics(
+                self.robot, self.tool, pos.tolist(), quat, lowerLimits=lo, upperLimits=hi,
+                jointRanges=[b - a for a, b in zip(lo, hi)], restPoses=seed.tolist(),
+                maxNumIterations=100, residualThreshold=1e-6, physicsClientId=cid)
+            q = np.clip(np.asarray(sol, dtype=float)[idx], self.lo, self.hi)
+            q = self._dls(q, pos, R, tol, iters)
+            if q is not None and not any(np.abs(q - o).max() < 1e-3 for o in out):
+                out.append(q)
+        return out
+
+    def _dls(self, q, pos, R, tol, iters, damping: float = 0.05):
+        """Damped least squares: ``dq = J^T (J J^T + lambda^2 I)^-1 e``, clipped to the
+        limits; ``None`` when it does not converge to ``tol`` (metres / radians)."""
+        pb, cid = self.pb, self.cid
+        idx = [self.movable.index(j) for j in self.joints]
+        for _ in range(iters):
+            p, Rc = self.tool_pose(q)
+            e_pos = pos - p
+            e_rot = 0.5 * sum(np.cross(Rc[:, i], R[:, i]) for i in range(3))
+            err = np.concatenate([e_pos, e_rot])
+            if np.abs(err).max() < tol:
+                return q
+            full = [pb.getJointState(self.robot, j, physicsClientId=cid)[0]
+                    for j in self.movable]
+            zero = [0.0] * len(full)
+            lin, ang = pb.calculateJacobian(self.robot, self.tool, [0, 0, 0], full, zero, zero,
+                                            physicsClientId=cid)
+            J = np.vstack([np.asarray(lin)[:, idx], np.asarray(ang)[:, idx]])
+            dq = J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(6), err)
+            q = np.clip(q + dq, self.lo, self.hi)
+        p, Rc = self.tool_pose(q)
+        e_rot = 0.5 * sum(np.cross(Rc[:, i], R[:, i]) for i in range(3))
+        ok = np.abs(pos - p).max() < tol * 10 and np.abs(e_rot).max() < tol * 10
+        return q if ok else None
+
+
+def _aabb_volume(pb, cid, body, link) -> float:
+    lo, hi = pb.getAABB(body, link, physicsClientId=cid)
+    return float(np.prod(np.subtract(hi, lo)))
+
+
+def _disconnect(pb, cid):
+    try:
+        pb.disconnect(physicsClientId=cid)
+    except Exception:  # the interpreter may be shutting down; nothing to release then
+        pass
