@@ -3,6 +3,15 @@
     python benchmarks/pebble.py                      # the reduced sweep committed in results/
     python benchmarks/pebble.py --k 2 3 4 6 8 10 12 --b 1 2 3 4 --trials 10 --time-limit 600
                                                      # the paper's sweep (hours)
+    python benchmarks/pebble.py --world arm --k 2 3 4 6 8 --b 1 2 4 --trials 2 \
+        --time-limit 15 --skip baseline              # the 7-DOF arm in 3-D (PyBullet)
+    python benchmarks/pebble.py --world arm --k 2 3 4 6 8 --b 1 2 3 4 --trials 10 \
+        --time-limit 600 --skip baseline             # ... with the paper's parameters
+
+``--world planar`` is the top-down shelf (``instances/pebble/grid.json``, ``platform4``,
+``cavity30``); ``--world arm`` the Franka Panda over a 3-D shelf (``arm_grid``,
+``arm_platform4``, ``arm_cavity30``; results in ``pebble_arm.*``, with the roadmap sizes
+beside the paper's).
 
 * randomized grid: a random start drawn from the pose set, the goal fills the 4 x 3 grid of
   ``instances/pebble/grid.json`` from the back row; success ratio, mean time, trajectory length
@@ -67,6 +76,39 @@ def grid_world(k: int, trial: int, base):
     return load_pebble(data, f"grid k={k} trial={trial}")
 
 
+def arm_grid_world(k: int, trial: int, base):
+    """A trial of the 3-D arm's randomized grid: the base world's stable poses and cached
+    grasps (no IK again), a random start at least ``SPACING`` apart, the first k grid poses."""
+    import numpy as np
+
+    from rearrange.io.pebble_arm import _carry
+
+    grid = [tuple(g) for g in base.data["grid"]][:k]
+    index = {tuple(p): i for i, p in enumerate(base.poses)}
+    rng = np.random.default_rng(1000 * k + trial)
+    minimum = 2 * base.radius + base.margin + 1e-6
+    start = []
+    for spacing in (0.11, 0.09, minimum):
+        for _ in range(1000):
+            start = []
+            for i in rng.permutation(len(base.poses)):
+                if all(np.hypot(*np.subtract(base.poses[i], base.poses[j])) >= spacing
+                       for j in start):
+                    start.append(int(i))
+                if len(start) == k:
+                    break
+            if len(start) == k:
+                break
+        if len(start) == k:
+            break
+    if len(start) < k:
+        raise SystemExit(f"arm grid: cannot place {k} start cylinders")
+    from dataclasses import replace
+
+    w = replace(base, start=tuple(sorted(start)), goal=tuple(sorted(index[g] for g in grid)))
+    return _carry(base, w, ("_grasp_memo", "scene", "_sweep", "key", "_ik_library"))
+
+
 def run(world, method, time_limit, seed, **opts):
     """One solve; the roadmap is built (or loaded) first: it is offline work (Sec. VI)."""
     import rearrange
@@ -74,8 +116,14 @@ def run(world, method, time_limit, seed, **opts):
 
     roadmap = roadmap_for(world)[0]
     t = time.perf_counter()
-    r = rearrange.solve(world, method, time_limit=time_limit, seed=seed, roadmap=roadmap,
-                        **opts)
+    if world.kind == "pebble-arm":
+        from rearrange.systems import resolve
+        from rearrange.systems.pebble_arm import METHODS
+
+        r = resolve(METHODS[method])(world, time_limit=time_limit, seed=seed, **opts)
+    else:
+        r = rearrange.solve(world, method, time_limit=time_limit, seed=seed, roadmap=roadmap,
+                            **opts)
     row = {"status": r.status.value, "time": time.perf_counter() - t,
            **{k: r.stats.get(k) for k in ("hyper_nodes", "rpgs", "actions", "length",
                                           "length_before_smoothing", "states")}}
@@ -121,7 +169,9 @@ def main(argv=None):
     ap.add_argument("--time-limit", type=float, default=20.0)
     ap.add_argument("--baseline-time-limit", type=float, default=20.0)
     ap.add_argument("--skip", nargs="*", default=[], choices=["grid", "nonmonotone", "baseline"])
-    ap.add_argument("--world", default=str(ROOT / "instances/pebble/grid.json"),
+    ap.add_argument("--world", default="planar", choices=["planar", "arm"],
+                    help="planar: the top-down shelf; arm: the 7-DOF Panda in 3-D (PyBullet)")
+    ap.add_argument("--grid-file", default=None,
                     help="the randomized-grid world (its 'grid' field lists the goal poses)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
     args = ap.parse_args(argv)
@@ -129,18 +179,35 @@ def main(argv=None):
     import rearrange
     from rearrange.io import write_json_atomic, write_text_atomic
 
+    arm = args.world == "arm"
+    prefix = "arm_" if arm else ""
+    grid_file = args.grid_file or str(ROOT / f"instances/pebble/{prefix}grid.json")
+    make_trial = arm_grid_world if arm else grid_world
+    if arm and "baseline" not in args.skip:
+        args.skip.append("baseline")           # the arrangement search is planar-only
     command = "python benchmarks/pebble.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    base = rearrange.load(args.world)
-    results = {"command": command.strip(), "grid": {}, "nonmonotone": {}, "baseline": {}}
+    base = rearrange.load(grid_file)
+    results = {"command": command.strip(), "grid": {}, "nonmonotone": {}, "baseline": {},
+               "roadmaps": {}}
+    if arm:
+        from rearrange.solver.pebble.cache import roadmap_for
+
+        for name, paper in (("arm_grid", (517, 6032)), ("arm_cavity30", (684, 9628))):
+            w = base if name == "arm_grid" else rearrange.load(ROOT / f"instances/pebble/{name}.json")
+            rm, cached = roadmap_for(w)
+            results["roadmaps"][name] = {**rm.summary(), "cached": cached,
+                                         "paper_vertices": paper[0], "paper_edges": paper[1]}
+            print(f"roadmap {name}: {results['roadmaps'][name]}", flush=True)
     if "grid" not in args.skip:
         for k in args.k:
             for b in args.b:
-                rows = [run(grid_world(k, t, base), "rpg", args.time_limit, t, b=b)
+                rows = [run(make_trial(k, t, base), "rpg", args.time_limit, t, b=b)
                         for t in range(args.trials)]
                 results["grid"][f"k={k} b={b}"] = {"k": k, "b": b, **summarise(rows), "rows": rows}
                 print(f"grid k={k} b={b}: {summarise(rows)}", flush=True)
     if "nonmonotone" not in args.skip:
-        for name, bs in (("platform4", args.b), ("cavity30", [b for b in args.b if b <= 3])):
+        for name, bs in ((prefix + "platform4", args.b),
+                         (prefix + "cavity30", [b for b in args.b if b <= 3])):
             w = rearrange.load(ROOT / f"instances/pebble/{name}.json")
             for b in bs:
                 rows = [run(w, "rpg", args.time_limit, t, b=b) for t in range(args.trials)]
@@ -162,9 +229,10 @@ def main(argv=None):
             results["baseline"][name] = row
             print(f"baseline {name}: {json.dumps(row)}", flush=True)
     out = Path(args.out)
-    write_json_atomic(out / "pebble.json", results)
-    write_text_atomic(out / "pebble.md", to_markdown(results, args))
-    plot(results, out / "pebble.png")
+    stem = "pebble_arm" if arm else "pebble"
+    write_json_atomic(out / f"{stem}.json", results)
+    write_text_atomic(out / f"{stem}.md", to_markdown(results, args))
+    plot(results, out / f"{stem}.png")
 
 
 def to_markdown(res, args) -> str:
@@ -178,6 +246,16 @@ def to_markdown(res, args) -> str:
                     [[s["k"], s["b"], f"{s['success']:.2f}", s["mean_time"],
                       s.get("length_before"), s.get("length_after"), s.get("reduction"),
                       s.get("hyper_nodes")] for s in res["grid"].values()])
+    if res.get("roadmaps"):
+        lines = ["Machine: 2 cores shared with other engineers' jobs; times are wall clock.",
+                 ""] + lines
+        lines += ["", "## Roadmaps beside the paper's (Sec. VII)", ""]
+        lines += _table(["world", "stable poses", "vertices", "edges", "paper vertices",
+                         "paper edges", "build s"],
+                        [[n, r["poses"], r["vertices"], r["edges"], r["paper_vertices"],
+                          r["paper_edges"], r["build_time"]] for n, r in res["roadmaps"].items()])
+        lines += ["", "Paper's Fig. 9 (Baxter, 600 s limit, 10 trials): k = 2, 3, 4, 6 mostly "
+                      "solved (high success ratio), k = 8 not within 600 s."]
     lines += ["", "## Non-monotone benchmarks", ""]
     lines += _table(["case", "success", "mean time s", "length before", "after", "actions",
                      "most moves of one object"],

@@ -35,8 +35,9 @@ def cmd_roadmap(args) -> int:
     from rearrange.solver.pebble.reach import reachable_poses
 
     inst = rearrange.load(args.instance)
-    if inst.kind != "pebble-shelf":
-        raise InstanceError(args.instance, "field 'kind'", "roadmap needs a pebble-shelf instance")
+    if inst.kind not in ("pebble-shelf", "pebble-arm"):
+        raise InstanceError(args.instance, "field 'kind'",
+                            "roadmap needs a pebble-shelf or pebble-arm instance")
     with Progress(1, "roadmap edges", quiet=args.quiet) as bar:
         rm, cached = roadmap_for(inst, args.cache, use_cache=not args.rebuild, progress=bar)
     out = rm.summary()

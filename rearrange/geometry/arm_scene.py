@@ -139,6 +139,7 @@ class ArmScene:
         self._q = None
         self.board_link = 0                    # the first static box is board-and-cabinet
         self.board_z = float(boxes[0][1][2])
+        self.board_xy = (boxes[0][0][0], boxes[0][0][1], boxes[0][1][0], boxes[0][1][1])
         self.self_margin = 0.0
 
     # ------------------------------------------------------------------ state
@@ -197,9 +198,17 @@ class ArmScene:
             pos, orn = self.place_held(q)
             d = min([d] + [c[8] for c in self._near(self.held, self.static, probe)
                            if c[4] != self.board_link])
-            if self.held_lowest(pos, orn) < self.board_z - REST_TOL:
+            if self.below_board(pos, orn):
                 return -1.0
         return float(d)
+
+    def below_board(self, pos, orn) -> bool:
+        """The held cylinder, over the board (its centre within a radius of the board's
+        outline), reaches below the board's top."""
+        x0, y0, x1, y1 = self.board_xy
+        r = math.hypot(self.radius, self.height / 2)
+        over = x0 - r <= pos[0] <= x1 + r and y0 - r <= pos[1] <= y1 + r
+        return over and self.held_lowest(pos, orn) < self.board_z - REST_TOL
 
     def add_cylinders(self, n: int) -> list:
         """``n`` free cylinder bodies (parked below the floor), for the checker's objects."""
@@ -278,7 +287,7 @@ class ArmScene:
             out[i] = best
         return out
 
-    def ik(self, pos, R, seeds, tol: float = 1e-5, iters: int = 60) -> list:
+    def ik(self, pos, R, seeds, tol: float = 1e-5, iters: int = 100) -> list:
         """Configurations within the joint limits putting the tool at ``pos`` with rotation
         ``R``: PyBullet's IK from each seed (null-space rest pose = the seed), refined by
         damped least squares on the full 6-D error.  Distinct solutions, in seed order."""
@@ -296,36 +305,66 @@ class ArmScene:
                 self.robot, self.tool, pos.tolist(), quat, lowerLimits=lo, upperLimits=hi,
                 jointRanges=[b - a for a, b in zip(lo, hi)], restPoses=seed.tolist(),
                 maxNumIterations=100, residualThreshold=1e-6, physicsClientId=cid)
-            q = np.clip(np.asarray(sol, dtype=float)[idx], self.lo, self.hi)
-            q = self._dls(q, pos, R, tol, iters)
+            # PyBullet's answer may leave the limits (they are soft there); the seed itself
+            # is the second start of the refinement
+            q = None
+            for start in (np.asarray(sol, dtype=float)[idx], seed):
+                q = self._dls(np.clip(start, self.lo, self.hi), pos, R, tol, iters)
+                if q is not None:
+                    break
             if q is not None and not any(np.abs(q - o).max() < 1e-3 for o in out):
                 out.append(q)
         return out
 
-    def _dls(self, q, pos, R, tol, iters, damping: float = 0.05):
-        """Damped least squares: ``dq = J^T (J J^T + lambda^2 I)^-1 e``, clipped to the
-        limits; ``None`` when it does not converge to ``tol`` (metres / radians)."""
+    def _dls(self, q, pos, R, tol, iters):
+        """Damped least squares within the joint limits (Levenberg-Marquardt): the step
+        ``dq = -(J^T J + lambda I)^-1 J^T e`` on the 6-D tool error ``e`` (position, and the
+        rotation error ``-1/2 sum_i R_c[:, i] x R[:, i]``) with PyBullet's geometric
+        Jacobian; a joint the step pushes past its limit is held there and the step solved
+        again for the others; ``lambda`` shrinks after a step that lowers the error and
+        grows after one that does not.  PyBullet's own IK treats limits softly, so its
+        answer is only a start.  ``None`` when the error does not fall below ``tol``."""
         pb, cid = self.pb, self.cid
         idx = [self.movable.index(j) for j in self.joints]
-        for _ in range(iters):
-            p, Rc = self.tool_pose(q)
-            e_pos = pos - p
-            e_rot = 0.5 * sum(np.cross(Rc[:, i], R[:, i]) for i in range(3))
-            err = np.concatenate([e_pos, e_rot])
-            if np.abs(err).max() < tol:
-                return q
-            full = [pb.getJointState(self.robot, j, physicsClientId=cid)[0]
-                    for j in self.movable]
-            zero = [0.0] * len(full)
+        zero = [0.0] * len(self.movable)
+
+        def error(x):
+            p, Rc = self.tool_pose(x)
+            return np.concatenate([p - pos, -0.5 * np.cross(Rc.T, R.T).sum(axis=0)])
+
+        def jacobian(x):
+            self.set_q(x)
+            full = [s[0] for s in pb.getJointStates(self.robot, self.movable,
+                                                    physicsClientId=cid)]
             lin, ang = pb.calculateJacobian(self.robot, self.tool, [0, 0, 0], full, zero, zero,
                                             physicsClientId=cid)
-            J = np.vstack([np.asarray(lin)[:, idx], np.asarray(ang)[:, idx]])
-            dq = J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(6), err)
-            q = np.clip(q + dq, self.lo, self.hi)
-        p, Rc = self.tool_pose(q)
-        e_rot = 0.5 * sum(np.cross(Rc[:, i], R[:, i]) for i in range(3))
-        ok = np.abs(pos - p).max() < tol * 10 and np.abs(e_rot).max() < tol * 10
-        return q if ok else None
+            return np.vstack([np.asarray(lin)[:, idx], np.asarray(ang)[:, idx]])
+
+        q = np.clip(np.asarray(q, dtype=float), self.lo, self.hi)
+        e = error(q)
+        cost, lam, n = float(e @ e), 1e-3, len(q)
+        for _ in range(iters):
+            if np.abs(e).max() < tol:
+                return q
+            J = jacobian(q)
+            free = np.ones(n, dtype=bool)
+            for _pass in range(2):
+                Jf = J * free
+                dq = -np.linalg.solve(Jf.T @ Jf + lam * np.eye(n), Jf.T @ e) * free
+                out = ((q + dq < self.lo) & (dq < 0)) | ((q + dq > self.hi) & (dq > 0))
+                if not out.any():
+                    break
+                free &= ~out
+            q_new = np.clip(q + dq, self.lo, self.hi)
+            e_new = error(q_new)
+            c_new = float(e_new @ e_new)
+            if c_new < cost:
+                q, e, cost, lam = q_new, e_new, c_new, max(lam / 3, 1e-7)
+            else:
+                lam *= 4
+                if lam > 1e4:
+                    break
+        return q if np.abs(e).max() < tol else None
 
 
 def _aabb_volume(pb, cid, body, link) -> float:

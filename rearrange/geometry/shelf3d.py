@@ -13,7 +13,8 @@ the exact geometry never collides between samples.
 
 The shelf opens towards ``-x``: its board is ``[xmin, ymin, xmax, ymax]`` at height ``z``,
 with a back wall at ``xmax``, side walls, a top ``clear`` above the board and a cabinet below
-it.  Approach angles are yaw angles of the horizontal approach direction (0 = along ``+x``).
+it.  Approach angles are yaw offsets of the horizontal approach from the bearing of the pose seen
+from the arm's base (0: straight from the base's side).
 """
 from __future__ import annotations
 
@@ -26,6 +27,10 @@ from functools import cached_property
 import numpy as np
 
 
+#: bump when grasps, retraction chains or edge checks change (part of the roadmap cache key)
+MODEL_VERSION = 2
+
+
 @dataclass(frozen=True)
 class ShelfBoxes:
     board: tuple                # [xmin, ymin, xmax, ymax] of the board's free top
@@ -34,13 +39,14 @@ class ShelfBoxes:
     wall: float = 0.02
     sides: bool = True
     top: bool = True
+    cabinet: bool = False       # a solid block under the board (else a board slab on legs)
 
     def boxes(self) -> list:
-        """The shelf as axis-aligned boxes ``(lo, hi)``: board-and-cabinet, back wall, side
-        walls, top."""
+        """The shelf as axis-aligned boxes ``(lo, hi)``: the board (a slab ``wall`` thick, or
+        a cabinet down to the floor), back wall, side walls, top."""
         x0, y0, x1, y1 = self.board
         t, z, zt = self.wall, self.z, self.z + self.clear
-        out = [((x0, y0 - t, 0.0), (x1 + t, y1 + t, z)),
+        out = [((x0, y0 - t, 0.0 if self.cabinet else z - t), (x1 + t, y1 + t, z)),
                ((x1, y0 - t, z), (x1 + t, y1 + t, zt + t))]
         if self.sides:
             out += [((x0, y0 - t, z), (x1, y0, zt)), ((x0, y1, z), (x1, y1 + t, zt))]
@@ -72,7 +78,7 @@ class ArmWorld:
     poses: tuple                # stable poses (x, y) on the board
     start: tuple
     goal: tuple
-    approach_angles: tuple      # radians
+    approach_angles: tuple      # radians, offsets from the bearing of the pose from the base
     grasp_height: float         # tool point above the board
     retract: float
     retract_levels: int
@@ -94,8 +100,11 @@ class ArmWorld:
         """Hash of everything the roadmap depends on (not the start and goal), the URDF's
         bytes included."""
         d = {k: v for k, v in self.data.items()
-             if k not in ("name", "comment", "start", "goal", "poses")}
+             if k not in ("name", "comment", "start", "goal", "poses", "grid")}
         d["stable_poses"] = [list(p) for p in self.poses]
+        d["model_version"] = MODEL_VERSION
+        # the URDF by its bytes, not by how the file names it (a path or a pybullet_data name)
+        d["robot"] = {k: v for k, v in dict(d.get("robot", {})).items() if k != "urdf"}
         with open(self.robot.urdf, "rb") as f:
             d["urdf_sha"] = hashlib.sha256(f.read()).hexdigest()
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
@@ -218,12 +227,24 @@ class ArmWorld:
         n = np.array([-math.sin(phi), math.cos(phi), 0.0]) * (1 if roll == 0 else -1)
         return np.column_stack([np.cross(n, u), n, u])
 
-    def ik_seeds_for(self, key) -> list:
-        """q_s first, then deterministic random seeds drawn from ``key``."""
+    @cached_property
+    def _ik_library(self) -> list:
+        return []                      # (tool point, yaw, roll, q) of grasps found so far
+
+    def ik_seeds_for(self, key, target=None) -> list:
+        """q_s, the grasps already found nearest to ``target`` with the same roll (IK from a
+        neighbour's solution converges where a far seed stalls at a joint limit), then
+        deterministic random seeds drawn from ``key``."""
         sc = self.scene
+        seeds = [np.asarray(self.safe)]
+        if target is not None and self._ik_library:
+            pos, phi, roll = target
+            near = sorted((float(np.linalg.norm(p - pos)) + 0.2 * abs(a - phi), i)
+                          for i, (p, a, r, _) in enumerate(self._ik_library) if r == roll)
+            seeds += [self._ik_library[i][3] for _, i in near[:2]]
         rng = np.random.default_rng(abs(hash(tuple(np.round(key, 6)))) % (2 ** 32))
-        return [np.asarray(self.safe)] + [sc.lo + (sc.hi - sc.lo) * rng.random(len(sc.lo))
-                                          for _ in range(max(0, self.ik_seeds - 1))]
+        return seeds + [sc.lo + (sc.hi - sc.lo) * rng.random(len(sc.lo))
+                        for _ in range(max(0, self.ik_seeds - 1))]
 
     @cached_property
     def _grasp_memo(self) -> dict:
@@ -238,33 +259,81 @@ class ArmWorld:
     def _grasps(self, point) -> list:
         """Transition states of a pose (Sec. VI, Fig. 6): ``(q_grasp, retraction chain,
         raised chain)`` per approach angle, hand roll and IK solution.  The retraction chain
-        backs the open gripper off by ``retract``, ``2 retract``, ...; the raised chain lifts
-        the held cylinder by ``lift`` and then draws it back the same way.  Every state is
+        backs the open gripper off along the approach (:meth:`retract_offsets`); the raised
+        chain lifts the held cylinder by ``lift`` and then draws it back the same way.  Every state is
         collision-free (the retraction states also clear of the cylinder on ``point``)."""
         point = np.asarray(point, dtype=float)
         c = np.asarray(self.pose_xyz(point))
         c[2] = self.shelf.z + self.grasp_height
         up = np.array([0.0, 0.0, 1.0])
         out = []
-        for phi in self.approach_angles:
+        for offset in self.approach_angles:
+            phi = self.bearing(point) + offset
             u = np.array([math.cos(phi), math.sin(phi), 0.0])
             for roll in (0, 1):
                 R = self.grasp_rotation(phi, roll)
-                sols = self.scene.ik(c, R, self.ik_seeds_for((*point, phi, roll)))
+                seeds = self._approach_seed(c, phi, roll) + self.ik_seeds_for(
+                    (*point, phi, roll), (c, phi, roll))
+                sols = self.scene.ik(c, R, seeds)
+                self._ik_library.extend((c, phi, roll, q) for q in sols[:1])
                 for q in sols:
                     if not self._open_free(q, point):
                         continue
-                    transit = self._chain(q, [c - lv * self.retract * u
-                                              for lv in range(1, self.retract_levels + 1)],
+                    back = self.retract_offsets()
+                    transit = self._chain(q, [c - d * u for d in back],
                                           R, lambda r: self._open_free(r, point))
-                    raised = self._chain(q, [c + self.lift * up - lv * self.retract * u
-                                             for lv in range(self.retract_levels)],
+                    raised = self._chain(q, [c + self.lift * up - d * u for d in [0.0] + back[:-1]],
                                          R, lambda r: bool(self.config_free(r, True)))
                     if transit and raised:
                         out.append((q, transit, raised))
                         if len(out) >= self.max_grasps:
                             return out
         return out
+
+    def bearing(self, point) -> float:
+        """Yaw of the direction from the arm's base to ``point``: approach angles are offsets
+        from it (a side grasp comes roughly from the base's side)."""
+        bx, by = self.robot.base[0], self.robot.base[1]
+        return math.atan2(point[1] - by, point[0] - bx)
+
+    def _approach_seed(self, c, phi, roll, step: float = 0.06) -> list:
+        """An IK seed by continuation: from q_s, slide the tool in ``step`` increments along
+        a straight line to a point in front of the shelf on the approach line (turning its
+        yaw to the approach's), then in to ``c``, each IK solved from the last solution; the
+        arm then enters the shelf the way the approach does, where a far seed lands on a
+        branch whose elbow or forearm crosses the board, or stalls at a joint limit."""
+        sc = self.scene
+        q = np.asarray(self.safe, dtype=float).copy()
+        p_s, R_s = sc.tool_pose(q)
+        if (1 if R_s[2, 0] > 0 else 0) != roll:          # the other roll: turn the wrist
+            q[-1] += -math.pi if q[-1] > 0 else math.pi
+            if not sc.within_limits(q):
+                return []
+        u = np.array([math.cos(phi), math.sin(phi), 0.0])
+        x0 = self.shelf.board[0]
+        depth = (float(c[0] - x0) / u[0] if u[0] > 0.1 else 0.0) + 0.06
+        front = c - depth * u
+        yaw_s = math.atan2(R_s[1, 2], R_s[0, 2])
+        legs = []
+        n1 = max(1, int(math.ceil(np.linalg.norm(front - p_s) / step)))
+        legs += [(p_s + (front - p_s) * i / n1, yaw_s + (phi - yaw_s) * i / n1)
+                 for i in range(1, n1 + 1)]
+        n2 = max(1, int(math.ceil(depth / step)))
+        legs += [(front + (c - front) * i / n2, phi) for i in range(1, n2 + 1)]
+        for target, yaw in legs:
+            sols = sc.ik(target, self.grasp_rotation(yaw, roll), [q])
+            if not sols:
+                return []
+            q = sols[0]
+        return [q]
+
+    def retract_offsets(self) -> list:
+        """How far each retraction state backs off: the first steps short (a straight joint
+        line between IK solutions bows sideways, by about the square of its length, and the
+        open fingers clear the cylinder by little), then ``retract`` apart."""
+        r, n = self.retract, self.retract_levels
+        out = [r / 4, r / 2][:n]
+        return out + [r * i for i in range(1, n - len(out) + 1)]
 
     def _chain(self, q, targets, R, ok) -> list:
         chain, prev = [], q
@@ -308,9 +377,13 @@ class ArmWorld:
             tries += 1
             t = np.array([rng.uniform(x0 - 0.25, x1 - self.radius),
                           rng.uniform(y0, y1), rng.uniform(z0, max(z0, z1))])
-            R = self.grasp_rotation(rng.uniform(lo_phi, hi_phi), int(rng.integers(2)))
-            seeds = [np.asarray(self.safe)]
-            sols = self.scene.ik(t, R, seeds)
+            phi = self.bearing(t) + rng.uniform(lo_phi, hi_phi)
+            roll = int(rng.integers(2))
+            # seeds: the roadmap's grasps nearest to the sample (continuation from them)
+            seeds = [q for _, q in sorted(
+                ((float(np.linalg.norm(p - t)), i), lib[3]) for i, lib in
+                enumerate(self._ik_library) if lib[2] == roll)[:2]] or [np.asarray(self.safe)]
+            sols = self.scene.ik(t, self.grasp_rotation(phi, roll), seeds)
             if sols and self.config_free(sols[0], held):
                 out.append(sols[0])
         return np.asarray(out, dtype=float).reshape(-1, self.dof)

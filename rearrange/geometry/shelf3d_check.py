@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from rearrange.errors import PlanError
-from rearrange.geometry.arm_scene import REST_TOL, quat_matrix
+from rearrange.geometry.arm_scene import quat_matrix
 from rearrange.result import CheckReport
 
 TOL = 1e-3          # metres: tool point to cylinder centre, placed centre to stable pose
@@ -89,7 +89,7 @@ class _Replay:
             if any(p[4] != sc.board_link for p in sc.pb.getClosestPoints(
                     sc.held, sc.static, 0.0, physicsClientId=sc.cid)):
                 return "the carried cylinder touches the shelf or an obstacle"
-            if sc.held_lowest(pos, orn) < sc.board_z - REST_TOL:
+            if sc.below_board(pos, orn):
                 return "the carried cylinder goes through the board"
             for body, c in self.objects:
                 if sc.touching(sc.held, body):

@@ -15,7 +15,8 @@ Schema (defaults in brackets)::
                        "joints": [null: the revolute joints], "tool_link": [panda_grasptarget],
                        "fingers": [{"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04}]}
     shelf             {"board": [xmin, ymin, xmax, ymax], "z": board top, "clear": free height,
-                       "wall": [0.02], "sides": [true], "top": [true]}  (opens towards -x)
+                       "wall": [0.02], "sides": [true], "top": [true], "cabinet": [false]}
+                      (opens towards -x; the board is a slab, or a cabinet down to the floor)
     obstacles         [[xmin, ymin, zmin, xmax, ymax, zmax], ...]                      [[]]
     cylinder          {"radius": [0.025], "height": [0.12]}
     safe              q_s, one angle per arm joint (degrees)
@@ -25,7 +26,7 @@ Schema (defaults in brackets)::
     poses             [[x, y], ...] | {"count": n, "seed": s}                         [[]]
     start, goal       [[x, y], ...] (k each)
     roadmap           {"transit_samples": [120], "transfer_samples": [120], "seed": [0]}
-    name, comment     free text
+    name, comment     free text; grid: goal poses of benchmarks/pebble.py (ignored here)
 """
 from __future__ import annotations
 
@@ -112,7 +113,7 @@ def load_pebble_arm(data: dict, source: str | None = None):
     if not isinstance(urdf_name, str) or not urdf_name:
         fail("field 'robot.urdf'", "expected a path or a pybullet_data name")
     urdf = resolve_urdf(urdf_name, source, fail)
-    panda = urdf_name == PANDA["urdf"]
+    panda = Path(urdf).name == Path(PANDA["urdf"]).name     # by name or by path
     tool = r.get("tool_link", PANDA["tool_link"] if panda else None)
     if not isinstance(tool, str):
         fail("field 'robot.tool_link'", "expected the name of the URDF's tool link")
@@ -132,11 +133,12 @@ def load_pebble_arm(data: dict, source: str | None = None):
     board = num_list(sh.get("board"), "shelf.board", 4)
     if board[2] <= board[0] or board[3] <= board[1]:
         fail("field 'shelf.board'", "expected [xmin, ymin, xmax, ymax] with min < max")
-    if not isinstance(sh.get("sides", True), bool) or not isinstance(sh.get("top", True), bool):
-        fail("field 'shelf'", "'sides' and 'top' must be true or false")
+    for flag in ("sides", "top", "cabinet"):
+        if not isinstance(sh.get(flag, flag != "cabinet"), bool):
+            fail(f"field 'shelf.{flag}'", "must be true or false")
     shelf = ShelfBoxes(tuple(board), number(sh, "z", "shelf.z"), number(sh, "clear", "shelf.clear"),
                        number(sh, "wall", "shelf.wall", 0.02), sh.get("sides", True),
-                       sh.get("top", True))
+                       sh.get("top", True), sh.get("cabinet", False))
     obst = data.get("obstacles", [])
     if not isinstance(obst, list) or len(obst) > LIMITS["obstacles"]:
         fail("field 'obstacles'", f"expected a list of at most {LIMITS['obstacles']} boxes")
@@ -236,8 +238,10 @@ def load_pebble_arm(data: dict, source: str | None = None):
     if not world.config_free(np.asarray(safe), held=False):
         fail("field 'safe'", "the safe configuration collides with the shelf or an obstacle")
     safe_hits = world.pose_hits(np.asarray(safe), held=False)
-    keep = []
+    keep, extra = [], 0
     for i, p in enumerate(allp):
+        if where[p] is None and extra >= count:
+            continue                  # enough sampled poses: the rest are not looked at
         why = world.disc_problem(p, margin)
         if not why and safe_hits[i]:
             why = "the safe configuration touches the cylinder"
@@ -247,9 +251,8 @@ def load_pebble_arm(data: dict, source: str | None = None):
             fail(f"field '{where[p]}'", f"{why} at ({p[0]:g}, {p[1]:g})")
         if not why:
             keep.append(p)
+            extra += where[p] is None
     if sampled:
-        listed_ok = [p for p in keep if where[p] is None][:count]
-        keep = [p for p in keep if where[p] is not None] + listed_ok
         world = _carry(world, replace(world, poses=tuple(keep)), ("_grasp_memo",))
     index = {p: i for i, p in enumerate(world.poses)}
     out = replace(world, start=tuple(sorted(index[_key(p)] for p in arr["start"])),
