@@ -146,29 +146,30 @@ def _plan(one, solved):
 def test_checker_rejects_a_missed_grasp(one, solved):
     plan = _plan(one, solved)
     a = plan["actions"][0]
-    q = np.asarray(a["reach"][-1])
-    q[0] += 0.05                        # the arm swings past the cylinder
-    a["reach"][-1] = q.tolist()
-    a["transfer"][0] = q.tolist()
+    assert len(a["reach"]) >= 2
+    a["reach"] = a["reach"][:-1]        # close the gripper one retraction state short
+    a["transfer"] = [a["reach"][-1]] + a["transfer"]
     report = rearrange.check(one, plan)
-    assert not report and "grasp" in report.message
+    assert not report and "grasp: no cylinder between the fingers" in report.message
 
 
 def test_checker_rejects_a_collision_with_the_shelf(one, solved):
+    """From the first grasp, pitch the shoulder forward until the hand is in the board; the
+    reach that dips there and comes back is refused."""
     plan = _plan(one, solved)
     a = plan["actions"][0]
-    safe = np.asarray(one.safe)
+    grasp = np.asarray(a["reach"][-1])
     bad = None
-    for dq in np.linspace(0.2, 1.6, 15):           # tip the arm forward into the shelf
-        q = safe.copy()
+    for dq in np.linspace(0.02, 0.6, 30):
+        q = grasp.copy()
         q[1] += dq
         if one.scene.within_limits(q) and not one.config_free(q, held=False, margin=0.0):
             bad = q
             break
     assert bad is not None
-    a["reach"] = [safe.tolist(), bad.tolist()] + a["reach"]
+    a["reach"] = a["reach"] + [bad.tolist(), grasp.tolist()]
     report = rearrange.check(one, plan)
-    assert not report and "touches" in report.message
+    assert not report and "reach: the arm touches" in report.message
 
 
 def test_checker_rejects_a_missing_goal(one, solved):
@@ -212,3 +213,30 @@ def test_one_line_errors_from_the_cli(tmp_path, capsys):
     assert main(["solve", str(bad)]) == 2
     err = capsys.readouterr().err.strip()
     assert err and err.count("\n") == 0 and "lift" in err
+
+
+# ------------------------------------------------------------------ the roadmap cache
+def test_a_corrupt_cache_file_is_discarded_and_rebuilt(tmp_path):
+    """Shared with the planar world (same cache code); the planar tiny world builds fast."""
+    from rearrange.solver.pebble.cache import cache_path, load_roadmap, roadmap_for
+
+    world = rearrange.load(ROOT / "instances" / "pebble" / "tiny.json")
+    rm, cached = roadmap_for(world, tmp_path)
+    path = cache_path(world, tmp_path)
+    assert not cached and path.exists()
+    assert roadmap_for(world, tmp_path)[1] is True
+    # a truncated file
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    again, cached = roadmap_for(world, tmp_path)
+    assert not cached and np.array_equal(again.edges, rm.edges)
+    assert np.array_equal(load_roadmap(path).hits, rm.hits)
+    # a readable file whose arrays no longer match their digest
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["length"] = arrays["length"] * 2
+    with open(path, "wb") as f:
+        np.savez_compressed(f, **arrays)
+    with pytest.raises(ValueError, match="digest"):
+        load_roadmap(path)
+    fixed, cached = roadmap_for(world, tmp_path)
+    assert not cached and np.allclose(fixed.length, rm.length)
