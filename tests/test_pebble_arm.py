@@ -30,13 +30,36 @@ def one():
     return rearrange.load(ONE)
 
 
+#: arm_one's roadmap, built by this code (offline work, ~40 s on a loaded machine); the slow
+#: test below rebuilds it and compares.  If PyBullet's Panda URDF differs, the key differs
+#: and the roadmap is simply rebuilt.
+ROADMAP = ROOT / "tests" / "data" / "pebble_arm_one_roadmap.npz"
+
+
 @pytest.fixture(scope="module")
 def solved(one, tmp_path_factory):
+    import shutil
+
+    from rearrange.solver.pebble.cache import cache_path
     from rearrange.systems.pebble_arm import solve_rpg_arm
 
     cache = str(tmp_path_factory.mktemp("cache"))
+    target = cache_path(one, cache)
+    target.parent.mkdir(parents=True)
+    shutil.copy(ROADMAP, target)
     result = solve_rpg_arm(one, budget=Budget(300), seed=0, cache_dir=cache)
     return result, cache
+
+
+@pytest.mark.slow
+def test_the_committed_roadmap_is_what_the_code_builds(one, tmp_path):
+    from rearrange.solver.pebble.cache import load_roadmap, roadmap_for
+
+    rm, cached = roadmap_for(one, tmp_path)
+    assert not cached
+    ref = load_roadmap(ROADMAP)
+    for name, a in rm.arrays().items():
+        assert np.array_equal(a, ref.arrays()[name]), name
 
 
 # ------------------------------------------------------------------ parsing
@@ -183,9 +206,8 @@ def test_a_time_limit_holds_while_the_roadmap_is_built(tmp_path):
     from rearrange.systems import resolve
     from rearrange.systems.pebble_arm import METHODS
 
-    world = load_pebble_arm(data_of(ROOT / "instances" / "pebble" / "arm_tiny.json"),
-                            str(ROOT / "instances" / "pebble" / "arm_tiny.json"))
-    result = resolve(METHODS["rpg"])(world, time_limit=1.0, cache_dir=str(tmp_path))
+    result = resolve(METHODS["rpg"])(rearrange.load(ONE), time_limit=1.0,
+                                     cache_dir=str(tmp_path))
     assert result.status is Status.LIMIT
     assert result.stats["time_total"] < 1.0 + 8.0    # one batch of edges past the limit
     assert not list(tmp_path.rglob("*.npz"))          # nothing half-built is cached
@@ -220,7 +242,11 @@ def test_a_corrupt_cache_file_is_discarded_and_rebuilt(tmp_path):
     """Shared with the planar world (same cache code); the planar tiny world builds fast."""
     from rearrange.solver.pebble.cache import cache_path, load_roadmap, roadmap_for
 
-    world = rearrange.load(ROOT / "instances" / "pebble" / "tiny.json")
+    from rearrange.io.pebble import load_pebble
+
+    data = data_of(ROOT / "instances" / "pebble" / "tiny.json")
+    world = load_pebble({**data, "roadmap": {"transit_samples": 15, "transfer_samples": 15}},
+                        "tiny.json")
     rm, cached = roadmap_for(world, tmp_path)
     path = cache_path(world, tmp_path)
     assert not cached and path.exists()
