@@ -192,7 +192,10 @@ def main(argv=None):
     if arm:
         from rearrange.solver.pebble.cache import roadmap_for
 
-        for name, paper in (("arm_grid", (517, 6032)), ("arm_cavity30", (684, 9628))):
+        pairs = [("arm_grid", (517, 6032))]
+        if "nonmonotone" not in args.skip:
+            pairs.append(("arm_cavity30", (684, 9628)))
+        for name, paper in pairs:
             w = base if name == "arm_grid" else rearrange.load(ROOT / f"instances/pebble/{name}.json")
             rm, cached = roadmap_for(w)
             results["roadmaps"][name] = {**rm.summary(), "cached": cached,

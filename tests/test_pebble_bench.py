@@ -17,7 +17,7 @@ def _module(name):
 def test_benchmark_smoke(tmp_path, pebble_cache, monkeypatch):
     monkeypatch.setenv("REARRANGE_CACHE", str(pebble_cache))
     bench = _module("pebble")
-    bench.main(["--world", str(TINY), "--k", "2", "--b", "2", "--trials", "1",
+    bench.main(["--grid-file", str(TINY), "--k", "2", "--b", "2", "--trials", "1",
                 "--time-limit", "30", "--skip", "nonmonotone", "--out", str(tmp_path)])
     res = json.loads((tmp_path / "pebble.json").read_text())
     grid = res["grid"]["k=2 b=2"]
