@@ -83,8 +83,11 @@ def arm_grid_world(k: int, trial: int, base):
 
     from rearrange.io.pebble_arm import _carry
 
-    grid = [tuple(g) for g in base.data["grid"]][:k]
     index = {tuple(p): i for i, p in enumerate(base.poses)}
+    grid = [tuple(g) for g in base.data["grid"] if tuple(g) in index][:k]
+    if len(grid) < k:
+        raise SystemExit(f"arm grid: only {len(grid)} grid poses are stable poses of "
+                         f"{base.source} (list them in its 'poses' to run k = {k})")
     rng = np.random.default_rng(1000 * k + trial)
     minimum = 2 * base.radius + base.margin + 1e-6
     start = []
