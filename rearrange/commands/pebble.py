@@ -34,8 +34,9 @@ def cmd_roadmap(args) -> int:
 
     budget = command_budget(args)
     inst = rearrange.load(args.instance, budget=budget)
-    if inst.kind != "pebble-shelf":
-        raise InstanceError(args.instance, "field 'kind'", "roadmap needs a pebble-shelf instance")
+    if inst.kind not in ("pebble-shelf", "pebble-arm"):
+        raise InstanceError(args.instance, "field 'kind'",
+                            "roadmap needs a pebble-shelf or pebble-arm instance")
     try:
         with Progress(1, "roadmap edges", quiet=args.quiet) as bar:
             rm, cached = roadmap_for(inst, args.cache, use_cache=not args.rebuild, progress=bar,

@@ -28,6 +28,7 @@ SYSTEMS: dict[str, str] = {
     "multirobot-boxes": "rearrange.systems.multirobot",
     "multirobot-discs": "rearrange.systems.multirobot_discs",
     "pebble-shelf": "rearrange.systems.pebble",
+    "pebble-arm": "rearrange.systems.pebble_arm",
 }
 
 
