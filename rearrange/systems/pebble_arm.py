@@ -40,8 +40,8 @@ def solve_rpg_arm(instance, *, budget, seed: int = 0, progress: bool = False, b:
     with Progress(1, "roadmap edges", quiet=not progress) as bar:
         rm, cached = roadmap_for(instance, cache_dir, progress=bar, budget=budget)
     budget.check("after the roadmap")
-    result = solve_rpg(instance, time_limit=budget.remaining(), seed=seed, b=b, smooth=smooth,
-                       max_rpgs=max_rpgs, roadmap=rm, quiet=not progress)
+    result = solve_rpg(instance, budget=budget, seed=seed, progress=progress, b=b,
+                       smooth=smooth, max_rpgs=max_rpgs, roadmap=rm)
     result.stats["roadmap_cached"] = cached
     return result
 
