@@ -169,6 +169,9 @@ class Method:
     options: tuple[Option, ...] = ()
     stats: tuple[str, ...] = COMMON_STATS
     randomized: bool = False
+    #: The method chooses where the robots start (P1 for some placement, P3): it cannot
+    #: answer for an instance that fixes the starts, whose plans must start there.
+    chooses_placement: bool = False
 
     def option(self, name: str) -> Option | None:
         for o in self.options:

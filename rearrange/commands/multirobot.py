@@ -40,6 +40,11 @@ def cmd_robots(args) -> int:
                             "`rearrange robots` needs a multirobot-boxes or "
                             "multirobot-discs instance")
     method = "msr" if args.msr else "min-robots"
+    # the numbers are properties of the world and its start/goal: where the instance puts
+    # its robots does not enter them
+    import dataclasses
+
+    inst = dataclasses.replace(inst, robot_starts=None)
     options = {} if args.engine is None else {"engine": args.engine}  # box worlds only
     result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
                              progress=not (args.quiet or args.json), **options)

@@ -72,6 +72,12 @@ def run(instance, name: str | None, budget, seed: int, progress: bool, options: 
 
     m = method(instance.kind, name, getattr(instance, "source", None))
     bound = m.bind(options)
+    if m.chooses_placement and getattr(instance, "robot_starts", None) is not None:
+        from rearrange.errors import InstanceError
+
+        raise InstanceError(getattr(instance, "source", None), "field 'robots.start'",
+                            f"method {m.name!r} chooses where the robots start, and this "
+                            "instance fixes them: use method 'ftg', or leave robots.start out")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         from rearrange.options import OptionError
 

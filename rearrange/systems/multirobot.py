@@ -6,6 +6,8 @@ any number), ``min-robots`` and ``shortest`` (P3), ``msr`` (P4).
 """
 from __future__ import annotations
 
+import dataclasses
+
 from rearrange.errors import PlanError
 from rearrange.options import Guarantees, Method, Option, stats_keys
 from rearrange.result import CheckReport, Result
@@ -59,6 +61,10 @@ METHODS = {
                         "goals to (Python only)", cli=False), _ENGINE),
         stats=stats_keys(*_STATS, "msr_team_sizes_tried")),
 }
+# P1 for some placement and P3 choose where the robots start (Sec. 5): the registry
+# refuses them on an instance that fixes the starts, whose plans must start there.
+METHODS = {name: dataclasses.replace(m, chooses_placement=True)
+           if name in ("p1", "min-robots", "shortest") else m for name, m in METHODS.items()}
 DEFAULT_METHOD = "ftg"
 
 

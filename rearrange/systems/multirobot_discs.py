@@ -8,6 +8,8 @@ loses a solution), and infeasibility is proved only for the roadmap.
 """
 from __future__ import annotations
 
+import dataclasses
+
 from rearrange.errors import PlanError
 from rearrange.options import Guarantees, Method, Option, stats_keys
 from rearrange.result import CheckReport, Result, Status
@@ -43,6 +45,10 @@ METHODS = {
     "msr": _method("msr", "solve_msr", "P4: minimum sufficient robots over the roadmap",
                    optimal="exact bound over the roadmap"),
 }
+# P1 for some placement and P3 choose where the robots start (Sec. 5): the registry
+# refuses them on an instance that fixes the starts, whose plans must start there.
+METHODS = {name: dataclasses.replace(m, chooses_placement=True)
+           if name in ("p1", "min-robots", "shortest") else m for name, m in METHODS.items()}
 DEFAULT_METHOD = "ftg"
 
 
