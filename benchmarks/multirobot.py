@@ -101,9 +101,10 @@ def run(quick=False, seed=0, limit=30.0):
         dec, t_dec = timed(Decomposition, uw, pts)
         ftg, t_ftg = timed(feasible_transition_graph, dec)
         prepare(w), prepared(w, ())  # warm the cache: query times below exclude building
-        p1, t_p1 = timed(rearrange.solve, w, "p1", robots=1, time_limit=limit)
+        free = dataclasses.replace(w, robot_starts=None)  # P1 and P3 choose the placement
+        p1, t_p1 = timed(rearrange.solve, free, "p1", robots=1, time_limit=limit)
         p2, t_p2 = timed(rearrange.solve, w, "ftg", time_limit=limit)
-        p3, t_p3 = timed(rearrange.solve, w, "min-robots", time_limit=limit)
+        p3, t_p3 = timed(rearrange.solve, free, "min-robots", time_limit=limit)
         p4, t_p4 = timed(rearrange.solve, w, "msr", time_limit=limit)
         if family != "float":
             oracle, t_or = timed(Oracle(w).min_robots, 2, max_states=150000)
@@ -131,6 +132,8 @@ SCALE_TEAMS = (2, 5, 10, 20, 30)
 
 
 def _run(method, w, limit, **kw):
+    if method in ("p1", "min-robots", "shortest"):  # they choose where the robots start
+        w = dataclasses.replace(w, robot_starts=None)
     t = time.perf_counter()
     r = rearrange.solve(w, method, time_limit=limit, **kw)
     return r, time.perf_counter() - t

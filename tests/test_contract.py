@@ -93,6 +93,11 @@ def test_stats_keys_are_the_declared_ones():
               ("instances/multirobot/doorway.json", "min-robots")]
     for path, name in cases:
         inst = rearrange.load(ROOT / path)
+        m = next(x for x in methods(inst.kind) if x.name == name)
+        if m.chooses_placement:  # asked of the world without the instance's starts
+            import dataclasses
+
+            inst = dataclasses.replace(inst, robot_starts=None)
         res = rearrange.solve(inst, name, time_limit=60)
         m = next(x for x in methods(inst.kind) if x.name == name)
         missing = [k for k in m.stats if k not in res.stats]

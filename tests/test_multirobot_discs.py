@@ -130,17 +130,17 @@ def test_more_samples_never_lose_a_solution():
 
 
 def _solve_and_check(name, method=None, **opts):
-    """Solve and replay; a question that chooses the robots (P3) is checked against the
-    world without the instance's robot starts (the plan may not change them)."""
+    """Solve and replay; a question that chooses the robots (P1, P3) is asked of the world
+    without the instance's robot starts (a plan may not change what the instance fixes)."""
     import dataclasses
 
     w = rearrange.load(os.path.join(HERE, name + ".json"))
     assert w.note
+    if method in ("p1", "min-robots", "shortest"):  # they choose the placement: no starts
+        w = dataclasses.replace(w, robot_starts=None, robot_count=None)
     r = rearrange.solve(w, method, time_limit=240, **opts)
     if r:
-        free = w if r.plan.get("placement") == "given" else \
-            dataclasses.replace(w, robot_starts=None, robot_count=None)
-        report = rearrange.check(free, r)
+        report = rearrange.check(w, r)
         assert report, report
     return w, r
 

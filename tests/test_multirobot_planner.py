@@ -1,5 +1,6 @@
 """P1-P4 end to end, the CLI, bad input and budgets for multirobot box worlds."""
 import copy
+import dataclasses
 import json
 import os
 import subprocess
@@ -79,12 +80,13 @@ def test_p1_for_a_team_and_for_any_number():
 def test_infeasible_and_trivial_questions():
     boxed = parse(from_ascii(["#####", "#S.G#", "#####"]))  # nobody fits behind S
     assert exist(boxed).status is Status.INFEASIBLE
-    res = rearrange.solve(boxed, "min-robots")
+    res = rearrange.solve(dataclasses.replace(boxed, robot_starts=None), "min-robots")
     assert res.status is Status.INFEASIBLE and res.plan["min_robots"] is None
     same = parse(doorway(object={"size": [1, 1], "start": [2, 3], "goal": [2, 3]}))
     r = synthesize(same)
     assert r and r.plan["steps"] == [] and rearrange.check(same, r)
-    assert rearrange.solve(same, "min-robots").plan["min_robots"] == 0
+    assert rearrange.solve(dataclasses.replace(same, robot_starts=None),
+                           "min-robots").plan["min_robots"] == 0
 
 
 @pytest.mark.parametrize("method", ["ftg", "p1", "min-robots", "shortest", "msr"])
@@ -139,8 +141,10 @@ def test_cli_solve_check_robots(tmp_path):
     assert json.loads(cli("robots", DOORWAY, "--min", "--json").stdout) == {"min_robots": 1}
     msr = json.loads(cli("robots", FIG5, "--msr", "--json").stdout)
     assert msr["msr"] == 9 and len(msr["pair"]) == 2
+    # P1 chooses the placement; the doorway fixes its robots' starts: one line, exit 2
     out = cli("solve", DOORWAY, "--method", "p1", "--team-size", "2", "--json")
-    assert json.loads(out.stdout)["robot_count"] == 2
+    assert out.returncode == 2 and out.stderr.count("\n") == 1
+    assert "chooses where the robots start" in out.stderr
 
 
 def test_without_a_goal_only_p4_is_asked(tmp_path):
