@@ -381,7 +381,7 @@ class ArmWorld:
             roll = int(rng.integers(2))
             # seeds: the roadmap's grasps nearest to the sample (continuation from them)
             seeds = [q for _, q in sorted(
-                ((float(np.linalg.norm(p - t)), i), lib[3]) for i, lib in
+                ((float(np.linalg.norm(np.asarray(lib[0]) - t)), i), lib[3]) for i, lib in
                 enumerate(self._ik_library) if lib[2] == roll)[:2]] or [np.asarray(self.safe)]
             sols = self.scene.ik(t, self.grasp_rotation(phi, roll), seeds)
             if sols and self.config_free(sols[0], held):
