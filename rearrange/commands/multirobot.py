@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from typing import Any
 
 
 def register(sub, modules) -> None:
@@ -49,6 +50,7 @@ def cmd_robots(args) -> int:
     result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
                              progress=not (args.quiet or args.json), **options)
     plan = result.plan or {}
+    out: dict[str, Any]
     if result.status.value == "limit":
         out = {"status": "limit"}
     elif args.msr:

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Any
 
 from ortools.sat.python import cp_model
 
@@ -200,7 +201,8 @@ def decode_walk(solver, vm: WalkVars) -> dict:
             row.append(int(solver.value(vm.m[t, k])))
             k += 1
         counts.append(tuple(row[:vm.ncomp[v]]))
-    steps = []
+    # (node, counts, move), the move ``None`` at the end
+    steps: list[tuple[Any, tuple[int, ...], tuple[str, Any, Any, tuple] | None]] = []
     for t in range(T):
         x, kind, payload = next(mv for mv in vm.moves[t] if solver.value(mv[0]))
         if kind == "wait":

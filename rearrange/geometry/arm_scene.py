@@ -232,7 +232,7 @@ class ArmScene:
     def pose_distances(self, q, held: bool, probe: float) -> dict:
         """``{pose: distance}`` of the stable poses' cylinders within ``probe`` of the arm
         (and of the held cylinder)."""
-        out = {}
+        out: dict[int, float] = {}
         if self.poses_body is None:
             return out
         self.set_q(q)
@@ -297,7 +297,7 @@ class ArmScene:
         quat = matrix_quat(R)
         lo, hi = list(self.lo), list(self.hi)
         idx = [self.movable.index(j) for j in self.joints]
-        out = []
+        out: list[np.ndarray] = []
         for seed in seeds:
             seed = np.clip(np.asarray(seed, dtype=float), self.lo, self.hi)
             self.set_q(seed)

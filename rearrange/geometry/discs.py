@@ -32,6 +32,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import shapely
 from shapely.geometry import LineString, MultiPolygon, Point, Polygon
@@ -97,9 +98,10 @@ class Spaces:
     object_free: Polygon | MultiPolygon  # Q_M^free
     robot_free: Polygon | MultiPolygon   # F_R
     robot_parts: tuple                   # components of F_R
-    object_prep: object
-    robot_prep: object
-    free_prep: object
+    # shapely PreparedGeometry objects (shapely ships no stubs)
+    object_prep: Any
+    robot_prep: Any
+    free_prep: Any
 
 
 def geometry(world: DiscWorld):

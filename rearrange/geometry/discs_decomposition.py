@@ -26,10 +26,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import networkx as nx
 import shapely
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import polygonize
 from shapely.strtree import STRtree
 
@@ -48,7 +49,7 @@ class Tile:
     its EC and, per component, the index of the EC component it is."""
 
     tid: int
-    polygon: object
+    polygon: Polygon  # a face of the arrangement
     rep: tuple
     comps: list
     ec: int = -1
@@ -70,7 +71,7 @@ class Decomposition:
     adjacency: dict       # (t1, t2) with t1 < t2 -> relation across (set of pairs)
     ecs: list             # EC -> list of tile ids
     ec_components: list   # EC -> number of components
-    tree: object = None
+    tree: Any = None  # shapely STRtree over the tiles' polygons (no stubs)
     unresolved: list = field(default_factory=list)
 
     def locate(self, q) -> int | None:

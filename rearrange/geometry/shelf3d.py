@@ -205,7 +205,8 @@ class ArmWorld:
         sc, m = self.scene, self.margin
         q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
         total = float(np.abs(q1 - q0) @ self._sweep[bool(held)])
-        t, hits = 0.0, set()
+        t = 0.0
+        hits: set[int] = set()  # indices of the poses hit
         while True:
             q = q0 + t * (q1 - q0)
             if not sc.within_limits(q):
@@ -372,7 +373,8 @@ class ArmWorld:
         z0 = self.shelf.z + self.grasp_height + (self.lift if held else 0.0)
         z1 = self.shelf.z + self.shelf.clear - (self.height - self.grasp_height) - self.margin
         z1 = max(z0, z1)
-        out, tries = [], 0
+        out: list[np.ndarray] = []
+        tries = 0
         while len(out) < count and tries < 20 * count + 50:
             tries += 1
             t = np.array([rng.uniform(x0 - 0.25, x1 - self.radius),

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from numbers import Real
+from typing import Any
 
 import shapely
 from shapely.geometry import Point, Polygon
@@ -225,15 +226,15 @@ def parse_plan(world: DiscWorld, plan: dict, source: str | None = None):
 
 def to_dict(world: DiscWorld) -> dict:
     """The instance-file form of a world (inverse of :func:`parse`), WKT polygons."""
-    obj = {"radius": world.object_radius, "start": list(world.object_start)}
+    obj: dict[str, Any] = {"radius": world.object_radius, "start": list(world.object_start)}
     if world.object_goal is not None:
         obj["goal"] = list(world.object_goal)
-    rob = {"radius": world.robot_radius}
+    rob: dict[str, Any] = {"radius": world.robot_radius}
     if world.robot_count is not None:
         rob["count"] = world.robot_count
     if world.robot_starts is not None:
         rob["start"] = [list(p) for p in world.robot_starts]
-    out = {"kind": world.kind, "workspace": world.workspace,
+    out: dict[str, Any] = {"kind": world.kind, "workspace": world.workspace,
            "obstacles": list(world.obstacles), "object": obj, "robots": rob}
     if world.tolerance != 1e-6:
         out["tolerance"] = world.tolerance

@@ -31,8 +31,10 @@ Schema (defaults in brackets)::
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -41,11 +43,12 @@ from rearrange.errors import InstanceError
 #: documented limits on sizes (bigger files are rejected, not attempted)
 LIMITS = {"poses": 200, "objects": 64, "obstacles": 100, "approach_angles": 36,
           "retract_levels": 5, "ik_seeds": 32, "grasps": 64, "samples": 20000, "joints": 16}
-PANDA = {"urdf": "franka_panda/panda.urdf", "tool_link": "panda_grasptarget",
-         "fingers": {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04}}
+PANDA: dict[str, Any] = {
+    "urdf": "franka_panda/panda.urdf", "tool_link": "panda_grasptarget",
+    "fingers": {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04}}
 
 
-def resolve_urdf(name: str, source, fail) -> str:
+def resolve_urdf(name: str, source, fail: Callable[[str, str], NoReturn]) -> str:
     """A URDF path (absolute, or relative to the instance file) or a ``pybullet_data`` name."""
     p = Path(name)
     cands = [p] if p.is_absolute() else (
@@ -66,7 +69,7 @@ def resolve_urdf(name: str, source, fail) -> str:
 def load_pebble_arm(data: dict, source: str | None = None):
     from rearrange.geometry.shelf3d import ArmWorld, Robot, ShelfBoxes
 
-    def fail(where, problem):
+    def fail(where: str, problem: str) -> NoReturn:
         raise InstanceError(source, where, problem)
 
     def num(value, where):
@@ -210,7 +213,7 @@ def load_pebble_arm(data: dict, source: str | None = None):
         count = integer(spec, "count", "poses.count", None, 1, LIMITS["poses"])
         rng = np.random.default_rng(integer(spec, "seed", "poses.seed", 0, 0, 2 ** 32 - 1))
         x0, y0, x1, y1 = board
-        listed = []
+        listed: list[tuple[float, ...]] = []
         for _ in range(50 * count):
             if len(listed) == 3 * count:
                 break
@@ -225,7 +228,7 @@ def load_pebble_arm(data: dict, source: str | None = None):
         listed = [tuple(num_list(p, f"poses[{i}]", 2)) for i, p in enumerate(spec)]
     else:
         fail("field 'poses'", "expected a list of [x, y] or {\"count\": n, \"seed\": s}")
-    where = {}
+    where: dict[tuple, str | None] = {}  # pose key -> the field that names it
     for name in ("start", "goal"):
         for i, p in enumerate(arr[name]):
             where.setdefault(_key(p), f"{name}[{i}]")

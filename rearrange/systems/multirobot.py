@@ -7,6 +7,7 @@ any number), ``min-robots`` and ``shortest`` (P3), ``msr`` (P4).
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 from rearrange.errors import PlanError
 from rearrange.options import Guarantees, Method, Option, stats_keys
@@ -86,7 +87,7 @@ def check(instance, plan: dict, source=None) -> CheckReport:
 
 
 def plan_to_dict(instance, result: Result) -> dict:
-    out = {"status": result.status.value, "kind": KIND}
+    out: dict[str, Any] = {"status": result.status.value, "kind": KIND}
     if isinstance(result.plan, dict):
         out.update(result.plan)
     out.setdefault("stats", {})

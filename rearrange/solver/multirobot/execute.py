@@ -50,7 +50,7 @@ def execute(dec, walk, robots: list) -> tuple[list, list]:
         b, c = pusher
         r_push = min(r for r in range(len(robots)) if comps[r] == b)
         targets = {r_push: c}
-        pool = {}
+        pool: dict[int, list[int]] = {}  # component -> its non-pushing robots
         for r in range(len(robots)):
             if r != r_push:
                 pool.setdefault(comps[r], []).append(r)

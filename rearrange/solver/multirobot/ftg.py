@@ -33,7 +33,7 @@ class FTGEdge:
     d: tuple
     pushers: tuple
     relation: tuple
-    length: int
+    length: float  # object path length: Manhattan (int) on a grid, Euclidean on discs
 
     def __post_init__(self):
         teams = tuple(tuple(sorted((int(p[0]), int(p[1])) for p in t))

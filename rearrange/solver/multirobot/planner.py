@@ -152,20 +152,20 @@ def synthesize(world, *, budget: Budget | None = None, seed: int = 0, progress: 
         return exist(world, budget=budget, seed=seed, progress=progress, robots=robots,
                      engine=engine)
     budget, prep, start, goal = setup(world, budget)
-    robots = prep.given_robots()
-    state = (start, prep.counts_of(start, robots))
-    if pick_engine(engine, "p2", len(robots)) == "cpsat":
+    given = prep.given_robots()  # the instance's robot starts
+    state = (start, prep.counts_of(start, given))
+    if pick_engine(engine, "p2", len(given)) == "cpsat":
         stats = prep.stats()
         status, plan = _cp_plan(prep, start, goal, budget, seed, "P2", stats,
-                                team=len(robots), start_counts=state[1], robots=robots)
+                                team=len(given), start_counts=state[1], robots=given)
         return Result(status, plan, stats)
-    found, walk = S.search(prep.ftg, [state], goal, len(robots), budget)
+    found, walk = S.search(prep.ftg, [state], goal, len(given), budget)
     stats = prep.stats()
     if found == "limit":
         return Result(Status.LIMIT, None, stats)
     if found == "none":
         return Result(Status.INFEASIBLE, None, stats)
-    return Result(Status.SOLVED, plan_dict(prep, walk, robots, "P2", stats), stats)
+    return Result(Status.SOLVED, plan_dict(prep, walk, given, "P2", stats), stats)
 
 
 def exist(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,

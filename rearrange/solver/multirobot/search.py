@@ -18,6 +18,7 @@ from __future__ import annotations
 import heapq
 import itertools
 from collections import deque
+from typing import Any
 
 
 def compositions(n: int, parts: int):
@@ -128,19 +129,19 @@ def search(ftg, sources, goal: int, n, budget, shortest: bool = False):
     node ``goal``.  Breadth first (fewest pushes), or by object path length when
     ``shortest``.  Returns ("found", walk) with walk = [(state, edge, pusher, flow), ...,
     (goal_state, None, None, None)], ("none", None) or ("limit", None)."""
-    parent = {}
+    parent: dict[Any, tuple[Any, Any, Any, Any] | None] = {}
     order = itertools.count()
-    frontier = []
+    # a heap when ``shortest``, else a FIFO queue (only one of the two is used)
+    heap: list[tuple[float, int, Any]] = []
     for s in sources:
         if s not in parent:
             parent[s] = None
-            frontier.append((0, next(order), s))
-    dist = {s: 0 for _, _, s in frontier}
-    if not shortest:
-        frontier = deque(frontier)
+            heap.append((0, next(order), s))
+    dist: dict[Any, float] = {s: 0 for _, _, s in heap}
+    queue = deque(heap)
     expanded = 0
-    while frontier:
-        d, _, state = heapq.heappop(frontier) if shortest else frontier.popleft()
+    while heap if shortest else queue:
+        d, _, state = heapq.heappop(heap) if shortest else queue.popleft()
         if shortest and d > dist[state]:
             continue
         if state[0] == goal:
@@ -154,10 +155,10 @@ def search(ftg, sources, goal: int, n, budget, shortest: bool = False):
                 if new not in dist or nd < dist[new]:
                     dist[new] = nd
                     parent[new] = (state, edge, pusher, flow)
-                    heapq.heappush(frontier, (nd, next(order), new))
+                    heapq.heappush(heap, (nd, next(order), new))
             elif new not in parent:
                 parent[new] = (state, edge, pusher, flow)
-                frontier.append((nd, next(order), new))
+                queue.append((nd, next(order), new))
     return "none", None
 
 
@@ -180,7 +181,7 @@ def walk_robot_count(ftg, nodes: list, budget, start_counts=None) -> int | None:
         layer = set(initial_assignments(ftg.nodes[nodes[0]]["ncomp"], n))
         for u, v in zip(nodes, nodes[1:]):
             edge = ftg.edges[u, v]["edge"]
-            nxt = set()
+            nxt: set[Any] = set()
             for counts in layer:
                 nxt.update(successors(edge, ftg.nodes[v]["ncomp"], counts))
             layer = nxt

@@ -124,11 +124,11 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
         for q in model.sample_configs(rng, count, held=mode == TRANSFER):
             add(q, mode, SAMPLE, -1)
     q = np.asarray(qs)
-    mode = np.asarray(modes, dtype=np.int8)
+    mode_of = np.asarray(modes, dtype=np.int8)
 
     candidates = {(min(u, v), max(u, v)) for u, v, k in fixed if k == MOVE}
     for m in (TRANSIT, TRANSFER):
-        idx = np.flatnonzero(mode == m)
+        idx = np.flatnonzero(mode_of == m)
         k = min(len(idx) - 1, prm_star_k(len(idx), q.shape[1]))
         if k < 1:
             continue
@@ -137,9 +137,9 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
             for j in idx[nn[row, 1:]]:
                 if i != j:
                     candidates.add((int(min(i, j)), int(max(i, j))))
-    candidates = sorted(candidates)
-    ok, hits = check_edges(model, q, mode, candidates, progress, budget=budget)
-    kept = [c for c, good in zip(candidates, ok) if good]
+    pairs = sorted(candidates)
+    ok, hits = check_edges(model, q, mode_of, pairs, progress, budget=budget)
+    kept = [c for c, good in zip(pairs, ok) if good]
     hit_rows = [h for h, good in zip(hits, ok) if good]
 
     switch = [(u, v) for u, v, k in fixed if k == SWITCH]
@@ -150,7 +150,7 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
     length[kind == SWITCH] = 0.0
     P = len(model.pose_array)
     table = np.asarray(hit_rows + switch_hits, dtype=bool).reshape(-1, P)
-    rm = Roadmap(q, mode, np.asarray(roles, dtype=np.int8), np.asarray(poses, dtype=np.int64),
+    rm = Roadmap(q, mode_of, np.asarray(roles, dtype=np.int8), np.asarray(poses, dtype=np.int64),
                  edges, kind, length, table, key=model.key)
     rm.build_time = time.perf_counter() - t0
     return rm

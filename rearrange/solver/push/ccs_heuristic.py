@@ -24,6 +24,7 @@ the body left), so the bound is consistent: A* with it stays optimal in pushes.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -97,12 +98,12 @@ class PushLowerBound:
         for i, b in enumerate(world.bodies):
             row = []
             for g in self.goals[i]:
-                key = (id(self.space[i]), g)
-                if key not in tables:
+                tkey = (id(self.space[i]), g)
+                if tkey not in tables:
                     if budget is not None and budget.expired():
                         raise LimitReached("time", "computing the lower bound")
-                    tables[key] = _reverse_distances(self.space[i], g, self.regions)
-                row.append(tables[key])
+                    tables[tkey] = _reverse_distances(self.space[i], g, self.regions)
+                row.append(tables[tkey])
             self.table.append(row)
         self._rows: dict = {}
         kinds: dict = {}
@@ -128,13 +129,15 @@ class PushLowerBound:
         ``old`` the terms of the state before a push of the bodies ``moved``: only those
         change, since the others' robot regions do not (see the module docstring)."""
         n_single = len(self.singles)
+        todo_groups: Sequence[int]
         if old is None:
             out = [0] * (n_single + len(self.world.groups))
             todo_single, todo_groups = self.singles, range(len(self.world.groups))
         else:
             out = list(old)
             todo_single = [i for i in moved if self.world.group_of[i] is None]
-            todo_groups = sorted({self.world.group_of[i] for i in moved} - {None})
+            todo_groups = sorted({g for i in moved
+                                  if (g := self.world.group_of[i]) is not None})
         for i in todo_single:
             t = self.term(i, anchors[i], robot)
             if t >= INF:

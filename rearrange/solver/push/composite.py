@@ -191,11 +191,15 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
     gc.disable()
     # a terminal shows what holds the search: states generated against max_states, or
     # else the process's megabytes against max_memory
-    by_states = max_states is not None or max_memory is None
-    bar = Progress(int(max_states or 0) if by_states else int(max_memory),
-                   "composite search, " + ("states" if by_states else "MB"),
+    by_states = _bar_by_states(max_states, max_memory)
+    if by_states:
+        total = int(max_states or 0)
+    else:
+        # not by states: max_states is None, so max_memory is not (see _bar_by_states)
+        assert max_memory is not None
+        total = int(max_memory)
+    bar = Progress(total, "composite search, " + ("states" if by_states else "MB"),
                    quiet=not progress)
-    bar.by_states = by_states
     try:
         return _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory,
                        deadlocks, corrals)
@@ -260,8 +264,14 @@ class _Pack:
         return [(a[k], DIR_ORDER[a[k + 1]]) for k in range(0, len(a), 2)]
 
 
+def _bar_by_states(max_states, max_memory) -> bool:
+    """Whether the progress bar counts generated states (else the process's megabytes)."""
+    return max_states is not None or max_memory is None
+
+
 def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
             corrals):
+    by_states = _bar_by_states(max_states, max_memory)
     ccs = _CCS(world)
     W = ccs.W
     n_terms = len(heuristic.singles) + len(world.groups) if heuristic is not None else 0
@@ -349,7 +359,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if stats["expanded"] % 1024 == 1:  # the first expansion, then every 1024
             mb = rss_mb() if check_memory else 0.0
             if bar.enabled:
-                bar.update((stats["generated"] if bar.by_states else int(mb)) - bar.done)
+                bar.update((stats["generated"] if by_states else int(mb)) - bar.done)
             if mb > max_memory:
                 # the states held (queue, closed and seen sets) are the memory: stop before
                 # the operating system stops the process
@@ -466,7 +476,7 @@ class Novelty:
 
 def _rebuild(ccs: _CCS, closed: dict, goal_key, pack: _Pack) -> Segment:
     """The moves of the path to ``goal_key``: walk to each contact, push; walk home."""
-    pushes = []
+    pushes: list[tuple[int, str]] = []
     key = goal_key
     while closed[key][0] is not None:
         parent, steps = closed[key]
@@ -474,10 +484,12 @@ def _rebuild(ccs: _CCS, closed: dict, goal_key, pack: _Pack) -> Segment:
         key = parent
     world, W = ccs.world, ccs.W
     anchors = tuple(a[0] * W + a[1] for a in world.start.anchors)
-    moves = []
+    moves: list[str] = []
     robot = world.robot[0] * W + world.robot[1]
     for p, name in pushes:
-        moves.append(walk_moves(ccs.free(anchors), W, robot, p))
+        walk = walk_moves(ccs.free(anchors), W, robot, p)
+        assert walk is not None  # the search pushed from p: it was in the robot's region
+        moves.append(walk)
         moves.append(name.upper())
         occ = ccs.occupancy(anchors)
         robot = p + ccs.step[name]
@@ -486,6 +498,8 @@ def _rebuild(ccs: _CCS, closed: dict, goal_key, pack: _Pack) -> Segment:
             new[j] += ccs.step[name]
         anchors = tuple(new)
     if world.robot_goal is not None:
-        moves.append(walk_moves(ccs.free(anchors), W, robot,
-                                world.robot_goal[0] * W + world.robot_goal[1]))
+        walk = walk_moves(ccs.free(anchors), W, robot,
+                          world.robot_goal[0] * W + world.robot_goal[1])
+        assert walk is not None  # solved() checked the goal cell is in the robot's region
+        moves.append(walk)
     return Segment(None, "".join(moves), len(pushes), kind="composite")

@@ -53,7 +53,7 @@ class CorralPruning:
         self.contacts = contacts
         self._geo: dict = {}
         # every cell a goal placement covers: a corral holding one must be entered
-        self.goal_cells = set()
+        self.goal_cells: set[int] = set()
         for i, b in enumerate(world.bodies):
             for g in world.goal_anchors(i):
                 self.goal_cells.update((g[0] + dr) * W + g[1] + dc for dr, dc in b.shape)
@@ -72,17 +72,17 @@ class CorralPruning:
         if out is None:
             ar, ac = divmod(a, self.W)
             cells = {(ar + dr, ac + dc) for dr, dc in self.shapes[i]}
-            near = set()
+            around: set[tuple[int, int]] = set()
             pushes = []
             for name in DIR_ORDER:
                 dr, dc = DIRECTIONS[name]
-                near.update((r + dr, c + dc) for r, c in cells)
+                around.update((r + dr, c + dc) for r, c in cells)
                 contact = [self._flat(ar + o[0], ac + o[1]) for o in self.contacts[i][name]]
                 lead = [self._flat(r + dr, c + dc) for r, c in cells
                         if (r + dr, c + dc) not in cells]
                 if contact:
                     pushes.append((name, contact, lead))
-            near = [self._flat(r, c) for r, c in sorted(near - cells)]
+            near = [self._flat(r, c) for r, c in sorted(around - cells)]
             out = (near, pushes)
             self._geo[(i, a)] = out
         return out

@@ -119,8 +119,8 @@ class FreezeTest:
                 return True, new
         # a new frozen body on a goal: do the groups still have an assignment?
         w = self.world
-        for gi in sorted({w.group_of[j] for j in range(len(anchors))
-                          if fresh >> j & 1} - {None}):
+        for gi in sorted({g for j in range(len(anchors))
+                          if fresh >> j & 1 and (g := w.group_of[j]) is not None}):
             if not self._group_assignable(gi, anchors, new, robot):
                 return True, new
         return False, new

@@ -28,14 +28,16 @@ perturbations, the moves string and the paper's counters (Tables III-IV).
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from typing import Any
 
 import networkx as nx
 
 from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import GridWorld
 from rearrange.result import Result, Status
-from rearrange.solver.push.elplan import PerturbConfiguration
-from rearrange.solver.push.lplan import SearchStats, lplan_from
+from rearrange.solver.push.elplan import PerturbConfiguration, Perturbation
+from rearrange.solver.push.lplan import SearchStats, Segment, lplan_from
 from rearrange.solver.push.matching import matchable
 from rearrange.solver.push.precedence import maximal_precedence_graph, union
 from rearrange.solver.push.pushing import body_space, pushable_in
@@ -69,8 +71,8 @@ def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str 
         reach[i] = ok
     for members in world.groups:
         adj = {i: reach[i] for i in members}
-        goals = {world.bodies[i].goal for i in members}
-        if not matchable(adj, goals):
+        group_goals = {world.bodies[i].goal for i in members}
+        if not matchable(adj, group_goals):
             names = ", ".join(world.bodies[i].name for i in members)
             return f"bodies {names} cannot be matched to distinct reachable goals"
     if world.robot_goal is not None:
@@ -192,9 +194,11 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
     st = SearchStats()
     extra: dict = {"time_precedence": 0.0, "time_perturb": 0.0, "time_search": 0.0}
     method = "elplan" if perturb else ("sat-linear" if linear == "sat" else "lplan")
-    search = lplan_from
+    # LPLAN's search or the SAT model's: the same call, different signatures
+    search: Callable[..., Any] = lplan_from
     if linear == "sat":
-        from rearrange.solver.push.sat_linear import sat_linear_from as search
+        from rearrange.solver.push.sat_linear import sat_linear_from
+        search = sat_linear_from
 
         # the model's counters are there even when it is never called
         st.extra.update(solver_calls=0, clauses_learned=0)
@@ -222,7 +226,9 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
     if cycles:
         evidence.append("not linear: the MPG has cycles (Lemma 2): " +
                         "; ".join("->".join(c + [c[0]]) for c in cycles))
-    config, segments, perts = world.start, [], []
+    config = world.start
+    segments: list[Segment] = []
+    perts: list[Perturbation] = []
     gi = gg = None
     rounds_done = 0
     while True:
