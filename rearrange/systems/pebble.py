@@ -48,7 +48,8 @@ def check(instance, plan: dict, source=None):
 
 
 def plan_to_dict(instance, result) -> dict:
-    out = {"status": result.status.value, "kind": KIND, "k": instance.k,
+    """The plan file of a pebble world (the planar shelf's, and the 3-D arm's)."""
+    out = {"status": result.status.value, "kind": instance.kind, "k": instance.k,
            "safe": list(instance.safe)}
     if result.plan:
         out.update(result.plan)

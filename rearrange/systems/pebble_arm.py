@@ -59,13 +59,9 @@ def check(instance, plan: dict, source=None):
 
 
 def plan_to_dict(instance, result) -> dict:
-    out = {"status": result.status.value, "kind": KIND, "k": instance.k,
-           "safe": list(instance.safe)}
-    if result.plan:
-        out.update(result.plan)
-    out["stats"] = {k: v for k, v in result.stats.items()
-                    if isinstance(v, (int, float, str, bool, list)) or v is None}
-    return out
+    from rearrange.systems.pebble import plan_to_dict as pebble_plan
+
+    return pebble_plan(instance, result)  # one plan-file form for both pebble worlds
 
 
 def report(instance, result) -> str:
