@@ -191,3 +191,13 @@ def test_budget_options_are_checked_like_solve(capsys):
                  ["solve", path, "--memory-limit", "0"]):
         assert main(argv) == 2
         assert capsys.readouterr().err.count("\n") == 1
+
+
+@pytest.mark.parametrize("path", ["instances/push/p2_linear.json",
+                                  "instances/multirobot/doorway.json",
+                                  "instances/multirobot/discs_two_pushers.json"])
+def test_a_misspelled_render_option_is_refused(tmp_path, path):
+    inst = rearrange.load(ROOT / path)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        rearrange.render(inst, None, tmp_path / "x.png", dpj=300)
+    assert not list(tmp_path.iterdir())  # nothing written

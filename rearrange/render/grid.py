@@ -33,7 +33,9 @@ VIEWS = (None, "steps", "final", "world")
 MAX_RENDER_CELLS = 40_000
 
 
-def render_grid(world: GridWorld, plan: dict | None, out, view: str | None = None, **opts):
+def render_grid(world: GridWorld, plan: dict | None, out, view: str | None = None, *,
+                dpi: int = 100, max_panels: int = 24, max_frames: int = 300,
+                frame_ms: int = 100, cell_px: int | None = None):
     """Draw ``world`` (and ``plan``, a plan-file dict) to ``out``; the suffix picks the
     output (``.png``, ``.svg``, ``.gif``).  Options: ``dpi`` (100), ``max_panels`` (24:
     more steps are thinned, the omission marked with two dots as in the paper),
@@ -58,10 +60,12 @@ def render_grid(world: GridWorld, plan: dict | None, out, view: str | None = Non
         from rearrange.render.grid_gif import write_gif
 
         with atomic_output(out) as tmp:
-            write_gif(timeline, tmp, **opts)
+            write_gif(timeline, tmp, max_frames=max_frames, frame_ms=frame_ms,
+                      cell_px=cell_px)
         return out
     with atomic_output(out) as tmp:
-        _still(timeline, plan if view != "world" else None, view, tmp, **opts)
+        _still(timeline, plan if view != "world" else None, view, tmp, dpi=dpi,
+               max_panels=max_panels)
     return out
 
 
@@ -194,8 +198,7 @@ def choose_steps(steps, limit: int):
     return [(steps[k], n > 0 and kept[n - 1] != k - 1) for n, k in enumerate(kept)]
 
 
-def _still(timeline: Timeline, plan, view, path: Path, dpi: int = 100, max_panels: int = 24,
-           **_):
+def _still(timeline: Timeline, plan, view, path: Path, dpi: int = 100, max_panels: int = 24):
     from matplotlib.figure import Figure  # no pyplot: no global state, no GUI backend
 
     world = timeline.world

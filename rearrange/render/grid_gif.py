@@ -88,7 +88,7 @@ def _caption(timeline: Timeline, k: int) -> str:
 
 
 def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 100,
-              cell_px: int | None = None, **_):
+              cell_px: int | None = None):
     """Write the animation of ``timeline`` to ``path`` (a ``.gif`` name)."""
     from PIL import Image, ImageDraw
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from rearrange.io.files import atomic_output
 
 
-def render(world, plan, out, view=None, fps: int = 8, **_):
+def render(world, plan, out, view=None, fps: int = 8):
     import matplotlib
 
     matplotlib.use("Agg")

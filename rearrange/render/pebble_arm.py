@@ -83,7 +83,7 @@ def plan_frames(world, plan, per_segment: int = 6):
     return out
 
 
-def render_pebble_arm(world, plan, out, view=None, **_options):
+def render_pebble_arm(world, plan, out, view=None):
     from PIL import Image
 
     from rearrange.io.files import atomic_output

@@ -174,7 +174,7 @@ def report(instance, result: Result) -> str:
 def render(instance, plan, out, view=None, **options):
     from rearrange.render.multirobot_discs import render as _render
 
-    return _render(instance, plan, out, view=view)
+    return _render(instance, plan, out, view=view, **options)
 
 
 def solve_options(args) -> dict:
