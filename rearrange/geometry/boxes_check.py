@@ -40,14 +40,6 @@ def contact_slack(world) -> float:
     return world.tolerance * (1 + 1e-6)
 
 
-def check_plan(world, plan: dict, source=None) -> CheckReport:
-    """A plan-file dict checked the one way (:func:`rearrange.io.plans.check`), for
-    callers that hold a dict; the replay itself is :func:`replay`, on a parsed plan."""
-    from rearrange.io.plans import check
-
-    return check(world, plan, source)
-
-
 def replay(world, robots_start, steps, budget=None) -> CheckReport:
     """Replay parsed ``steps`` (:func:`rearrange.io.multirobot.parse_plan`) from
     ``robots_start`` in ``world``: valid, or the first illegal step.

@@ -23,14 +23,6 @@ TOL = 1e-6
 CHUNK = 4096
 
 
-def check_plan(world, plan: dict, source=None) -> CheckReport:
-    """A plan-file dict checked the one way (:func:`rearrange.io.plans.check`), for
-    callers that hold a dict; the replay itself is :func:`replay`, on parsed actions."""
-    from rearrange.io.plans import check
-
-    return check(world, plan, source)
-
-
 def replay(world, actions, budget=None, step: float | None = None) -> CheckReport:
     """Replay parsed ``actions`` (:func:`rearrange.io.pebble.parse_actions`: a list of
     ``(reach, transfer, retract)`` float arrays) from the safe configuration."""

@@ -61,7 +61,7 @@ def validate_plan(kind: str, plan: dict, source=None) -> None:
 
 def _answer_only(kind, plan) -> bool:
     """A multirobot P4 (``msr``) answer is a number, not a plan: nothing to replay."""
-    return kind == "multirobot-boxes" and plan.get("steps") is None and (
+    return kind.startswith("multirobot-") and plan.get("steps") is None and (
         "msr" in plan or "min_robots" in plan)
 
 
@@ -80,28 +80,12 @@ def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
     if _answer_only(kind, plan):
         return CheckReport(False, None, "the file answers a question (a robot count) and "
                                         "holds no trajectories to replay")
-    try:
-        if kind == "grid-push":
-            from rearrange.geometry.grid import replay_letters
-            from rearrange.io.grid_push import parse_moves
-
-            return replay_letters(instance, parse_moves(plan["moves"], source), budget)
-        if kind == "multirobot-boxes":
-            from rearrange.geometry.boxes_check import replay as replay_boxes
-            from rearrange.io.multirobot import parse_plan
-
-            starts, steps = parse_plan(plan, source)
-            return replay_boxes(instance, starts, steps, budget)
-        if kind == "pebble-shelf":
-            from rearrange.geometry.shelf_check import replay as replay_shelf
-            from rearrange.io.pebble import parse_actions
-
-            return replay_shelf(instance, parse_actions(instance, plan, source), budget)
-    except LimitReached as exc:
-        return CheckReport(False, None, f"undecided: the check's {exc.what} limit ran out")
     from rearrange.systems import adapter
 
-    return adapter(kind).check(instance, plan, source)
+    try:  # each kind replays its own parsed plan; the rules above are the same for all
+        return adapter(kind).check(instance, plan, source, budget)
+    except LimitReached as exc:
+        return CheckReport(False, None, f"undecided: the check's {exc.what} limit ran out")
 
 
 def is_timing(key: str) -> bool:

@@ -9,7 +9,6 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from rearrange.errors import PlanError
 from rearrange.options import Guarantees, Method, Option, stats_keys
 from rearrange.result import CheckReport, Result
 
@@ -75,15 +74,13 @@ def load(data: dict, source: str | None = None):
     return parse(data, source)
 
 
-def check(instance, plan: dict, source=None) -> CheckReport:
-    from rearrange.geometry.boxes_check import check_plan
+def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
+    """Replay a plan that :func:`rearrange.io.plans.check` has validated."""
+    from rearrange.geometry.boxes_check import replay
+    from rearrange.io.multirobot import parse_plan
 
-    status = plan.get("status")
-    if not isinstance(status, str):
-        raise PlanError(source, "field 'status'", f"expected a status string, got {status!r}")
-    if status not in ("solved", "optimal"):  # a search that failed has nothing to replay
-        return CheckReport(False, None, f"plan has no trajectories (status {status!r})")
-    return check_plan(instance, plan, source)
+    starts, steps = parse_plan(plan, source)
+    return replay(instance, starts, steps, budget)
 
 
 def plan_to_dict(instance, result: Result) -> dict:

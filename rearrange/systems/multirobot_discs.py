@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 
-from rearrange.errors import PlanError
 from rearrange.options import Guarantees, Method, Option, stats_keys
 from rearrange.result import CheckReport, Result, Status
 
@@ -116,15 +115,11 @@ def load(data: dict, source: str | None = None):
     return parse(data, source)
 
 
-def check(instance, plan: dict, source=None) -> CheckReport:
+def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
+    """Replay a plan that :func:`rearrange.io.plans.check` has validated."""
     from rearrange.geometry.discs_check import check_plan
     from rearrange.io.multirobot_discs import parse_plan
 
-    status = plan.get("status")
-    if not isinstance(status, str):
-        raise PlanError(source, "field 'status'", f"expected a status string, got {status!r}")
-    if status not in ("solved", "optimal"):
-        return CheckReport(False, None, f"plan has no trajectories (status {status!r})")
     starts, steps = parse_plan(instance, plan, source)
     return check_plan(instance, starts, steps)
 
@@ -155,7 +150,6 @@ def report(instance, result: Result) -> str:
                      "minimum robots: none (no number of robots can push it there)")
     if "steps" in plan:
         steps = plan["steps"]
-        prev = [plan["robots_start"]] + [s["robots"] for s in steps]
         objs = [instance.object_start] + [s["object"] for s in steps]
         pushes = sum(1 for a, b in zip(objs, objs[1:]) if list(a) != list(b))
         lines.append(f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "

@@ -41,10 +41,12 @@ def load(data: dict, source: str | None = None):
     return load_pebble(data, source)
 
 
-def check(instance, plan: dict, source=None):
-    from rearrange.geometry.shelf_check import check_plan
+def check(instance, plan: dict, source=None, budget=None):
+    """Replay a plan that :func:`rearrange.io.plans.check` has validated."""
+    from rearrange.geometry.shelf_check import replay
+    from rearrange.io.pebble import parse_actions
 
-    return check_plan(instance, plan, source)
+    return replay(instance, parse_actions(instance, plan, source), budget)
 
 
 def plan_to_dict(instance, result) -> dict:

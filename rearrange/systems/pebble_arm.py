@@ -52,7 +52,9 @@ def load(data: dict, source: str | None = None):
     return load_pebble_arm(data, source)
 
 
-def check(instance, plan: dict, source=None):
+def check(instance, plan: dict, source=None, budget=None):
+    """Replay a plan that :func:`rearrange.io.plans.check` has validated (densely, in the
+    physics library; the budget is not consulted inside one replay)."""
     from rearrange.geometry.shelf3d_check import check_plan
 
     return check_plan(instance, plan, source)

@@ -1,7 +1,6 @@
 """Adapter of the push planner (``kind: "grid-push"``) for the registry and the CLI."""
 from __future__ import annotations
 
-from rearrange.errors import PlanError
 from rearrange.options import Guarantees, Method, Option, stats_keys
 
 KIND = "grid-push"
@@ -116,21 +115,12 @@ def plan_to_dict(instance, result) -> dict:
     return plan
 
 
-def check(instance, plan: dict, source=None):
-    from rearrange.geometry.grid import replay
-    from rearrange.result import CheckReport
+def check(instance, plan: dict, source=None, budget=None):
+    """Replay a plan that :func:`rearrange.io.plans.check` has validated."""
+    from rearrange.geometry.grid import replay_letters
+    from rearrange.io.grid_push import parse_moves
 
-    moves = plan.get("moves")
-    if moves is None:
-        if plan.get("status") in ("solved", "optimal"):
-            raise PlanError(source, "field 'moves'", "a solved plan must have a moves string")
-        return CheckReport(False, None, f"the plan holds no moves (status {plan.get('status')})")
-    if not isinstance(moves, str):
-        raise PlanError(source, "field 'moves'", "expected a string of l u r d / L U R D")
-    bad = [ch for ch in moves if not (ch.isspace() or ch.isdigit() or ch.lower() in "lurd")]
-    if bad:
-        raise PlanError(source, "field 'moves'", f"unknown move letter {bad[0]!r}")
-    return replay(instance, moves)
+    return replay_letters(instance, parse_moves(plan["moves"], source), budget)
 
 
 def report(instance, result) -> str:
