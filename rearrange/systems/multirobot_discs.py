@@ -158,7 +158,6 @@ def report(instance, result: Result) -> str:
         for a in plan["assignments"]:
             lines.append(f"  {a['ec']}: " + ", ".join(f"m_{k}={v}" for k, v in
                                                      a["counts"].items()))
-        del prev
     if "execution_error" in st:
         lines.append(f"execution: {st['execution_error']}")
     lines.append(f"time: {st.get('time_total', st.get('time', 0)):.3f}s")
