@@ -281,3 +281,17 @@ class _AtomicPath:
         else:
             self.discard()
 
+
+
+def check_top_level(data: dict, source: str | None, kind: str, known: Iterable[str],
+                    required: Iterable[str]) -> None:
+    """The top level of an instance dict: its ``kind``, no unknown field, the required
+    ones present (what the schema says, for callers that parse a dict directly)."""
+    if data.get("kind") != kind:
+        raise InstanceError(source, "field 'kind'", f"expected {kind!r}")
+    extra = sorted(set(data) - set(known))
+    if extra:
+        raise InstanceError(source, f"field {extra[0]!r}", "unknown field")
+    for f in required:
+        if f not in data:
+            raise InstanceError(source, "top level", f"missing field {f!r}")

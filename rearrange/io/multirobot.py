@@ -25,6 +25,7 @@ import math
 from numbers import Real
 
 from rearrange.errors import InstanceError, PlanError
+from rearrange.io.files import check_top_level
 from rearrange.geometry.boxes import BoxWorld, unit_world
 
 #: The tolerance's range (docs/input_limits.md).
@@ -91,14 +92,7 @@ def _obj(source, where, v):
 
 def parse(data: dict, source: str | None = None) -> BoxWorld:
     """A JSON dict -> :class:`BoxWorld` (validated)."""
-    if data.get("kind") != "multirobot-boxes":
-        raise InstanceError(source, "field 'kind'", "expected 'multirobot-boxes'")
-    extra = sorted(set(data) - KNOWN)
-    if extra:
-        raise InstanceError(source, f"field {extra[0]!r}", "unknown field")
-    for f in ("workspace", "object", "robots"):
-        if f not in data:
-            raise InstanceError(source, "top level", f"missing field {f!r}")
+    check_top_level(data, source, "multirobot-boxes", KNOWN, ("workspace", "object", "robots"))
     ws = _box(source, "field 'workspace'", data["workspace"])
     obstacles = data.get("obstacles", [])
     if not isinstance(obstacles, list):

@@ -32,6 +32,7 @@ from shapely.geometry import Point, Polygon
 from shapely.validation import explain_validity
 
 from rearrange.errors import InstanceError, PlanError
+from rearrange.io.files import check_top_level
 from rearrange.geometry.discs import DiscWorld
 
 KNOWN = {"kind", "workspace", "obstacles", "object", "robots", "tolerance", "name", "note"}
@@ -108,14 +109,7 @@ def _radius(source, where, v):
 
 def parse(data: dict, source: str | None = None) -> DiscWorld:
     """A JSON dict -> :class:`DiscWorld` (validated)."""
-    if data.get("kind") != "multirobot-discs":
-        raise InstanceError(source, "field 'kind'", "expected 'multirobot-discs'")
-    extra = sorted(set(data) - KNOWN)
-    if extra:
-        raise InstanceError(source, f"field {extra[0]!r}", "unknown field")
-    for f in ("workspace", "object", "robots"):
-        if f not in data:
-            raise InstanceError(source, "top level", f"missing field {f!r}")
+    check_top_level(data, source, "multirobot-discs", KNOWN, ("workspace", "object", "robots"))
     ws = _polygon(source, "field 'workspace'", data["workspace"])
     obstacles = data.get("obstacles", [])
     if not isinstance(obstacles, list):
