@@ -209,6 +209,7 @@ def test_schemas_accept_the_instances_and_a_plan(tmp_path):
     w = rearrange.load(os.path.join(HERE, "discs_wedge_corner.json"))
     d = rearrange.plan_to_dict(w, rearrange.solve(w, time_limit=240))
     jsonschema.validate(json.loads(json.dumps(d)), plan)
+    assert rearrange.check(w, d)  # the plan the schema accepts also replays
 
 
 def test_render_tiling_and_animation(tmp_path):
