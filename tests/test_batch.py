@@ -138,8 +138,15 @@ def test_a_dask_worker_killed_mid_run_loses_nothing(reference, cluster, tmp_path
         records = box["records"]
         assert outcomes(records) == outcomes(reference)
         replay_all(records)
-        client.wait_for_workers(2, timeout=60)  # the nanny brought a new one
-        assert pids[victim] not in client.run(os.getpid).values()
+        # The nanny brings a new worker.  Until the scheduler has dropped the dead one, a
+        # broadcast to it fails, so ask only the workers that answer, for up to a minute.
+        deadline, live = time.monotonic() + 60, {}
+        while time.monotonic() < deadline:
+            live = client.run(os.getpid, on_error="ignore")
+            if len(live) >= 2 and pids[victim] not in live.values():
+                break
+            time.sleep(0.2)
+        assert len(live) >= 2 and pids[victim] not in live.values(), live
 
 
 def test_an_interrupted_run_resumes_and_loses_nothing(reference, tmp_path):

@@ -22,7 +22,9 @@ point = st.tuples(coord, coord)
 
 
 def _geom(a, b):
-    return sg.Point(a) if np.allclose(a, b) else sg.LineString([a, b])
+    # exactly equal ends only: a segment a hair long is still a segment, and treating it
+    # as a point would be off by its length
+    return sg.Point(a) if np.array_equal(a, b) else sg.LineString([a, b])
 
 
 def _ik_solutions(arm, q, tol):
