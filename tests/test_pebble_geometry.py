@@ -22,9 +22,10 @@ point = st.tuples(coord, coord)
 
 
 def _geom(a, b):
-    # exactly equal ends only: a segment a hair long is still a segment, and treating it
-    # as a point would be off by its length
-    return sg.Point(a) if np.array_equal(a, b) else sg.LineString([a, b])
+    # Ends closer than 1e-12 make a point: treating them so is off by less than the test's
+    # tolerance (np.allclose's 1e-8 was not), and shapely's distance to a segment that
+    # short is unreliable (it returned inf for one 6e-211 long).
+    return sg.Point(a) if math.dist(a, b) < 1e-12 else sg.LineString([a, b])
 
 
 def _ik_solutions(arm, q, tol):
