@@ -2,13 +2,19 @@
 
 Why not always ``scipy.ndimage.label``: importing any of scipy pulls in its array-API layer,
 which imports most of numpy's submodules; on a small pushing problem that import cost
-several times the whole search (see ``benchmarks/startup.py``).  Small grids are labelled
-here by runs: every row's runs of free cells, the vertical contacts between runs of
-neighbouring rows (one vectorized pass), and a union-find over the runs (networkx's
-``UnionFind``).  Larger grids, where the labelling itself dominates and the import is
-paid once, go to scipy.  Both number the components in raster order of their first cell,
-as ``scipy.ndimage.label`` does, so the choice never changes a plan (a test checks it on
-random grids).
+several times the whole search (see ``benchmarks/startup.py``).  So a process labels here,
+by runs, until labelling has paid for the import: every row's runs of free cells, the
+vertical contacts between runs of neighbouring rows (one vectorized pass), and a union-find
+over the runs.  After :data:`SCIPY_AFTER` labellings, and on any grid larger than
+:data:`SCIPY_ABOVE` cells, it goes to scipy.  Both number the components in raster order
+of their first cell, as ``scipy.ndimage.label`` does, so the choice never changes a plan
+(a test checks it on random grids).
+
+Why the union-find is a plain list and not networkx's ``UnionFind``: on the 16 x 24 mazes
+of ``benchmarks/vs_classical.py`` (about 60 % free) a labelling took 234 us with
+networkx's (a dict per set, a call per ``union``), 51 us with the list, 15 us with
+``scipy.ndimage.label``; a pushing search labels once per body position it reaches, so
+the 4.5x was the difference between a small maze's search taking 0.5 s or 0.1 s.
 
 >>> import numpy as np
 >>> lab, n = label4(np.array([[1, 1, 0], [0, 0, 0], [1, 0, 1]], dtype=bool))
@@ -21,12 +27,19 @@ import numpy as np
 
 #: Grids with more cells than this are labelled by scipy.
 SCIPY_ABOVE = 4096
+#: After this many labellings in one process, scipy's import (about 0.15 s) has paid for
+#: itself against the 36 us a labelling it saves.
+SCIPY_AFTER = 4096
+
+_calls = 0
 
 
 def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
     """``(labels, count)``: labels 1..count of the 4-connected components of ``free``
     (a 2-D boolean array), 0 on blocked cells."""
-    if free.size > SCIPY_ABOVE:
+    global _calls
+    _calls += 1
+    if free.size > SCIPY_ABOVE or _calls > SCIPY_AFTER:
         from scipy import ndimage
 
         lab, n = ndimage.label(free, structure=_four())
@@ -51,23 +64,34 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     nruns = int(starts.sum())
     if nruns == 0:
         return np.zeros((H, W), dtype=np.int32), 0
-    from networkx.utils import UnionFind
-
-    runs = UnionFind(range(nruns))
-    # vertical contacts: a free cell over a free cell joins their runs
+    # vertical contacts: a free cell over a free cell joins their runs.  The root of a set
+    # is always its smallest run (union keeps the smaller root), so numbering roots in run
+    # order numbers components by their first cell in raster order, as scipy does.
+    parent = list(range(nruns))
     both = np.zeros_like(free)
     both[1:] = free[1:] & free[:-1]
     below = np.flatnonzero(both.ravel())
     if below.size:
-        keys = np.unique(run_of[below] * nruns + run_of[below - W])
-        for key in keys.tolist():
-            runs.union(*divmod(key, nruns))
-    # runs are in raster order: numbering each component when its first run is met
-    # numbers components by their first cell
-    label_of_run = np.zeros(nruns, dtype=np.int32)
-    seen: dict[int, int] = {}
+        for a, b in set(zip(run_of[below].tolist(), run_of[below - W].tolist())):
+            while parent[a] != a:
+                parent[a] = a = parent[parent[a]]
+            while parent[b] != b:
+                parent[b] = b = parent[parent[b]]
+            if a < b:
+                parent[b] = a
+            elif b < a:
+                parent[a] = b
+    label_of_run = [0] * nruns
+    count = 0
     for r in range(nruns):
-        label_of_run[r] = seen.setdefault(runs[r], len(seen) + 1)
-    count = len(seen)
-    out = np.where(flat, label_of_run[np.maximum(run_of, 0)], 0).astype(np.int32)
+        root = r
+        while parent[root] != root:
+            root = parent[root]
+        if root == r:
+            count += 1
+            label_of_run[r] = count
+        else:
+            label_of_run[r] = label_of_run[root]
+    labels = np.array(label_of_run, dtype=np.int32)
+    out = np.where(flat, labels[np.maximum(run_of, 0)], 0).astype(np.int32)
     return out.reshape(H, W), count
