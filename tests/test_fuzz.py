@@ -94,3 +94,48 @@ def test_mutated_plans(kind, plans, tmp_path, capsys):
         codes.append(_case(capsys, tmp_path, ["check", inst, f, "--time-limit", "5"], [f],
                            budget=5))
     assert 2 in codes            # the mutations do reach the validator
+
+
+def _agree(data, name, what):
+    """The compiled check and jsonschema (the authority) say the same of ``data``."""
+    from jsonschema import Draft202012Validator
+
+    from rearrange.io import schema as S
+    from rearrange.io.files import first_bad_value
+
+    if first_bad_value(data) is not None:    # validate() refuses these before any schema
+        return
+    want = Draft202012Validator(S.schema(name)).is_valid(data)
+    assert S.conforms(data, name) == want, (name, what, want)
+
+
+INSTANCES = sorted(Path(__file__).resolve().parents[1].glob("instances/*/*.json"))
+
+
+@pytest.mark.parametrize("path", INSTANCES, ids=lambda p: p.stem)
+def test_the_compiled_check_agrees_with_jsonschema_on_instances(path):
+    text = path.read_text()
+    name = json.loads(text)["kind"]
+    _agree(json.loads(text), name, "as shipped")
+    rng = random.Random(f"agree {path.stem}")
+    for _ in range(CASES * 2):
+        mutated, what = mutate(text, rng)
+        try:
+            data = json.loads(mutated)
+        except (ValueError, RecursionError):
+            continue
+        _agree(data, name, what)
+
+
+def test_the_compiled_check_agrees_with_jsonschema_on_plans(plans):
+    for kind, plan in plans.items():
+        text = Path(plan).read_text()
+        _agree(json.loads(text), f"plan-{kind}", "as written")
+        rng = random.Random(f"agree plan {kind}")
+        for _ in range(CASES * 4):
+            mutated, what = mutate(text, rng)
+            try:
+                data = json.loads(mutated)
+            except (ValueError, RecursionError):
+                continue
+            _agree(data, f"plan-{kind}", what)

@@ -123,3 +123,30 @@ def test_first_problem_in_document_order():
             "object": {"size": [1, 1], "start": [0, 0]}, "robots": {"size": [1, 1]}}
     with pytest.raises(InstanceError, match=r"field 'workspace\[1\]'"):
         rearrange.io.load_data(data, "w.json")
+
+
+def _refs(node, path=()):
+    if isinstance(node, dict):
+        if "$ref" in node:
+            yield path, node
+        for k, v in node.items():
+            yield from _refs(v, path + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _refs(v, path + (i,))
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
+def test_a_ref_has_only_annotations_beside_it(path):
+    """The compiled check reads the schemas as draft-07, which ignores a ``$ref``'s
+    siblings; so no sibling may constrain anything."""
+    for where, node in _refs(json.loads(path.read_text())):
+        assert set(node) <= {"$ref", "description", "title", "$comment"}, (where, node)
+
+
+def test_a_valid_file_loads_without_jsonschema():
+    code = ("import sys, rearrange; rearrange.load('instances/push/p2_linear.json'); "
+            "print('jsonschema' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": ""})
+    assert out.stdout.strip() == "False", out.stderr

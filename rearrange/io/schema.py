@@ -11,8 +11,17 @@ source; ``rearrange schema KIND`` prints one.
 surrogates, nesting depth: :func:`rearrange.io.files.first_bad_value`), then the schema;
 the semantic checks (a body's goal is a translation of its shape, a disc is graspable) are
 the loaders' and come after.  The first problem is one error: the file, the field as a
-JSON path (``field 'object.start[1]'``) and what is wrong.  ``jsonschema`` is imported on
-the first validation and each validator is built once, so that start-up stays fast.
+JSON path (``field 'object.start[1]'``) and what is wrong.
+
+Two libraries, one schema.  ``fastjsonschema`` compiles each schema once per process into
+Python code that only decides whether a document conforms: it imports in 3 ms and
+compiles a schema in 5-10 ms, where importing ``jsonschema`` costs 50-60 ms of a small
+solve's start-up.  ``jsonschema`` (Draft 2020-12, the schemas' own draft) is imported only
+when a document does not conform, to name its first problem, and it has the last word: a
+document it accepts is accepted.  fastjsonschema reads the schemas with draft-07
+semantics; for the keywords they use the two drafts agree except that draft-07 ignores
+the siblings of ``$ref``, so the schemas put only annotations beside a ``$ref`` (a test
+checks it, and another that both libraries agree on every fuzzed document).
 
 >>> validate({"kind": "multirobot-boxes", "workspace": [0, 0, 4, 4],
 ...           "object": {"size": [1, 1], "start": [0, "x"]}, "robots": {"size": [1, 1]}},
@@ -66,6 +75,26 @@ def _validator(name: str):
     return Draft202012Validator(schema(name))
 
 
+@functools.lru_cache(maxsize=None)
+def _conforms(name: str):
+    """The compiled yes/no check of schema ``name`` (it raises on a document that does not
+    conform); ``use_default=False`` so that it never fills defaults into the document."""
+    import fastjsonschema
+
+    return fastjsonschema.compile(schema(name), use_default=False, use_formats=False)
+
+
+def conforms(data, name: str) -> bool:
+    """Whether ``data`` conforms to schema ``name``, by the compiled check."""
+    from fastjsonschema import JsonSchemaValueException
+
+    try:
+        _conforms(name)(data)
+    except JsonSchemaValueException:
+        return False
+    return True
+
+
 def has_schema(kind: str, plan: bool = False) -> bool:
     return (SCHEMA_DIR / f"{schema_name(kind, plan)}.json").is_file()
 
@@ -78,7 +107,7 @@ def validate(data, kind: str, source=None, plan: bool = False) -> None:
     if bad is not None:
         raise error(source, bad[0], bad[1])
     name = schema_name(kind, plan)
-    if not has_schema(kind, plan):
+    if not has_schema(kind, plan) or conforms(data, name):
         return
     errors = list(itertools.islice(_validator(name).iter_errors(data), 1000))
     if not errors:
