@@ -7,6 +7,7 @@ is refused by name; every method, on an instance it cannot finish, returns
 """
 from __future__ import annotations
 
+import importlib.util
 import inspect
 import json
 import random
@@ -142,6 +143,16 @@ def _big_box_world():
                   "robots": {"size": [1, 1], "count": 3}})
 
 
+def _big_disc_world():
+    """36 triangles in a 6 x 6 lattice: its decomposition alone takes many seconds."""
+    from rearrange.geometry.discs import DiscWorld
+
+    obstacles = [[[4 * i + 2, 3 * j + 1.5], [4 * i + 3.4, 3 * j + 1.7], [4 * i + 2.5, 3 * j + 2.6]]
+                 for i in range(6) for j in range(6)]
+    return DiscWorld.make([[0, 0], [25, 0], [25, 19], [0, 19]], obstacles, 0.5, (1, 1),
+                          (24, 18), 0.3)
+
+
 LIMIT = 1.0
 
 
@@ -150,15 +161,20 @@ def slow_worlds(tmp_path_factory):
     import rearrange.io.grid_push  # noqa: F401
 
     shelf = rearrange.load(ROOT / "instances" / "pebble" / "shelf20.json")
-    return {"grid-push": _big_push_world(), "multirobot-boxes": _big_box_world(),
-            "pebble-shelf": shelf, "cache": str(tmp_path_factory.mktemp("empty-cache"))}
+    worlds = {"grid-push": _big_push_world(), "multirobot-boxes": _big_box_world(),
+              "multirobot-discs": _big_disc_world(), "pebble-shelf": shelf,
+              "cache": str(tmp_path_factory.mktemp("empty-cache"))}
+    if importlib.util.find_spec("pybullet") is not None:  # the optional [arm] extra
+        worlds["pebble-arm"] = rearrange.load(ROOT / "instances" / "pebble" / "arm_grid.json")
+    return worlds
 
 
-@pytest.mark.parametrize("kind,name", [(k, n) for k, n in ALL if k in
-                                       ("grid-push", "multirobot-boxes", "pebble-shelf")])
+@pytest.mark.parametrize("kind,name", ALL)
 def test_every_method_returns_limit_within_its_time_limit(slow_worlds, kind, name):
+    if kind not in slow_worlds:
+        pytest.skip(f"{kind} needs an optional extra")
     inst = slow_worlds[kind]
-    opts = {"cache_dir": slow_worlds["cache"]} if kind == "pebble-shelf" else {}
+    opts = {"cache_dir": slow_worlds["cache"]} if kind.startswith("pebble") else {}
     t0 = time.perf_counter()
     res = rearrange.solve(inst, name, time_limit=LIMIT, **opts)
     elapsed = time.perf_counter() - t0
