@@ -43,11 +43,13 @@ def load_data(data, source=None):
     if "kind" not in data:
         raise InstanceError(source, "field 'kind'", "missing")
     kind = data["kind"]
-    if not isinstance(kind, str) or kind not in SYSTEMS:
+    known = f"(known: {', '.join(sorted(SYSTEMS))})"
+    if not isinstance(kind, str):
+        raise InstanceError(source, "field 'kind'", f"expected a string, got {_what(kind)} {known}")
+    if kind not in SYSTEMS:
         bad = first_bad_value(kind)
-        shown = _what(kind) if bad is None else "a string that is not Unicode"
-        raise InstanceError(source, "field 'kind'",
-                            f"unknown kind {shown} (known: {', '.join(sorted(SYSTEMS))})")
+        shown = repr(kind) if bad is None else "a string that is not Unicode"
+        raise InstanceError(source, "field 'kind'", f"unknown kind {shown} {known}")
     validate(data, kind, source)
     return adapter(kind, source).load(data, source)
 
