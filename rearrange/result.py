@@ -49,11 +49,14 @@ class Result:
 @dataclass
 class CheckReport:
     """What the independent checker found: ``valid``, and otherwise the first illegal
-    ``step`` (0-based index into the plan) and a ``message``."""
+    ``step`` (0-based index into the plan) and a ``message``.  A check that ran out of its
+    budget is not ``decided``: neither valid nor shown invalid (falsy all the same, since
+    the plan was not shown valid)."""
 
     valid: bool
     step: int | None = None
     message: str = "valid"
+    decided: bool = True
 
     def __bool__(self) -> bool:
         return self.valid
@@ -61,5 +64,7 @@ class CheckReport:
     def __str__(self) -> str:
         if self.valid:
             return "valid"
+        if not self.decided:
+            return f"undecided: {self.message}"
         where = f"step {self.step}: " if self.step is not None else ""
         return f"invalid: {where}{self.message}"

@@ -217,3 +217,19 @@ def test_a_misspelled_render_option_is_refused(tmp_path, path):
     with pytest.raises(TypeError, match="unexpected keyword"):
         rearrange.render(inst, None, tmp_path / "x.png", dpj=300)
     assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_a_check_that_runs_out_is_undecided_not_invalid(tmp_path, capsys):
+    from rearrange.cli import main
+
+    path = ROOT / "instances" / "multirobot" / "doorway.json"
+    inst = rearrange.load(path)
+    res = rearrange.solve(inst, time_limit=60)
+    assert rearrange.check(inst, res)            # the plan is valid ...
+    report = rearrange.check(inst, res, time_limit=1e-9)
+    assert not report and not report.decided     # ... but not shown so in no time
+    assert str(report) == "undecided: the check's time limit ran out"
+    plan = tmp_path / "plan.json"
+    plan.write_text(json.dumps(rearrange.plan_to_dict(inst, res)))
+    assert main(["check", str(path), str(plan), "--time-limit", "1e-9"]) == 1
+    assert capsys.readouterr().out.strip() == "undecided: the check's time limit ran out"

@@ -117,7 +117,9 @@ def summary_text(records) -> str:
                  f"plans valid in the checker")
     bad = [r for r in solved if r.get("check") != "valid"]
     for r in bad[:10]:
-        lines.append(f"  INVALID {r['id']}: {r.get('check')}")
+        verdict = str(r.get("check"))
+        word = "UNDECIDED" if verdict.startswith("undecided") else "INVALID"
+        lines.append(f"  {word} {r['id']}: {verdict}")
     return "\n".join(lines) + "\n"
 
 

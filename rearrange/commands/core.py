@@ -215,7 +215,7 @@ def cmd_render(args) -> int:
         report = check(inst, plan, args.plan, budget)
         if not report:
             raise PlanError(args.plan, None if report.step is None else f"step {report.step}",
-                            f"not a valid plan ({report.message.removeprefix('undecided: ')});"
+                            f"not a valid plan ({report.message});"
                             " render draws only plans that check accepts")
     if args.out.lower().endswith(".gif") and plan is None and inst.kind in (
             "multirobot-boxes", "pebble-shelf"):
