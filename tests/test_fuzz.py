@@ -109,16 +109,10 @@ def _agree(data, name, what):
     assert S.conforms(data, name) == want, (name, what, want)
 
 
-INSTANCES = sorted(Path(__file__).resolve().parents[1].glob("instances/*/*.json"))
-
-
-@pytest.mark.parametrize("path", INSTANCES, ids=lambda p: p.stem)
-def test_the_compiled_check_agrees_with_jsonschema_on_instances(path):
-    text = path.read_text()
-    name = json.loads(text)["kind"]
+def _agree_on_mutations(text, name, seed, count):
     _agree(json.loads(text), name, "as shipped")
-    rng = random.Random(f"agree {path.stem}")
-    for _ in range(CASES * 2):
+    rng = random.Random(seed)
+    for _ in range(count):
         mutated, what = mutate(text, rng)
         try:
             data = json.loads(mutated)
@@ -127,15 +121,16 @@ def test_the_compiled_check_agrees_with_jsonschema_on_instances(path):
         _agree(data, name, what)
 
 
+INSTANCES = sorted(Path(__file__).resolve().parents[1].glob("instances/*/*.json"))
+
+
+@pytest.mark.parametrize("path", INSTANCES, ids=lambda p: p.stem)
+def test_the_compiled_check_agrees_with_jsonschema_on_instances(path):
+    text = path.read_text()
+    _agree_on_mutations(text, json.loads(text)["kind"], f"agree {path.stem}", CASES * 2)
+
+
 def test_the_compiled_check_agrees_with_jsonschema_on_plans(plans):
     for kind, plan in plans.items():
-        text = Path(plan).read_text()
-        _agree(json.loads(text), f"plan-{kind}", "as written")
-        rng = random.Random(f"agree plan {kind}")
-        for _ in range(CASES * 4):
-            mutated, what = mutate(text, rng)
-            try:
-                data = json.loads(mutated)
-            except (ValueError, RecursionError):
-                continue
-            _agree(data, f"plan-{kind}", what)
+        _agree_on_mutations(Path(plan).read_text(), f"plan-{kind}", f"agree plan {kind}",
+                            CASES * 4)

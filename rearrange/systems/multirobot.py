@@ -94,13 +94,34 @@ def plan_to_dict(instance, result: Result) -> dict:
 
 
 def report(instance, result: Result) -> str:
+    def decomposition(st):
+        if "tiles" not in st:
+            return None
+        return (f"decomposition: {st['tiles']} tiles, {st['strata']} strata, "
+                f"{st['ecs']} equivalence classes; FTG {st['ftg_nodes']} nodes, "
+                f"{st['ftg_edges']} edges")
+
+    def motion(plan):
+        pushes = sum(1 for s in plan["steps"] if s["type"] == "push")
+        lines = [f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
+                 f"pushes, {len(plan['steps']) - pushes} transit moves"]
+        if "length" in plan:
+            lines.append(f"object path length: {plan['length']:g}")
+        return lines
+
+    return team_report(result, decomposition, motion)
+
+
+def team_report(result: Result, decomposition, motion) -> str:
+    """The report of a team pushing one object, box world or disc world alike:
+    ``decomposition(stats)`` gives the world's decomposition line (or None) and
+    ``motion(plan)`` the lines that summarize a plan's steps."""
     plan = result.plan or {}
     st = result.stats
     lines = [f"status: {result.status.value}"]
-    if "tiles" in st:
-        lines.append(f"decomposition: {st['tiles']} tiles, {st['strata']} strata, "
-                     f"{st['ecs']} equivalence classes; FTG {st['ftg_nodes']} nodes, "
-                     f"{st['ftg_edges']} edges")
+    line = decomposition(st)
+    if line:
+        lines.append(line)
     if "msr" in plan:
         lines.append(f"minimum sufficient robots: {plan['msr']}"
                      + (f" (needed from {plan['pair'][0]} to {plan['pair'][1]})"
@@ -110,17 +131,14 @@ def report(instance, result: Result) -> str:
         lines.append(f"minimum robots: {k}" if k is not None else
                      "minimum robots: none (no number of robots can push it there)")
     if "steps" in plan:
-        pushes = sum(1 for s in plan["steps"] if s["type"] == "push")
-        lines.append(f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
-                     f"pushes, {len(plan['steps']) - pushes} transit moves")
-        if "length" in plan:
-            lines.append(f"object path length: {plan['length']:g}")
-        ecs = " -> ".join(a["ec"] for a in plan["assignments"])
-        lines.append(f"ECs traversed: {ecs}")
+        lines.extend(motion(plan))
+        lines.append("ECs traversed: " + " -> ".join(a["ec"] for a in plan["assignments"]))
         for a in plan["assignments"]:
             counts = ", ".join(f"m_{k}={v}" for k, v in a["counts"].items())
             lines.append(f"  {a['ec']}: {counts}")
-    lines.append(f"time: {st.get('time_total', 0):.3f}s")
+    if "execution_error" in st:
+        lines.append(f"execution: {st['execution_error']}")
+    lines.append(f"time: {st.get('time_total', st.get('time', 0)):.3f}s")
     return "\n".join(lines) + "\n"
 
 

@@ -133,35 +133,23 @@ def plan_to_dict(instance, result: Result) -> dict:
 
 
 def report(instance, result: Result) -> str:
-    plan = result.plan or {}
-    st = result.stats
-    lines = [f"status: {result.status.value}"]
-    if "ecs" in st:
-        lines.append(f"decomposition: {st['tiles']} tiles, {st['ecs']} equivalence classes, "
-                     f"{st['wedges']} wedges; PRM FTG {st['ftg_nodes']} nodes, "
-                     f"{st['ftg_edges']} edges")
-    if "msr" in plan:
-        lines.append(f"minimum sufficient robots: {plan['msr']}" + (
-            f" (needed from {plan['pair'][0]} to {plan['pair'][1]})" if plan.get("pair")
-            else ""))
-    if "min_robots" in plan:
-        k = plan["min_robots"]
-        lines.append(f"minimum robots: {k}" if k is not None else
-                     "minimum robots: none (no number of robots can push it there)")
-    if "steps" in plan:
+    from rearrange.systems.multirobot import team_report
+
+    def decomposition(st):
+        if "ecs" not in st:
+            return None
+        return (f"decomposition: {st['tiles']} tiles, {st['ecs']} equivalence classes, "
+                f"{st['wedges']} wedges; PRM FTG {st['ftg_nodes']} nodes, "
+                f"{st['ftg_edges']} edges")
+
+    def motion(plan):
         steps = plan["steps"]
         objs = [instance.object_start] + [s["object"] for s in steps]
         pushes = sum(1 for a, b in zip(objs, objs[1:]) if list(a) != list(b))
-        lines.append(f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
-                     f"tandem pushes, {len(steps) - pushes} transit steps")
-        lines.append("ECs traversed: " + " -> ".join(a["ec"] for a in plan["assignments"]))
-        for a in plan["assignments"]:
-            lines.append(f"  {a['ec']}: " + ", ".join(f"m_{k}={v}" for k, v in
-                                                     a["counts"].items()))
-    if "execution_error" in st:
-        lines.append(f"execution: {st['execution_error']}")
-    lines.append(f"time: {st.get('time_total', st.get('time', 0)):.3f}s")
-    return "\n".join(lines) + "\n"
+        return [f"plan ({plan['question']}): {plan['robot_count']} robots, {pushes} "
+                f"tandem pushes, {len(steps) - pushes} transit steps"]
+
+    return team_report(result, decomposition, motion)
 
 
 def render(instance, plan, out, view=None, **options):
