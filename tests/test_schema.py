@@ -19,16 +19,21 @@ ROOT = Path(__file__).resolve().parent.parent
 FILES = sorted(S.SCHEMA_DIR.glob("*.json"))
 
 
-def _objects(node, path=()):
-    """Every sub-schema of ``node`` that describes an object with named properties."""
+def _subschemas(node, has, path=()):
+    """Every sub-schema of ``node`` (with its path) that has the keyword ``has``."""
     if isinstance(node, dict):
-        if "properties" in node:
+        if has in node:
             yield path, node
         for k, v in node.items():
-            yield from _objects(v, path + (k,))
+            yield from _subschemas(v, has, path + (k,))
     elif isinstance(node, list):
         for i, v in enumerate(node):
-            yield from _objects(v, path + (i,))
+            yield from _subschemas(v, has, path + (i,))
+
+
+def _objects(node):
+    """Every sub-schema of ``node`` that describes an object with named properties."""
+    return _subschemas(node, "properties")
 
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
@@ -125,22 +130,11 @@ def test_first_problem_in_document_order():
         rearrange.io.load_data(data, "w.json")
 
 
-def _refs(node, path=()):
-    if isinstance(node, dict):
-        if "$ref" in node:
-            yield path, node
-        for k, v in node.items():
-            yield from _refs(v, path + (k,))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            yield from _refs(v, path + (i,))
-
-
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
 def test_a_ref_has_only_annotations_beside_it(path):
     """The compiled check reads the schemas as draft-07, which ignores a ``$ref``'s
     siblings; so no sibling may constrain anything."""
-    for where, node in _refs(json.loads(path.read_text())):
+    for where, node in _subschemas(json.loads(path.read_text()), "$ref"):
         assert set(node) <= {"$ref", "description", "title", "$comment"}, (where, node)
 
 
