@@ -33,7 +33,10 @@ MAX_DEPTH = 6
 
 
 class ExecutionError(RuntimeError):
-    """The walk could not be turned into trajectories (never an expected outcome)."""
+    """The walk could not be turned into trajectories; ``edge`` is the FTG edge (u, v)
+    whose push failed, when known."""
+
+    edge: tuple | None = None
 
 
 class Executor:
@@ -145,21 +148,26 @@ class Executor:
             self.transit(r, spot, comps1)
         d = 2 * w.robot_radius * ARC
         blocks = lambda a, b: math.dist(geo[b][2], self.robots[pushers[a]]) < d
-        if len(set(component_of(comps1, self.robots[r]) for r in pushers)) == 1 and \
-                blocks(0, 1) + blocks(1, 0) > (
+        options = [pushers]
+        if len(set(component_of(comps1, self.robots[r]) for r in pushers)) == 1:
+            # same component: either robot may take either contact.  Prefer the one that
+            # leaves fewer robots standing on the other's stand-off, and fall back to the
+            # other when a narrow passage makes the first impassable
+            if blocks(0, 1) + blocks(1, 0) > (
                     math.dist(geo[1][2], self.robots[pushers[1]]) < d) + (
                     math.dist(geo[0][2], self.robots[pushers[0]]) < d):
-            pushers = pushers[::-1]  # same component: swap who takes which contact
-        order = list(zip(pushers, geo))
-        if blocks(1, 0) if order[0][0] == pushers[0] else blocks(0, 1):
-            order.reverse()  # the second pusher stands where the first must go
-        first, second = order[0][0], order[1][0]
-        if math.dist(order[0][1][2], self.robots[second]) < d:
-            k = component_of(comps1, self.robots[second])
-            aside = self._spot(second, [comps1[k]], spots, geo)
-            self.transit(second, aside, comps1)
-        for r, (c1, c2, s1, s2) in order:
-            self.transit(r, s1, comps1)
+                pushers = pushers[::-1]
+            options = [pushers, pushers[::-1]]
+        robots, mark = list(self.robots), len(self.steps)
+        for k, option in enumerate(options):
+            try:
+                self._approach(option, geo, comps1, spots)
+                pushers = option
+                break
+            except ExecutionError:
+                if k == len(options) - 1:
+                    raise
+                self.robots, self.steps[mark:] = list(robots), []
         for r, (c1, c2, s1, s2) in zip(pushers, geo):  # step in together
             self.robots[r] = c1
         self._record()
@@ -170,6 +178,21 @@ class Executor:
         for r, (c1, c2, s1, s2) in zip(pushers, geo):  # step back together
             self.robots[r] = s2
         self._record()
+
+    def _approach(self, pushers, geo, comps1, spots):
+        """Bring robots ``pushers`` to the stand-offs ``geo`` (in that order of the team)."""
+        d = 2 * self.world.robot_radius * ARC
+        blocks = lambda a, b: math.dist(geo[b][2], self.robots[pushers[a]]) < d
+        order = list(zip(pushers, geo))
+        if blocks(1, 0):
+            order.reverse()  # the second pusher stands where the first must go
+        second = order[1][0]
+        if math.dist(order[0][1][2], self.robots[second]) < d:
+            k = component_of(comps1, self.robots[second])
+            aside = self._spot(second, [comps1[k]], spots, geo)
+            self.transit(second, aside, comps1)
+        for r, (c1, c2, s1, s2) in order:
+            self.transit(r, s1, comps1)
 
     def _clear(self, r, p, spots):
         d = 2 * self.world.rr + 1e-9
@@ -255,7 +278,11 @@ def execute(world, ftg, walk, robots) -> tuple[list, list]:
         for k, t, n in flow:
             for _ in range(n):
                 targets[pool[k].pop(0)] = t
-        ex.push(q1, q2, pushers, normals, targets)
+        try:
+            ex.push(q1, q2, pushers, normals, targets)
+        except ExecutionError as exc:
+            exc.edge = (edge.u, edge.v)  # the planner may look for a walk without it
+            raise
         path.append(list(q2))
     return ex.steps, path
 

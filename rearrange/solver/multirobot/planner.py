@@ -90,14 +90,45 @@ def start_states(prep, node, n):
     return [(node, c) for c in S.initial_assignments(ncomp(prep, node), n)]
 
 
+#: Walks tried when the executor cannot realise one (each retry drops the FTG edge it
+#: failed on: a roadmap edge can lean on a passage too narrow for the transit planner).
+REPAIRS = 4
+
+
+def realise(prep, sources, goal, n, budget, question, stats, robots=None, shortest=False):
+    """("found", plan), ("none", None) or ("limit", None): a walk from ``sources`` found
+    by the search, turned into trajectories.  When the executor fails on an edge of the
+    walk (``ExecutionError.edge``), that edge is left out and the search is run again,
+    at most :data:`REPAIRS` times; every plan is still replayed by the checker."""
+    ftg = prep.ftg
+    for attempt in range(REPAIRS + 1):
+        found, walk = S.search(ftg, sources, goal, n, budget, shortest=shortest)
+        if found == "none" and attempt:  # no walk left that avoids the failed edges
+            raise failure
+        if found != "found":
+            return found, None
+        start_robots = robots if robots is not None else \
+            place_robots(prep, walk[0][0][0], walk[0][0][1])
+        try:
+            return "found", plan_dict(prep, walk, start_robots, question, stats)
+        except RuntimeError as exc:  # the disc executor's ExecutionError
+            edge = getattr(exc, "edge", None)
+            if edge is None or attempt == REPAIRS:
+                raise
+            failure = exc
+            if ftg is prep.ftg:
+                ftg = ftg.copy()
+            ftg.remove_edge(*edge)
+    raise failure  # not reached
+
+
 def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False):
     """A plan for ``n`` robots placed as the search finds best (every assignment at the
-    start node is a source), or ``None`` when the budget runs out."""
-    found, walk = S.search(prep.ftg, start_states(prep, start, n), goal, n, budget,
-                           shortest=shortest)
-    if found != "found":
-        return None
-    return plan_dict(prep, walk, place_robots(prep, start, walk[0][0][1]), question, stats)
+    start node is a source), or ``None`` when the budget runs out (or no walk is left
+    that the executor can realise)."""
+    found, plan = realise(prep, start_states(prep, start, n), goal, n, budget, question,
+                          stats, shortest=shortest)
+    return plan
 
 
 #: The engine each question uses by default ("auto"): the faster one in
@@ -159,13 +190,13 @@ def synthesize(world, *, budget: Budget | None = None, seed: int = 0, progress: 
         status, plan = _cp_plan(prep, start, goal, budget, seed, "P2", stats,
                                 team=len(given), start_counts=state[1], robots=given)
         return Result(status, plan, stats)
-    found, walk = S.search(prep.ftg, [state], goal, len(given), budget)
     stats = prep.stats()
+    found, plan = realise(prep, [state], goal, len(given), budget, "P2", stats, robots=given)
     if found == "limit":
         return Result(Status.LIMIT, None, stats)
     if found == "none":
         return Result(Status.INFEASIBLE, None, stats)
-    return Result(Status.SOLVED, plan_dict(prep, walk, given, "P2", stats), stats)
+    return Result(Status.SOLVED, plan, stats)
 
 
 def exist(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
@@ -207,9 +238,7 @@ def exist(world, *, budget: Budget | None = None, seed: int = 0, progress: bool 
             return Result(Status.LIMIT, None, stats)
         plan = plan_for_team(prep, start, goal, n, budget, "P1", stats)
     else:
-        found, walk = S.search(prep.ftg, [(start, counts)], goal, n, budget)
-        plan = None if found != "found" else plan_dict(
-            prep, walk, place_robots(prep, start, counts), "P1", stats)
+        found, plan = realise(prep, [(start, counts)], goal, n, budget, "P1", stats)
     if plan is None:
         return Result(Status.LIMIT, None, stats)
     return Result(Status.SOLVED, plan, stats)
