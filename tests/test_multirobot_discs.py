@@ -236,3 +236,64 @@ def test_cli_robots_msr_json(capsys):
                  "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["msr"] >= 2 and len(out["pair"]) == 2
+
+
+ALCOVE = "discs_alcove_three"
+
+
+def test_alcove_instance_needs_three_robots():
+    """Robots that push the object down the corridor stay behind it and can only push it
+    down and to the right; the turn into the goal branch takes one of them and a robot
+    that waited in the alcove the object cuts off.  P3 gives 3 with a valid plan, P1 with
+    2 is infeasible on the same FTG, and P2 from the three given starts is solved."""
+    import dataclasses
+
+    w, m = _solve_and_check(ALCOVE, "min-robots")
+    assert m.status.value == "optimal" and m.plan["min_robots"] == 3
+    assert m.plan["robot_count"] == 3
+    free = dataclasses.replace(w, robot_starts=None, robot_count=None)
+    fewer = rearrange.solve(free, "p1", team_size=2, time_limit=240)
+    assert fewer.status.value == "infeasible"
+    w, r = _solve_and_check(ALCOVE)
+    assert r.status.value == "solved" and len(r.plan["robots_start"]) == 3
+
+
+def test_alcove_corridor_cuts_off_the_alcove():
+    """With the object in the corridor the robots behind it and the alcove are in
+    different components of Q_R^free; with the object in the start room they are one."""
+    from shapely.geometry import Point
+
+    w = rearrange.load(os.path.join(HERE, ALCOVE + ".json"))
+    behind, alcove = (5.0, 7.6), (9.0, 2.6)
+    comps = robot_components(w, (6.5, 6.47))
+    assert len(comps) == 2
+    assert not any(c.contains(Point(behind)) and c.contains(Point(alcove)) for c in comps)
+    comps = robot_components(w, w.object_start)
+    assert any(c.contains(Point(behind)) and c.contains(Point(alcove)) for c in comps)
+
+
+@pytest.mark.slow
+def test_alcove_answer_survives_denser_roadmaps_and_the_walk_model():
+    """The answer is not an artefact of a sparse roadmap: 300 samples and other seeds
+    still need 3 robots; the CP-SAT walk model, over walks of at most 16 pushes, also
+    needs 3 and finds none for 2."""
+    import dataclasses
+
+    from rearrange.solver.multirobot.optimize import min_robots_prepared
+    from rearrange.solver.multirobot.prepare import prepared
+    from rearrange.solver.multirobot.walk import _solve, relevant
+
+    w = rearrange.load(os.path.join(HERE, ALCOVE + ".json"))
+    w = dataclasses.replace(w, robot_starts=None, robot_count=None)
+    pts = [w.object_start, w.object_goal]
+    for samples, seed in ((300, 0), (None, 1), (150, 2)):
+        prep = prepared(with_prm(w, samples, None, seed), pts, Budget(600))
+        assert min_robots_prepared(prep, 0, 1, Budget(600)) == ("found", 3)
+    prep = prepared(with_prm(w), pts, Budget(600))
+    nodes, ds, dg = relevant(prep, 0, 1)
+    out, dec = _solve(prep, 0, 1, 16, Budget(300), 0, {}, ds, dg, team=None, team_max=32,
+                      minimize=True, start_counts=None)
+    assert out.status == "optimal" and dec["team"] == 3
+    out, dec = _solve(prep, 0, 1, 16, Budget(300), 0, {}, ds, dg, team=2, team_max=2,
+                      minimize=False, start_counts=None)
+    assert out.status == "infeasible" and dec is None
