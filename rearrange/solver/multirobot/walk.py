@@ -23,11 +23,21 @@ walk is found or T reaches a length every shortest walk fits in:
   pushes can be taken out: its flow is removed unit by unit), so N <= T * team size.
 
 The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
+
+Proofs that do not depend on the horizon.  The first time a horizon finds no walk for a
+team of n (P1 and P2 with a given team, and the P3 optimality proof for the smaller
+teams), "n robots are too few" is asked of a second model, an inductive invariant of the
+state graph that bounds the robots in every set of components at every node
+(``encodings.multirobot_invariant``): when CP-SAT finds one, no walk of any length
+exists and the answer is proved at once; when none exists (or its share of the budget,
+:data:`INVARIANT_SECONDS` and :data:`INVARIANT_SHARE`, runs out) the deepening goes on.
 """
 from __future__ import annotations
 
 from math import comb
 
+from rearrange.budget import LimitReached
+from rearrange.encodings.multirobot_invariant import build_invariant_model
 from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk, distances
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot.prepare import ncomp
@@ -108,6 +118,16 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     T = max(1, ds[goal])
     best = None  # (walk, N) of the best walk found
     mono = monotone(prep)
+    tried = set()  # the team sizes the invariant was asked about
+
+    def cannot(sizes):
+        """Does an invariant prove every team size in ``sizes`` too small (each asked
+        once, after a horizon has found no walk)?"""
+        fresh = [k for k in sizes if k not in tried]
+        tried.update(fresh)
+        return bool(fresh) and all(
+            too_few(prep, start, goal, k, budget, seed, nodes, start_counts, stats)
+            for k in fresh)
     while True:
         budget.check("CP-SAT walk model")
         if best is None:  # search: a walk of at most T steps (the fewest robots if asked)
@@ -116,7 +136,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                               minimize=minimize, start_counts=start_counts)
             was_min = minimize and team is None
             if dec is None:
-                if T >= bound:
+                if T >= bound or (team is not None and cannot([team])):
                     return "none", None, None, True
                 T = min(2 * T, bound)
                 continue
@@ -127,7 +147,8 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                               start_counts=start_counts)
             was_min = not mono
             if dec is None:
-                if T >= state_bound(prep, nodes, n) - 1:
+                if T >= state_bound(prep, nodes, n) - 1 or \
+                        cannot([n] if mono else range(least, n + 1)):
                     return "found", best[0], best[1], True
                 T = min(2 * T, state_bound(prep, nodes, n) - 1)
                 continue
@@ -139,6 +160,39 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
         if was_min and out.status == "optimal" and \
                 T >= state_bound(prep, nodes, best[1] - 1) - 1:
             return "found", best[0], best[1], True
+
+
+#: The invariant's share of a query: at most this many seconds and this fraction of the
+#: time left (a world without an invariant makes CP-SAT prove that none exists).
+INVARIANT_SECONDS, INVARIANT_SHARE = 5.0, 0.25
+
+
+def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,
+            stats=None) -> bool:
+    """Does an inductive invariant (``encodings.multirobot_invariant``) prove that ``n``
+    robots cannot push the object from ``start`` to ``goal``, for walks of any length?
+    ``False`` proves nothing (no invariant of the template, or its share of the budget
+    ran out)."""
+    if nodes is None:
+        nodes = relevant(prep, start, goal)[0]
+    if start not in nodes or goal not in nodes:
+        return True  # no FTG path at all
+    model, _ = build_invariant_model(prep.ftg, start, goal, n, start_counts=start_counts,
+                                     nodes=nodes)
+    rem = budget.remaining()
+    share = budget.sub(INVARIANT_SECONDS if rem is None else
+                       min(INVARIANT_SECONDS, INVARIANT_SHARE * rem))
+    try:
+        out = solve_cp_sat(model, share, seed=seed)
+    except LimitReached:
+        if budget.expired():
+            raise
+        return False  # its share ran out: the deepening goes on
+    if stats is not None:
+        stats["cp_invariants"] = stats.get("cp_invariants", 0) + 1
+        if out.feasible:
+            stats["cp_invariant_proofs"] = stats.get("cp_invariant_proofs", 0) + 1
+    return out.feasible
 
 
 def _solve(prep, start, goal, T, budget, seed, stats, ds, dg, *, team, team_max, minimize,
