@@ -9,6 +9,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from rearrange.geometry import label as label_module
 from rearrange.geometry.label import SCIPY_ABOVE, _label_runs, label4
 from rearrange.solver.push.matching import matchable
 
@@ -35,6 +36,15 @@ def test_large_grids_go_to_scipy_with_the_same_numbering():
     free = rng.random((80, 80)) < 0.6
     assert free.size > SCIPY_ABOVE
     assert (label4(free)[0] == _label_runs(free)[0]).all()
+
+
+def test_long_runs_go_to_scipy_with_the_same_numbering(monkeypatch):
+    free = np.random.default_rng(1).random((16, 24)) < 0.6
+    runs = _label_runs(free)
+    monkeypatch.setattr(label_module, "_calls", label_module.SCIPY_AFTER)
+    got = label4(free)
+    assert label_module._calls > label_module.SCIPY_AFTER
+    assert got[1] == runs[1] and (got[0] == runs[0]).all() and got[0].dtype == runs[0].dtype
 
 
 @settings(max_examples=200, deadline=None)

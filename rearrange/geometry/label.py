@@ -4,11 +4,16 @@ Why not always ``scipy.ndimage.label``: importing any of scipy pulls in its arra
 which imports most of numpy's submodules; on a small pushing problem that import cost
 several times the whole search (see ``benchmarks/startup.py``).  Small grids are labelled
 here by runs: every row's runs of free cells, the vertical contacts between runs of
-neighbouring rows (one vectorized pass), and a union-find over the runs (networkx's
-``UnionFind``).  Larger grids, where the labelling itself dominates and the import is
-paid once, go to scipy.  Both number the components in raster order of their first cell,
-as ``scipy.ndimage.label`` does, so the choice never changes a plan (a test checks it on
-random grids).
+neighbouring rows (one vectorized pass), and a union-find over the runs whose roots are
+each component's first run.  It is a plain list: networkx's ``UnionFind`` made the
+labelling eight times slower than scipy's, and the composite search, which labels at every
+expansion, twice as slow on the 7- and 8-movable mazes.  The run labeller still takes
+about 1.7 times scipy's time on a 16 x 24 maze, so scipy takes over once the labelling is
+seen to dominate: on grids above :data:`SCIPY_ABOVE` cells, and after
+:data:`SCIPY_AFTER` labellings in one process (by then the runs' extra time has paid for
+scipy's import, and a long search gains the difference).  Both number the components in
+raster order of their first cell, as ``scipy.ndimage.label`` does, so the choice never
+changes a plan (a test checks it on random grids).
 
 >>> import numpy as np
 >>> lab, n = label4(np.array([[1, 1, 0], [0, 0, 0], [1, 0, 1]], dtype=bool))
@@ -17,57 +22,77 @@ random grids).
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 #: Grids with more cells than this are labelled by scipy.
 SCIPY_ABOVE = 4096
+#: After this many labellings in a process, scipy labels every grid: its import (about
+#: 0.2 s) is then less than the time the runs would go on costing.
+SCIPY_AFTER = 20000
+
+_calls = 0
 
 
 def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
     """``(labels, count)``: labels 1..count of the 4-connected components of ``free``
     (a 2-D boolean array), 0 on blocked cells."""
-    if free.size > SCIPY_ABOVE:
+    global _calls
+    _calls += 1
+    if free.size > SCIPY_ABOVE or _calls > SCIPY_AFTER:
         from scipy import ndimage
 
         lab, n = ndimage.label(free, structure=_four())
-        return lab, int(n)
+        return lab.astype(np.int32, copy=False), int(n)
     return _label_runs(np.asarray(free, dtype=bool))
 
 
+@functools.cache
 def _four() -> np.ndarray:
     from scipy import ndimage
 
     return ndimage.generate_binary_structure(2, 1)
 
 
-def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
+def _label_runs(free):
     H, W = free.shape
+    free = np.ascontiguousarray(free, dtype=bool)
     flat = free.ravel()
-    # a run starts at a free cell whose left neighbour is blocked or beyond the row
-    left = np.zeros_like(free)
-    left[:, 1:] = free[:, :-1]
-    starts = (free & ~left).ravel()
-    run_of = np.cumsum(starts) - 1           # run index of every cell (valid where free)
-    nruns = int(starts.sum())
+    starts = flat.copy()
+    starts[1:] &= ~flat[:-1]
+    starts[::W] = flat[::W]
+    run_of = np.cumsum(starts, dtype=np.int32)      # 1-based run number of every cell
+    nruns = int(run_of[-1])
     if nruns == 0:
         return np.zeros((H, W), dtype=np.int32), 0
-    from networkx.utils import UnionFind
-
-    runs = UnionFind(range(nruns))
-    # vertical contacts: a free cell over a free cell joins their runs
-    both = np.zeros_like(free)
-    both[1:] = free[1:] & free[:-1]
-    below = np.flatnonzero(both.ravel())
-    if below.size:
-        keys = np.unique(run_of[below] * nruns + run_of[below - W])
-        for key in keys.tolist():
-            runs.union(*divmod(key, nruns))
-    # runs are in raster order: numbering each component when its first run is met
-    # numbers components by their first cell
-    label_of_run = np.zeros(nruns, dtype=np.int32)
-    seen: dict[int, int] = {}
-    for r in range(nruns):
-        label_of_run[r] = seen.setdefault(runs[r], len(seen) + 1)
-    count = len(seen)
-    out = np.where(flat, label_of_run[np.maximum(run_of, 0)], 0).astype(np.int32)
-    return out.reshape(H, W), count
+    # vertical contacts; within a row the contacts of one pair of runs are contiguous,
+    # so the first cell of each stretch stands for the pair (two intervals overlap once)
+    both = flat[W:] & flat[:-W]
+    first = both.copy()
+    first[1:] &= ~both[:-1]
+    first[::W] = both[::W]
+    cells = np.flatnonzero(first)
+    parent = list(range(nruns + 1))
+    for b, a in zip(run_of[cells].tolist(), run_of[cells + W].tolist()):
+        # b: the upper run (smaller number), a: the lower; roots are the smallest run
+        while parent[a] != a:
+            parent[a] = a = parent[parent[a]]
+        while parent[b] != b:
+            parent[b] = b = parent[parent[b]]
+        if a < b:
+            parent[b] = a
+        elif b < a:
+            parent[a] = b
+    label = [0] * (nruns + 1)
+    count = 0
+    for r in range(1, nruns + 1):
+        p = parent[r]
+        if p == r:
+            count += 1
+            label[r] = count
+        else:
+            label[r] = label[p]    # p < r: already numbered
+    lab = np.array(label, dtype=np.int32)[run_of]
+    lab[~flat] = 0
+    return lab.reshape(H, W), count
