@@ -82,6 +82,9 @@ def main(argv=None):
     ap.add_argument("--no-fallback", action="store_true",
                     help="the paper's ELPLAN alone (no composite search when it gives up)")
     ap.add_argument("--first", type=int, default=None, help="only the first N levels")
+    ap.add_argument("--levels-range", default=None, metavar="A-B",
+                    help="only levels A to B (1-based, inclusive): a long collection in "
+                         "parts, each part's files named by its range")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     ap.add_argument("--jobs", type=int, default=1, help="local worker processes")
     ap.add_argument("--scheduler", default=None, help="a Dask scheduler, tcp://HOST:PORT")
@@ -96,13 +99,17 @@ def main(argv=None):
             importlib.import_module(mod)
         except ImportError:  # an older tree without that module
             pass
-    levels = read_levels(a.levels)[: a.first]
+    levels = list(enumerate(read_levels(a.levels)[: a.first]))
+    stem = Path(a.levels).stem.lower()
+    if a.levels_range:
+        lo, hi = (int(x) for x in a.levels_range.split("-"))
+        levels = levels[lo - 1: hi]
+        stem += f"_{lo}-{hi}"
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    stem = Path(a.levels).stem.lower()
     rows, datas = [], []
     variants = [False, True] if a.labelled else [False]
-    for k, (title, board) in enumerate(levels):
+    for k, (title, board) in levels:
         for labelled in variants:
             data = level_to_instance(board, title, labelled=labelled)
             rows.append({"level": k + 1, "title": title, "variant": "labelled" if labelled
@@ -133,7 +140,8 @@ def main(argv=None):
         wr.writeheader()
         wr.writerows(rows)
     cmd = "python benchmarks/sokoban.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    lines = [f"# Sokoban: {Path(a.levels).name}\n", f"Command: `{cmd}`\n",
+    part = f" (levels {a.levels_range} only)" if a.levels_range else ""
+    lines = [f"# Sokoban: {Path(a.levels).name}{part}\n", f"Command: `{cmd}`\n",
              "| variant | levels | solved | by ELPLAN | by the fallback | solved by basic "
              "(of the rest) | median time solved (s) |", "|---|---|---|---|---|---|---|"]
     for v in ("unlabelled", "labelled"):

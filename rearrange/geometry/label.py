@@ -9,9 +9,8 @@ each component's first run.  It is a plain list: networkx's ``UnionFind`` made t
 labelling eight times slower than scipy's, and the composite search, which labels at every
 expansion, twice as slow on the 7- and 8-movable mazes.  The run labeller still takes
 about 1.7 times scipy's time on a 16 x 24 maze, so scipy takes over once the labelling is
-seen to dominate: on grids above :data:`SCIPY_ABOVE` cells, and after
-:data:`SCIPY_AFTER` labellings in one process (by then the runs' extra time has paid for
-scipy's import, and a long search gains the difference).  Both number the components in
+seen to matter: on grids above :data:`SCIPY_ABOVE` cells, and after :data:`SCIPY_AFTER`
+labellings in one process.  Both number the components in
 raster order of their first cell, as ``scipy.ndimage.label`` does, so the choice never
 changes a plan (a test checks it on random grids).
 
@@ -28,9 +27,11 @@ import numpy as np
 
 #: Grids with more cells than this are labelled by scipy.
 SCIPY_ABOVE = 4096
-#: After this many labellings in a process, scipy labels every grid: its import (about
-#: 0.2 s) is then less than the time the runs would go on costing.
-SCIPY_AFTER = 20000
+#: After this many labellings in a process, scipy labels every grid.  A small solve labels
+#: fewer and never imports scipy (about 0.2 s); a longer one pays the import once and then
+#: labels at scipy's speed, so it is slower than a tree that always used scipy by at most
+#: this many times the difference (about 9 us a grid on a 16 x 24 maze: 0.02 s).
+SCIPY_AFTER = 2000
 
 _calls = 0
 
