@@ -171,3 +171,22 @@ def test_the_bound_shares_a_chain_push_among_its_bodies():
 def test_a_bad_weight_is_refused_before_any_search(method):
     with pytest.raises(rearrange.OptionError, match="'weight': must be at least 1"):
         rearrange.solve(_not_eps_linear(), method, weight=0.5)
+
+
+def test_with_a_fallback_elplan_has_its_share_of_the_time(monkeypatch):
+    from rearrange.solver.push import planners
+
+    seen = {}
+    real = planners._elplan
+
+    def spy(world, budget, *args):
+        seen["elplan"] = budget.remaining()
+        return real(world, budget, *args)
+
+    monkeypatch.setattr(planners, "_elplan", spy)
+    w = _not_eps_linear()
+    res = rearrange.solve(w, "elplan", time_limit=100)
+    assert seen["elplan"] <= planners.ELPLAN_SHARE * 100 + 1e-6
+    assert res.status == rearrange.Status.SOLVED and rearrange.check(w, res)
+    rearrange.solve(w, "elplan", time_limit=100, fallback=False)
+    assert seen["elplan"] > planners.ELPLAN_SHARE * 100  # the paper's ELPLAN: all of it

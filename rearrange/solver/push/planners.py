@@ -122,6 +122,11 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
     return Result(status, plan if status else dict(plan, moves=None), stats)
 
 
+#: With a fallback, the share of the time limit ELPLAN may use before the composite search
+#: takes the rest.
+ELPLAN_SHARE = 0.5
+
+
 def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                  epsilon: int = 3, rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
@@ -144,12 +149,18 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
     with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
-    ``deadlocks`` and ``corrals``) in the time that is left; ``fallback=False`` is the
-    paper's ELPLAN (Tables II-IV)."""
+    ``deadlocks`` and ``corrals``) in the time that is left; ELPLAN then has at most
+    :data:`ELPLAN_SHARE` of the time limit.  ``fallback=False`` is the paper's ELPLAN
+    (Tables II-IV), with all the time."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
-    res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
+    # with a fallback, ELPLAN has a share of the time: LPLAN's n^3 Plan() calls take
+    # minutes at 12-16 bodies, and used to leave the complete search no time at all
+    left = budget.remaining()
+    first = budget.sub(ELPLAN_SHARE * left) if fallback and perturb and left is not None \
+        else budget
+    res = _elplan(world, first, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
                   perturb, flat_check, prune, linear, perturb_choice, persist, progress, t0)
     if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
             or budget.expired():
