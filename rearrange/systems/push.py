@@ -31,7 +31,10 @@ _DEADLOCKS = Option("deadlocks", bool, True, "composite search: cut freeze deadl
                     "(one-cell bodies)")
 _CORRALS = Option("corrals", bool, True, "composite search: PI-corral pruning and corral "
                   "deadlocks")
-_SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS)
+_PACKING = Option("packing", bool, True, "composite search, except A* at weight 1: also "
+                  "push the body just moved to the next goal of a packing order found by "
+                  "retrograde search, as one step (one-cell bodies)")
+_SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING)
 
 
 def _weight(default):
@@ -96,7 +99,7 @@ METHODS = {
                    proves_infeasibility=True),
         options=(_weight(1.0),) + _SEARCH,
         stats=stats_keys("states", "expanded", "generated", "dead_ends", "deadlocks_freeze",
-                         "deadlocks_corral", "corral_pruned")),
+                         "deadlocks_corral", "corral_pruned", "goal_macros")),
 }
 DEFAULT_METHOD = "elplan"
 

@@ -170,7 +170,7 @@ class _CCS:
 def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_000,
                      heuristic=None, weight: float | str | None = 1.0, macros: bool = False,
                      progress: bool = False, max_memory: float | None = None,
-                     deadlocks: bool = True, corrals: bool = True):
+                     deadlocks: bool = True, corrals: bool = True, packing: bool = True):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
     (the time, ``max_states`` generated states or ``max_memory`` megabytes of the process
     ran out: ``stats["limit"]`` says which).
@@ -182,7 +182,9 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
     :mod:`~rearrange.solver.push.deadlock` (with a heuristic; they only cut states with no
     plan, so every guarantee stays); ``corrals`` expands only the pushes of an unsettled
     PI-corral when there is one (:mod:`~rearrange.solver.push.corral`: a plan of the fewest
-    pushes survives, so every guarantee stays).  OPTIMAL is claimed only when the search is uninformed
+    pushes survives, so every guarantee stays); ``packing`` adds goal macros along a
+    packing order (:mod:`~rearrange.solver.push.packing`: extra successors, so
+    completeness stays; not at weight 1).  OPTIMAL is claimed only when the search is uninformed
     or A* with weight 1 (the heuristic must then be consistent).
     """
     # the search makes millions of small objects and no reference cycles: the cyclic
@@ -202,7 +204,7 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
                    quiet=not progress)
     try:
         return _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory,
-                       deadlocks, corrals)
+                       deadlocks, corrals, packing)
     finally:
         bar.close()
         if enabled:
@@ -270,7 +272,7 @@ def _bar_by_states(max_states, max_memory) -> bool:
 
 
 def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
-            corrals):
+            corrals, packing):
     by_states = _bar_by_states(max_states, max_memory)
     ccs = _CCS(world)
     W = ccs.W
@@ -291,6 +293,12 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         corral = CorralPruning(world, ccs.contacts)
         if not corral.applies:
             corral = None
+    packer = None
+    if packing and heuristic is not None and weight != 1:
+        from rearrange.solver.push.packing import PackingMacros
+        packer = PackingMacros(world, budget)
+        if not packer.applies:
+            packer = None
 
     if heuristic is None:
         order = _breadth_first
@@ -303,7 +311,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
 
     # the tests' counters are kept (0) where a test does not apply: one set of keys
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0,
-             "deadlocks_freeze": 0, "deadlocks_corral": 0, "corral_pruned": 0}
+             "deadlocks_freeze": 0, "deadlocks_corral": 0, "corral_pruned": 0,
+             "goal_macros": 0}
 
     def priority(g, anchors, robot, old=None, moved=(), frozen=0):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
@@ -399,6 +408,29 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                     heapq.heappush(heap, (pr2, tie, g + 1 + len(more), pack.key(new2, q2),
                                           pack.terms(terms2), fr2, key,
                                           pack.steps([(p2, name2)] + more)))
+        target = packer.next_goal(anchors) if packer is not None else None
+        if target is not None:
+            if parent is None:
+                movers: list | range = range(len(anchors))
+            else:  # the body the last push moved: one cell beyond the robot
+                p0, name0 = pack.unsteps(steps)[-1]
+                movers = [occ[p0 + 2 * ccs.step[name0]]]
+            for i in movers:
+                pushes = packer.macro(anchors, lab, k, i, target)
+                if not pushes:
+                    continue
+                new = anchors[:i] + (target,) + anchors[i + 1:]
+                p_last, name_last = pushes[-1]
+                q = p_last + ccs.step[name_last]
+                pr = priority(g + len(pushes), new, q, terms, (i,), frozen)
+                if pr is None:
+                    stats["dead_ends"] += 1
+                    continue
+                tie += 1
+                stats["generated"] += 1
+                stats["goal_macros"] += 1
+                heapq.heappush(heap, (pr[0], tie, g + len(pushes), pack.key(new, q),
+                                      pack.terms(pr[1]), pr[2], key, pack.steps(pushes)))
     stats["states"] = len(closed)
     if goal_key is None:
         return Status.INFEASIBLE, [], stats

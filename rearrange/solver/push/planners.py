@@ -134,7 +134,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  fallback: bool = True, weight: float | str | None = "novelty",
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
-                 corrals: bool = True, perturb: bool = True) -> Result:
+                 corrals: bool = True, perturb: bool = True, packing: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -169,7 +169,8 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     try:
         alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,
                           macros=macros, progress=progress, static_test=False,
-                          max_memory=max_memory, deadlocks=deadlocks, corrals=corrals)
+                          max_memory=max_memory, deadlocks=deadlocks, corrals=corrals,
+                          packing=packing)
     except LimitReached:
         alt = Result(Status.LIMIT, {"evidence": ["composite search budget ran out (time)"]},
                      {"time_total": round(time.perf_counter() - t0, 6)})
@@ -374,7 +375,7 @@ def solve_basic(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
 def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                 weight: float | str | None = 1.0, max_states: int | None = None,
                 macros: bool = False, max_memory: float | None = None,
-                deadlocks: bool = True, corrals: bool = True,
+                deadlocks: bool = True, corrals: bool = True, packing: bool = True,
                 static_test: bool = True) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
@@ -389,7 +390,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     states it keeps are its memory; None: nine tenths of the budget's memory limit, or
     :data:`DEFAULT_MAX_MEMORY_MB` without one); ``max_states``: an optional cap on the states generated.  ``deadlocks``: cut
     freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`); ``corrals``: PI-corral
-    pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`)."""
+    pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`); ``packing``: goal
+    macros along a packing order, except at weight 1 (:mod:`~rearrange.solver.push.packing`)."""
     budget = Budget.of(budget)
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
@@ -414,7 +416,7 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
                                              weight=weight, macros=macros, progress=progress,
                                              max_memory=max_memory, deadlocks=deadlocks,
-                                             corrals=corrals)
+                                             corrals=corrals, packing=packing)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
