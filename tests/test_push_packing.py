@@ -7,7 +7,7 @@ weighted A* stays within its weight of the fewest pushes, and A* at weight 1 run
 them.
 """
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, settings, target
 from oracles.push import min_pushes
 from test_push_deadlock import sokoban_worlds
 
@@ -15,7 +15,7 @@ import rearrange
 from rearrange.geometry.grid import Body, GridWorld
 from rearrange.io.grid_push import load_grid_push
 from rearrange.io.xsb import level_to_instance
-from rearrange.solver.push.packing import PackingMacros, packing_order
+from rearrange.solver.push.packing import PackingMacros, packing_order, reachable_cells
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -31,6 +31,7 @@ def test_with_goal_macros_a_plan_is_found_iff_one_exists(w):
             continue
         assert res.status == rearrange.Status.SOLVED, res.plan["evidence"]
         assert rearrange.check(w, res)
+        target(float(res.stats["goal_macros"]), label=f"macros at {weight}")
         if weight == 2.0:
             assert res.plan["n_pushes"] <= 2 * truth
 
@@ -48,20 +49,22 @@ def test_a_star_at_weight_one_runs_without_goal_macros(w):
 @given(sokoban_worlds(max_bodies=4))
 def test_each_goal_of_the_order_can_be_pulled_off_with_the_earlier_ones_filled(w):
     """The order's defining property, checked by brute force: with goals 1..j-1 filled
-    (as walls) and the rest empty, a lone body on goal j can be pushed there from a cell
-    off the goals, by some robot cell: the reverse of the retrograde step."""
+    (as walls) and the rest empty, a lone body can be pushed onto goal j from a cell off
+    the goals that bodies can reach from their starts, by some robot cell: the reverse
+    of the retrograde step."""
     p = PackingMacros(w)
     if not p.applies:
         return
     H, W = w.shape
     goals = set(p.order)
+    live = reachable_cells(p.walls, H, W, [b.start[0] * W + b.start[1] for b in w.bodies])
     for j, g in enumerate(p.order):
         walls = np.array(w.walls, dtype=bool)
         for f in p.order[:j]:
             walls[divmod(f, W)] = True
         ok = False
         for c in range(H * W):
-            if walls.flat[c] or c in goals:
+            if walls.flat[c] or c in goals or c not in live:
                 continue
             for r in range(H * W):
                 if r == c or walls.flat[r]:
@@ -74,6 +77,24 @@ def test_each_goal_of_the_order_can_be_pulled_off_with_the_earlier_ones_filled(w
             if ok:
                 break
         assert ok, (j, divmod(g, W))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(sokoban_worlds(max_bodies=2))
+def test_the_reachable_cells_are_those_brute_force_can_push_a_lone_body_to(w):
+    H, W = w.shape
+    walls = np.asarray(w.walls, dtype=bool)
+    free = [c for c in range(H * W) if not walls.flat[c]]
+    starts = [b.start[0] * W + b.start[1] for b in w.bodies]
+    got = reachable_cells(walls.ravel(), H, W, starts)
+
+    def pushable(s, c):
+        return any(min_pushes(GridWorld(walls, (Body("A", ((0, 0),), divmod(s, W),
+                                                     divmod(c, W)),), divmod(r, W),
+                                        None, 1, ())) is not None
+                   for r in free if r != s)
+
+    assert got == {c for c in free if any(pushable(s, c) for s in starts)}
 
 
 def test_a_dead_end_corridor_of_goals_is_packed_from_its_far_end():

@@ -4,8 +4,9 @@ and the packing order of FESS (Shoham & Schaeffer 2020), beyond the paper.
 
 **The packing order.**  Computed once, on the walls alone, by retrograde search: start
 from every goal filled and empty the goals one at a time, each time the goal whose body
-can be *pulled* (a push run backwards) off the goals in the fewest pulls, the other filled
-goals standing still; ties go to the lower cell.  Emptying from the entrance inwards means
+can be *pulled* (a push run backwards) in the fewest pulls to a cell off the goals that
+bodies can reach from their starts (:func:`reachable_cells`), the other filled goals
+standing still; ties go to the lower cell.  Emptying from the entrance inwards means
 filling from the far end outwards: the reverse of the emptying order is the packing order.
 When at some point no filled goal can be emptied, there is no order and no macro.  The
 order is a guide, not a proof: a level may need a goal filled out of this order (a macro
@@ -60,7 +61,9 @@ class PackingMacros:
         for i, gs in enumerate(self.goals):
             for g in gs:
                 self.owners.setdefault(g, set()).add(i)
-        order = packing_order(self.walls, self.H, W, sorted(self.owners), budget)
+        starts = [b.start[0] * W + b.start[1] for b in world.bodies]
+        live = reachable_cells(self.walls, self.H, W, starts)
+        order = packing_order(self.walls, self.H, W, sorted(self.owners), budget, live)
         self.order = order or []
         self.applies = bool(order)
 
@@ -134,9 +137,10 @@ def _adjacent(a: int, b: int, W: int, N: int) -> bool:
 
 
 def packing_order(walls: np.ndarray, H: int, W: int, goals: list[int],
-                  budget=None) -> list[int] | None:
+                  budget=None, live=None) -> list[int] | None:
     """The goals in the order to fill them (see the module docstring), or None when some
-    set of filled goals has none that can be emptied.  ``walls`` is flat."""
+    set of filled goals has none that can be emptied.  ``walls`` is flat; ``live``: the
+    cells a pulled body may end on (default: any cell off the goals)."""
     goal_set = set(goals)
     filled = set(goals)
     emptied: list[int] = []
@@ -145,7 +149,7 @@ def packing_order(walls: np.ndarray, H: int, W: int, goals: list[int],
             budget.check("the packing order")
         best = None
         for g in sorted(filled):
-            n = _pulls_off(walls, H, W, g, filled - {g}, goal_set)
+            n = _pulls_off(walls, H, W, g, filled - {g}, goal_set, live)
             if n is not None and (best is None or n < best[0]):
                 best = (n, g)
         if best is None:
@@ -155,7 +159,7 @@ def packing_order(walls: np.ndarray, H: int, W: int, goals: list[int],
     return emptied[::-1]
 
 
-def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set) -> int | None:
+def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) -> int | None:
     """Fewest pulls that take a body from goal g to a cell off the goals, the walls and
     ``obstacles`` standing still (breadth-first over placement and robot region): a pull
     in direction d has the robot at ``c + d`` step to ``c + 2d`` and the body follow to
@@ -191,7 +195,45 @@ def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set) -> int | None
             if nxt in dist:
                 continue
             dist[nxt] = dist[(c, k)] + 1
-            if r not in goal_set:
+            if r not in goal_set and (live is None or r in live):
                 return dist[nxt]
             dq.append(nxt)
     return None
+
+
+def reachable_cells(walls, H: int, W: int, starts) -> set[int]:
+    """Every cell a lone body can be pushed to from one of ``starts`` on the walls alone,
+    the robot starting beside it (breadth-first over placement and robot region)."""
+    N = H * W
+    free = ~walls
+    labels: dict[int, np.ndarray] = {}
+
+    def labels_at(c):
+        got = labels.get(c)
+        if got is None:
+            f = free.copy()
+            f[c] = False
+            got = label4(f.reshape(H, W))[0].ravel()
+            labels[c] = got
+        return got
+
+    seen: set = set()
+    for s in sorted(set(starts)):
+        if free[s]:
+            lab = labels_at(s)
+            seen |= {(s, int(lab[s + d])) for d in (1, -1, W, -W)
+                     if _adjacent(s, s + d, W, N) and free[s + d]}
+    dq = deque(sorted(seen))
+    while dq:
+        c, k = dq.popleft()
+        lc = labels_at(c)
+        for d in (1, -1, W, -W):
+            dest, p = c + d, c - d
+            if not (_adjacent(c, dest, W, N) and _adjacent(c, p, W, N)) or not free[dest] \
+                    or lc[p] != k:
+                continue
+            nxt = (dest, int(labels_at(dest)[c]))  # the robot ends where the body was
+            if nxt not in seen:
+                seen.add(nxt)
+                dq.append(nxt)
+    return {c for c, _ in seen}
