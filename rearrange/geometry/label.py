@@ -56,7 +56,7 @@ def _four() -> np.ndarray:
     return ndimage.generate_binary_structure(2, 1)
 
 
-def _label_runs(free):
+def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     H, W = free.shape
     free = np.ascontiguousarray(free, dtype=bool)
     flat = free.ravel()
