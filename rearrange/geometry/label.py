@@ -27,11 +27,12 @@ import numpy as np
 
 #: Grids with more cells than this are labelled by scipy.
 SCIPY_ABOVE = 4096
-#: After this many labellings in a process, scipy labels every grid.  A small solve labels
-#: fewer and never imports scipy (about 0.2 s); a longer one pays the import once and then
-#: labels at scipy's speed, so it is slower than a tree that always used scipy by at most
-#: this many times the difference (about 9 us a grid on a 16 x 24 maze: 0.02 s).
-SCIPY_AFTER = 2000
+#: After this many labellings in a process, scipy labels every grid.  A solve that labels
+#: fewer never imports scipy, whose import took 0.4-0.8 s on the loaded machine (far more
+#: than the 0.2 s of a quiet one); a longer one pays the import once and then labels at
+#: scipy's speed.  Against a tree that always used scipy, the worst case is a solve just
+#: past this count: this many times the runs' extra ~9 us a grid (16 x 24), about 0.2 s.
+SCIPY_AFTER = 20000
 
 _calls = 0
 
