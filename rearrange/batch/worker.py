@@ -41,6 +41,10 @@ def warm_up(kind: str | None = None) -> float:
                 m.resolve()
             except ImportError:
                 pass  # an optional dependency: the task that needs it reports it
+        # the grid labeller imports scipy only once a search has labelled many grids:
+        # here, before the task's memory share is set, not in the middle of its search
+        from rearrange.geometry.label import preload
+        preload()
     _WARM.add(kind)
     return time.perf_counter() - t
 

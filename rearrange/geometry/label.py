@@ -50,6 +50,14 @@ def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
     return _label_runs(np.asarray(free, dtype=bool))
 
 
+def preload() -> None:
+    """Import scipy's labeller now.  A long-lived worker that limits its memory calls this
+    first: the import a long search makes after :data:`SCIPY_AFTER` labellings would
+    otherwise come under the limit, where a failed allocation in an extension module's
+    initialisation can kill the process instead of raising ``MemoryError``."""
+    _four()
+
+
 @functools.cache
 def _four() -> np.ndarray:
     from scipy import ndimage
