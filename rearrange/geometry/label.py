@@ -2,19 +2,17 @@
 
 Why not always ``scipy.ndimage.label``: importing any of scipy pulls in its array-API layer,
 which imports most of numpy's submodules; on a small pushing problem that import cost
-several times the whole search (see ``benchmarks/startup.py``).  So a process labels here,
-by runs, until labelling has paid for the import: every row's runs of free cells, the
-vertical contacts between runs of neighbouring rows (one vectorized pass), and a union-find
-over the runs.  After :data:`SCIPY_AFTER` labellings, and on any grid larger than
-:data:`SCIPY_ABOVE` cells, it goes to scipy.  Both number the components in raster order
-of their first cell, as ``scipy.ndimage.label`` does, so the choice never changes a plan
-(a test checks it on random grids).
-
-Why the union-find is a plain list and not networkx's ``UnionFind``: on the 16 x 24 mazes
-of ``benchmarks/vs_classical.py`` (about 60 % free) a labelling took 234 us with
-networkx's (a dict per set, a call per ``union``), 51 us with the list, 15 us with
-``scipy.ndimage.label``; a pushing search labels once per body position it reaches, so
-the 4.5x was the difference between a small maze's search taking 0.5 s or 0.1 s.
+several times the whole search (see ``benchmarks/startup.py``).  Small grids are labelled
+here by runs: every row's runs of free cells, the vertical contacts between runs of
+neighbouring rows (one vectorized pass), and a union-find over the runs whose roots are
+each component's first run.  It is a plain list: networkx's ``UnionFind`` made the
+labelling eight times slower than scipy's, and the composite search, which labels at every
+expansion, twice as slow on the 7- and 8-movable mazes.  The run labeller still takes
+about 1.7 times scipy's time on a 16 x 24 maze, so scipy takes over once the labelling is
+seen to matter: on grids above :data:`SCIPY_ABOVE` cells, and after :data:`SCIPY_AFTER`
+labellings in one process.  Both number the components in
+raster order of their first cell, as ``scipy.ndimage.label`` does, so the choice never
+changes a plan (a test checks it on random grids).
 
 >>> import numpy as np
 >>> lab, n = label4(np.array([[1, 1, 0], [0, 0, 0], [1, 0, 1]], dtype=bool))
@@ -23,13 +21,18 @@ the 4.5x was the difference between a small maze's search taking 0.5 s or 0.1 s.
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 #: Grids with more cells than this are labelled by scipy.
 SCIPY_ABOVE = 4096
-#: After this many labellings in one process, scipy's import (about 0.15 s) has paid for
-#: itself against the 36 us a labelling it saves.
-SCIPY_AFTER = 4096
+#: After this many labellings in a process, scipy labels every grid.  A solve that labels
+#: fewer never imports scipy, whose import took 0.4-0.8 s on the loaded machine (far more
+#: than the 0.2 s of a quiet one); a longer one pays the import once and then labels at
+#: scipy's speed.  Against a tree that always used scipy, the worst case is a solve just
+#: past this count: this many times the runs' extra ~9 us a grid (16 x 24), about 0.2 s.
+SCIPY_AFTER = 20000
 
 _calls = 0
 
@@ -43,10 +46,19 @@ def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
         from scipy import ndimage
 
         lab, n = ndimage.label(free, structure=_four())
-        return lab, int(n)
+        return lab.astype(np.int32, copy=False), int(n)
     return _label_runs(np.asarray(free, dtype=bool))
 
 
+def preload() -> None:
+    """Import scipy's labeller now.  A long-lived worker that limits its memory calls this
+    first: the import a long search makes after :data:`SCIPY_AFTER` labellings would
+    otherwise come under the limit, where a failed allocation in an extension module's
+    initialisation can kill the process instead of raising ``MemoryError``."""
+    _four()
+
+
+@functools.cache
 def _four() -> np.ndarray:
     from scipy import ndimage
 
@@ -55,43 +67,42 @@ def _four() -> np.ndarray:
 
 def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     H, W = free.shape
+    free = np.ascontiguousarray(free, dtype=bool)
     flat = free.ravel()
-    # a run starts at a free cell whose left neighbour is blocked or beyond the row
-    left = np.zeros_like(free)
-    left[:, 1:] = free[:, :-1]
-    starts = (free & ~left).ravel()
-    run_of = np.cumsum(starts) - 1           # run index of every cell (valid where free)
-    nruns = int(starts.sum())
+    starts = flat.copy()
+    starts[1:] &= ~flat[:-1]
+    starts[::W] = flat[::W]
+    run_of = np.cumsum(starts, dtype=np.int32)      # 1-based run number of every cell
+    nruns = int(run_of[-1])
     if nruns == 0:
         return np.zeros((H, W), dtype=np.int32), 0
-    # vertical contacts: a free cell over a free cell joins their runs.  The root of a set
-    # is always its smallest run (union keeps the smaller root), so numbering roots in run
-    # order numbers components by their first cell in raster order, as scipy does.
-    parent = list(range(nruns))
-    both = np.zeros_like(free)
-    both[1:] = free[1:] & free[:-1]
-    below = np.flatnonzero(both.ravel())
-    if below.size:
-        for a, b in set(zip(run_of[below].tolist(), run_of[below - W].tolist())):
-            while parent[a] != a:
-                parent[a] = a = parent[parent[a]]
-            while parent[b] != b:
-                parent[b] = b = parent[parent[b]]
-            if a < b:
-                parent[b] = a
-            elif b < a:
-                parent[a] = b
-    label_of_run = [0] * nruns
+    # vertical contacts; within a row the contacts of one pair of runs are contiguous,
+    # so the first cell of each stretch stands for the pair (two intervals overlap once)
+    both = flat[W:] & flat[:-W]
+    first = both.copy()
+    first[1:] &= ~both[:-1]
+    first[::W] = both[::W]
+    cells = np.flatnonzero(first)
+    parent = list(range(nruns + 1))
+    for b, a in zip(run_of[cells].tolist(), run_of[cells + W].tolist()):
+        # b: the upper run (smaller number), a: the lower; roots are the smallest run
+        while parent[a] != a:
+            parent[a] = a = parent[parent[a]]
+        while parent[b] != b:
+            parent[b] = b = parent[parent[b]]
+        if a < b:
+            parent[b] = a
+        elif b < a:
+            parent[a] = b
+    label = [0] * (nruns + 1)
     count = 0
-    for r in range(nruns):
-        root = r
-        while parent[root] != root:
-            root = parent[root]
-        if root == r:
+    for r in range(1, nruns + 1):
+        p = parent[r]
+        if p == r:
             count += 1
-            label_of_run[r] = count
+            label[r] = count
         else:
-            label_of_run[r] = label_of_run[root]
-    labels = np.array(label_of_run, dtype=np.int32)
-    out = np.where(flat, labels[np.maximum(run_of, 0)], 0).astype(np.int32)
-    return out.reshape(H, W), count
+            label[r] = label[p]    # p < r: already numbered
+    lab = np.array(label, dtype=np.int32)[run_of]
+    lab[~flat] = 0
+    return lab.reshape(H, W), count

@@ -122,6 +122,11 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
     return Result(status, plan if status else dict(plan, moves=None), stats)
 
 
+#: With a fallback, the share of the time limit ELPLAN may use before the composite search
+#: takes the rest.
+ELPLAN_SHARE = 0.5
+
+
 def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                  epsilon: int = 3, rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
@@ -129,7 +134,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  fallback: bool = True, weight: float | str | None = "novelty",
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
-                 corrals: bool = True, perturb: bool = True) -> Result:
+                 corrals: bool = True, perturb: bool = True, packing: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -144,12 +149,18 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
     with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
-    ``deadlocks`` and ``corrals``) in the time that is left; ``fallback=False`` is the
-    paper's ELPLAN (Tables II-IV)."""
+    ``deadlocks`` and ``corrals``) in the time that is left; ELPLAN then has at most
+    :data:`ELPLAN_SHARE` of the time limit.  ``fallback=False`` is the paper's ELPLAN
+    (Tables II-IV), with all the time."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
-    res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
+    # with a fallback, ELPLAN has a share of the time: LPLAN's n^3 Plan() calls take
+    # minutes at 12-16 bodies, and used to leave the complete search no time at all
+    left = budget.remaining()
+    first = budget.sub(ELPLAN_SHARE * left) if fallback and perturb and left is not None \
+        else budget
+    res = _elplan(world, first, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
                   perturb, flat_check, prune, linear, perturb_choice, persist, progress, t0)
     if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
             or budget.expired():
@@ -158,7 +169,8 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     try:
         alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,
                           macros=macros, progress=progress, static_test=False,
-                          max_memory=max_memory, deadlocks=deadlocks, corrals=corrals)
+                          max_memory=max_memory, deadlocks=deadlocks, corrals=corrals,
+                          packing=packing)
     except LimitReached:
         alt = Result(Status.LIMIT, {"evidence": ["composite search budget ran out (time)"]},
                      {"time_total": round(time.perf_counter() - t0, 6)})
@@ -363,7 +375,7 @@ def solve_basic(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
 def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                 weight: float | str | None = 1.0, max_states: int | None = None,
                 macros: bool = False, max_memory: float | None = None,
-                deadlocks: bool = True, corrals: bool = True,
+                deadlocks: bool = True, corrals: bool = True, packing: bool = True,
                 static_test: bool = True) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
@@ -378,7 +390,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     states it keeps are its memory; None: nine tenths of the budget's memory limit, or
     :data:`DEFAULT_MAX_MEMORY_MB` without one); ``max_states``: an optional cap on the states generated.  ``deadlocks``: cut
     freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`); ``corrals``: PI-corral
-    pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`)."""
+    pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`); ``packing``: goal
+    macros along a packing order, except at weight 1 (:mod:`~rearrange.solver.push.packing`)."""
     budget = Budget.of(budget)
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
@@ -403,7 +416,7 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
                                              weight=weight, macros=macros, progress=progress,
                                              max_memory=max_memory, deadlocks=deadlocks,
-                                             corrals=corrals)
+                                             corrals=corrals, packing=packing)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(
