@@ -19,6 +19,9 @@ METHODS = {
                         max=64, flag="--blanks"),
                  Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
                  Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
+                 Option("goal_bias", float, 0.5, "share of growth steps whose seed and blanks "
+                        "are drawn towards the other tree's root arrangement", min=0.0,
+                        max=1.0),
                  _ROADMAP, _CACHE_DIR),
         stats=stats_keys("roadmap_vertices", "roadmap_edges", "hyper_nodes", "hyper_edges",
                          "rpgs", "connect_node_models", "actions", "length"),

@@ -57,7 +57,7 @@ class HyperGraph:
         """CREATE_HYPERNODES: a node per signature, CONNECT_NODE each, CONNECT_SIBLINGS."""
         r = len(self.rpgs)
         self.rpgs.append(rpg)
-        siblings = []
+        siblings, commons = [], {}
         for sig in rpg.signatures(self.k):
             v = len(self.nodes)
             self.nodes.append(HyperNode(r, sig))
@@ -66,37 +66,41 @@ class HyperGraph:
             self.graph.add_node(v)
             self.trees[v]  # a node is a tree of its own until an edge joins it
             siblings.append(v)
-            self.connect_node(v)
+            self.connect_node(v, commons)
         self.connect_siblings(r, siblings)
         return siblings
 
-    def connect_node(self, v: int) -> None:
-        """CONNECT_NODE (Sec. IV-C, Fig. 3)."""
-        from rearrange.encodings.run import solve_cp_sat
-        from rearrange.encodings.pebble_connect import build_connect_node, decode_connect_node
+    def connect_node(self, v: int, commons=None) -> None:
+        """CONNECT_NODE (Sec. IV-C, Fig. 3): join ``v`` to every node of another RPG that can
+        hold the ``k`` objects on ``k`` common poses under both signatures (a transportation
+        problem, :mod:`rearrange.solver.pebble.connect`).  ``commons`` caches the common-pose
+        cells per other RPG for the siblings of ``v``."""
+        from rearrange.solver.pebble.connect import CommonPoses
 
         nv = self.nodes[v]
         gv = self.rpgs[nv.rpg]
-        if not _counts_fit(gv, nv.signature, set(gv.poses)):
-            return
+        commons = {} if commons is None else commons
         for r, gu in enumerate(self.rpgs):
             if r == nv.rpg:
                 continue
-            common = set(gu.poses) & set(gv.poses)
-            # the k objects of both nodes must stand on common poses
-            if len(common) < self.k or not _counts_fit(gv, nv.signature, common):
+            if r not in commons:
+                common = set(gu.poses) & set(gv.poses)
+                # the k objects of both nodes must stand on common poses
+                commons[r] = (CommonPoses(common, gu.components, gv.components)
+                              if len(common) >= self.k else None)
+            cells = commons[r]
+            if cells is None or not cells.fits_b(nv.signature):
                 continue
             for u in self.by_rpg[r]:
                 nu = self.nodes[u]
-                if self.graph.has_edge(v, u) or not _counts_fit(gu, nu.signature, common):
+                if self.connected(u, v) or not cells.fits_a(nu.signature):
                     continue
                 self.connect_calls += 1
-                model, varmap = build_connect_node(common, gu.component_of, nu.signature,
-                                                   gv.component_of, nv.signature, self.k)
-                out = solve_cp_sat(model, self.budget, seed=0)
-                if out.feasible:
-                    arr = decode_connect_node(out.solver, varmap)
+                arr = cells.arrangement(nu.signature, nv.signature, self.k)
+                if arr is not None:
                     self._edge(u, v, ("node", arr), ("node", arr))
+            if self.budget is not None:
+                self.budget.tick("hyper-graph: CONNECT_NODE")
 
     def connect_siblings(self, r: int, siblings) -> None:
         """CONNECT_SIBLINGS (Sec. IV-C, Fig. 4): a constrained edge ``p -> p2`` between two
@@ -121,8 +125,19 @@ class HyperGraph:
 
     # ------------------------------------------------------------------ Sec. IV-D
     def grow(self, rng, b: int, start_node: int, goal_node: int, candidates, budget,
-             max_rpgs: int, progress=None) -> bool:
-        """Bidirectional EST-like growth until start and goal nodes are connected."""
+             max_rpgs: int, progress=None, targets=((), ()), bias: float = 0.0) -> bool:
+        """Bidirectional EST-like growth until start and goal nodes are connected.
+
+        Each step picks a node of one tree (low out-degree first, as EST) and a seed
+        arrangement of its signature (Sec. IV-D).  With probability ``bias`` the step is
+        *directed* at the other tree's root arrangement (``targets``: the goal's poses for the
+        start tree, the start's for the goal tree): the seed is the arrangement of the node's
+        signature holding the most target poses, and the blank poses are target poses first.
+        Undirected, two trees of random seeds have to meet by chance in the space of
+        arrangements, which on a crowded shelf (``k >= 10``) takes hundreds of RPGs; directed,
+        each RPG offers the moves that bring objects onto the other root's poses, and an RPG
+        that contains them all can be joined to it by CONNECT_NODE.  The remaining undirected
+        steps keep the growth probabilistically complete."""
         side, misses = 0, 0
         self.budget = budget
         while not self.connected(start_node, goal_node):
@@ -133,16 +148,19 @@ class HyperGraph:
             if budget.expired() or len(self.rpgs) >= max_rpgs or misses > 100 * max_rpgs:
                 return False
             root = self.trees[(start_node, goal_node)[side]]
+            target = set(targets[side]) if rng.random() < bias else set()
             side ^= 1
             tree = [u for u in range(len(self.nodes)) if self.trees[u] == root]
             weights = [1.0 / (1 + self.graph.out_degree(u)) for u in tree]
             total = sum(weights)
             u = tree[int(rng.choice(len(tree), p=[w / total for w in weights]))]
             nu = self.nodes[u]
-            seed = arrangement_with(self.rpgs[nu.rpg].components, nu.signature, rng)
+            seed = arrangement_with(self.rpgs[nu.rpg].components, nu.signature, rng,
+                                    prefer=target)
             poses = sample_pumped_arrangement(self.overlap, self.k + b, rng, seed=seed,
-                                              candidates=candidates)
-            if poses is None:                   # no room for k + b poses around this seed
+                                              candidates=candidates, prefer=target - set(seed),
+                                              least=self.k + min(b, 1))
+            if poses is None:                   # no room for a blank pose around this seed
                 misses += 1
                 continue
             self.create_hypernodes(create_rpg(self.search, poses, self.cache))
@@ -170,7 +188,3 @@ class HyperGraph:
                 alpha = data[3]
         return moves
 
-
-def _counts_fit(rpg: RPG, signature, common) -> bool:
-    """Necessary for CONNECT_NODE: each component holds its objects on common poses."""
-    return all(count <= len(comp & common) for comp, count in zip(rpg.components, signature))

@@ -18,7 +18,7 @@ from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 
 def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False, b: int = 2,
-              smooth: bool = True, max_rpgs: int = 5000, roadmap=None,
+              smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.5, roadmap=None,
               cache_dir: str | None = None) -> Result:
     budget = Budget.of(budget)
     from rearrange.progress import Progress
@@ -43,7 +43,7 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
     with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),
                   "hyper-graph", quiet=quiet) as bar:
         ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,
-                     progress=bar)
+                     progress=bar, targets=(world.goal, world.start), bias=goal_bias)
     stats = {"hyper_nodes": len(hg.nodes),
              "hyper_edges": hg.graph.number_of_edges() // 2, "rpgs": len(hg.rpgs),
              "connect_node_models": hg.connect_calls, "b": int(b), "seed": int(seed),

@@ -39,13 +39,25 @@ class RPG:
         return self.edges[(v, u)].reversed()
 
 
-def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tries: int = 50):
-    """``n`` poses, pairwise non-overlapping, containing ``seed`` (Alg. 1, line 1), or None."""
+def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tries: int = 50,
+                              prefer=(), least: int | None = None):
+    """``n`` poses, pairwise non-overlapping, containing ``seed`` (Alg. 1, line 1), or None.
+
+    Poses of ``prefer`` are tried first (in random order), the rest of the pool after them.
+    When no ``n`` such poses contain the seed (a crowded shelf: the seed's poses block every
+    other pose but a few), the largest set found with at least ``least`` poses is returned
+    instead of failing: an RPG with ``k + 1`` poses is all the completeness argument of Sec. V
+    needs, and retrying a seed that cannot be extended only wastes time."""
     P = overlap.shape[0]
     pool = list(range(P)) if candidates is None else list(candidates)
+    preferred = [p for p in pool if p in set(prefer)]
+    others = [p for p in pool if p not in set(prefer)]
+    best: list = []
     for _ in range(tries):
         chosen = list(seed)
-        for p in rng.permutation(pool):
+        order = list(rng.permutation(preferred)) + list(rng.permutation(others)) if preferred \
+            else list(rng.permutation(pool))
+        for p in order:
             p = int(p)
             if len(chosen) == n:
                 break
@@ -53,6 +65,12 @@ def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tr
                 chosen.append(p)
         if len(chosen) == n:
             return tuple(sorted(chosen))
+        if len(chosen) > len(best):
+            best = chosen
+        if len(chosen) == len(seed):
+            break                    # nothing fits beside the seed: no retry will differ
+    if least is not None and len(best) >= least:
+        return tuple(sorted(best))
     return None
 
 

@@ -40,10 +40,12 @@ def brute_force_signatures(components, k: int) -> list:
     return sorted({signature_of(components, a) for a in itertools.combinations(poses, k)})
 
 
-def arrangement_with(components, signature, rng=None, must=(), avoid=()) -> tuple | None:
+def arrangement_with(components, signature, rng=None, must=(), avoid=(), prefer=()) -> tuple | None:
     """An arrangement with ``signature`` holding every pose of ``must`` and none of ``avoid``
-    (random if ``rng`` is given, else the smallest poses), or None."""
-    must, avoid = set(must), set(avoid)
+    (random if ``rng`` is given, else the smallest poses), or None.  Poses of ``prefer`` are
+    taken first within each component (the arrangement of the signature nearest to a target
+    arrangement)."""
+    must, avoid, prefer = set(must), set(avoid), set(prefer)
     out = []
     for comp, count in zip(components, signature):
         need = must & comp
@@ -51,7 +53,15 @@ def arrangement_with(components, signature, rng=None, must=(), avoid=()) -> tupl
         if len(need) > count or len(need) + len(free) < count:
             return None
         extra = count - len(need)
-        pick = list(rng.choice(free, size=extra, replace=False)) if rng is not None and extra \
-            else free[:extra]
+        if prefer and extra:
+            first = [p for p in free if p in prefer]
+            rest = [p for p in free if p not in prefer]
+            if rng is not None:
+                first = [int(p) for p in rng.permutation(first)] if first else []
+                rest = [int(p) for p in rng.permutation(rest)] if rest else []
+            pick = (first + rest)[:extra]
+        else:
+            pick = list(rng.choice(free, size=extra, replace=False)) if rng is not None and extra \
+                else free[:extra]
         out += sorted(need) + [int(p) for p in pick]
     return tuple(sorted(out))
