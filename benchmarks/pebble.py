@@ -49,6 +49,8 @@ def grid_world(k: int, trial: int, base):
 
     data = json.loads(Path(base.source).read_text())
     grid = [tuple(g) for g in data["grid"]][:k]
+    if len(grid) < k:
+        raise SystemExit(f"grid world: its grid has {len(grid)} goal poses, fewer than k = {k}")
     poses = sorted(set(tuple(p) for p in base.poses) | set(tuple(g) for g in data["grid"]))
     rng = np.random.default_rng(1000 * k + trial)
     world = load_pebble({**data, "poses": [list(p) for p in poses], "start": [list(g) for g in grid],
@@ -126,7 +128,7 @@ def run(world, method, time_limit, seed, **opts):
                             **opts)
     row = {"status": r.status.value, "time": time.perf_counter() - t,
            **{k: r.stats.get(k) for k in ("hyper_nodes", "rpgs", "actions", "length",
-                                          "length_before_smoothing", "states")}}
+                                          "length_before_smoothing", "states", "chosen")}}
     if r:
         row["valid"] = bool(rearrange.check(world, r))
         row["max_moves_of_one_object"] = max_moves_per_object(world, r.plan["actions"])
@@ -149,7 +151,10 @@ def summarise(rows):
     ok = [r for r in rows if r["status"] in ("solved", "optimal")]
     mean = lambda key: round(statistics.mean(r[key] for r in ok), 3) if ok else None
     out = {"trials": len(rows), "success": len(ok) / max(1, len(rows)),
-           "mean_time": mean("time"), "all_valid": all(r.get("valid") for r in ok)}
+           "proved_infeasible": sum(r["status"] == "infeasible" for r in rows),
+           "mean_time": mean("time"),
+           "max_time": round(max(r["time"] for r in ok), 3) if ok else None,
+           "all_valid": all(r.get("valid") for r in ok)}
     if ok and ok[0].get("length_before_smoothing") is not None:
         out.update(length_before=mean("length_before_smoothing"), length_after=mean("length"),
                    hyper_nodes=mean("hyper_nodes"), actions=mean("actions"),
@@ -168,6 +173,9 @@ def main(argv=None):
     ap.add_argument("--trials", type=int, default=2)
     ap.add_argument("--time-limit", type=float, default=20.0)
     ap.add_argument("--baseline-time-limit", type=float, default=20.0)
+    ap.add_argument("--method", default="rpg", choices=["rpg", "auto", "search"],
+                    help="the method of the randomized-grid and non-monotone runs (auto: the "
+                         "package's default, which picks the search or the RPG planner)")
     ap.add_argument("--skip", nargs="*", default=[], choices=["grid", "nonmonotone", "baseline"])
     ap.add_argument("--world", default="planar", choices=["planar", "arm"],
                     help="planar: the top-down shelf; arm: the 7-DOF Panda in 3-D (PyBullet)")
@@ -203,8 +211,13 @@ def main(argv=None):
             print(f"roadmap {name}: {results['roadmaps'][name]}", flush=True)
     if "grid" not in args.skip:
         for k in args.k:
+            if not arm and k > len(base.data["grid"]):
+                print(f"grid k={k}: not run, the grid world has {len(base.data['grid'])} goal "
+                      "poses", flush=True)
+                continue
             for b in args.b:
-                rows = [run(make_trial(k, t, base), "rpg", args.time_limit, t, b=b)
+                rows = [run(make_trial(k, t, base), args.method, args.time_limit, t,
+                            **({} if args.method == "search" else {"b": b}))
                         for t in range(args.trials)]
                 results["grid"][f"k={k} b={b}"] = {"k": k, "b": b, **summarise(rows), "rows": rows}
                 print(f"grid k={k} b={b}: {summarise(rows)}", flush=True)
@@ -244,9 +257,10 @@ def to_markdown(res, args) -> str:
              f"{args.time_limit:g} s limit per trial (the paper: k up to 8, b = 1..4, 10 trials, "
              "600 s).", "", "## Randomized grid", "",
              ]
-    lines += _table(["k", "b", "success", "mean time s", "length before", "after",
-                     "reduction", "hyper-nodes"],
-                    [[s["k"], s["b"], f"{s['success']:.2f}", s["mean_time"],
+    lines += _table(["k", "b", "success", "proved infeasible", "mean time s", "length before",
+                     "after", "reduction", "hyper-nodes"],
+                    [[s["k"], s["b"], f"{s['success']:.2f}", s.get("proved_infeasible"),
+                      s["mean_time"],
                       s.get("length_before"), s.get("length_after"), s.get("reduction"),
                       s.get("hyper_nodes")] for s in res["grid"].values()])
     if res.get("roadmaps"):

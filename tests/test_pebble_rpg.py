@@ -182,12 +182,3 @@ def test_rpg_agrees_with_complete_baseline(tiny_world, tiny_roadmap, data):
         assert rpg.stats["actions"] >= base.stats["actions"]
     else:
         assert base.status is Status.INFEASIBLE and not rpg
-
-
-def test_too_many_blanks_gives_up(tiny_world, tiny_roadmap):
-    """No pumped arrangement of k + b poses exists: the planner stops with UNKNOWN."""
-    import rearrange
-    from rearrange.result import Status
-
-    r = rearrange.solve(tiny_world, "rpg", b=20, max_rpgs=3, roadmap=tiny_roadmap)
-    assert r.status is Status.UNKNOWN and not r

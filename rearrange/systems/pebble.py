@@ -8,23 +8,42 @@ _ROADMAP = Option("roadmap", object, None, "a manipulation roadmap already built
                   "only; default: build it, or load it from the cache)", cli=False)
 _CACHE_DIR = Option("cache_dir", str, None, "where roadmaps are cached (default "
                     "$REARRANGE_CACHE or ./.cache/pebble)", nullable=True)
+_B = Option("b", int, 2, "blanks: an RPG has k + b poses (Sec. IV-D); fewer when the pose set "
+            "cannot hold k + b objects", min=0, max=64, flag="--blanks")
+_GOAL_BIAS = Option("goal_bias", float, 0.5, "share of growth steps whose seed and blanks are "
+                    "drawn towards the other tree's root arrangement", min=0.0, max=1.0)
 METHODS = {
+    "auto": Method(
+        "auto", KIND, "rearrange.solver.pebble.choose:solve_auto",
+        "the complete search while it stays small (or when no RPG can move an object off "
+        "the start or goal), else the RPG planner (docs/pebble.md)",
+        Guarantees(complete="within the roadmap when it runs the search, else "
+                   "probabilistically", optimal="actions, when it runs the search",
+                   proves_infeasibility="within the roadmap, when it runs the search"),
+        options=(_B,
+                 Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
+                 Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
+                 _GOAL_BIAS,
+                 Option("search_queries", int, 1000, "path queries the complete search may "
+                        "make before the RPG planner takes over (unbounded when no pose is "
+                        "free beside the start or goal)", min=0),
+                 _ROADMAP, _CACHE_DIR),
+        stats=stats_keys("chosen", "chosen_because", "roadmap_vertices", "roadmap_edges", "hyper_nodes",
+                         "rpgs", "states", "actions", "length"),
+        randomized=True),
     "rpg": Method(
         "rpg", KIND, "rearrange.solver.pebble.planner:solve_rpg",
         "rearrangement pebble graphs on a hyper-graph grown bidirectionally (Sec. IV), "
         "pebble motion inside each RPG, smoothing",
         Guarantees(complete="probabilistically, within the roadmap", optimal=False,
                    proves_infeasibility=False),
-        options=(Option("b", int, 2, "blanks: an RPG has k + b poses (Sec. IV-D)", min=0,
-                        max=64, flag="--blanks"),
+        options=(_B,
                  Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
                  Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
-                 Option("goal_bias", float, 0.5, "share of growth steps whose seed and blanks "
-                        "are drawn towards the other tree's root arrangement", min=0.0,
-                        max=1.0),
+                 _GOAL_BIAS,
                  _ROADMAP, _CACHE_DIR),
         stats=stats_keys("roadmap_vertices", "roadmap_edges", "hyper_nodes", "hyper_edges",
-                         "rpgs", "connect_node_models", "actions", "length"),
+                         "rpgs", "connect_node_tests", "b_used", "actions", "length"),
         randomized=True),
     "search": Method(
         "search", KIND, "rearrange.solver.pebble.baseline:solve_baseline",
@@ -35,7 +54,7 @@ METHODS = {
         options=(_ROADMAP, _CACHE_DIR),
         stats=stats_keys("states", "path_queries", "actions", "length")),
 }
-DEFAULT_METHOD = "rpg"
+DEFAULT_METHOD = "auto"
 
 
 def load(data: dict, source: str | None = None):

@@ -27,7 +27,13 @@ def solve_baseline(world, *, budget: Budget | None = None, seed: int = 0, progre
     from rearrange.solver.pebble.mcp import ConflictSearch
 
     rm = roadmap if roadmap is not None else roadmap_for(world, cache_dir, budget=budget)[0]
-    search = ConflictSearch(rm)
+    return search_arrangements(world, ConflictSearch(rm), budget)
+
+
+def search_arrangements(world, search, budget: Budget, max_queries: int | None = None) -> Result:
+    """The breadth-first search; ``max_queries`` path queries at most, after which the result
+    is ``UNKNOWN`` with no plan (``stats["cut"]``) so that a caller can switch methods."""
+    rm = search.rm
     start, goal = frozenset(world.start), frozenset(world.goal)
     parent: dict[frozenset[int], tuple[frozenset[int], ConflictPath] | None] = {start: None}
     queue = deque([start])
@@ -37,6 +43,9 @@ def solve_baseline(world, *, budget: Budget | None = None, seed: int = 0, progre
         if budget.expired():
             return Result(Status.LIMIT, None, {"states": len(parent),
                                                 "path_queries": queries, **rm.summary()})
+        if max_queries is not None and queries >= max_queries:
+            return Result(Status.UNKNOWN, None, {"states": len(parent), "path_queries": queries,
+                                                  "cut": True})
         alpha = queue.popleft()
         for p in sorted(alpha):
             rest = alpha - {p}

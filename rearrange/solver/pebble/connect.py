@@ -16,6 +16,7 @@ cells), so the flow for one pair of nodes is a few array operations.
 """
 from __future__ import annotations
 
+
 class CommonPoses:
     """The common poses of two RPGs sorted into cells (component in ``a``, component in
     ``b``).  ``comps_a``/``comps_b``: the RPGs' components (pose sets) in signature order."""

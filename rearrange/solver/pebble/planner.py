@@ -36,17 +36,31 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
     search = ConflictSearch(rm)
     rng = np.random.default_rng(seed)
     k = world.k
+    b_asked = int(b)
     hg = HyperGraph(search, world.pose_overlap, k)
     start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
     goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
     candidates = reachable_poses(search)
+    if tuple(sorted(world.start)) != tuple(sorted(world.goal)):
+        from rearrange.solver.pebble.choose import most_objects, room_beside
+
+        # every RPG holds an arrangement of a tree and at least one blank beside it: with no
+        # free pose beside the start (or the goal) no RPG can ever move an object off it, and
+        # growing the hyper-graph would only spend the budget (the search decides such cases)
+        for name, arr in (("start", world.start), ("goal", world.goal)):
+            if not room_beside(world.pose_overlap, arr, candidates):
+                return Result(Status.UNKNOWN, None, {"b": int(b), "seed": int(seed),
+                                                     "gave_up": f"no pose free beside the {name}"})
+        # more blanks than the pose set can hold beside k objects: RPGs of what fits
+        b = max(1, min(int(b), most_objects(world.pose_overlap, candidates) - k))
     with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),
                   "hyper-graph", quiet=quiet) as bar:
         ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,
                      progress=bar, targets=(world.goal, world.start), bias=goal_bias)
     stats = {"hyper_nodes": len(hg.nodes),
              "hyper_edges": hg.graph.number_of_edges() // 2, "rpgs": len(hg.rpgs),
-             "connect_node_models": hg.connect_calls, "b": int(b), "seed": int(seed),
+             "connect_node_tests": hg.connect_calls, "b": b_asked, "b_used": int(b),
+             "seed": int(seed),
              **{f"roadmap_{key}": v for key, v in rm.summary().items()}}
     if not ok:
         status = Status.LIMIT if budget.expired() else Status.UNKNOWN

@@ -1,0 +1,149 @@
+"""Crowded shelves: CONNECT_NODE's flow test, RPGs that fit fewer than ``k + b`` poses, the
+planner giving up where no RPG can move an object, and the ``auto`` method against the
+complete search (every plan replayed by the checker)."""
+from __future__ import annotations
+
+import dataclasses
+import itertools
+
+import numpy as np
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from test_pebble_fixtures import pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
+from rearrange.solver.pebble.signatures import generate_signatures, signature_of
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.data())
+def test_connect_flow_matches_brute_force_and_cp_sat(data):
+    """The transportation flow finds k common poses with both signatures exactly when brute
+    force over k-subsets does (and the CP-SAT model agrees), and its arrangement has them."""
+    from ortools.sat.python import cp_model
+
+    from rearrange.encodings.pebble_connect import build_connect_node
+    from rearrange.solver.pebble.connect import CommonPoses
+
+    n = data.draw(st.integers(1, 8))
+    common = set(range(n))
+    ca = {p: data.draw(st.integers(0, 3)) for p in range(n + data.draw(st.integers(0, 2)))}
+    cb = {p: data.draw(st.integers(0, 3))
+          for p in list(range(n)) + list(range(10, 10 + data.draw(st.integers(0, 2))))}
+    k = data.draw(st.integers(0, n))
+    comps_a = [frozenset(p for p in ca if ca[p] == c) for c in range(4)]
+    comps_b = [frozenset(p for p in cb if cb[p] == c) for c in range(4)]
+    sig_a = data.draw(st.sampled_from(generate_signatures([len(c) for c in comps_a], k)))
+    sig_b = data.draw(st.sampled_from(generate_signatures([len(c) for c in comps_b], k)))
+    brute = [a for a in itertools.combinations(sorted(common), k)
+             if signature_of(comps_a, a) == sig_a and signature_of(comps_b, a) == sig_b]
+    got = CommonPoses(common, comps_a, comps_b).arrangement(sig_a, sig_b, k)
+    assert (got is not None) == bool(brute)
+    if got is not None:
+        assert got in brute
+    model, _ = build_connect_node(common, ca, sig_a, cb, sig_b, k)
+    status = cp_model.CpSolver().solve(model)
+    assert (status in (cp_model.OPTIMAL, cp_model.FEASIBLE)) == bool(brute)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(st.floats(0, 1), st.floats(0, 1)), min_size=1, max_size=12),
+       st.integers(1, 8), st.data())
+def test_pumped_arrangement_takes_what_fits(points, n, data):
+    """Discs at ``points`` (radius 0.1): the sampled set never overlaps, holds the seed, is
+    full size when brute force says ``n`` fit beside the seed, else (with ``least``) as many
+    as a maximal extension gives."""
+    from rearrange.solver.pebble.rpg import sample_pumped_arrangement
+
+    pts = np.asarray(points)
+    overlap = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1)) < 0.2
+    np.fill_diagonal(overlap, False)
+    P = len(pts)
+    seed = (0,)
+    prefer = set(data.draw(st.lists(st.integers(0, P - 1), max_size=3)))
+    fits = any(all(not overlap[a, b] for a, b in itertools.combinations(c, 2))
+               for c in itertools.combinations(range(P), n) if 0 in c) if n <= P else False
+    got = sample_pumped_arrangement(overlap, n, np.random.default_rng(0), seed=seed,
+                                    prefer=prefer, least=1)
+    assert got is not None and 0 in got
+    assert all(not overlap[a, b] for a, b in itertools.combinations(got, 2))
+    if not fits:
+        assert len(got) < n
+        # maximal: nothing else fits beside it (or it reached n)
+        assert all(any(overlap[p, q] for q in got) for p in range(P) if p not in got)
+
+
+def _subset(world, k, data):
+    P = len(world.poses)
+    a = tuple(sorted(data.draw(st.lists(st.integers(0, P - 1), min_size=k, max_size=k,
+                                        unique=True))))
+    assume(all(not world.pose_overlap[p, q] for p, q in itertools.combinations(a, 2)))
+    return a
+
+
+def _with(world, start, goal):
+    return dataclasses.replace(world, start=tuple(start), goal=tuple(goal))
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.data())
+def test_auto_agrees_with_complete_search(tiny_world, tiny_roadmap, data):
+    """Random starts and goals on the tiny shelf, up to the most objects it holds (jammed
+    shelves included): ``auto`` solves exactly the instances the complete search solves,
+    proves infeasible the others, and its plans replay."""
+    import rearrange
+    from rearrange.result import Status
+    from rearrange.solver.pebble.choose import most_objects
+
+    top = most_objects(tiny_world.pose_overlap, range(len(tiny_world.poses)))
+    k = data.draw(st.integers(2, top))
+    w = _with(tiny_world, _subset(tiny_world, k, data), _subset(tiny_world, k, data))
+    assume(w.k == k)
+    base = rearrange.solve(w, "search", roadmap=tiny_roadmap)
+    auto = rearrange.solve(w, "auto", time_limit=30, roadmap=tiny_roadmap, seed=1,
+                           search_queries=data.draw(st.sampled_from([0, 50, 1000])))
+    if base:
+        assert auto and rearrange.check(w, auto) and rearrange.check(w, base)
+    else:
+        assert base.status is Status.INFEASIBLE
+        assert not auto
+        if auto.stats.get("chosen") == "search":
+            assert auto.status is Status.INFEASIBLE
+
+
+def test_rpg_gives_up_at_once_on_a_jammed_start(tiny_world, tiny_roadmap):
+    """A start holding the most objects the shelf can: no pose is free beside it, so no RPG
+    can move an object; the RPG planner says UNKNOWN without spending its budget, and auto
+    runs the complete search, which decides it (replayed when solved)."""
+    import time
+
+    import rearrange
+    from rearrange.solver.pebble.choose import room_beside
+    from rearrange.solver.pebble.rpg import sample_pumped_arrangement
+
+    ov = tiny_world.pose_overlap
+    top = sample_pumped_arrangement(ov, len(tiny_world.poses), np.random.default_rng(0),
+                                    least=1)
+    assert not room_beside(ov, top, range(len(tiny_world.poses)))
+    goal = next(c for c in itertools.combinations(range(len(tiny_world.poses)), len(top))
+                if c != tuple(top) and all(not ov[a, b] for a, b in itertools.combinations(c, 2)))
+    w = _with(tiny_world, top, goal)
+    t = time.perf_counter()
+    r = rearrange.solve(w, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert not r and r.stats.get("gave_up") and time.perf_counter() - t < 30
+    auto = rearrange.solve(w, "auto", time_limit=60, roadmap=tiny_roadmap)
+    base = rearrange.solve(w, "search", time_limit=60, roadmap=tiny_roadmap)
+    assert auto.status == base.status
+    if auto:
+        assert rearrange.check(w, auto)
+
+
+def test_too_many_blanks_use_what_fits(tiny_world, tiny_roadmap):
+    """b larger than the shelf can hold beside k objects: RPGs of the poses that fit (b_used),
+    and the plan replays."""
+    import rearrange
+    from rearrange.solver.pebble.choose import most_objects
+
+    r = rearrange.solve(tiny_world, "rpg", b=20, time_limit=60, roadmap=tiny_roadmap)
+    top = most_objects(tiny_world.pose_overlap, range(len(tiny_world.poses)))
+    assert r.stats["b_used"] == top - tiny_world.k and r.stats["b"] == 20
+    assert r and rearrange.check(tiny_world, r)
