@@ -147,3 +147,20 @@ def test_too_many_blanks_use_what_fits(tiny_world, tiny_roadmap):
     top = most_objects(tiny_world.pose_overlap, range(len(tiny_world.poses)))
     assert r.stats["b_used"] == top - tiny_world.k and r.stats["b"] == 20
     assert r and rearrange.check(tiny_world, r)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_memoised_free_paths_match_dijkstra(tiny_world, tiny_search, data):
+    """Asked in any order, the memoised free_path answers exactly when a fresh Dijkstra call
+    on the layered graph finds a path, and what it returns hits nothing occupied."""
+    P = len(tiny_world.poses)
+    for _ in range(6):
+        p, p2 = data.draw(st.lists(st.integers(0, P - 1), min_size=2, max_size=2, unique=True))
+        occupied = set(data.draw(st.lists(st.integers(0, P - 1), max_size=P)))
+        fresh = tiny_search._dijkstra(p, p2, occupied, penalty=None)
+        got = tiny_search.free_path(p, p2, occupied)
+        assert (got is None) == (fresh is None)
+        if got is not None:
+            assert (got.pick, got.place) == (p, p2)
+            assert not tiny_search._touched(got) & sum(1 << o for o in occupied - {p, p2})

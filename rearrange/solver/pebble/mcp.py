@@ -30,6 +30,8 @@ import numpy as np
 from rearrange.solver.pebble.roadmap import MOVE, SWITCH, TRANSFER, TRANSIT
 
 _EPS = 1e-9        # scipy's csgraph drops zero weights; switch edges get this instead
+_MEMO = 32         # paths remembered per pair of poses (the most recent)
+_SETS = 20000      # connectivity answers remembered (one per set of blocking poses)
 
 
 @dataclass(frozen=True)
@@ -94,15 +96,106 @@ class ConflictSearch:
             u, v = (int(x) for x in rm.edges[e])
             t, f = (u, v) if rm.mode[u] == TRANSIT else (v, u)
             self.switch[t] = f
+        self._memo: dict = {}                  # free_path answers, see free_path
+        self._reach_memo: dict = {}            # blocked poses -> transit vertices reached
+        self._transfer_memo: dict = {}         # blocked poses -> transfer components
         self.grasps = {}
         for t in self.switch:
             self.grasps.setdefault(int(rm.pose[t]), []).append(t)
 
     # ------------------------------------------------------------------ conflict-free
     def free_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
-        """The shortest three-segment path hitting no pose of ``occupied`` (nor the moved
-        object), or None."""
-        return self._dijkstra(p, p2, occupied, penalty=None)
+        """A three-segment path hitting no pose of ``occupied`` (nor the moved object), or
+        None: the shortest one, unless a path found before for ``p -> p2`` already avoids
+        ``occupied``.
+
+        Each path found is remembered per pair ``(p, p2)`` with the set of poses its edges
+        touch (it is free for any occupied set that misses them), and whether there is a path
+        at all is first decided by :meth:`free_path_exists` from memoised connectivity: the
+        complete search and the RPGs ask the same pair under many similar occupied sets, and
+        one Dijkstra call on the layered graph per question was most of their time."""
+        occ = mask_of(set(occupied) - {p, p2})
+        memo = self._memo.setdefault((p, p2), ([],))
+        for touched, path in memo[0]:
+            if not touched & occ:
+                return path
+        if not self.free_path_exists(p, p2, occupied):
+            return None
+        path = self._dijkstra(p, p2, occupied, penalty=None)
+        if path is not None:
+            memo[0].append((self._touched(path), path))
+            del memo[0][:-_MEMO]
+        return path
+
+    def free_path_exists(self, p: int, p2: int, occupied) -> bool:
+        """Whether :meth:`free_path` has an answer, from connectivity alone: the reach segment
+        lives in the transit graph without the edges that hit ``occupied`` or ``p``, the
+        transfer in the transfer graph without those hitting ``occupied``, the retract in the
+        transit graph without those hitting ``occupied`` or ``p2``; a path exists exactly
+        when some grasp of ``p`` reachable from q_s and some grasp of ``p2`` reachable from
+        q_s have transfer twins in one transfer component.  Each connectivity answer depends
+        only on a set of poses (for the complete search: the arrangement before the move, the
+        one after, and the ``k - 1`` objects that stay), so it is memoised and shared by all
+        the moves that ask it."""
+        rest = set(occupied) - {p, p2}
+        reach = self._transit_reach(frozenset(rest | {p}))
+        back = self._transit_reach(frozenset(rest | {p2}))
+        ends = [self.switch[t] for t in self.grasps.get(p, []) if reach[t]]
+        if not ends:
+            return False
+        targets = [self.switch[t] for t in self.grasps.get(p2, []) if back[t]]
+        if not targets:
+            return False
+        comp = self._transfer_components(frozenset(rest))
+        return bool(set(comp[ends].tolist()) & set(comp[targets].tolist()))
+
+    def _allowed(self, edges, blocked):
+        if not blocked:
+            return np.ones(len(edges), dtype=bool)
+        return ~self.rm.hits[edges][:, sorted(blocked)].any(axis=1)
+
+    def _transit_reach(self, blocked: frozenset) -> np.ndarray:
+        """``(V,)`` bool: vertices joined to q_s by transit edges hitting no pose of
+        ``blocked``."""
+        hit = self._reach_memo.get(blocked)
+        if hit is None:
+            from scipy.sparse import coo_matrix
+            from scipy.sparse.csgraph import connected_components
+
+            es = self.transit_e[self._allowed(self.transit_e, blocked)]
+            uv = self.rm.edges[es]
+            g = coo_matrix((np.ones(len(es)), (uv[:, 0], uv[:, 1])), shape=(self.V, self.V))
+            _, comp = connected_components(g, directed=False)
+            hit = comp == comp[self.rm.safe]
+            self._remember(self._reach_memo, blocked, hit)
+        return hit
+
+    def _transfer_components(self, blocked: frozenset) -> np.ndarray:
+        comp = self._transfer_memo.get(blocked)
+        if comp is None:
+            from scipy.sparse import coo_matrix
+            from scipy.sparse.csgraph import connected_components
+
+            es = self.transfer_e[self._allowed(self.transfer_e, blocked)]
+            uv = self.rm.edges[es]
+            g = coo_matrix((np.ones(len(es)), (uv[:, 0], uv[:, 1])), shape=(self.V, self.V))
+            comp = connected_components(g, directed=False)[1]
+            self._remember(self._transfer_memo, blocked, comp)
+        return comp
+
+    @staticmethod
+    def _remember(memo: dict, key, value) -> None:
+        if len(memo) >= _SETS:
+            del memo[next(iter(memo))]          # the oldest answer
+        memo[key] = value
+
+    def _touched(self, path) -> int:
+        """The poses any moving edge of ``path`` hits (bit mask)."""
+        mask = 0
+        for seg in (path.reach, path.transfer, path.retract):
+            for u, v in zip(seg[:-1], seg[1:]):
+                mask |= self.hit_mask[self.edge_id[(u, v)]]
+        return mask
 
     def greedy_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
         """A path minimising the *sum* over edges of their conflicts with ``occupied`` (one
