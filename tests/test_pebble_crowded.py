@@ -164,3 +164,15 @@ def test_memoised_free_paths_match_dijkstra(tiny_world, tiny_search, data):
         if got is not None:
             assert (got.pick, got.place) == (p, p2)
             assert not tiny_search._touched(got) & sum(1 << o for o in occupied - {p, p2})
+
+
+def test_auto_is_deterministic(tiny_world, tiny_roadmap):
+    """Same instance, seed and options: the same plan (the probe counts queries, not time)."""
+    import rearrange
+
+    plans = []
+    for _ in range(2):
+        r = rearrange.solve(tiny_world, "auto", seed=2, roadmap=tiny_roadmap, search_queries=5)
+        assert r and rearrange.check(tiny_world, r)
+        plans.append((r.stats["chosen"], r.plan["actions"]))
+    assert plans[0] == plans[1]

@@ -24,7 +24,7 @@ METHODS = {
                  Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
                  Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
                  _GOAL_BIAS,
-                 Option("search_queries", int, 1000, "path queries the complete search may "
+                 Option("search_queries", int, 30000, "path queries the complete search may "
                         "make before the RPG planner takes over (unbounded when no pose is "
                         "free beside the start or goal)", min=0),
                  _ROADMAP, _CACHE_DIR),
