@@ -57,7 +57,8 @@ class HyperGraph:
         """CREATE_HYPERNODES: a node per signature, CONNECT_NODE each, CONNECT_SIBLINGS."""
         r = len(self.rpgs)
         self.rpgs.append(rpg)
-        siblings, commons = [], {}
+        siblings: list[int] = []
+        commons: dict = {}                       # other RPG -> its common-pose cells
         for sig in rpg.signatures(self.k):
             v = len(self.nodes)
             self.nodes.append(HyperNode(r, sig))
@@ -157,13 +158,14 @@ class HyperGraph:
             nu = self.nodes[u]
             seed = arrangement_with(self.rpgs[nu.rpg].components, nu.signature, rng,
                                     prefer=target)
+            assert seed is not None               # a node's signature is attainable
             poses = sample_pumped_arrangement(self.overlap, self.k + b, rng, seed=seed,
                                               candidates=candidates, prefer=target - set(seed),
                                               least=self.k + min(b, 1))
             if poses is None:                   # no room for a blank pose around this seed
                 misses += 1
                 continue
-            self.create_hypernodes(create_rpg(self.search, poses, self.cache))
+            self.create_hypernodes(create_rpg(self.search, poses, self.cache, budget))
         return True
 
     # ------------------------------------------------------------------ Sec. IV-E

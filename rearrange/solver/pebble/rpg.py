@@ -74,7 +74,7 @@ def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tr
     return None
 
 
-def create_rpg(search, poses, cache=None) -> RPG:
+def create_rpg(search, poses, cache=None, budget=None) -> RPG:
     """CREATE_RPG (Alg. 1) on a given pumped arrangement: every pair's minimum-conflict path
     with every other pose of the RPG occupied.  ``cache`` maps ``(p, p2, others)`` to paths so
     that RPGs sharing poses do not search twice.
@@ -82,11 +82,14 @@ def create_rpg(search, poses, cache=None) -> RPG:
     First every pair gets the cheap conflict-free test (the RPG's edges); the exact minimum
     conflict set is then computed only for the pairs joining two different components, the
     only constrained edges CONNECT_SIBLINGS can use (one inside a component does not change the
-    signature), which saves most of the exact searches on crowded shelves."""
+    signature), which saves most of the exact searches on crowded shelves.  ``budget`` is
+    checked before every path query."""
     poses = tuple(sorted(poses))
     cache = {} if cache is None else cache
 
     def cached(kind, search_fn, p, p2, others):
+        if budget is not None:                # an RPG of many poses can take a while
+            budget.check("CREATE_RPG")
         key = (kind, p, p2, others)
         if key not in cache:
             cache[key] = search_fn(p, p2, others)
