@@ -37,9 +37,6 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
     rng = np.random.default_rng(seed)
     k = world.k
     b_asked = int(b)
-    hg = HyperGraph(search, world.pose_overlap, k)
-    start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
-    goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
     candidates = reachable_poses(search)
     if tuple(sorted(world.start)) != tuple(sorted(world.goal)):
         from rearrange.solver.pebble.choose import most_objects, room_beside
@@ -53,6 +50,9 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
                                                      "gave_up": f"no pose free beside the {name}"})
         # more blanks than the pose set can hold beside k objects: RPGs of what fits
         b = max(1, min(int(b), most_objects(world.pose_overlap, candidates) - k))
+    hg = HyperGraph(search, world.pose_overlap, k)
+    start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
+    goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
     with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),
                   "hyper-graph", quiet=quiet) as bar:
         ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,
