@@ -39,13 +39,25 @@ class RPG:
         return self.edges[(v, u)].reversed()
 
 
-def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tries: int = 50):
-    """``n`` poses, pairwise non-overlapping, containing ``seed`` (Alg. 1, line 1), or None."""
+def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tries: int = 50,
+                              prefer=(), least: int | None = None):
+    """``n`` poses, pairwise non-overlapping, containing ``seed`` (Alg. 1, line 1), or None.
+
+    Poses of ``prefer`` are tried first (in random order), the rest of the pool after them.
+    When no ``n`` such poses contain the seed (a crowded shelf: the seed's poses block every
+    other pose but a few), the largest set found with at least ``least`` poses is returned
+    instead of failing: an RPG with ``k + 1`` poses is all the completeness argument of Sec. V
+    needs, and retrying a seed that cannot be extended only wastes time."""
     P = overlap.shape[0]
     pool = list(range(P)) if candidates is None else list(candidates)
+    preferred = [p for p in pool if p in set(prefer)]
+    others = [p for p in pool if p not in set(prefer)]
+    best: list = []
     for _ in range(tries):
         chosen = list(seed)
-        for p in rng.permutation(pool):
+        order = list(rng.permutation(preferred)) + list(rng.permutation(others)) if preferred \
+            else list(rng.permutation(pool))
+        for p in order:
             p = int(p)
             if len(chosen) == n:
                 break
@@ -53,10 +65,16 @@ def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tr
                 chosen.append(p)
         if len(chosen) == n:
             return tuple(sorted(chosen))
+        if len(chosen) > len(best):
+            best = chosen
+        if len(chosen) == len(seed):
+            break                    # nothing fits beside the seed: no retry will differ
+    if least is not None and len(best) >= least:
+        return tuple(sorted(best))
     return None
 
 
-def create_rpg(search, poses, cache=None) -> RPG:
+def create_rpg(search, poses, cache=None, budget=None) -> RPG:
     """CREATE_RPG (Alg. 1) on a given pumped arrangement: every pair's minimum-conflict path
     with every other pose of the RPG occupied.  ``cache`` maps ``(p, p2, others)`` to paths so
     that RPGs sharing poses do not search twice.
@@ -64,11 +82,14 @@ def create_rpg(search, poses, cache=None) -> RPG:
     First every pair gets the cheap conflict-free test (the RPG's edges); the exact minimum
     conflict set is then computed only for the pairs joining two different components, the
     only constrained edges CONNECT_SIBLINGS can use (one inside a component does not change the
-    signature), which saves most of the exact searches on crowded shelves."""
+    signature), which saves most of the exact searches on crowded shelves.  ``budget`` is
+    checked before every path query."""
     poses = tuple(sorted(poses))
     cache = {} if cache is None else cache
 
     def cached(kind, search_fn, p, p2, others):
+        if budget is not None:                # an RPG of many poses can take a while
+            budget.check("CREATE_RPG")
         key = (kind, p, p2, others)
         if key not in cache:
             cache[key] = search_fn(p, p2, others)
