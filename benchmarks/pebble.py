@@ -174,7 +174,12 @@ def main(argv=None):
     ap.add_argument("--grid-file", default=None,
                     help="the randomized-grid world (its 'grid' field lists the goal poses)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
+    ap.add_argument("--merge", nargs="+", default=None, metavar="JSON",
+                    help="write one table from the results of earlier runs (a sweep split "
+                         "into commands that each fit a time slot) instead of running")
     args = ap.parse_args(argv)
+    if args.merge:
+        return merge(args)
 
     import rearrange
     from rearrange.io import write_json_atomic, write_text_atomic
@@ -236,6 +241,34 @@ def main(argv=None):
     write_json_atomic(out / f"{stem}.json", results)
     write_text_atomic(out / f"{stem}.md", to_markdown(results, args))
     plot(results, out / f"{stem}.png")
+
+
+def merge(args):
+    """One table from several result files: the union of their cells (a later file's
+    cell replaces an earlier one's), the commands listed."""
+    from rearrange.io import write_json_atomic, write_text_atomic
+
+    merged = {"command": [], "grid": {}, "nonmonotone": {}, "baseline": {}, "roadmaps": {}}
+    for path in args.merge:
+        part = json.loads(Path(path).read_text())
+        merged["command"].append(part["command"])
+        for key in ("grid", "nonmonotone", "baseline", "roadmaps"):
+            merged[key].update(part.get(key, {}))
+    ks = sorted({s["k"] for s in merged["grid"].values()})
+    bs = sorted({s["b"] for s in merged["grid"].values()} | {s["b"] for s in
+                                                              merged["nonmonotone"].values()})
+    trials = sorted({s["trials"] for s in merged["grid"].values()})
+    limits = sorted({float(c.split("--time-limit")[1].split()[0]) for c in merged["command"]
+                     if "--time-limit" in c})
+    out = Path(args.out)
+    stem = "pebble_arm" if merged["roadmaps"] else "pebble"
+    write_json_atomic(out / f"{stem}.json", merged)
+    text = to_markdown({**merged, "command": "`; `".join(merged["command"])},
+                       argparse.Namespace(k=ks, b=bs, trials="/".join(map(str, trials)),
+                                          time_limit=limits[-1] if limits else float("nan")))
+    write_text_atomic(out / f"{stem}.md", text)
+    plot(merged, out / f"{stem}.png")
+    print(text)
 
 
 def to_markdown(res, args) -> str:

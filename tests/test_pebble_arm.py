@@ -124,6 +124,52 @@ def test_grasps_put_the_tool_at_the_cylinder(one):
             assert one.config_free(np.array([q, *transit, *raised]), held=False).all()
 
 
+def test_posture_step_keeps_the_grasp_and_nears_the_rest_pose(one):
+    """IK with a rest pose slides each solution along the arm's self-motion: the tool stays
+    on the grasp, the solution is no farther from q_s than the plain one, and the solutions
+    come nearest to q_s first."""
+    sc = one.scene
+    safe = np.asarray(one.safe)
+    centre = np.array(one.pose_xyz(one.poses[0]))
+    centre[2] = one.shelf.z + one.grasp_height
+    R = one.grasp_rotation(one.bearing(one.poses[0]), 0)
+    rng = np.random.default_rng(5)
+    seeds = [sc.lo + (sc.hi - sc.lo) * rng.random(len(sc.lo)) for _ in range(6)]
+    plain = sc.ik(centre, R, seeds)
+    rested = sc.ik(centre, R, seeds, rest=safe)
+    assert plain and rested
+    for q in rested:
+        tool, Rq = sc.tool_pose(q)
+        assert np.linalg.norm(tool - centre) < 1e-4 and np.abs(Rq - R).max() < 1e-3
+        assert sc.within_limits(q)
+    dist = [float(np.linalg.norm(q - safe)) for q in rested]
+    assert dist == sorted(dist)
+    assert dist[0] <= min(float(np.linalg.norm(q - safe)) for q in plain) + 1e-9
+
+
+@pytest.mark.slow
+def test_every_stable_pose_of_the_grid_shelf_is_reachable():
+    """On arm_grid's roadmap (built, ~5 min on a loaded machine, or from the cache), every
+    stable pose has a transit grasp joined to q_s and a transfer grasp in the transfer
+    subgraph's largest component, so any pose can be emptied and filled."""
+    import networkx as nx
+
+    from rearrange.solver.pebble.cache import roadmap_for
+    from rearrange.solver.pebble.roadmap import MOVE, TRANSFER, TRANSIT
+
+    w = rearrange.load(ROOT / "instances" / "pebble" / "arm_grid.json")
+    rm, _ = roadmap_for(w)
+    graphs = {m: nx.Graph() for m in (TRANSIT, TRANSFER)}
+    for (u, v), kind in zip(rm.edges.tolist(), rm.kind):
+        if kind == MOVE:
+            graphs[int(rm.mode[u])].add_edge(u, v)
+    from_safe = nx.node_connected_component(graphs[TRANSIT], rm.safe)
+    main = max(nx.connected_components(graphs[TRANSFER]), key=len)
+    for p in range(len(w.poses)):
+        assert any(int(v) in from_safe for v in rm.grasp_vertices(p, TRANSIT)), p
+        assert any(int(v) in main for v in rm.grasp_vertices(p, TRANSFER)), p
+
+
 def test_edge_steps_bound_the_motion(one):
     """No point of the arm moves farther than the resolution between samples: the tool point
     of consecutive samples is at most that far apart."""

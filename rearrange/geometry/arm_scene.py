@@ -287,10 +287,12 @@ class ArmScene:
             out[i] = best
         return out
 
-    def ik(self, pos, R, seeds, tol: float = 1e-5, iters: int = 100) -> list:
+    def ik(self, pos, R, seeds, tol: float = 1e-5, iters: int = 100, rest=None) -> list:
         """Configurations within the joint limits putting the tool at ``pos`` with rotation
         ``R``: PyBullet's IK from each seed (null-space rest pose = the seed), refined by
-        damped least squares on the full 6-D error.  Distinct solutions, in seed order."""
+        damped least squares on the full 6-D error.  Distinct solutions, in seed order; with
+        ``rest``, each solution is first moved along the arm's self-motion towards ``rest``
+        (:meth:`_posture`) and the solutions come nearest to ``rest`` first."""
         pb, cid = self.pb, self.cid
         pos = np.asarray(pos, dtype=float)
         R = np.asarray(R, dtype=float)
@@ -312,9 +314,46 @@ class ArmScene:
                 q = self._dls(np.clip(start, self.lo, self.hi), pos, R, tol, iters)
                 if q is not None:
                     break
-            if q is not None and not any(np.abs(q - o).max() < 1e-3 for o in out):
+            if q is not None and rest is not None:
+                q = self._posture(q, pos, R, np.asarray(rest, dtype=float), tol)
+            # after the posture step, solutions from different seeds that agree to a few
+            # hundredths of a radian are the same grasp
+            same = 1e-3 if rest is None else 0.05
+            if q is not None and not any(np.abs(q - o).max() < same for o in out):
                 out.append(q)
+        if rest is not None:
+            out.sort(key=lambda q: float(np.linalg.norm(q - rest)))
         return out
+
+    def _posture(self, q, pos, R, rest, tol, steps: int = 25):
+        """Slide an IK solution along the self-motion manifold of the redundant arm towards
+        ``rest`` (the null-space projection ``(I - J^+ J)(rest - q)``, then damped least
+        squares back onto the grasp), while that brings it nearer.  A 7-DOF arm has a
+        one-parameter family of solutions per grasp; without this, seeds land anywhere on it
+        (a shoulder turned by 180 degrees with the elbow compensating), and the straight
+        joint-space edges of the roadmap cannot join grasps of neighbouring poses."""
+        n = len(q)
+        for _ in range(steps):
+            J = self._jacobian(q)
+            step = (np.eye(n) - np.linalg.pinv(J) @ J) @ (rest - q)
+            if float(np.linalg.norm(step)) < 1e-4:
+                break
+            nxt = self._dls(np.clip(q + 0.5 * step, self.lo, self.hi), pos, R, tol, 30)
+            if nxt is None or np.linalg.norm(nxt - rest) >= np.linalg.norm(q - rest) - 1e-5:
+                break
+            q = nxt
+        return q
+
+    def _jacobian(self, x) -> np.ndarray:
+        """The tool's geometric Jacobian ``(6, n)`` over the arm joints at ``x``."""
+        pb, cid = self.pb, self.cid
+        idx = [self.movable.index(j) for j in self.joints]
+        zero = [0.0] * len(self.movable)
+        self.set_q(x)
+        full = [s[0] for s in pb.getJointStates(self.robot, self.movable, physicsClientId=cid)]
+        lin, ang = pb.calculateJacobian(self.robot, self.tool, [0, 0, 0], full, zero, zero,
+                                        physicsClientId=cid)
+        return np.vstack([np.asarray(lin)[:, idx], np.asarray(ang)[:, idx]])
 
     def _dls(self, q, pos, R, tol, iters):
         """Damped least squares within the joint limits (Levenberg-Marquardt): the step
@@ -324,21 +363,9 @@ class ArmScene:
         again for the others; ``lambda`` shrinks after a step that lowers the error and
         grows after one that does not.  PyBullet's own IK treats limits softly, so its
         answer is only a start.  ``None`` when the error does not fall below ``tol``."""
-        pb, cid = self.pb, self.cid
-        idx = [self.movable.index(j) for j in self.joints]
-        zero = [0.0] * len(self.movable)
-
         def error(x):
             p, Rc = self.tool_pose(x)
             return np.concatenate([p - pos, -0.5 * np.cross(Rc.T, R.T).sum(axis=0)])
-
-        def jacobian(x):
-            self.set_q(x)
-            full = [s[0] for s in pb.getJointStates(self.robot, self.movable,
-                                                    physicsClientId=cid)]
-            lin, ang = pb.calculateJacobian(self.robot, self.tool, [0, 0, 0], full, zero, zero,
-                                            physicsClientId=cid)
-            return np.vstack([np.asarray(lin)[:, idx], np.asarray(ang)[:, idx]])
 
         q = np.clip(np.asarray(q, dtype=float), self.lo, self.hi)
         e = error(q)
@@ -346,7 +373,7 @@ class ArmScene:
         for _ in range(iters):
             if np.abs(e).max() < tol:
                 return q
-            J = jacobian(q)
+            J = self._jacobian(q)
             free = np.ones(n, dtype=bool)
             for _pass in range(2):
                 Jf = J * free

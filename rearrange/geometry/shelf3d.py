@@ -28,7 +28,7 @@ import numpy as np
 
 
 #: bump when grasps, retraction chains or edge checks change (part of the roadmap cache key)
-MODEL_VERSION = 2
+MODEL_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -275,7 +275,7 @@ class ArmWorld:
                 R = self.grasp_rotation(phi, roll)
                 seeds = self._approach_seed(c, phi, roll) + self.ik_seeds_for(
                     (*point, phi, roll), (c, phi, roll))
-                sols = self.scene.ik(c, R, seeds)
+                sols = self.scene.ik(c, R, seeds, rest=self.safe)
                 self._ik_library.extend((c, phi, roll, q) for q in sols[:1])
                 for q in sols:
                     if not self._open_free(q, point):
@@ -364,16 +364,32 @@ class ArmWorld:
                 return i
         return None
 
+    #: the share of :meth:`sample_configs` drawn uniformly in the joint limits
+    UNIFORM_SHARE = 0.3
+
     def sample_configs(self, rng, count: int, held: bool) -> np.ndarray:
         """Free configurations for PRM* (Sec. VI): grasping configurations of a cylinder held
         anywhere in and in front of the shelf, "no longer required to be in a stable pose",
-        at heights from the grasp height to the top of the free space."""
+        at heights from the grasp height to the top of the free space, and a share
+        (:attr:`UNIFORM_SHARE`) of free configurations drawn uniformly in the joint limits."""
         x0, y0, x1, y1 = self.shelf.board
         lo_phi, hi_phi = min(self.approach_angles), max(self.approach_angles)
         z0 = self.shelf.z + self.grasp_height + (self.lift if held else 0.0)
         z1 = self.shelf.z + self.shelf.clear - (self.height - self.grasp_height) - self.margin
         z1 = max(z0, z1)
         out: list[np.ndarray] = []
+        sc = self.scene
+        # a share of uniform joint-space samples: the grasp-like ones all hold the hand level
+        # in and in front of the shelf, and a straight edge between two of them on different
+        # branches of the arm's self-motion (a wrist turned over) swings the hand into the
+        # shelf; free configurations away from it join those branches, as in plain PRM*
+        uniform = int(round(self.UNIFORM_SHARE * count))
+        tries = 0
+        while len(out) < uniform and tries < 50 * uniform + 50:
+            tries += 1
+            q = sc.lo + (sc.hi - sc.lo) * rng.random(len(sc.lo))
+            if self.config_free(q, held):
+                out.append(q)
         tries = 0
         while len(out) < count and tries < 20 * count + 50:
             tries += 1
@@ -385,7 +401,7 @@ class ArmWorld:
             seeds = [q for _, q in sorted(
                 ((float(np.linalg.norm(np.asarray(lib[0]) - t)), i), lib[3]) for i, lib in
                 enumerate(self._ik_library) if lib[2] == roll)[:2]] or [np.asarray(self.safe)]
-            sols = self.scene.ik(t, self.grasp_rotation(phi, roll), seeds)
+            sols = self.scene.ik(t, self.grasp_rotation(phi, roll), seeds, rest=self.safe)
             if sols and self.config_free(sols[0], held):
                 out.append(sols[0])
         return np.asarray(out, dtype=float).reshape(-1, self.dof)
