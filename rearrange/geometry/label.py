@@ -103,6 +103,8 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
             label[r] = count
         else:
             label[r] = label[p]    # p < r: already numbered
-    lab = np.array(label, dtype=np.int32)[run_of]
+    # np.take, not fancy indexing: out of memory (a search at its memory limit), numpy's
+    # fancy indexing was seen to crash the process where take raises MemoryError
+    lab = np.take(np.array(label, dtype=np.int32), run_of)
     lab[~flat] = 0
     return lab.reshape(H, W), count
