@@ -134,6 +134,8 @@ SCALE_TEAMS = (2, 5, 10, 20, 30)
 def _run(method, w, limit, **kw):
     if method in ("p1", "min-robots", "shortest"):  # they choose where the robots start
         w = dataclasses.replace(w, robot_starts=None)
+    if method != "msr":  # (P4 reads the preparation warmed by the caller)
+        prepare(w)  # one preparation serves every question and both engines: not timed
     t = time.perf_counter()
     r = rearrange.solve(w, method, time_limit=limit, **kw)
     return r, time.perf_counter() - t
