@@ -174,6 +174,8 @@ def main(argv=None):
     ap.add_argument("--grid-file", default=None,
                     help="the randomized-grid world (its 'grid' field lists the goal poses)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
+    ap.add_argument("--cases", nargs="+", default=["platform4", "cavity30"],
+                    choices=["platform4", "cavity30"], help="the non-monotone benchmarks run")
     ap.add_argument("--merge", nargs="+", default=None, metavar="JSON",
                     help="write one table from the results of earlier runs (a sweep split "
                          "into commands that each fit a time slot) instead of running")
@@ -198,7 +200,7 @@ def main(argv=None):
         from rearrange.solver.pebble.cache import roadmap_for
 
         pairs = [("arm_grid", (517, 6032))]
-        if "nonmonotone" not in args.skip:
+        if "nonmonotone" not in args.skip and "cavity30" in args.cases:
             pairs.append(("arm_cavity30", (684, 9628)))
         for name, paper in pairs:
             w = base if name == "arm_grid" else rearrange.load(ROOT / f"instances/pebble/{name}.json")
@@ -216,6 +218,8 @@ def main(argv=None):
     if "nonmonotone" not in args.skip:
         for name, bs in ((prefix + "platform4", args.b),
                          (prefix + "cavity30", [b for b in args.b if b <= 3])):
+            if name[len(prefix):] not in args.cases:
+                continue
             w = rearrange.load(ROOT / f"instances/pebble/{name}.json")
             for b in bs:
                 rows = [run(w, "rpg", args.time_limit, t, b=b) for t in range(args.trials)]
@@ -248,24 +252,40 @@ def merge(args):
     cell replaces an earlier one's), the commands listed."""
     from rearrange.io import write_json_atomic, write_text_atomic
 
-    merged = {"command": [], "grid": {}, "nonmonotone": {}, "baseline": {}, "roadmaps": {}}
+    merged = {"command": [], "grid": {}, "nonmonotone": {}, "baseline": {}, "roadmaps": {},
+              "grid_longer": {}}
     for path in args.merge:
         part = json.loads(Path(path).read_text())
         merged["command"].append(part["command"])
-        for key in ("grid", "nonmonotone", "baseline", "roadmaps"):
+        limit = float(part["command"].split("--time-limit")[1].split()[0]) \
+            if "--time-limit" in part["command"] else 20.0
+        for name, cell in part.get("grid", {}).items():
+            cell = {**cell, "time_limit": limit}
+            old = merged["grid"].get(name)
+            if old is not None and old["time_limit"] != limit:
+                merged["grid_longer"][f"{name} limit={limit:g}"] = cell   # kept apart
+            else:
+                merged["grid"][name] = cell
+        for key in ("nonmonotone", "baseline", "roadmaps"):
             merged[key].update(part.get(key, {}))
     ks = sorted({s["k"] for s in merged["grid"].values()})
     bs = sorted({s["b"] for s in merged["grid"].values()} | {s["b"] for s in
                                                               merged["nonmonotone"].values()})
     trials = sorted({s["trials"] for s in merged["grid"].values()})
-    limits = sorted({float(c.split("--time-limit")[1].split()[0]) for c in merged["command"]
-                     if "--time-limit" in c})
+    limits = sorted({s["time_limit"] for s in merged["grid"].values()})
     out = Path(args.out)
     stem = "pebble_arm" if merged["roadmaps"] else "pebble"
     write_json_atomic(out / f"{stem}.json", merged)
     text = to_markdown({**merged, "command": "`; `".join(merged["command"])},
                        argparse.Namespace(k=ks, b=bs, trials="/".join(map(str, trials)),
                                           time_limit=limits[-1] if limits else float("nan")))
+    if merged["grid_longer"]:
+        text += "\n## Randomized grid, the same cells with a longer limit\n\n" + "\n".join(
+            _table(["k", "b", "limit s", "success", "mean time s", "length before", "after",
+                    "hyper-nodes"],
+                   [[s["k"], s["b"], s["time_limit"], f"{s['success']:.2f}", s["mean_time"],
+                     s.get("length_before"), s.get("length_after"), s.get("hyper_nodes")]
+                    for s in merged["grid_longer"].values()])) + "\n"
     write_text_atomic(out / f"{stem}.md", text)
     plot(merged, out / f"{stem}.png")
     print(text)
