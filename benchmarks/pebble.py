@@ -200,6 +200,8 @@ def main(argv=None):
         from rearrange.solver.pebble.cache import roadmap_for
 
         pairs = [("arm_grid", (517, 6032))]
+        if "nonmonotone" not in args.skip and "platform4" in args.cases:
+            pairs.append(("arm_platform4", (517, 6032)))   # the paper reuses the grid's
         if "nonmonotone" not in args.skip and "cavity30" in args.cases:
             pairs.append(("arm_cavity30", (684, 9628)))
         for name, paper in pairs:
