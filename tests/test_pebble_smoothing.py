@@ -63,3 +63,19 @@ def test_phase1_merges_a_regrasp_with_the_same_grasp(tiny_world, tiny_search):
     merged = merge_consecutive_grasps(plan)
     assert len(merged) == 1 and rearrange.check(w, {"status": "solved", "actions": merged})
     assert np.allclose(merged[0]["retract"], act["retract"])
+
+
+def test_smoothing_out_of_time_returns_the_plan_it_has(tiny_world, tiny_search):
+    """A spent budget stops the shortcuts and removals: the plan comes back valid and no
+    longer (phase 1's merges cost nothing and still run)."""
+    import rearrange
+    from rearrange.budget import Budget
+
+    actions = _detour_plan(tiny_world, tiny_search)
+    spent = Budget(1e-9)
+    while not spent.expired():
+        pass
+    smooth = smooth_plan(tiny_world, tiny_search, actions, budget=spent)
+    assert rearrange.check(tiny_world, {"status": "solved", "actions": smooth})
+    assert len(smooth) == len(actions) and plan_length(smooth) <= plan_length(actions) + 1e-9
+    assert plan_length(smooth_plan(tiny_world, tiny_search, actions)) < plan_length(smooth)

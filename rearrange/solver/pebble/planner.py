@@ -73,6 +73,6 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
     if smooth:
         from rearrange.solver.pebble.smoothing import smooth_plan
 
-        actions = smooth_plan(world, search, actions)
+        actions = smooth_plan(world, search, actions, budget=budget)
     stats.update(actions=len(actions), length=plan_length(actions))
     return Result(Status.SOLVED, {"actions": actions, "method": "rpg"}, stats)

@@ -14,7 +14,10 @@ Phase 3, intermediate placements: ``o_a: i -> i+1, (others), o_a: i+1 -> i+2`` b
 actions are free with ``o_a`` on ``i+2`` instead of ``i+1``.
 
 The phases are repeated while they shorten the plan (at most ``rounds`` times), and Phase 2
-runs once more at the end.  Every check uses the planner's margin and resolution (the world's
+runs once more at the end.  Smoothing only improves a plan that is valid already, so when
+the solve's budget runs out it stops where it is (between two actions' shortcuts, or two
+placements' removals) and returns the plan as far as it got, valid at every point.
+Every check uses the planner's margin and resolution (the world's
 ``config_free``, ``pose_hits``, ``steps``) against the objects where they stand.
 """
 from __future__ import annotations
@@ -28,17 +31,21 @@ from rearrange.solver.pebble.plan import action_from_path, plan_length
 SEGMENTS = ("reach", "transfer", "retract")
 
 
-def smooth_plan(world, search, actions, rounds: int = 3) -> list:
+def smooth_plan(world, search, actions, rounds: int = 3, budget=None) -> list:
     actions = [dict(a) for a in actions]
     for _ in range(rounds):
         before = plan_length(actions)
         actions = merge_consecutive_grasps(actions)
-        actions = shortcut_segments(world, actions)
-        actions = remove_intermediate_placements(world, search, actions)
+        actions = shortcut_segments(world, actions, budget)
+        actions = remove_intermediate_placements(world, search, actions, budget)
         actions = merge_consecutive_grasps(actions)
-        if plan_length(actions) >= before - 1e-9:
+        if plan_length(actions) >= before - 1e-9 or _out_of_time(budget):
             break
-    return shortcut_segments(world, actions)
+    return shortcut_segments(world, actions, budget)
+
+
+def _out_of_time(budget) -> bool:
+    return budget is not None and budget.expired()
 
 
 def arrangements(world, actions) -> list:
@@ -110,11 +117,14 @@ def shortcut(world, seg, held, occupied) -> list:
     return [q.tolist() for q in out]
 
 
-def shortcut_segments(world, actions) -> list:
+def shortcut_segments(world, actions, budget=None) -> list:
     arr = arrangements(world, actions)
     out = []
     for a, occ in zip(actions, arr):
         a = dict(a)
+        if _out_of_time(budget):  # the rest as they are
+            out.append(a)
+            continue
         p, p2 = a["pick_pose"], a["place_pose"]
         a["reach"] = shortcut(world, a["reach"], False, occ)
         a["transfer"] = shortcut(world, a["transfer"], True, occ - {p, p2})
@@ -137,10 +147,10 @@ def _hits_pose(world, a, pose) -> bool:
     return False
 
 
-def remove_intermediate_placements(world, search, actions) -> list:
+def remove_intermediate_placements(world, search, actions, budget=None) -> list:
     actions = list(actions)
     i = 0
-    while i < len(actions):
+    while i < len(actions) and not _out_of_time(budget):
         x = actions[i]
         j = next((j for j in range(i + 1, len(actions))
                   if actions[j]["pick_pose"] == x["place_pose"]), None)
