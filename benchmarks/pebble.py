@@ -21,6 +21,10 @@ beside the paper's).
 * the baseline: complete breadth-first search over unlabelled arrangements of the pose set on
   the same roadmap (``--baseline-time-limit``), with the ratios of times and plan lengths.
 
+The planar solves run through the batch layer (``--jobs N``, ``--scheduler ADDRESS``; the
+raw records go to ``pebble_records.jsonl``); the arm's trials run in this process, as they
+share the base world's IK library (see :class:`Sweep`).
+
 Writes ``benchmarks/results/pebble.json``, ``pebble.md`` and ``pebble.png``.
 """
 from __future__ import annotations
@@ -40,7 +44,15 @@ SPACING = 0.13     # start discs this far apart (centres, m), leaving the grippe
 
 
 def grid_world(k: int, trial: int, base):
-    """A trial world: the grid world's pose set, a random start (discs at least ``SPACING``
+    """:func:`grid_data`, loaded."""
+    from rearrange.io.pebble import load_pebble
+
+    data = grid_data(k, trial, base)
+    return load_pebble(data, f"grid k={k} trial={trial}")
+
+
+def grid_data(k: int, trial: int, base) -> dict:
+    """A trial world's instance dict: the grid world's pose set, a random start (discs at least ``SPACING``
     apart, as objects are put down with room for a gripper between them), the first k grid
     poses."""
     import numpy as np
@@ -75,7 +87,7 @@ def grid_world(k: int, trial: int, base):
         raise SystemExit(f"grid world: cannot place {k} start discs on {len(world.poses)} poses")
     data.update(poses=[list(p) for p in poses], start=[list(world.poses[i]) for i in start],
                 goal=[list(g) for g in grid], name=f"grid-k{k}-t{trial}")
-    return load_pebble(data, f"grid k={k} trial={trial}")
+    return data
 
 
 def arm_grid_world(k: int, trial: int, base):
@@ -114,6 +126,74 @@ def arm_grid_world(k: int, trial: int, base):
     return _carry(base, w, ("_grasp_memo", "scene", "_sweep", "key", "_ik_library"))
 
 
+ROW_STATS = ("hyper_nodes", "rpgs", "actions", "length", "length_before_smoothing", "states",
+             "chosen")
+
+
+class Sweep:
+    """Every solve of a run as one task of the batch layer (:func:`rearrange.batch.run_batch`),
+    so that ``--jobs`` and ``--scheduler`` spread them and the raw records are kept
+    (``pebble_records.jsonl`` beside the tables).  :meth:`add` returns a slot that
+    :meth:`run` fills with the row.
+
+    The 3-D arm's trials are the exception: they share the base world's IK and grasp
+    library in memory (built once, minutes of PyBullet work), which an instance file does
+    not carry, so they run here in the process, one after the other (:func:`run`)."""
+
+    def __init__(self, args, records: Path):
+        self.args, self.records = args, records
+        self.tasks: list = []
+        self.slots: list = []
+
+    def add(self, world, data, method, time_limit, seed, **opts) -> dict:
+        slot: dict = {}
+        if data is None:
+            slot.update(run(world, method, time_limit, seed, **opts))
+            return slot
+        from rearrange.batch import Task
+
+        # numbered: the baseline solves a grid trial again, as its own task
+        tid = (f"{len(self.tasks):04d} {data.get('name', 'world')}:{method}:"
+               f"{json.dumps(opts, sort_keys=True)}:{seed}")
+        self.tasks.append(Task(tid, data=data, method=method, time_limit=time_limit, seed=seed,
+                               options=dict(opts)))
+        self.slots.append((slot, world))
+        return slot
+
+    def run(self) -> None:
+        if not self.tasks:
+            return
+        from rearrange.batch import run_batch
+        from rearrange.solver.pebble.cache import roadmap_for
+
+        # the roadmaps first, into the cache the workers read: offline work (Sec. VI)
+        warm = set()
+        for _, world in self.slots:
+            if world.key not in warm:
+                warm.add(world.key)
+                roadmap_for(world)
+        records = run_batch(self.tasks, self.records, jobs=self.args.jobs,
+                            scheduler=self.args.scheduler, keep_plans=True, overwrite=True,
+                            progress=sys.stderr.isatty())
+        for rec, (slot, world) in zip(records, self.slots):
+            slot.update(row_of(rec, world))
+
+
+def row_of(rec: dict, world) -> dict:
+    """A batch record as a row of the tables: the solve's own time (``time_total``: the
+    roadmap comes from the cache, which the worker reads inside it), its counters, the
+    checker's verdict."""
+    stats = {**rec["counters"], **rec["times"]}
+    row = {"status": rec["status"], "time": stats.get("time_total"),
+           **{k: stats.get(k) for k in ROW_STATS}}
+    if rec["status"] in ("solved", "optimal"):
+        row["valid"] = rec["check"] == "valid"
+        row["max_moves_of_one_object"] = max_moves_per_object(world, rec["plan"]["actions"])
+    if rec.get("error"):
+        row["error"] = rec["error"]
+    return row
+
+
 def run(world, method, time_limit, seed, **opts):
     """One solve; the roadmap is built (or loaded) first: it is offline work (Sec. VI)."""
     import rearrange
@@ -127,8 +207,7 @@ def run(world, method, time_limit, seed, **opts):
         r = rearrange.solve(world, method, time_limit=time_limit, seed=seed, roadmap=roadmap,
                             **opts)
     row = {"status": r.status.value, "time": time.perf_counter() - t,
-           **{k: r.stats.get(k) for k in ("hyper_nodes", "rpgs", "actions", "length",
-                                          "length_before_smoothing", "states", "chosen")}}
+           **{k: r.stats.get(k) for k in ROW_STATS}}
     if r:
         row["valid"] = bool(rearrange.check(world, r))
         row["max_moves_of_one_object"] = max_moves_per_object(world, r.plan["actions"])
@@ -182,6 +261,9 @@ def main(argv=None):
     ap.add_argument("--grid-file", default=None,
                     help="the randomized-grid world (its 'grid' field lists the goal poses)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results"))
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="batch worker processes (planar; 1 keeps the times comparable)")
+    ap.add_argument("--scheduler", default=None, help="a Dask scheduler for the solves")
     ap.add_argument("--cases", nargs="+", default=["platform4", "cavity30"],
                     choices=["platform4", "cavity30"], help="the non-monotone benchmarks run")
     ap.add_argument("--merge", nargs="+", default=None, metavar="JSON",
@@ -192,7 +274,7 @@ def main(argv=None):
         return merge(args)
 
     import rearrange
-    from rearrange.io import write_json_atomic, write_text_atomic
+    from rearrange.io import load_data, write_json_atomic, write_text_atomic
 
     arm = args.world == "arm"
     prefix = "arm_" if arm else ""
@@ -218,6 +300,10 @@ def main(argv=None):
             results["roadmaps"][name] = {**rm.summary(), "cached": cached,
                                          "paper_vertices": paper[0], "paper_edges": paper[1]}
             print(f"roadmap {name}: {results['roadmaps'][name]}", flush=True)
+    out = Path(args.out)
+    stem = "pebble_arm" if arm else "pebble"
+    sweep = Sweep(args, out / f"{stem}_records.jsonl")
+    cells = []  # (section, key, fields, slots): summarised once the sweep has run
     if "grid" not in args.skip:
         for k in args.k:
             if not arm and k > len(base.data["grid"]):
@@ -225,29 +311,46 @@ def main(argv=None):
                       "poses", flush=True)
                 continue
             for b in args.b:
-                rows = [run(make_trial(k, t, base), args.method, args.time_limit, t,
-                            **({} if args.method == "search" else {"b": b}))
-                        for t in range(args.trials)]
-                results["grid"][f"k={k} b={b}"] = {"k": k, "b": b, **summarise(rows), "rows": rows}
-                print(f"grid k={k} b={b}: {summarise(rows)}", flush=True)
+                opts = {} if args.method == "search" else {"b": b}
+                rows = []
+                for t in range(args.trials):
+                    data = None if arm else grid_data(k, t, base)
+                    w = make_trial(k, t, base) if arm else None
+                    if w is None:
+                        from rearrange.io.pebble import load_pebble
+
+                        w = load_pebble(data, f"grid k={k} trial={t}")
+                    rows.append(sweep.add(w, data, args.method, args.time_limit, t, **opts))
+                cells.append(("grid", f"k={k} b={b}", {"k": k, "b": b}, rows))
     if "nonmonotone" not in args.skip:
         for name, bs in ((prefix + "platform4", args.b),
                          (prefix + "cavity30", [b for b in args.b if b <= 3])):
             if name[len(prefix):] not in args.cases:
                 continue
-            w = rearrange.load(ROOT / f"instances/pebble/{name}.json")
+            path = ROOT / f"instances/pebble/{name}.json"
+            w = rearrange.load(path)
+            data = None if arm else json.loads(path.read_text())
             for b in bs:
-                rows = [run(w, "rpg", args.time_limit, t, b=b) for t in range(args.trials)]
-                results["nonmonotone"][f"{name} b={b}"] = {"b": b, **summarise(rows), "rows": rows}
-                print(f"{name} b={b}: {summarise(rows)}", flush=True)
+                rows = [sweep.add(w, data, "rpg", args.time_limit, t, b=b)
+                        for t in range(args.trials)]
+                cells.append(("nonmonotone", f"{name} b={b}", {"b": b}, rows))
     if "baseline" not in args.skip:
-        cases = [(f"grid k={k}", grid_world(k, 0, base)) for k in args.k]
+        cases = [(f"grid k={k}", grid_data(k, 0, base)) for k in args.k
+                 if k <= len(base.data["grid"])]
         if "nonmonotone" not in args.skip:
-            cases += [(n, rearrange.load(ROOT / f"instances/pebble/{n}.json"))
+            cases += [(n, json.loads((ROOT / f"instances/pebble/{n}.json").read_text()))
                       for n in ("platform4", "cavity30")]
-        for name, w in cases:
-            rpg = run(w, "rpg", args.time_limit, 0, b=2)
-            bfs = run(w, "search", args.baseline_time_limit, 0)
+        pairs_run = []
+        for name, data in cases:
+            w = load_data(data, name)
+            pairs_run.append((name, sweep.add(w, data, "rpg", args.time_limit, 0, b=2),
+                              sweep.add(w, data, "search", args.baseline_time_limit, 0)))
+    sweep.run()
+    for section, key, fields, rows in cells:
+        results[section][key] = {**fields, **summarise(rows), "rows": rows}
+        print(f"{section} {key}: {summarise(rows)}", flush=True)
+    if "baseline" not in args.skip:
+        for name, rpg, bfs in pairs_run:
             row = {"rpg": rpg, "search": bfs}
             if rpg["status"] == "solved" and bfs["status"] == "optimal":
                 row["time_ratio_search_over_rpg"] = round(bfs["time"] / rpg["time"], 3)
@@ -255,8 +358,6 @@ def main(argv=None):
                 row["actions_rpg_vs_search"] = [rpg["actions"], bfs["actions"]]
             results["baseline"][name] = row
             print(f"baseline {name}: {json.dumps(row)}", flush=True)
-    out = Path(args.out)
-    stem = "pebble_arm" if arm else "pebble"
     write_json_atomic(out / f"{stem}.json", results)
     write_text_atomic(out / f"{stem}.md", to_markdown(results, args))
     plot(results, out / f"{stem}.png")
