@@ -53,7 +53,10 @@ class DaskExecutor:
         self.run = uuid.uuid4().hex[:8]  # keys unique across runs on one cluster
         self.futures: dict = {}
         self.attempt: dict = {}
-        self.stream = as_completed()
+        # with_results: the client fetches each result in the background as its task
+        # finishes; fetching them one by one in next_done() cost a round trip to a worker
+        # per task (about 10 ms: a third more than the local pool on small mazes)
+        self.stream = as_completed(with_results=True, raise_errors=False)
 
     def submit(self, tid, payload: dict) -> None:
         from rearrange.batch.pool import run_isolated
@@ -67,7 +70,7 @@ class DaskExecutor:
         self.stream.add(fut)
 
     def next_done(self):
-        fut = next(self.stream)
+        fut, outcome = next(self.stream)
         tid = self.futures.pop(fut.key)
         try:
             if fut.status == "error":
@@ -75,7 +78,6 @@ class DaskExecutor:
                 return tid, Crash(_crash_text(exc))
             if fut.status == "cancelled":
                 return tid, Crash("the task was cancelled on the cluster")
-            outcome = fut.result()
             if "crash" in outcome:
                 return tid, Crash(*outcome["crash"])
             return tid, outcome
