@@ -159,14 +159,9 @@ def packing_order(walls: np.ndarray, H: int, W: int, goals: list[int],
     return emptied[::-1]
 
 
-def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) -> int | None:
-    """Fewest pulls that take a body from goal g to a cell off the goals, the walls and
-    ``obstacles`` standing still (breadth-first over placement and robot region): a pull
-    in direction d has the robot at ``c + d`` step to ``c + 2d`` and the body follow to
-    ``c + d``, the reverse of a push."""
-    N = H * W
-    free = ~walls
-    free[list(obstacles)] = False
+def _regions(free, H: int, W: int):
+    """``labels_at(c)``: the robot's regions (flat labels) with a body on cell ``c`` and the
+    rest of ``free`` open, computed once per cell."""
     labels: dict[int, np.ndarray] = {}
 
     def labels_at(c):
@@ -177,6 +172,19 @@ def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) ->
             got = label4(f.reshape(H, W))[0].ravel()
             labels[c] = got
         return got
+
+    return labels_at
+
+
+def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) -> int | None:
+    """Fewest pulls that take a body from goal g to a cell off the goals, the walls and
+    ``obstacles`` standing still (breadth-first over placement and robot region): a pull
+    in direction d has the robot at ``c + d`` step to ``c + 2d`` and the body follow to
+    ``c + d``, the reverse of a push."""
+    N = H * W
+    free = ~walls
+    free[list(obstacles)] = False
+    labels_at = _regions(free, H, W)
 
     lab = labels_at(g)
     starts = sorted({int(lab[g + s]) for s in (1, -1, W, -W)
@@ -206,16 +214,7 @@ def reachable_cells(walls, H: int, W: int, starts) -> set[int]:
     the robot starting beside it (breadth-first over placement and robot region)."""
     N = H * W
     free = ~walls
-    labels: dict[int, np.ndarray] = {}
-
-    def labels_at(c):
-        got = labels.get(c)
-        if got is None:
-            f = free.copy()
-            f[c] = False
-            got = label4(f.reshape(H, W))[0].ravel()
-            labels[c] = got
-        return got
+    labels_at = _regions(free, H, W)
 
     seen: set = set()
     for s in sorted(set(starts)):
