@@ -115,12 +115,17 @@ def test_schema_command_prints_the_shipped_file(capsys):
     assert "no schema 'grid-pull'" in capsys.readouterr().err
 
 
+def _imports_jsonschema(code: str) -> bool:
+    """Whether running ``code`` in a fresh interpreter imports jsonschema."""
+    out = subprocess.run([sys.executable, "-c", f"import sys\n{code}\n"
+                          "print('jsonschema' in sys.modules)"], capture_output=True,
+                         text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": ""})
+    assert out.stdout.strip() in ("True", "False"), out.stderr
+    return out.stdout.strip() == "True"
+
+
 def test_jsonschema_is_not_imported_at_start_up():
-    code = ("import sys, rearrange.cli; rearrange.cli.build_parser(); "
-            "print('jsonschema' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": ""})
-    assert out.stdout.strip() == "False", out.stderr
+    assert not _imports_jsonschema("import rearrange.cli; rearrange.cli.build_parser()")
 
 
 def test_first_problem_in_document_order():
@@ -139,8 +144,9 @@ def test_a_ref_has_only_annotations_beside_it(path):
 
 
 def test_a_valid_file_loads_without_jsonschema():
-    code = ("import sys, rearrange; rearrange.load('instances/push/p2_linear.json'); "
-            "print('jsonschema' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": ""})
-    assert out.stdout.strip() == "False", out.stderr
+    assert not _imports_jsonschema(
+        "import rearrange; rearrange.load('instances/push/p2_linear.json')")
+    # and a file that fails does import it, to name the problem
+    assert _imports_jsonschema(
+        "import rearrange.io, rearrange.errors\ntry: rearrange.io.load_data({'kind': 'grid-push', 'map': 3}, 'x')\n"
+        "except rearrange.errors.InstanceError: pass")
