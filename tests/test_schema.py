@@ -148,5 +148,6 @@ def test_a_valid_file_loads_without_jsonschema():
         "import rearrange; rearrange.load('instances/push/p2_linear.json')")
     # and a file that fails does import it, to name the problem
     assert _imports_jsonschema(
-        "import rearrange.io, rearrange.errors\ntry: rearrange.io.load_data({'kind': 'grid-push', 'map': 3}, 'x')\n"
+        "import rearrange.io, rearrange.errors\n"
+        "try: rearrange.io.load_data({'kind': 'grid-push', 'map': 3}, 'x')\n"
         "except rearrange.errors.InstanceError: pass")
