@@ -235,4 +235,5 @@ def reachable_cells(walls, H: int, W: int, starts) -> set[int]:
             if nxt not in seen:
                 seen.add(nxt)
                 dq.append(nxt)
-    return {c for c, _ in seen}
+    # a start is reached with no push at all, even one walled in with no room for the robot
+    return {c for c, _ in seen} | {s for s in starts if free[s]}
