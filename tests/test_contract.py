@@ -109,7 +109,9 @@ def test_stats_keys_are_the_declared_ones():
 
 def _big_push_world():
     rng = random.Random(0)
-    H, W, n = 30, 40, 26
+    # 26 bodies in a 60 x 80 room: LPLAN solves it, but in about 9 s (a 30 x 40 room took
+    # it 2 s once the grid labeller was fast, too close to the 1 s budget)
+    H, W, n = 60, 80, 26
     cells = [(r, c) for r in range(2, H - 2) for c in range(2, W - 2)]
     rng.shuffle(cells)
     names = [chr(ord("A") + k) for k in range(n)]
