@@ -9,7 +9,7 @@ _ROADMAP = Option("roadmap", object, None, "a manipulation roadmap already built
 _CACHE_DIR = Option("cache_dir", str, None, "where roadmaps are cached (default "
                     "$REARRANGE_CACHE or ./.cache/pebble)", nullable=True)
 _B = Option("b", int, 2, "blanks: an RPG has k + b poses (Sec. IV-D); fewer when the pose set "
-            "cannot hold k + b objects", min=0, max=64, flag="--blanks")
+            "cannot hold k + b objects", min=1, max=64, flag="--blanks")
 _GOAL_BIAS = Option("goal_bias", float, 0.5, "share of growth steps whose seed and blanks are "
                     "drawn towards the other tree's root arrangement", min=0.0, max=1.0)
 METHODS = {
