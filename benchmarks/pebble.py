@@ -43,6 +43,24 @@ sys.path.insert(0, str(ROOT))
 SPACING = 0.13     # start discs this far apart (centres, m), leaving the gripper room
 
 
+def spread_start(poses, k: int, rng, spacings) -> list[int]:
+    """k pose indices whose centres are at least a spacing apart, drawn in random order;
+    each spacing of ``spacings`` (widest first) gets 1000 draws before the next is tried.
+    Fewer than k when even the last spacing does not fit them."""
+    import numpy as np
+
+    start: list[int] = []
+    for spacing in spacings:
+        for _ in range(1000):
+            start = []
+            for i in rng.permutation(len(poses)):
+                if all(np.hypot(*np.subtract(poses[i], poses[j])) >= spacing for j in start):
+                    start.append(int(i))
+                if len(start) == k:
+                    return start
+    return start
+
+
 def grid_world(k: int, trial: int, base):
     """:func:`grid_data`, loaded."""
     from rearrange.io.pebble import load_pebble
@@ -69,20 +87,7 @@ def grid_data(k: int, trial: int, base) -> dict:
                          "goal": [list(g) for g in grid]}, "grid")
     # for large k the shelf may not fit k discs that far apart: relax towards the margin
     minimum = 2 * world.radius + world.margin + 1e-6
-    start = []
-    for spacing in (SPACING, 0.11, minimum):
-        for _ in range(1000):
-            start, order = [], rng.permutation(len(world.poses))
-            for i in order:
-                if all(np.hypot(*np.subtract(world.poses[i], world.poses[j])) >= spacing
-                       for j in start):
-                    start.append(int(i))
-                if len(start) == k:
-                    break
-            if len(start) == k:
-                break
-        if len(start) == k:
-            break
+    start = spread_start(world.poses, k, rng, (SPACING, 0.11, minimum))
     if len(start) < k:
         raise SystemExit(f"grid world: cannot place {k} start discs on {len(world.poses)} poses")
     data.update(poses=[list(p) for p in poses], start=[list(world.poses[i]) for i in start],
@@ -104,20 +109,7 @@ def arm_grid_world(k: int, trial: int, base):
                          f"{base.source} (list them in its 'poses' to run k = {k})")
     rng = np.random.default_rng(1000 * k + trial)
     minimum = 2 * base.radius + base.margin + 1e-6
-    start = []
-    for spacing in (0.11, 0.09, minimum):
-        for _ in range(1000):
-            start = []
-            for i in rng.permutation(len(base.poses)):
-                if all(np.hypot(*np.subtract(base.poses[i], base.poses[j])) >= spacing
-                       for j in start):
-                    start.append(int(i))
-                if len(start) == k:
-                    break
-            if len(start) == k:
-                break
-        if len(start) == k:
-            break
+    start = spread_start(base.poses, k, rng, (0.11, 0.09, minimum))
     if len(start) < k:
         raise SystemExit(f"arm grid: cannot place {k} start cylinders")
     from dataclasses import replace
