@@ -131,6 +131,16 @@ SCALE_WORLDS = ((5, 12, 8), (20, 20, 12), (40, 24, 16), (60, 30, 20))
 SCALE_TEAMS = (2, 5, 10, 20, 30)
 
 
+def _p3_p4(row: dict, w, limit) -> None:
+    """P3 (fewest robots) and P4 (minimum sufficient robots) by each engine, answers and
+    times into ``row``."""
+    for eng in ("propagation", "cpsat"):
+        r, t = _run("min-robots", w, limit, engine=eng)
+        row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
+        r, t = _run("msr", w, limit, engine=eng)
+        row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
+
+
 def _run(method, w, limit, **kw):
     if method in ("p1", "min-robots", "shortest"):  # they choose where the robots start
         w = dataclasses.replace(w, robot_starts=None)
@@ -165,11 +175,7 @@ def scale(quick=False, seed=0, limit=20.0):
             prepared(w, ())
             row = {"obstacles": k, "world": rep, "ftg_nodes": prep.ftg.number_of_nodes(),
                    "ftg_edges": prep.ftg.number_of_edges(), "t_prepare": t_prep}
-            for eng in ("propagation", "cpsat"):
-                r, t = _run("min-robots", w, limit, engine=eng)
-                row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
-                r, t = _run("msr", w, limit, engine=eng)
-                row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
+            _p3_p4(row, w, limit)
             rows.append(dict(row, question="P3/P4", team=None))
             for n in teams:
                 trow = {"obstacles": k, "world": rep, "question": "P1/P2", "team": n}
@@ -214,11 +220,7 @@ def stairs(quick=False, limit=20.0):
         prepared(w, ())
         row = {"question": "stairs", "corners": c, "obstacles": len(w.obstacles),
                "ftg_nodes": prep.ftg.number_of_nodes(), "t_prepare": t_prep}
-        for eng in ("propagation", "cpsat"):
-            r, t = _run("min-robots", w, limit, engine=eng)
-            row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
-            r, t = _run("msr", w, limit, engine=eng)
-            row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
+        _p3_p4(row, w, limit)
         need = row["p3_propagation"]
         if isinstance(need, int):
             for n, key in ((need, "p1_enough"), (need - 1, "p1_fewer")):
