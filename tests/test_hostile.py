@@ -49,20 +49,22 @@ def data_of(path):
     return json.loads(Path(path).read_text())
 
 
+def solved_plan(instance, folder):
+    """The plan ``solve`` writes for ``instance``, replayed valid by ``check`` first."""
+    out = folder / "plan.json"
+    assert main(["solve", str(instance), "--out", str(out), "--quiet"]) == 0
+    assert main(["check", str(instance), str(out)]) == 0
+    return data_of(out)
+
+
 @pytest.fixture(scope="module")
 def doorway_plan(tmp_path_factory):
-    d = tmp_path_factory.mktemp("door")
-    out = d / "plan.json"
-    assert main(["solve", str(DOORWAY), "--out", str(out), "--quiet"]) == 0
-    return data_of(out)
+    return solved_plan(DOORWAY, tmp_path_factory.mktemp("door"))
 
 
 @pytest.fixture(scope="module")
 def push_plan(tmp_path_factory):
-    d = tmp_path_factory.mktemp("push")
-    out = d / "plan.json"
-    assert main(["solve", str(P2), "--out", str(out), "--quiet"]) == 0
-    return data_of(out)
+    return solved_plan(P2, tmp_path_factory.mktemp("push"))
 
 
 # ------------------------------------------------------------ check is the ground truth
