@@ -108,3 +108,41 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     lab = np.take(np.array(label, dtype=np.int32), run_of)
     lab[~flat] = 0
     return lab.reshape(H, W), count
+
+
+#: Bytes of label arrays one :class:`BlockedRegions` keeps (a 200 x 200 room has 40,000
+#: placements of a body, 160 kB of labels each: kept unbounded, they took 6 GB).
+REGIONS_CACHE_BYTES = 256 * 2**20
+
+
+class BlockedRegions:
+    """The robot's regions on a flat free-cell array with a body's cells blocked: the
+    labels (flat, 0 = blocked) for each placement, computed once and kept within
+    :data:`REGIONS_CACHE_BYTES`, oldest out.  Each new labelling first checks ``budget``
+    (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since labelling is the
+    costly step of every search over placements and robot regions."""
+
+    def __init__(self, free: np.ndarray, H: int, W: int, budget=None, where: str = "") -> None:
+        self.free = np.asarray(free, dtype=bool).ravel()
+        self.H, self.W = H, W
+        self.budget = budget
+        self.where = where
+        self._labels: dict = {}
+        self._cap = max(1, REGIONS_CACHE_BYTES // max(1, H * W * 4))
+
+    def __len__(self) -> int:
+        return len(self._labels)
+
+    def at(self, key, cells) -> np.ndarray:
+        """The labels with ``cells`` (flat indices) blocked; ``key`` names the placement."""
+        lab = self._labels.get(key)
+        if lab is None:
+            if self.budget is not None:
+                self.budget.check(self.where)
+            if len(self._labels) >= self._cap:
+                self._labels.pop(next(iter(self._labels)))
+            free = self.free.copy()
+            free[cells] = False
+            lab = label4(free.reshape(self.H, self.W))[0].ravel()
+            self._labels[key] = lab
+        return lab

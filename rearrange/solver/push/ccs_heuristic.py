@@ -90,6 +90,7 @@ class PushLowerBound:
             key = (b.shape, body.contact, body.cof)
             if key not in spaces:
                 spaces[key] = PushSpace(blocked, body)
+                spaces[key].budget = budget  # the tables label every placement
             self.space.append(spaces[key])
         # table[i][j]: distances of body i to the j-th goal anchor it may end on
         self.goals = [tuple(g[0] * self.W + g[1] for g in world.goal_anchors(i))

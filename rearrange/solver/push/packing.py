@@ -32,7 +32,7 @@ from collections import deque
 import numpy as np
 
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
-from rearrange.geometry.label import label4
+from rearrange.geometry.label import BlockedRegions, label4
 from rearrange.solver.push.space import DIR_ORDER
 
 #: Nodes (placement, robot region) one macro's search may visit: a macro is a shortcut,
@@ -45,6 +45,7 @@ class PackingMacros:
 
     def __init__(self, world: GridWorld, budget=None):
         self.world = world
+        self.budget = budget  # checked at every labelling of a macro's search too
         self.H, self.W = world.shape
         self.applies = world.max_chain == 1 and all(b.shape == ((0, 0),)
                                                     for b in world.bodies)
@@ -62,7 +63,7 @@ class PackingMacros:
             for g in gs:
                 self.owners.setdefault(g, set()).add(i)
         starts = [b.start[0] * W + b.start[1] for b in world.bodies]
-        live = reachable_cells(self.walls, self.H, W, starts)
+        live = reachable_cells(self.walls, self.H, W, starts, budget)
         order = packing_order(self.walls, self.H, W, sorted(self.owners), budget, live)
         self.order = order or []
         self.applies = bool(order)
@@ -94,6 +95,8 @@ class PackingMacros:
         def labels_at(a):
             got = labels.get(a)
             if got is None:
+                if self.budget is not None:
+                    self.budget.check("a goal macro")
                 f = free.copy()
                 f[a] = False
                 got = label4(f.reshape(self.H, W))[0].ravel().tolist()
@@ -149,7 +152,7 @@ def packing_order(walls: np.ndarray, H: int, W: int, goals: list[int],
             budget.check("the packing order")
         best = None
         for g in sorted(filled):
-            n = _pulls_off(walls, H, W, g, filled - {g}, goal_set, live)
+            n = _pulls_off(walls, H, W, g, filled - {g}, goal_set, live, budget)
             if n is not None and (best is None or n < best[0]):
                 best = (n, g)
         if best is None:
@@ -159,24 +162,8 @@ def packing_order(walls: np.ndarray, H: int, W: int, goals: list[int],
     return emptied[::-1]
 
 
-def _regions(free, H: int, W: int):
-    """``labels_at(c)``: the robot's regions (flat labels) with a body on cell ``c`` and the
-    rest of ``free`` open, computed once per cell."""
-    labels: dict[int, np.ndarray] = {}
-
-    def labels_at(c):
-        got = labels.get(c)
-        if got is None:
-            f = free.copy()
-            f[c] = False
-            got = label4(f.reshape(H, W))[0].ravel()
-            labels[c] = got
-        return got
-
-    return labels_at
-
-
-def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) -> int | None:
+def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None,
+               budget=None) -> int | None:
     """Fewest pulls that take a body from goal g to a cell off the goals, the walls and
     ``obstacles`` standing still (breadth-first over placement and robot region): a pull
     in direction d has the robot at ``c + d`` step to ``c + 2d`` and the body follow to
@@ -184,7 +171,10 @@ def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) ->
     N = H * W
     free = ~walls
     free[list(obstacles)] = False
-    labels_at = _regions(free, H, W)
+    regions = BlockedRegions(free, H, W, budget, "the packing order")
+
+    def labels_at(c):
+        return regions.at(c, c)
 
     lab = labels_at(g)
     starts = sorted({int(lab[g + s]) for s in (1, -1, W, -W)
@@ -209,12 +199,15 @@ def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None) ->
     return None
 
 
-def reachable_cells(walls, H: int, W: int, starts) -> set[int]:
+def reachable_cells(walls, H: int, W: int, starts, budget=None) -> set[int]:
     """Every cell a lone body can be pushed to from one of ``starts`` on the walls alone,
     the robot starting beside it (breadth-first over placement and robot region)."""
     N = H * W
     free = ~walls
-    labels_at = _regions(free, H, W)
+    regions = BlockedRegions(free, H, W, budget, "the cells bodies can reach")
+
+    def labels_at(c):
+        return regions.at(c, c)
 
     seen: set = set()
     for s in sorted(set(starts)):

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from rearrange.geometry.grid import DIRECTIONS, Body, GridWorld
-from rearrange.geometry.label import label4
+from rearrange.geometry.label import BlockedRegions
 
 DIR_ORDER = ("u", "l", "r", "d")  # a fixed order keeps every search deterministic
 
@@ -48,11 +48,6 @@ def contact_offsets(body: Body) -> dict[str, list[tuple[int, int]]]:
     return out
 
 
-#: Bytes of robot-component label arrays one pushing space keeps (a 200x200 room has
-#: 40,000 placements of 320 kB each: unbounded, that cache alone took 6 GB).
-LABELS_CACHE_BYTES = 256 * 2**20
-
-
 class PushSpace:
     """Nodes, successors and predecessors of one body's pushing space on a frozen grid."""
 
@@ -73,10 +68,8 @@ class PushSpace:
         self.shape_flat = np.array([dr * W + dc for dr, dc in body.shape], dtype=np.int64)
         self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
-        self._labels: dict[int, np.ndarray] = {}
-        # the label arrays are the space's memory: keep at most this many, oldest out
-        self._labels_cap = max(1, LABELS_CACHE_BYTES // max(1, H * W * 8))
-        self.budget = None  # a Budget, checked at every labelling (the costly step)
+        # the label arrays are the space's memory: kept within a byte bound, oldest out
+        self._regions = BlockedRegions(self.free, H, W, where="pushing-space search")
 
     # -- geometry ------------------------------------------------------------------
     def flat(self, cell) -> int:
@@ -91,20 +84,18 @@ class PushSpace:
     def body_cells(self, a: int) -> np.ndarray:
         return a + self.shape_flat
 
+    @property
+    def budget(self):
+        """A Budget, checked at every labelling (the costly step); None: unlimited."""
+        return self._regions.budget
+
+    @budget.setter
+    def budget(self, budget) -> None:
+        self._regions.budget = budget
+
     def labels(self, a: int) -> np.ndarray:
         """Robot components (flat label array, 0 = blocked) with the body at anchor a."""
-        lab = self._labels.get(a)
-        if lab is None:
-            if self.budget is not None:
-                self.budget.check("pushing-space search")
-            if len(self._labels) >= self._labels_cap:
-                self._labels.pop(next(iter(self._labels)))
-            free = self.free.copy().ravel()
-            free[a + self.shape_flat] = False
-            lab, _ = label4(free.reshape(self.H, self.W))
-            lab = lab.ravel()
-            self._labels[a] = lab
-        return lab
+        return self._regions.at(a, a + self.shape_flat)
 
     def contact_cell(self, a: int, off) -> int | None:
         """Flat robot cell for a contact offset, or None when it leaves the grid."""
