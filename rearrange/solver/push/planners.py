@@ -81,7 +81,7 @@ def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str 
         if walk_moves(~blocked, W, world.robot[0] * W + world.robot[1],
                       world.robot_goal[0] * W + world.robot_goal[1]) is None:
             return "the robot's goal cell is walled off from its start"
-    return relaxed_infeasibility(world)
+    return relaxed_infeasibility(world, budget)
 
 
 def _cycles(g: nx.DiGraph, limit: int = 5) -> list[list[str]]:

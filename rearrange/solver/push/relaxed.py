@@ -16,8 +16,10 @@ from rearrange.geometry.grid import DIRECTIONS, GridWorld
 from rearrange.solver.push.space import DIR_ORDER
 
 
-def relaxed_reach(world: GridWorld):
+def relaxed_reach(world: GridWorld, budget=None):
     """The placements each body reaches, and the robot's cells, in the relaxed world.
+    ``budget`` (a :class:`~rearrange.budget.Budget`) is ticked at every push looked at:
+    with hundreds of bodies the sweep alone can take seconds.
 
     Event driven: a push that cannot be made yet waits on the one fact it lacks (a cell to
     become clear, or the robot to reach a pushing cell) and is looked at again only when
@@ -63,6 +65,8 @@ def relaxed_reach(world: GridWorld):
         add_at(i, b.start)
     add_robot(world.robot)
     while queue:
+        if budget is not None:
+            budget.tick("the relaxed reachability test")
         i, a, name = att = queue.popleft()
         b = world.bodies[i]
         d = DIRECTIONS[name]
@@ -93,13 +97,13 @@ def relaxed_reach(world: GridWorld):
     return at, robot
 
 
-def relaxed_infeasibility(world: GridWorld) -> str | None:
+def relaxed_infeasibility(world: GridWorld, budget=None) -> str | None:
     """A proof of infeasibility from the relaxed world, or None (``max_chain`` 1 only)."""
     from rearrange.solver.push.matching import matchable
 
     if world.max_chain != 1:
         return None
-    at, robot = relaxed_reach(world)
+    at, robot = relaxed_reach(world, budget)
     for i, b in enumerate(world.bodies):
         if world.group_of[i] is None and b.goal not in at[i]:
             return (f"body {b.name} cannot reach its goal even in the relaxed world "
