@@ -9,6 +9,8 @@ import time
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import rearrange
 from rearrange.cli import main
@@ -423,3 +425,19 @@ def test_plan_files_are_identical_bytes_without_timings(tmp_path, capsys, inst):
     assert files[0] == files[1]
     assert b"time" not in files[0]
     assert run(capsys, "check", inst, tmp_path / "plan0.json")[0] == 0
+
+
+@given(st.text(alphabet="lurdLURD0123 \n\tx٣", max_size=12))
+def test_the_move_parser_agrees_with_a_token_by_token_expansion(moves):
+    from oracles.push import expand_moves
+
+    from rearrange.geometry.grid import parse_moves
+
+    want = expand_moves(moves, 40)
+    try:
+        got = parse_moves(moves, 40)
+    except ValueError as exc:
+        got = "limit" if "limit" in str(exc) else None
+    # text with two problems may name either; which one it is, is all that may differ
+    assert got == want or (got in (None, "limit") and want in (None, "limit")), (got, want)
+

@@ -223,13 +223,19 @@ def is_goal(world: GridWorld, config: Config) -> bool:
 #: memory a plan file can ask for: ``{"moves": "2000000000r"}`` is refused, not expanded).
 MAX_MOVES = 1_000_000
 
-_TOKEN = re.compile(r"(\d*)([lurdLURD])|(\s+)|(.)", re.S)
+_NOT_A_MOVE = re.compile(r"[^lurdLURD0-9\s]")
+_DANGLING = re.compile(r"[0-9]+(?![0-9lurdLURD])")
+_RUN = re.compile(r"([0-9]+)([lurdLURD])")
+_SPACE = re.compile(r"\s+")
+_DIGIT = re.compile(r"[0-9]")
+_STEP = re.compile(r"([0-9]*)([lurdLURD])")
 
 
 def parse_moves(moves: str, limit: int = MAX_MOVES) -> str:
     """Expand run-length encoded LURD (``3l2U`` -> ``lllUU``); whitespace is ignored.
     Raises ``ValueError`` for a letter that is not a move, a count with no letter, or more
-    than ``limit`` steps in all (counted before anything is expanded).
+    than ``limit`` steps in all (counted before anything is expanded).  Whole-string
+    regular expressions, not a token loop: a million-letter plan parses in milliseconds.
 
     >>> parse_moves("3l2U")
     'lllUU'
@@ -238,25 +244,27 @@ def parse_moves(moves: str, limit: int = MAX_MOVES) -> str:
     ...
     ValueError: run of 2000000000 steps: more than the limit of 1000000 steps
     """
-    runs, total = [], 0
-    for m in _TOKEN.finditer(moves):
-        count, letter, space, other = m.groups()
-        if space:
-            continue
-        if other is not None:
-            if other.isdigit() or other == "":
-                raise ValueError("a repeat count not followed by a move letter")
-            raise ValueError(f"unknown move letter {other!r} at character {m.start()}")
-        if count and len(count.lstrip("0")) > len(str(limit)):
+    # the first problem in the text wins, as a reader scanning it would find it
+    bad, dangling = _NOT_A_MOVE.search(moves), _DANGLING.search(moves)
+    if bad is not None and (dangling is None or bad.start() < dangling.start()):
+        raise ValueError(f"unknown move letter {bad.group()!r} at character {bad.start()}")
+    if dangling is not None:
+        raise ValueError("a repeat count not followed by a move letter")
+    letters = _SPACE.sub("", moves)
+    total = len(letters)
+    for count, _letter in _RUN.findall(letters):
+        if len(count.lstrip("0")) > len(str(limit)):
             raise ValueError(f"run of {count[:12]}{'...' if len(count) > 12 else ''} steps: "
                              f"more than the limit of {limit} steps")
-        n = int(count) if count else 1
-        total += n
-        if total > limit:
-            what = f"run of {n} steps" if n > limit else f"{total}+ steps"
-            raise ValueError(f"{what}: more than the limit of {limit} steps")
-        runs.append((letter, n))
-    return "".join(letter * n for letter, n in runs)
+        n = int(count)
+        if n > limit:
+            raise ValueError(f"run of {n} steps: more than the limit of {limit} steps")
+        total += n - 1 - len(count)  # the run's letter counted once already, its digits not
+    if total > limit:
+        raise ValueError(f"{total}+ steps: more than the limit of {limit} steps")
+    if not _DIGIT.search(letters):
+        return letters
+    return "".join(letter * int(count or 1) for count, letter in _STEP.findall(letters))
 
 
 def replay(world: GridWorld, moves: str) -> CheckReport:

@@ -167,3 +167,28 @@ def _walk(world, config, target) -> bool:
                 seen.add(n.robot)
                 dq.append(n)
     return False
+
+
+def expand_moves(moves: str, limit: int):
+    """Reference run-length expansion, one token at a time: the letters, or ``None`` for
+    text that is not a move string (a stray character, a count with no letter), or
+    ``"limit"`` for one of over ``limit`` steps."""
+    out, i = [], 0
+    while i < len(moves):
+        ch = moves[i]
+        if ch in " \t\n\r\f\v":
+            i += 1
+            continue
+        j = i
+        while j < len(moves) and "0" <= moves[j] <= "9":
+            j += 1
+        if j == len(moves) or moves[j] not in "lurdLURD":
+            return None
+        n = int(moves[i:j]) if j > i else 1
+        if n > limit:
+            return "limit"
+        out.append(moves[j] * n)
+        if sum(map(len, out)) > limit:
+            return "limit"
+        i = j + 1
+    return "".join(out)
