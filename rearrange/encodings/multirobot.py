@@ -16,14 +16,16 @@ constraint ("a constrained integer minimization problem with bounded variables",
 """
 from __future__ import annotations
 
-from ortools.sat.python import cp_model
-
 
 def build_assignment_model(ncomp: int, allowed, total: int | None = None,
                            minimize: bool = False):
     """Variables ``m[k]`` (robots in component k) restricted to the tuples ``allowed``;
     ``total`` fixes their sum; ``minimize`` asks for the fewest robots.  Returns
     (model, varmap)."""
+    # here, not at the top: OR-Tools imports pandas, about 0.5 s, and the planner, the
+    # decomposition and the drawings import this module without building a model
+    from ortools.sat.python import cp_model
+
     allowed = [tuple(int(v) for v in t) for t in allowed]
     ub = max([max(t) for t in allowed if t] + [total or 0, 1])
     model = cp_model.CpModel()
