@@ -9,10 +9,9 @@ promises (docs/input_limits.md):
 * exit code 0, 1 or 2; never a traceback;
 * exit 2: exactly one stderr line, naming a file the command was given;
 * on an error nothing is written (no output file, no temporary left beside it);
-* wall time at most the command's ``--time-limit`` + 1 s (+ the process's start-up, measured
-  in the same run on a valid file and reported beside), for every command but ``render``,
-  whose budget covers checking the plan and the decomposition but not matplotlib's drawing
-  (its times are in the table);
+* wall time at most the command's ``--time-limit`` + 1 s, measured from before the process
+  starts: the budget counts from the process's start, imports included (the start-up of a
+  valid file is reported beside, for scale);
 * peak memory (the child's maximum resident set) at most ``--max-rss`` MB.
 
 Usage: ``python benchmarks/fuzz.py [--cases 1200] [--jobs 2] [--time-limit 2]``; writes
@@ -117,7 +116,7 @@ def argv_of(case, folder, time_limit):
         time_limit
 
 
-def judge(case, result, files, out, budget, folder, max_rss, startup):
+def judge(case, result, files, out, budget, folder, max_rss):
     code, stdout, err, took, rss = result
     bad = []
     if code not in (0, 1, 2):
@@ -134,7 +133,7 @@ def judge(case, result, files, out, budget, folder, max_rss, startup):
         bad.append("wrote output on error")
     if any(".tmp" in p.name for p in folder.iterdir()):
         bad.append("temporary left")
-    if budget is not None and case["command"] != "render" and took > budget + 1 + startup:
+    if budget is not None and took > budget + 1:
         bad.append(f"time {took:.1f}s")
     if rss > max_rss:
         bad.append(f"memory {rss:.0f} MB")
@@ -167,7 +166,7 @@ def main(argv=None):
         folder.mkdir()
         argv, files, out, budget = argv_of(cases[k], folder, args.time_limit)
         res = run_case(argv, env, args.time_limit + 60)
-        bad = judge(cases[k], res, files, out, budget, folder, args.max_rss, startup)
+        bad = judge(cases[k], res, files, out, budget, folder, args.max_rss)
         return k, argv[0], res, bad
 
     t0 = time.perf_counter()
@@ -209,7 +208,7 @@ def main(argv=None):
     lines += ["", f"Violations: {len(violations)} of {len(cases)} cases (a violation: an exit "
               "code other than 0/1/2, a traceback, an exit-2 message that is not one line "
               "naming the file, output written on error, a temporary left behind, time over "
-              f"limit + 1 s + start-up, memory over {args.max_rss:g} MB)."]
+              f"limit + 1 s, memory over {args.max_rss:g} MB)."]
     for v in violations[:40]:
         lines.append(f"- case {v['case']} `{v['command']}` {v['kind']}: {v['what']}: "
                      f"{', '.join(v['problems'])}")

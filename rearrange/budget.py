@@ -16,7 +16,11 @@ True
 """
 from __future__ import annotations
 
+import contextlib
+import signal
+import threading
 import time
+from collections.abc import Iterator
 
 #: Work sized by the input that is cheap enough to bound by the clock alone is checked
 #: every this many units (cells, states, samples); see :meth:`Budget.tick`.
@@ -92,3 +96,33 @@ class Budget:
 
     def __repr__(self) -> str:
         return f"Budget(time_limit={self.time_limit!r}, remaining={self.remaining()!r})"
+
+
+@contextlib.contextmanager
+def alarm(budget: Budget, where: str) -> Iterator[None]:
+    """Hold ``budget`` over code that cannot check it itself (matplotlib drawing a
+    picture): when the time is up, a timer signal raises :class:`LimitReached` in the
+    main thread at the next Python instruction.  Elsewhere (another thread, a system
+    without ``SIGALRM``) it only checks the budget before and after."""
+    remaining = budget.remaining()
+    if remaining is None:
+        yield
+        return
+    budget.check(where)
+    usable = (hasattr(signal, "setitimer")
+              and threading.current_thread() is threading.main_thread())
+    if not usable:
+        yield
+        budget.check(where)
+        return
+
+    def ring(signum, frame):
+        raise LimitReached("time", where)
+
+    old = signal.signal(signal.SIGALRM, ring)
+    signal.setitimer(signal.ITIMER_REAL, max(remaining, 1e-3))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)

@@ -47,6 +47,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _process_start() -> float:
+    """The ``time.perf_counter()`` reading at this process's start (Linux ``/proc``, to
+    10 ms), or now where that cannot be read."""
+    import os
+    import time
+
+    now = time.perf_counter()
+    try:
+        with open("/proc/self/stat", "rb") as f:
+            # the fields after the command name, whose parentheses may hold anything;
+            # the 22nd field of the whole line, the start time in clock ticks after boot,
+            # is the 20th of these
+            start_ticks = int(f.read().rsplit(b")", 1)[1].split()[19])
+        with open("/proc/uptime", "rb") as f:
+            uptime = float(f.read().split()[0])
+        age = uptime - start_ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return now
+    # a process older than any start-up (main() called from a long-lived program) counts
+    # from this call
+    return now - age if 0.0 <= age <= 10.0 else now
+
+
 def main(argv=None) -> int:
     """Run one command.  Warnings (numpy's, matplotlib's) are held back while it runs: on
     bad input the one error line is all that stderr shows; otherwise they follow the
@@ -57,7 +80,9 @@ def main(argv=None) -> int:
     from rearrange.budget import LimitReached
     from rearrange.errors import RearrangeError
 
-    t_start = time.perf_counter()  # a command's --time-limit counts from here
+    # a command's --time-limit counts from the start of the command: of the process when
+    # this is the command line (so imports count too), else from this call
+    t_start = _process_start() if argv is None else time.perf_counter()
     parser = build_parser()
     args = parser.parse_args(argv)
     args.t_start = t_start

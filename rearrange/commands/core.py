@@ -213,6 +213,10 @@ def cmd_render(args) -> int:
     if args.plan:
         plan = load_plan(args.plan, inst.kind)
         report = check(inst, plan, args.plan, budget)
+        if not report.decided:
+            print(f"limit: the plan's check did not finish in {args.time_limit:g} s; "
+                  "nothing written")
+            return 1
         if not report:
             raise PlanError(args.plan, None if report.step is None else f"step {report.step}",
                             f"not a valid plan ({report.message});"
@@ -242,12 +246,28 @@ def cmd_render(args) -> int:
             print(f"limit: the roadmap was not finished in {args.time_limit:g} s; "
                   "nothing written")
             return 1
+    from rearrange.budget import LimitReached, alarm
+    from rearrange.io.files import atomic_output
+
+    # drawn under the budget into a temporary of our own, renamed into place only once the
+    # timer is off: a limit that strikes while drawing leaves nothing behind
+    picture = atomic_output(args.out)
     try:
-        rearrange.render(inst, plan, args.out, view=args.view)
+        with alarm(budget, "drawing"):
+            rearrange.render(inst, plan, str(picture.tmp), view=args.view)
+    except LimitReached:
+        picture.discard()
+        print(f"limit: the picture was not finished in {args.time_limit:g} s; nothing written")
+        return 1
     except (ValueError, TypeError, KeyError, IndexError) as exc:
+        picture.discard()
         # a plan check accepted that a drawing code still trips on is the plan's
         # problem as far as the user can tell: name the file, not a traceback
         raise PlanError(args.plan or args.instance, None,
                         f"cannot draw it: {type(exc).__name__}: {exc}") from None
+    except BaseException:
+        picture.discard()
+        raise
+    picture.commit()
     print(f"written {args.out}")
     return 0

@@ -87,6 +87,10 @@ def _caption(timeline: Timeline, k: int) -> str:
     return f"step {k}/{n}  {step.title if step else ''}"
 
 
+#: Pixels (one byte each) of all of an animation's frames together.
+GIF_PIXELS = 128 * 2**20
+
+
 def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 100,
               cell_px: int | None = None):
     """Write the animation of ``timeline`` to ``path`` (a ``.gif`` name)."""
@@ -94,7 +98,7 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
 
     world = timeline.world
     H, W = world.shape
-    cs = cell_px or max(10, min(32, 560 // max(W, H)))
+    cs = cell_px or max(3, min(32, 560 // max(W, H)))
     cap = max(16, cs)
     pal = _Palette()
     i_floor, i_wall, i_robot, i_trail = pal(FLOOR), pal(WALL), pal(ROBOT), pal(TRAIL)
@@ -109,6 +113,11 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
     captions = [_caption(timeline, k) for k in shown]
     # a narrow board gets a wider canvas, so that its captions fit
     wide = max(W * cs, max(int(caption_font.getlength(t)) + 8 for t in captions))
+    # every frame is held until the file is written: fewer frames of a big board
+    fit = max(2, GIF_PIXELS // (wide * (H * cs + cap)))
+    if len(shown) > fit:
+        shown = _frame_indices(len(timeline.letters), fit)
+        captions = [_caption(timeline, k) for k in shown]
 
     bg = Image.new("P", (wide, H * cs + cap), i_bg)
     bg.putpalette(pal.flat())  # every colour is registered above; copies share it
