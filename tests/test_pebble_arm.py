@@ -241,6 +241,19 @@ def test_checker_rejects_a_collision_with_the_shelf(one, solved):
     assert not report and "reach: the arm touches" in report.message
 
 
+def test_the_library_prints_nothing_into_a_commands_output(one, solved, tmp_path):
+    """PyBullet writes its build time on the process's standard error when it loads: a
+    second line beside a bad input's one error line, noise in every command's output."""
+    import subprocess
+    import sys
+
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(_plan(one, solved)))
+    r = subprocess.run([sys.executable, "-m", "rearrange", "check", str(ONE), str(path)],
+                       capture_output=True, text=True)
+    assert (r.returncode, r.stdout, r.stderr) == (0, "valid\n", "")
+
+
 def test_checker_rejects_a_missing_goal(one, solved):
     plan = _plan(one, solved)
     plan["actions"] = []

@@ -14,7 +14,9 @@ planar world, and the held object moves rigidly with the tool frame.
 """
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 import weakref
 
 import numpy as np
@@ -26,9 +28,49 @@ HELD_IN_TOOL = (0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5))    # 90 degrees about 
 REST_TOL = 1e-4
 
 
-def quat_matrix(quat) -> np.ndarray:
-    import pybullet as pb
+@contextlib.contextmanager
+def _quiet():
+    """The process's C-level standard output and error go nowhere inside: PyBullet
+    prints its build time on standard error when it loads, a second line where a bad
+    input's one error line is promised (and noise in every command's output)."""
+    import ctypes
+    import sys
 
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    try:
+        with open(os.devnull, "wb") as null:
+            os.dup2(null.fileno(), 1)
+            os.dup2(null.fileno(), 2)
+            try:
+                yield
+            finally:
+                ctypes.CDLL(None).fflush(None)  # what is still in C's buffers goes too
+    finally:
+        for fd, old in zip((1, 2), saved):
+            os.dup2(old, fd)
+            os.close(old)
+
+
+def pybullet():
+    """The ``pybullet`` module, loaded quietly (:func:`_quiet`)."""
+    import sys
+
+    if "pybullet" not in sys.modules:
+        with _quiet():
+            import pybullet  # noqa: F401
+    return sys.modules["pybullet"]
+
+
+def connect(pb) -> int:
+    """A DIRECT physics client, started quietly (:func:`_quiet`)."""
+    with _quiet():
+        return pb.connect(pb.DIRECT)
+
+
+def quat_matrix(quat) -> np.ndarray:
+    pb = pybullet()
     return np.asarray(pb.getMatrixFromQuaternion(quat), dtype=float).reshape(3, 3)
 
 
@@ -83,10 +125,9 @@ class ArmScene:
 
     def __init__(self, urdf, base, base_yaw, joints, tool_link, fingers, boxes, pose_xyz,
                  radius, height, visual=False):
-        import pybullet as pb
-
+        pb = pybullet()
         self.pb = pb
-        self.cid = cid = pb.connect(pb.DIRECT)
+        self.cid = cid = connect(pb)
         weakref.finalize(self, _disconnect, pb, cid)
         self.radius, self.height = float(radius), float(height)
         orn = pb.getQuaternionFromEuler([0, 0, base_yaw])
