@@ -4,6 +4,7 @@ caller from before the process starts, so start-up and imports are inside the bu
 Each case is a kind of work that once ran past its budget: a lower bound and a packing
 order over a 200 x 200 room, the relaxed reachability of 289 bodies, parsing and replaying a
 million-move plan, a roadmap build, a decomposition, drawing an animation."""
+import importlib.util
 import json
 import os
 import subprocess
@@ -70,11 +71,17 @@ CASES = {
     "render-roadmap": lambda f: ["render", f["shelf.json"], "--view", "roadmap", "--out",
                                  f["dir"] / "r.png"],
     "robots": lambda f: ["robots", f["boxes.json"], "--min"],
+    # the 3-D arm (the optional [arm] extra): grasps found while loading, the roadmap
+    "solve-arm": lambda f: ["solve", ROOT / "instances" / "pebble" / "arm_cavity30.json",
+                            "--out", f["dir"] / "arm.json"],
 }
+ARM = {"solve-arm"}
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_a_command_stops_within_its_time_limit_as_a_whole_process(slow, case):
+    if case in ARM and importlib.util.find_spec("pybullet") is None:
+        pytest.skip("needs the optional [arm] extra")
     argv = [str(a) for a in CASES[case](slow)] + ["--time-limit", str(LIMIT)]
     t0 = time.perf_counter()
     env = dict(os.environ, REARRANGE_CACHE=str(slow["dir"] / f"cache-{case}"))  # empty

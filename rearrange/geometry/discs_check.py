@@ -33,8 +33,10 @@ def _closest(a0, a1, b0, b1) -> float:
     return math.hypot(d0[0] + t * dv[0], d0[1] + t * dv[1])
 
 
-def check_plan(world, robots_start, steps) -> CheckReport:
-    """Replay ``steps`` (list of (object, robots)) from ``robots_start``."""
+def check_plan(world, robots_start, steps, budget=None) -> CheckReport:
+    """Replay ``steps`` (list of (object, robots)) from ``robots_start``; ``budget`` (a
+    :class:`~rearrange.budget.Budget`) is checked at every step, each a few polygon
+    queries, and raises ``LimitReached`` when it runs out."""
     from rearrange.geometry.discs import geometry
 
     ws, obs = geometry(world)
@@ -58,6 +60,8 @@ def check_plan(world, robots_start, steps) -> CheckReport:
             if math.dist(p, robots[j]) < 2 * rr - tol:
                 return CheckReport(False, None, f"robots {j} and {i} start overlapping")
     for n, (q2, robots2) in enumerate(steps):
+        if budget is not None:
+            budget.check("check")
         q2 = tuple(q2)
         robots2 = [tuple(p) for p in robots2]
         moved = [i for i in range(len(robots)) if robots[i] != robots2[i]]

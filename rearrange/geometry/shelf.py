@@ -180,7 +180,8 @@ class ShelfWorld:
         return not capsule_disc_hits(a, b, rad + self.margin, point[None], self.radius).any()
 
     # ---------------------------------------------------------------- roadmap sampling
-    def sample_configs(self, rng: np.random.Generator, count: int, held: bool) -> np.ndarray:
+    def sample_configs(self, rng: np.random.Generator, count: int, held: bool,
+                       budget=None) -> np.ndarray:
         """Free configurations for PRM* (Sec. VI): grasping configurations of discs at random
         places in and in front of the shelf ("the object is no longer required to be in a
         stable pose") and, for the transit subset, uniform joint-space samples too."""
@@ -190,6 +191,8 @@ class ShelfWorld:
         tries = 0
         while len(out) < count and tries < 50 * count + 100:
             tries += 1
+            if budget is not None:
+                budget.tick("roadmap: samples", 16)
             if not held and rng.random() < 0.3:
                 q = self.arm.sample(rng, 1)[0]
             else:

@@ -367,7 +367,7 @@ class ArmWorld:
     #: the share of :meth:`sample_configs` drawn uniformly in the joint limits
     UNIFORM_SHARE = 0.3
 
-    def sample_configs(self, rng, count: int, held: bool) -> np.ndarray:
+    def sample_configs(self, rng, count: int, held: bool, budget=None) -> np.ndarray:
         """Free configurations for PRM* (Sec. VI): grasping configurations of a cylinder held
         anywhere in and in front of the shelf, "no longer required to be in a stable pose",
         at heights from the grasp height to the top of the free space, and a share
@@ -387,12 +387,16 @@ class ArmWorld:
         tries = 0
         while len(out) < uniform and tries < 50 * uniform + 50:
             tries += 1
+            if budget is not None:  # a physics query a try: the clock is cheap beside it
+                budget.check("roadmap: samples")
             q = sc.lo + (sc.hi - sc.lo) * rng.random(len(sc.lo))
             if self.config_free(q, held):
                 out.append(q)
         tries = 0
         while len(out) < count and tries < 20 * count + 50:
             tries += 1
+            if budget is not None:  # an IK solve a try
+                budget.check("roadmap: samples")
             t = np.array([rng.uniform(x0 - 0.25, x1 - self.radius),
                           rng.uniform(y0, y1), rng.uniform(z0, max(z0, z1))])
             phi = self.bearing(t) + rng.uniform(lo_phi, hi_phi)

@@ -140,7 +140,11 @@ def _quat(sc, q):
                               physicsClientId=sc.cid)[5]
 
 
-def check_plan(world, plan: dict, source=None, step: float | None = None) -> CheckReport:
+def check_plan(world, plan: dict, source=None, step: float | None = None,
+               budget=None) -> CheckReport:
+    """Replay the plan densely (steps of ``step``, default half the model's resolution);
+    ``budget`` (a :class:`~rearrange.budget.Budget`) is checked at every configuration, a
+    physics query each, and raises ``LimitReached`` when it runs out."""
     actions = parse_actions(world, plan, source)
     step = world.resolution / 2 if step is None else step
     rp = _Replay(world)
@@ -163,6 +167,8 @@ def check_plan(world, plan: dict, source=None, step: float | None = None) -> Che
             for a, b in zip(seg[:-1], seg[1:]):
                 n = world.steps(a, b, name == "transfer", step=step)
                 for t in np.linspace(0.0, 1.0, n + 1)[1:]:
+                    if budget is not None:
+                        budget.check("check")
                     why = rp.problem(a + t * (b - a))
                     if why:
                         return CheckReport(False, i, f"{name}: {why} at configuration "

@@ -241,10 +241,15 @@ def load_pebble_arm(data: dict, source: str | None = None):
     if not world.config_free(np.asarray(safe), held=False):
         fail("field 'safe'", "the safe configuration collides with the shelf or an obstacle")
     safe_hits = world.pose_hits(np.asarray(safe), held=False)
+    from rearrange.io import LOAD_BUDGET
+
+    budget = LOAD_BUDGET.get()  # the command's: a pose's grasps are many IK solves
     keep, extra = [], 0
     for i, p in enumerate(allp):
         if where[p] is None and extra >= count:
             continue                  # enough sampled poses: the rest are not looked at
+        if budget is not None:
+            budget.check("loading: the stable poses' grasps")
         why = world.disc_problem(p, margin)
         if not why and safe_hits[i]:
             why = "the safe configuration touches the cylinder"

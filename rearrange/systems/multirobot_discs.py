@@ -121,7 +121,7 @@ def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
     from rearrange.io.multirobot_discs import parse_plan
 
     starts, steps = parse_plan(instance, plan, source)
-    return check_plan(instance, starts, steps)
+    return check_plan(instance, starts, steps, budget)
 
 
 def plan_to_dict(instance, result: Result) -> dict:

@@ -54,10 +54,10 @@ def load(data: dict, source: str | None = None):
 
 def check(instance, plan: dict, source=None, budget=None):
     """Replay a plan that :func:`rearrange.io.plans.check` has validated (densely, in the
-    physics library; the budget is not consulted inside one replay)."""
+    physics library, under ``budget``)."""
     from rearrange.geometry.shelf3d_check import check_plan
 
-    return check_plan(instance, plan, source)
+    return check_plan(instance, plan, source, budget=budget)
 
 
 def plan_to_dict(instance, result) -> dict:

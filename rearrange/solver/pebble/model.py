@@ -41,5 +41,6 @@ class ManipulationModel(Protocol):
     def steps(self, q0, q1, held: bool) -> int:
         """Samples for checking the straight edge ``q0-q1`` at the model's resolution."""
 
-    def sample_configs(self, rng, count: int, held: bool) -> np.ndarray:
-        """Free configurations for the PRM* exploration of one subset."""
+    def sample_configs(self, rng, count: int, held: bool, budget=None) -> np.ndarray:
+        """Free configurations for the PRM* exploration of one subset; ``budget`` (a
+        :class:`~rearrange.budget.Budget`) checked while drawing them."""

@@ -121,7 +121,7 @@ def build_roadmap(model, *, transit_samples: int = 120, transfer_samples: int = 
     for mode, count in ((TRANSIT, transit_samples), (TRANSFER, transfer_samples)):
         if budget is not None:
             budget.check("roadmap: samples")
-        for q in model.sample_configs(rng, count, held=mode == TRANSFER):
+        for q in model.sample_configs(rng, count, held=mode == TRANSFER, budget=budget):
             add(q, mode, SAMPLE, -1)
     q = np.asarray(qs)
     mode_of = np.asarray(modes, dtype=np.int8)
@@ -168,8 +168,8 @@ def check_edges(model, q, mode, pairs, progress=None, chunk: int = 4000, budget=
         # a model whose queries are one configuration at a time checks edge by edge (and
         # can stop at the first collision)
         for e, (u, v) in enumerate(pairs):
-            if budget is not None:
-                budget.tick("roadmap: edges", 64)
+            if budget is not None:  # an edge is many physics queries: check at each
+                budget.check("roadmap: edges")
             good, hit = model.check_edge(q[u], q[v], mode[u] == TRANSFER)
             ok[e] = good
             hits[e, sorted(hit)] = True
