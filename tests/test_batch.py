@@ -127,7 +127,7 @@ def test_a_dask_worker_killed_mid_run_loses_nothing(reference, cluster, tmp_path
         victim, t0 = None, time.monotonic()
         while victim is None and th.is_alive() and time.monotonic() - t0 < 60:
             for worker, keys in client.processing().items():
-                if any(re.search(rf"-{SLOW}-\d+$", str(k)) for k in keys):
+                if any(re.search(rf"[-_]{SLOW}\.\d+(_|$)", str(k)) for k in keys):
                     victim = worker
             time.sleep(0.05)
         assert victim is not None, "the slow task was never seen running"

@@ -1,7 +1,10 @@
 """The Dask executor: the same tasks on an existing ``distributed`` cluster.
 
-Each task is one ``client.submit`` of :func:`rearrange.batch.pool.run_isolated`: the Dask
-worker hands it to a worker process of its own (one per Dask worker thread, started once,
+Tasks go to the cluster in groups (:data:`MAX_GROUP` at most, a few groups per worker
+thread), each group one ``client.submit`` of :func:`rearrange.batch.pool.run_isolated_group`:
+a Dask task costs a few milliseconds of scheduling and transfer whatever it holds, which on
+small instances was a third of the solve time.  The Dask worker hands each task of the
+group to a worker process of its own (one per Dask worker thread, started once,
 importing the package once), so a task has the same memory share, hard stop and crash
 handling as in the local pool, and a solve that runs out of memory or crashes never takes
 the Dask worker (its heartbeats, its other tasks) down with it.  The runner above sees the
@@ -17,6 +20,7 @@ Dask is an optional extra: ``pip install 'rearrange[dask]'`` (``dask`` and
 from __future__ import annotations
 
 import uuid
+from collections import deque
 
 from rearrange.batch.pool import Crash
 from rearrange.errors import RearrangeError
@@ -35,6 +39,14 @@ def _client(scheduler):
         raise RearrangeError(f"--scheduler {scheduler}: cannot connect: {exc}") from None
 
 
+#: Tasks of one Dask task at most: enough to make the scheduler's cost per task small,
+#: few enough that a group that has to run again (its Dask worker died) is little work.
+MAX_GROUP = 16
+#: Groups per worker thread the queued tasks are cut into at least, so that the cluster
+#: balances them (a long instance does not hold a whole share of the batch).
+GROUPS_PER_THREAD = 4
+
+
 class DaskExecutor:
     """``submit(tid, payload)`` / ``next_done()`` on a Dask cluster (an address such as
     ``tcp://host:8786``, a ``distributed.Client`` or a cluster object).  ``isolate=False``
@@ -51,38 +63,57 @@ class DaskExecutor:
             scheduler = scheduler.scheduler_address  # a cluster: connect a client to it
         self.client, self.owned = _client(scheduler)
         self.run = uuid.uuid4().hex[:8]  # keys unique across runs on one cluster
-        self.futures: dict = {}
+        self.futures: dict = {}  # key -> the tids of its group, in order
         self.attempt: dict = {}
+        self.queued: list = []  # (tid, payload) submitted, not yet sent
+        self.answers: deque = deque()  # (tid, outcome) of finished groups, not yet taken
         # with_results: the client fetches each result in the background as its task
         # finishes; fetching them one by one in next_done() cost a round trip to a worker
         # per task (about 10 ms: a third more than the local pool on small mazes)
         self.stream = as_completed(with_results=True, raise_errors=False)
 
     def submit(self, tid, payload: dict) -> None:
-        from rearrange.batch.pool import run_isolated
-        from rearrange.batch.worker import run_task
+        self.attempt[tid] = self.attempt.get(tid, 0) + 1
+        self.queued.append((tid, payload))
 
-        n = self.attempt[tid] = self.attempt.get(tid, 0) + 1
-        fut = self.client.submit(run_isolated if self.isolate else run_task, payload,
-                                 pure=False,
-                                 key=f"rearrange-batch-{self.run}-{tid}-{n}")
-        self.futures[fut.key] = tid
-        self.stream.add(fut)
+    def _send(self) -> None:
+        """The queued tasks to the cluster, cut into groups."""
+        from rearrange.batch.pool import run_group, run_isolated_group
+
+        threads = max(1, sum(self.client.nthreads().values()))
+        size = max(1, min(MAX_GROUP, len(self.queued) // (threads * GROUPS_PER_THREAD)))
+        for i in range(0, len(self.queued), size):
+            group = self.queued[i:i + size]
+            tids = [tid for tid, _ in group]
+            # the key names each task and attempt of the group: "...-3.1_4.1_5.2"
+            name = "_".join(f"{tid}.{self.attempt[tid]}" for tid in tids)
+            fut = self.client.submit(run_isolated_group if self.isolate else run_group,
+                                     [p for _, p in group], pure=False,
+                                     key=f"rearrange-batch-{self.run}-{name}")
+            self.futures[fut.key] = tids
+            self.stream.add(fut)
+        self.queued = []
 
     def next_done(self):
-        fut, outcome = next(self.stream)
-        tid = self.futures.pop(fut.key)
-        try:
-            if fut.status == "error":
-                exc = fut.exception()
-                return tid, Crash(_crash_text(exc))
-            if fut.status == "cancelled":
-                return tid, Crash("the task was cancelled on the cluster")
-            if "crash" in outcome:
-                return tid, Crash(*outcome["crash"])
-            return tid, outcome
-        finally:
-            fut.release()
+        if self.queued:
+            self._send()
+        while not self.answers:
+            fut, outcomes = next(self.stream)
+            tids = self.futures.pop(fut.key)
+            try:
+                if fut.status == "error":
+                    crash = Crash(_crash_text(fut.exception()))
+                    self.answers.extend((tid, crash) for tid in tids)
+                elif fut.status == "cancelled":
+                    crash = Crash("the task was cancelled on the cluster")
+                    self.answers.extend((tid, crash) for tid in tids)
+                else:
+                    self.answers.extend(
+                        (tid, Crash(*out["crash"]) if "crash" in out else out)
+                        for tid, out in zip(tids, outcomes))
+            finally:
+                fut.release()
+        return self.answers.popleft()
 
     def close(self, kill: bool = False) -> None:
         for key in list(self.futures):

@@ -233,3 +233,17 @@ def run_isolated(payload: dict) -> dict:
     if isinstance(outcome, Crash):
         return {"crash": [outcome.message, outcome.status]}
     return outcome
+
+
+def run_isolated_group(payloads: list) -> list:
+    """:func:`run_isolated` for each of several tasks in turn: one Dask task for a group
+    of small ones, whose answers (or crashes) are each their own."""
+    return [run_isolated(p) for p in payloads]
+
+
+def run_group(payloads: list) -> list:
+    """:func:`~rearrange.batch.worker.run_task` for each of several tasks, in this thread
+    (the Dask executor without isolation)."""
+    from rearrange.batch.worker import run_task
+
+    return [run_task(p) for p in payloads]
