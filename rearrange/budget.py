@@ -116,7 +116,7 @@ def alarm(budget: Budget, where: str) -> Iterator[None]:
         budget.check(where)
         return
 
-    def ring(signum, frame):
+    def ring(signum: int, frame: object) -> None:
         raise LimitReached("time", where)
 
     old = signal.signal(signal.SIGALRM, ring)

@@ -22,8 +22,12 @@ changes a plan (a test checks it on random grids).
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from rearrange.budget import Budget
 
 #: Grids with more cells than this are labelled by scipy.
 SCIPY_ABOVE = 4096
@@ -122,7 +126,8 @@ class BlockedRegions:
     (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since labelling is the
     costly step of every search over placements and robot regions."""
 
-    def __init__(self, free: np.ndarray, H: int, W: int, budget=None, where: str = "") -> None:
+    def __init__(self, free: np.ndarray, H: int, W: int, budget: Budget | None = None,
+                 where: str = "") -> None:
         self.free = np.asarray(free, dtype=bool).ravel()
         self.H, self.W = H, W
         self.budget = budget
@@ -133,7 +138,7 @@ class BlockedRegions:
     def __len__(self) -> int:
         return len(self._labels)
 
-    def at(self, key, cells) -> np.ndarray:
+    def at(self, key: object, cells: int | np.ndarray) -> np.ndarray:
         """The labels with ``cells`` (flat indices) blocked; ``key`` names the placement."""
         lab = self._labels.get(key)
         if lab is None:

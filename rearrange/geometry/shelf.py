@@ -16,13 +16,16 @@ import json
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Sequence, cast
+from typing import TYPE_CHECKING, Any, Sequence, cast
 
 import numpy as np
 import numpy.typing as npt
 
 from rearrange.geometry.arm import PlanarArm
 from rearrange.geometry.shelf_geom import PolygonSet, box_polygon, capsule_disc_hits
+
+if TYPE_CHECKING:
+    from rearrange.budget import Budget
 
 
 @dataclass(frozen=True)
@@ -181,7 +184,7 @@ class ShelfWorld:
 
     # ---------------------------------------------------------------- roadmap sampling
     def sample_configs(self, rng: np.random.Generator, count: int, held: bool,
-                       budget=None) -> np.ndarray:
+                       budget: Budget | None = None) -> np.ndarray:
         """Free configurations for PRM* (Sec. VI): grasping configurations of discs at random
         places in and in front of the shelf ("the object is no longer required to be in a
         stable pose") and, for the transit subset, uniform joint-space samples too."""
