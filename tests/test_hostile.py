@@ -239,6 +239,45 @@ def test_multirobot_count_is_bounded(tmp_path, capsys):
     bad_input(capsys, "solve", i, names=i, field="field 'robots.count'")
 
 
+@pytest.mark.parametrize("cmd", ["solve", "robots", "render"])
+def test_a_decomposition_too_large_is_refused_before_it_starts(tmp_path, capsys, cmd):
+    """40 boxes at arbitrary coordinates: 228,435 strata of 27,889-cell robot grids."""
+    import random
+
+    rng = random.Random(3)
+    obstacles = []
+    for _ in range(40):
+        x, y = rng.uniform(1, 28), rng.uniform(1, 18)
+        obstacles.append([round(x, 6), round(y, 6), round(x + rng.uniform(0.3, 1.7), 6),
+                          round(y + rng.uniform(0.3, 1.7), 6)])
+    i = write(tmp_path, "float40.json", {
+        "kind": "multirobot-boxes", "workspace": [0, 0, 30, 20], "obstacles": obstacles,
+        "object": {"size": [1, 1], "start": [0, 0], "goal": [29, 19]},
+        "robots": {"size": [0.7, 0.7], "count": 3}})
+    out = tmp_path / ("t.png" if cmd == "render" else "s.json")
+    argv = {"solve": ["solve", i, "--out", out], "robots": ["robots", i, "--min"],
+            "render": ["render", i, "--view", "tiling", "--out", out]}[cmd]
+    bad_input(capsys, *argv, names=i, field="field 'obstacles'")
+    assert not out.exists()
+
+
+def test_a_decomposition_with_a_tiny_grid_cache_is_the_same(monkeypatch):
+    """The robot grids a decomposition keeps are bounded; one that recomputes them after
+    evicting every one is the same decomposition."""
+    import rearrange.geometry.boxes_decomposition as bd
+
+    world = rearrange.load(INST / "multirobot" / "fig5_4_6_9.json")
+    pts = [world.units.point(world.object_start), world.units.point(world.object_goal)]
+    full = bd.Decomposition(world.units, pts)
+    monkeypatch.setattr(bd, "GRID_CACHE_BYTES", 1)
+    tiny = bd.Decomposition(world.units, pts)
+    assert len(tiny._grids) == 1 and len(full._grids) > 1
+    assert [(s.index, s.ncomp, s.ec, s.ec_comp) for s in tiny.strata] == \
+        [(s.index, s.ncomp, s.ec, s.ec_comp) for s in full.strata]
+    assert [(i.low, i.high, i.relation, i.pushers) for i in tiny.incidences] == \
+        [(i.low, i.high, i.relation, i.pushers) for i in full.incidences]
+
+
 def test_pebble_waypoint_jump_is_bounded(tmp_path, capsys):
     q = [1.0471975511965976, -2.6179938779914944, 1.0471975511965976]
     plan = {"status": "solved", "actions": [

@@ -194,6 +194,22 @@ def cmd_check(args) -> int:
     return 0 if report else 1
 
 
+def stopped(args, what: str, why: object) -> str:
+    """The line a command prints when a budget stops it: which one ran out (``why``: a
+    :class:`LimitReached`, a ``MemoryError`` or the check's message) and that nothing was
+    written."""
+    memory = isinstance(why, MemoryError) or getattr(why, "what", None) == "memory" \
+        or "memory" in str(why)
+    if memory:
+        limit = "the memory limit" + (f" of {args.memory_limit:g} MB"
+                                      if getattr(args, "memory_limit", None) else "")
+    elif args.time_limit is not None:
+        limit = f"the time limit of {args.time_limit:g} s"
+    else:
+        limit = "its budget"
+    return f"limit: {what} did not finish within {limit}; nothing written"
+
+
 def cmd_render(args) -> int:
     """Check everything that can be wrong before drawing: the output's name, the
     instance, the plan (and that ``check`` accepts it), the view; then draw."""
@@ -214,8 +230,7 @@ def cmd_render(args) -> int:
         plan = load_plan(args.plan, inst.kind)
         report = check(inst, plan, args.plan, budget)
         if not report.decided:
-            print(f"limit: the plan's check did not finish in {args.time_limit:g} s; "
-                  "nothing written")
+            print(stopped(args, "the plan's check", report.message))
             return 1
         if not report:
             raise PlanError(args.plan, None if report.step is None else f"step {report.step}",
@@ -232,9 +247,8 @@ def cmd_render(args) -> int:
 
         try:
             prepare(inst, with_goal=inst.object_goal is not None, budget=budget)
-        except (LimitReached, MemoryError):
-            print(f"limit: the decomposition did not finish in {args.time_limit:g} s; "
-                  "nothing written")
+        except (LimitReached, MemoryError) as exc:
+            print(stopped(args, "the decomposition", exc))
             return 1
     if inst.kind == "pebble-shelf" and args.view == "roadmap":
         from rearrange.budget import LimitReached
@@ -242,9 +256,8 @@ def cmd_render(args) -> int:
 
         try:  # built under the budget and cached, where the drawing finds it
             roadmap_for(inst, budget=budget)
-        except (LimitReached, MemoryError):
-            print(f"limit: the roadmap was not finished in {args.time_limit:g} s; "
-                  "nothing written")
+        except (LimitReached, MemoryError) as exc:
+            print(stopped(args, "the roadmap", exc))
             return 1
     from rearrange.budget import LimitReached, alarm
     from rearrange.io.files import atomic_output
@@ -255,9 +268,9 @@ def cmd_render(args) -> int:
     try:
         with alarm(budget, "drawing"):
             rearrange.render(inst, plan, str(picture.tmp), view=args.view)
-    except LimitReached:
+    except (LimitReached, MemoryError) as exc:
         picture.discard()
-        print(f"limit: the picture was not finished in {args.time_limit:g} s; nothing written")
+        print(stopped(args, "the picture", exc))
         return 1
     except (ValueError, TypeError, KeyError, IndexError) as exc:
         picture.discard()

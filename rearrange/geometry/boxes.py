@@ -176,3 +176,44 @@ def robot_free_space(world: BoxWorld, q_m, grid_size: float | None = None):
         return MultiPolygon([free]) if not free.is_empty else MultiPolygon()
     polys = [g for g in getattr(free, "geoms", []) if isinstance(g, Polygon) and g.area > 0]
     return MultiPolygon(polys)
+
+
+def critical_coordinates(uw, axis: int, extra=()) -> list:
+    """Critical object coordinates along ``axis`` (0: x, 1: y) inside the object's range."""
+    size_r = uw.wr if axis == 0 else uw.hr
+    size_m = uw.wm if axis == 0 else uw.hm
+    lo, hi = uw.object_range()[axis], uw.object_range()[axis + 2]
+    fixed = {uw.robot_range()[axis], uw.robot_range()[axis + 2]}
+    for o in uw.obs:
+        cb = uw.robot_cbox(o)
+        fixed.update((cb[axis], cb[axis + 2]))
+    out = {lo, hi}
+    for f in fixed:
+        out.update((f + size_r, f - size_m))
+    for o in uw.obs:  # boundaries of Q_M^free
+        out.update((o[axis] - size_m, o[axis + 2]))
+    out.update(extra)
+    return sorted(c for c in out if lo <= c <= hi)
+
+
+#: The most grid cells a decomposition may label: object positions (strata, counted on
+#: the critical-coordinate grid) times the cells of one robot grid (docs/input_limits.md).
+MAX_DECOMPOSITION_CELLS = 10**9
+
+
+def decomposition_size(uw: UnitWorld, extra=()) -> tuple[int, int]:
+    """``(strata, cells)``: an upper bound on the strata of the exact decomposition and the
+    cells of each robot grid it labels, counted from the critical coordinates alone, before
+    any work: their product is the work (and, kept, the memory) the decomposition costs."""
+    strata = 1
+    cells = 1
+    for axis in (0, 1):
+        n = len(critical_coordinates(uw, axis, [p[axis] for p in extra]))
+        strata *= max(1, 2 * n - 1)
+        r = uw.robot_range()
+        lines = {r[axis], r[axis + 2]}
+        for o in uw.obs:
+            cb = uw.robot_cbox(o)
+            lines.update((cb[axis], cb[axis + 2]))
+        cells *= 2 * (len(lines) + 2) - 1  # and the object's two sides
+    return strata, cells

@@ -24,11 +24,13 @@ bijection (the same component structure, tracked), found by union-find on
 """
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 from networkx.utils import UnionFind
 
 from rearrange.budget import LimitReached
+from rearrange.geometry.boxes import critical_coordinates
 from rearrange.geometry.boxes_arrangement import (
     locate,
     midpoint,
@@ -37,6 +39,8 @@ from rearrange.geometry.boxes_arrangement import (
 )
 
 DIRECTIONS = ((1, 0), (-1, 0), (0, 1), (0, -1))
+#: Bytes of robot grids a decomposition keeps (see :meth:`Decomposition.grid`).
+GRID_CACHE_BYTES = 256 * 2**20
 
 
 @dataclass
@@ -76,24 +80,6 @@ class Incidence:
         return len(set(lefts)) == len(lefts) and len(set(rights)) == len(rights)
 
 
-def critical_coordinates(uw, axis: int, extra=()) -> list:
-    """Critical object coordinates along ``axis`` (0: x, 1: y) inside the object's range."""
-    size_r = uw.wr if axis == 0 else uw.hr
-    size_m = uw.wm if axis == 0 else uw.hm
-    lo, hi = uw.object_range()[axis], uw.object_range()[axis + 2]
-    fixed = {uw.robot_range()[axis], uw.robot_range()[axis + 2]}
-    for o in uw.obs:
-        cb = uw.robot_cbox(o)
-        fixed.update((cb[axis], cb[axis + 2]))
-    out = {lo, hi}
-    for f in fixed:
-        out.update((f + size_r, f - size_m))
-    for o in uw.obs:  # boundaries of Q_M^free
-        out.update((o[axis] - size_m, o[axis + 2]))
-    out.update(extra)
-    return sorted(c for c in out if lo <= c <= hi)
-
-
 class Decomposition:
     """Strata of Q_M^free, their components, the incidences between them and the ECs.
 
@@ -105,7 +91,8 @@ class Decomposition:
         self.qy = critical_coordinates(uw, 1, [p[1] for p in extra_points])
         self.strata: list[Stratum] = []
         self.by_index: dict = {}
-        self._grids: dict = {}
+        self._grids: OrderedDict = OrderedDict()  # most recently used last
+        self._grid_bytes = 0
         nx, ny = 2 * len(self.qx) - 1, 2 * len(self.qy) - 1
         for i in range(nx):
             if budget is not None and budget.expired():
@@ -133,10 +120,20 @@ class Decomposition:
 
     # --- helpers ----------------------------------------------------------------------
     def grid(self, q):
+        """The robot grid with the object at ``q``, remembered within
+        :data:`GRID_CACHE_BYTES` (least recently used out): a world of many float
+        coordinates has hundreds of thousands of strata, and kept, their grids took 18 GB."""
         q = tuple(q)
-        if q not in self._grids:
-            self._grids[q] = robot_grid(self.uw, [q])
-        return self._grids[q]
+        g = self._grids.get(q)
+        if g is not None:
+            self._grids.move_to_end(q)
+            return g
+        g = self._grids[q] = robot_grid(self.uw, [q])
+        self._grid_bytes += g.base.size * 5  # the mask and its int32 labels
+        while self._grid_bytes > GRID_CACHE_BYTES and len(self._grids) > 1:
+            _, old = self._grids.popitem(last=False)
+            self._grid_bytes -= old.base.size * 5
+        return g
 
     def locate(self, q) -> int | None:
         """The stratum containing object position ``q`` (units), or None if not free."""

@@ -75,6 +75,20 @@ def ncomp(prep: PreparedProblem, node: int) -> int:
     return prep.ftg.nodes[node]["ncomp"]
 
 
+def _check_size(world, uw, pts) -> None:
+    """Work sized by the file is checked against a documented limit before it starts."""
+    from rearrange.errors import InstanceError
+    from rearrange.geometry.boxes import MAX_DECOMPOSITION_CELLS, decomposition_size
+
+    strata, cells = decomposition_size(uw, pts)
+    if strata * cells > MAX_DECOMPOSITION_CELLS:
+        raise InstanceError(world.source, "field 'obstacles'",
+                            f"the exact decomposition would label up to {strata:,} object "
+                            f"positions' robot grids of {cells:,} cells ({strata * cells:.1e} "
+                            f"in all): over the limit of {MAX_DECOMPOSITION_CELLS:.0e} "
+                            "(docs/input_limits.md)")
+
+
 class Prepared:
     """A box world's decomposition and FTG, cut through the query's start and goal
     (Sec. 7.3); implements :class:`PreparedProblem`."""
@@ -86,6 +100,7 @@ class Prepared:
         self.world = world
         self.uw = world.units
         pts = [self.uw.point(p) for p in points]
+        _check_size(world, self.uw, pts)
         self.dec = Decomposition(self.uw, pts, budget)
         self.ftg = feasible_transition_graph(self.dec)
         self.nodes = [self.dec.locate(p) for p in pts]
