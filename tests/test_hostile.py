@@ -278,6 +278,24 @@ def test_a_decomposition_with_a_tiny_grid_cache_is_the_same(monkeypatch):
         [(i.low, i.high, i.relation, i.pushers) for i in full.incidences]
 
 
+def test_an_animation_of_a_long_valid_plan_has_a_bounded_number_of_frames(
+        tmp_path, capsys, doorway_plan):
+    """A robot that steps back and forth 30,000 times: a valid plan, drawn in at most
+    240 frames (every frame is held until the file is written)."""
+    from PIL import Image
+
+    plan = copy.deepcopy(doorway_plan)
+    x, y = plan["robots_start"][1]
+    plan["steps"].insert(0, {"type": "transit", "robot": 1,
+                             "path": [[x, y], [x, y + 0.5]] * 15000 + [[x, y]]})
+    p = write(tmp_path, "long.json", plan)
+    assert run(capsys, "check", DOORWAY, p)[0] == 0
+    out = tmp_path / "long.gif"
+    assert run(capsys, "render", DOORWAY, p, "--out", out)[0] == 0
+    with Image.open(out) as im:
+        assert im.n_frames <= 240
+
+
 def test_pebble_waypoint_jump_is_bounded(tmp_path, capsys):
     q = [1.0471975511965976, -2.6179938779914944, 1.0471975511965976]
     plan = {"status": "solved", "actions": [

@@ -15,7 +15,7 @@ import rearrange
 from rearrange.errors import InstanceError, PlanError
 from rearrange.io.grid_push import load_grid_push, to_dict
 from rearrange.render.grid import choose_steps, render_grid
-from rearrange.render.grid_gif import _frame_indices
+from rearrange.render.frames import frame_indices
 from rearrange.render.grid_plan import Step, replay_plan
 from rearrange.render.precedence import edge_kind, precedence_figure, to_dot
 from rearrange.solver.push.precedence import maximal_precedence_graph
@@ -124,7 +124,7 @@ def test_long_plan_gif_is_thinned(tmp_path):
 @settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2000), st.integers(2, 400))
 def test_frame_indices_keep_first_and_last(n, max_frames):
-    ks = _frame_indices(n, max_frames)
+    ks = frame_indices(n + 1, max_frames)  # the configurations of an n-move plan
     assert ks[0] == 0 and ks[-1] == n
     assert ks == sorted(set(ks))
     assert len(ks) <= max_frames

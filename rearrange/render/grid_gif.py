@@ -9,6 +9,7 @@ that is what keeps a few hundred frames within a second or two.
 """
 from __future__ import annotations
 
+from rearrange.render.frames import frame_indices
 from rearrange.render.grid_plan import FLOOR, PERTURB, ROBOT, TRAIL, WALL, Timeline, \
     body_colours, label_cell, outline_edges
 
@@ -66,16 +67,6 @@ def _dashed(draw, edges, cs, fill, width):
                       fill=fill, width=width)
 
 
-def _frame_indices(n_moves: int, max_frames: int) -> list[int]:
-    """Configurations to show: all of them, or ``max_frames`` spread evenly, keeping the
-    first and the last."""
-    total = n_moves + 1
-    if total <= max_frames:
-        return list(range(total))
-    k = max(2, max_frames)
-    return sorted({round(j * n_moves / (k - 1)) for j in range(k)})
-
-
 def _caption(timeline: Timeline, k: int) -> str:
     n = len(timeline.letters)
     if k == 0:
@@ -109,14 +100,14 @@ def write_gif(timeline: Timeline, path, max_frames: int = 300, frame_ms: int = 1
 
     label_font = _font(max(8, int(cs * 0.5)))
     caption_font = _font(max(10, int(cap * 0.65)))
-    shown = _frame_indices(len(timeline.letters), max_frames)
+    shown = frame_indices(len(timeline.letters) + 1, max_frames)
     captions = [_caption(timeline, k) for k in shown]
     # a narrow board gets a wider canvas, so that its captions fit
     wide = max(W * cs, max(int(caption_font.getlength(t)) + 8 for t in captions))
     # every frame is held until the file is written: fewer frames of a big board
     fit = max(2, GIF_PIXELS // (wide * (H * cs + cap)))
     if len(shown) > fit:
-        shown = _frame_indices(len(timeline.letters), fit)
+        shown = frame_indices(len(timeline.letters) + 1, fit)
         captions = [_caption(timeline, k) for k in shown]
 
     bg = Image.new("P", (wide, H * cs + cap), i_bg)

@@ -156,7 +156,9 @@ def _animate(world, plan, out, fps):
     from matplotlib.animation import FuncAnimation, PillowWriter
     from matplotlib.patches import Rectangle
 
-    frames = _frames(world, plan)
+    from rearrange.render.frames import thin
+
+    frames = thin(_frames(world, plan))
     fig, ax = plt.subplots(figsize=(6, 4.5))
 
     def draw(k):
@@ -177,7 +179,7 @@ def _animate(world, plan, out, fps):
         ax.set_xlim(x0 - 0.5, x1 + 0.5)
         ax.set_ylim(y0 - 0.5, y1 + 0.5)
         ax.set_aspect("equal")
-        ax.set_title(f"step {k}/{len(frames) - 1}")
+        ax.set_title(f"frame {k + 1}/{len(frames)}")
 
     anim = FuncAnimation(fig, draw, frames=len(frames))
     with atomic_output(out) as tmp:

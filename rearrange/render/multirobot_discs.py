@@ -113,15 +113,17 @@ def _animate(world, plan, out, fps=6):
         from rearrange.errors import PlanError
 
         raise PlanError(None, None, "an animation needs a plan with steps")
-    frames = [(world.object_start, plan["robots_start"])] + \
-        [(s["object"], s["robots"]) for s in plan["steps"]]
+    from rearrange.render.frames import thin
+
+    frames = thin([(world.object_start, plan["robots_start"])] +
+                  [(s["object"], s["robots"]) for s in plan["steps"]])
     fig, ax = plt.subplots(figsize=(6, 4.5))
 
     def draw(k):
         ax.clear()
         _world(ax, world)
         _discs(ax, world, *frames[k])
-        ax.set_title(f"step {k} / {len(frames) - 1}")
+        ax.set_title(f"frame {k + 1} / {len(frames)}")
 
     anim = FuncAnimation(fig, draw, frames=len(frames))
     with atomic_output(out) as tmp:

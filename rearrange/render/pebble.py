@@ -63,10 +63,9 @@ def render_pebble(world, plan, out, view=None, fps: int = 20, max_frames: int = 
     if out.endswith(".gif"):
         if not plan or not plan.get("actions"):
             raise ValueError("an animation needs a plan with actions")
-        frames = _frames(world, plan, start)
-        if len(frames) > max_frames:
-            idx = np.linspace(0, len(frames) - 1, max_frames).round().astype(int)
-            frames = [frames[i] for i in idx]
+        from rearrange.render.frames import thin
+
+        frames = thin(_frames(world, plan, start), max_frames)
         from matplotlib.animation import FuncAnimation, PillowWriter
 
         fig, ax = plt.subplots(figsize=(5, 4), dpi=80)

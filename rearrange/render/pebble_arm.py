@@ -94,8 +94,10 @@ def render_pebble_arm(world, plan, out, view=None):
         if not plan or not plan.get("actions"):
             frames = [st.frame(world.safe, _centres(world, world.start))]
         else:
+            from rearrange.render.frames import thin
+
             frames = [st.frame(q, c, HELD_IN_TOOL if h else None)
-                      for q, c, h in plan_frames(world, plan)]
+                      for q, c, h in thin(plan_frames(world, plan))]
         images = [Image.fromarray(f) for f in frames]
         with atomic_output(out) as path:
             images[0].save(path, format="GIF", save_all=True, append_images=images[1:],
