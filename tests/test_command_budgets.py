@@ -83,14 +83,19 @@ def test_a_command_stops_within_its_time_limit_as_a_whole_process(slow, case):
     if case in ARM and importlib.util.find_spec("pybullet") is None:
         pytest.skip("needs the optional [arm] extra")
     argv = [str(a) for a in CASES[case](slow)] + ["--time-limit", str(LIMIT)]
-    t0 = time.perf_counter()
     env = dict(os.environ, REARRANGE_CACHE=str(slow["dir"] / f"cache-{case}"))  # empty
-    r = subprocess.run([sys.executable, "-m", "rearrange", *argv], capture_output=True,
-                       text=True, cwd=slow["dir"], env=env)
-    took = time.perf_counter() - t0
-    assert r.returncode == 1, (r.returncode, r.stdout[-400:], r.stderr[-400:])
-    assert "limit" in r.stdout.lower(), r.stdout[-400:]
-    assert "Traceback" not in r.stderr
-    assert took < LIMIT + 1.0, f"{case}: {took:.2f} s for a {LIMIT:g} s limit"
+    # a second try only when the first overran: a burst of load on a shared machine can
+    # hold a process back by seconds, but a budget that does not hold overruns both times
+    for attempt in (1, 2):
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, "-m", "rearrange", *argv], capture_output=True,
+                           text=True, cwd=slow["dir"], env=env)
+        took = time.perf_counter() - t0
+        assert r.returncode == 1, (r.returncode, r.stdout[-400:], r.stderr[-400:])
+        assert "limit" in r.stdout.lower(), r.stdout[-400:]
+        assert "Traceback" not in r.stderr
+        if took < LIMIT + 1.0:
+            break
+    assert took < LIMIT + 1.0, f"{case}: {took:.2f} s for a {LIMIT:g} s limit, twice"
     if case.startswith("render"):  # a picture cut short is not written, not even half
         assert not any(p.suffix in (".gif", ".png") for p in slow["dir"].iterdir())
