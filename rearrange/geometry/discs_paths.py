@@ -5,7 +5,19 @@ The free region is a polygon of robot *centres*.  Paths are found on a grid of p
 whose points keep a clearance of ``h`` inside the region, so that the straight segment
 between 8-neighbours stays inside (its midpoint is within h/sqrt(2) of a grid point), then
 shortened by replacing runs of vertices with a straight segment wherever the region
-contains it.  The pitch is halved (a few times) when a narrow passage defeats the grid.
+contains it.  The pitch is halved once when a narrow passage defeats the grid.
+
+The grid is fast but needs clearance: a passage narrower than about the pitch, which the
+planner's components count as open (a passage of the workspace just over a robot's
+width leaves a sliver of F_R), has no grid points.  So when the grid fails, the exact
+finder :func:`visibility_path` decides: a shortest path in a closed polygonal domain is a
+polygonal chain whose inner vertices are reflex vertices of the domain (Lee & Preparata,
+*Euclidean shortest paths in the presence of rectilinear barriers*, Networks 1984; the
+visibility-graph argument), so A* over the reflex vertices, with an edge wherever the
+region *covers* the segment, finds a path exactly when ``a`` and ``b`` lie in one
+component of the region.  The executor therefore fails to connect two points only where
+the planner's own polygons separate them: planner and executor share one clearance
+semantics (that of the inflated radii, see ``geometry.discs``).
 """
 from __future__ import annotations
 
@@ -90,8 +102,70 @@ def shorten(pts, pr):
     return out
 
 
-def transit_path(region, a, b, h, budget=None, refinements=3):
-    """A polyline from ``a`` to ``b`` inside ``region`` (``None`` when none is found)."""
+def reflex_vertices(region) -> list:
+    """The vertices of ``region``'s rings where its interior angle is 180 degrees or more
+    (nearly straight ones included: keeping a vertex too many never loses a path)."""
+    out = []
+    for poly in getattr(region, "geoms", [region]):
+        if poly.is_empty or poly.geom_type != "Polygon":
+            continue
+        for k, ring in enumerate([poly.exterior, *poly.interiors]):
+            pts = list(ring.coords)[:-1]
+            # the interior is left of a ccw exterior and right of a ccw hole
+            left = ring.is_ccw if k == 0 else not ring.is_ccw
+            for i, q in enumerate(pts):
+                p, r = pts[i - 1], pts[(i + 1) % len(pts)]
+                u = (q[0] - p[0], q[1] - p[1])
+                v = (r[0] - q[0], r[1] - q[1])
+                cross = u[0] * v[1] - u[1] * v[0]
+                turn = cross if left else -cross  # > 0: a convex vertex
+                if turn <= 1e-9 * math.hypot(*u) * math.hypot(*v):
+                    out.append((float(q[0]), float(q[1])))
+    return sorted(set(out))
+
+
+def visibility_path(region, a, b, budget=None):
+    """A shortest polyline from ``a`` to ``b`` in the closed ``region`` (``None`` exactly
+    when they are not in one component of it): A* over the reflex vertices, visibility
+    tested lazily, a vectorised ``covers`` per expanded vertex."""
+    a, b = (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
+    pts = [a, b] + [p for p in reflex_vertices(region) if p != a and p != b]
+    shapely.prepare(region)
+    xy = np.array(pts)
+    dist = {0: 0.0}
+    parent: dict = {0: None}
+    done = set()
+    heap = [(math.dist(a, b), 0.0, 0)]
+    while heap:
+        _, d, i = heapq.heappop(heap)
+        if i in done:
+            continue
+        done.add(i)
+        if i == 1:
+            out = []
+            while i is not None:
+                out.append(pts[i])
+                i = parent[i]
+            return out[::-1]
+        if budget is not None:
+            budget.tick("visibility path", 4)
+        rest = np.array([j for j in range(len(pts)) if j not in done])
+        segs = shapely.linestrings(np.stack([np.broadcast_to(xy[i], (len(rest), 2)),
+                                             xy[rest]], axis=1))
+        seen = rest[shapely.covers(region, segs)]
+        for j in seen.tolist():
+            nd = d + math.dist(pts[i], pts[j])
+            if nd < dist.get(j, math.inf):
+                dist[j] = nd
+                parent[j] = i
+                heapq.heappush(heap, (nd + math.dist(pts[j], b), nd, j))
+    return None
+
+
+def transit_path(region, a, b, h, budget=None, refinements=1):
+    """A polyline from ``a`` to ``b`` inside ``region``: the grid's (pitch ``h``, halved
+    ``refinements`` times), else the exact :func:`visibility_path` (``None`` exactly when
+    ``a`` and ``b`` are not in one component of ``region``)."""
     a, b = tuple(map(float, a)), tuple(map(float, b))
     if a == b:
         return [a]
@@ -104,4 +178,4 @@ def transit_path(region, a, b, h, budget=None, refinements=3):
         pts = _grid_path(region, pr, a, b, h / 2 ** k, budget)
         if pts is not None:
             return shorten(pts, pr)
-    return None
+    return visibility_path(region, a, b, budget)

@@ -91,7 +91,10 @@ def start_states(prep, node, n):
 
 
 #: Walks tried when the executor cannot realise one (each retry drops the FTG edge it
-#: failed on: a roadmap edge can lean on a passage too narrow for the transit planner).
+#: failed on).  Transits no longer fail on narrow passages (the exact path finder of
+#: ``geometry.discs_paths`` connects whatever the planner's components connect); a retry
+#: is left for the rarer failures of waiting room between robots; ``exec_repairs``
+#: counts them.
 REPAIRS = 4
 
 
@@ -116,6 +119,7 @@ def realise(prep, sources, goal, n, budget, question, stats, robots=None, shorte
             if edge is None or attempt == REPAIRS:
                 raise
             failure = exc
+            stats["exec_repairs"] = stats.get("exec_repairs", 0) + 1
             if ftg is prep.ftg:
                 ftg = ftg.copy()
             ftg.remove_edge(*edge)

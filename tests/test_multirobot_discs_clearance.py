@@ -1,0 +1,76 @@
+"""One clearance semantics for the disc planner and its executor: a passage is open to a
+robot exactly when the planner's Q_R^free (radii inflated, ``geometry.discs``) connects
+through it, and then the executor's transits go through it too (the exact path finder of
+``geometry.discs_paths``), so the plan replays valid."""
+import math
+
+import pytest
+from hypothesis import given, settings, strategies as st
+from shapely.geometry import LineString, Point, box
+from shapely.ops import unary_union
+
+import rearrange
+from rearrange.geometry.discs import DiscWorld, spaces
+from rearrange.geometry.discs_paths import transit_path, visibility_path
+
+R_R = 0.3
+
+
+def gap_world(width):
+    """A room under a wall 0.2 thick with a gap of ``width`` at x = 4; robot 1 starts in
+    the strip above the wall, so the tandem push in the room needs it to come through."""
+    lo, hi = 4.0 - width / 2, 4.0 + width / 2
+    walls = [[[0, 4], [lo, 4], [lo, 4.2], [0, 4.2]], [[hi, 4], [8, 4], [8, 4.2], [hi, 4.2]]]
+    return DiscWorld.make([[0, 0], [8, 0], [8, 5], [0, 5]], walls, 0.5, (1.5, 2), (6.5, 2),
+                          R_R, robot_starts=[(0.5, 0.5), (1.0, 4.6)], name="gap")
+
+
+OPEN_AT = 2 * gap_world(1.0).rr  # the inflated diameter: the planner's threshold
+
+
+@pytest.mark.parametrize("width", [2 * R_R - 1e-3, 2 * R_R, OPEN_AT + 2e-5,
+                                   2 * R_R + 0.05])
+def test_a_passage_one_robot_wide_is_open_to_planner_and_executor_alike(width):
+    w = gap_world(width)
+    open_ = len(spaces(w).robot_parts) == 1  # the planner's view of the gap
+    assert open_ == (width > OPEN_AT)
+    r = rearrange.solve(w, "ftg", time_limit=60)
+    if not open_:  # the robot above is cut off: no tandem in the room
+        assert r.status is rearrange.Status.INFEASIBLE
+        return
+    assert r.status is rearrange.Status.SOLVED, r.stats
+    assert r.stats.get("exec_repairs", 0) == 0  # no walk had to be given up
+    assert rearrange.check(w, r)
+    assert min(s["robots"][1][1] for s in r.plan["steps"]) < 4  # it came through
+
+
+boxes = st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5), st.integers(1, 3),
+                           st.integers(1, 3)), min_size=1, max_size=5)
+
+
+@settings(max_examples=60, deadline=None)
+@given(boxes, st.floats(0, 1), st.floats(0, 1), st.floats(0, 1), st.floats(0, 1),
+       st.sampled_from([0.0, 1e-4, 0.3]))
+def test_the_exact_path_finder_connects_exactly_the_points_of_one_component(
+        cells, ax, ay, bx, by, shrink):
+    """Unions of boxes, shrunk so that boxes meeting at an edge leave a neck from 0 to
+    nearly a box wide: a path exists iff both points lie in one part, and it stays in."""
+    region = unary_union([box(x, y, x + dx, y + dy) for x, y, dx, dy in cells])
+    if shrink:
+        region = region.buffer(-shrink / 2, join_style="mitre")
+    parts = list(getattr(region, "geoms", [region]))
+    parts = [p for p in parts if not p.is_empty and p.area > 0]
+    if not parts:
+        return
+    first, last = parts[0], parts[-1]
+    a = first.representative_point() if ax < 0.5 else first.exterior.interpolate(ay, normalized=True)
+    b = last.representative_point() if bx < 0.5 else last.exterior.interpolate(by, normalized=True)
+    path = visibility_path(region, (a.x, a.y), (b.x, b.y))
+    same = first.equals(last)
+    assert (path is not None) == same
+    if path is not None:
+        line = LineString(path) if len(path) > 1 else Point(path[0])
+        assert region.buffer(1e-9).covers(line)
+        assert path[0] == (a.x, a.y) and path[-1] == (b.x, b.y)
+        grid = transit_path(region, (a.x, a.y), (b.x, b.y), 0.25)
+        assert grid is not None and math.dist(grid[-1], path[-1]) == 0
