@@ -81,11 +81,15 @@ def test_designed_worlds_are_proved_without_reaching_the_horizon_bound():
     assert rearrange.check(world, m)
 
 
-def test_a_longer_staircase_has_no_invariant_and_the_engine_says_limit():
+def test_a_longer_staircase_has_no_invariant_but_the_engine_still_decides():
     """The template is not complete: four turns with four robots (five are needed) have no
-    invariant, and the engine then ends with LIMIT, never a wrong answer."""
+    invariant; the engine's completeness threshold proves it instead (or, when the
+    budget is too short, it ends with LIMIT, never a wrong answer)."""
     world = staircase(4)
     _, prep, start, goal = setup(world, Budget(60))
     assert not too_few(prep, start, goal, 4, Budget(60))
     r = rearrange.solve(world, "p1", robots=4, engine="cpsat", time_limit=3)
     assert r.status in (Status.LIMIT, Status.INFEASIBLE)
+    if r.status is Status.INFEASIBLE:
+        assert r.stats.get("cp_invariant_proofs", 0) == 0
+        assert r.stats["cp_induction_proofs"] == 1

@@ -92,16 +92,43 @@ def build_walk_model(ftg, start: int, goal: int, horizon: int, *, team: int | No
     model = cp_model.CpModel()
     layers = [sorted(v for v in ds if v in dg and ds[v] <= t and dg[v] <= T - t)
               for t in range(T + 1)]
-    vm = WalkVars(T, layers, goal=goal)
-    ncomp = {v: ftg.nodes[v]["ncomp"] for layer in layers for v in layer}
-    vm.ncomp = ncomp
-    width = [max([ncomp[v] for v in layer] + [0]) for layer in layers]
     if not layers[0] or not layers[T]:
+        vm = WalkVars(T, layers, goal=goal)
         model.add_bool_or([])  # no walk of at most T steps: infeasible
         vm.team = model.new_constant(0)
         return model, vm
     lo = 0 if start == goal else 1
-    N = model.new_int_var(nmax if team is not None else lo, nmax, "N")
+    vm = add_path(model, ftg, layers, nmax, team=team, least=lo, goal=goal)
+    model.add(vm.at[0, start] == 1)
+    model.add(vm.at[T, goal] == 1)
+    if start_counts is not None:
+        fix_counts(model, vm, 0, start_counts)
+    if minimize_team:
+        model.minimize(vm.team)
+    return model, vm
+
+
+def fix_counts(model, vm: WalkVars, t: int, counts) -> None:
+    """The assignment after ``t`` steps is ``counts`` (zero beyond its length)."""
+    k = 0
+    while (t, k) in vm.m:
+        model.add(vm.m[t, k] == (counts[k] if k < len(counts) else 0))
+        k += 1
+
+
+def add_path(model, ftg, layers, nmax: int, *, team: int | None = None, least: int = 1,
+             goal: int = -1) -> WalkVars:
+    """The variables and constraints of a walk through ``layers`` (``layers[t]``: the
+    nodes allowed after t steps), shared by the walk model and the loop-free paths of
+    ``encodings.multirobot_induction``: positions, moves, counts and flows, the team size
+    ``N`` (fixed to ``team``, else in ``least``..``nmax``).  Waits exist only at ``goal``
+    (none when it is -1)."""
+    T = len(layers) - 1
+    vm = WalkVars(T, layers, goal=goal)
+    ncomp = {v: ftg.nodes[v]["ncomp"] for layer in layers for v in layer}
+    vm.ncomp = ncomp
+    width = [max([ncomp[v] for v in layer] + [0]) for layer in layers]
+    N = model.new_int_var(nmax if team is not None else least, nmax, "N")
     vm.team = N
     for t, layer in enumerate(layers):
         for v in layer:
@@ -113,16 +140,9 @@ def build_walk_model(ftg, start: int, goal: int, horizon: int, *, team: int | No
             # a component the node does not have holds no robot
             model.add(vm.m[t, k] <= nmax * sum(wide))
         model.add(sum(vm.m[t, k] for k in range(width[t])) == N)
-    model.add(vm.at[0, start] == 1)
-    model.add(vm.at[T, goal] == 1)
-    if start_counts is not None:
-        for k in range(width[0]):
-            model.add(vm.m[0, k] == (start_counts[k] if k < len(start_counts) else 0))
     for t in range(T):
         _step(model, vm, ftg, t, ncomp, width, nmax)
-    if minimize_team:
-        model.minimize(N)
-    return model, vm
+    return vm
 
 
 def _step(model, vm, ftg, t, ncomp, width, nmax):

@@ -24,19 +24,31 @@ walk is found or T reaches a length every shortest walk fits in:
 
 The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
 
-Proofs that do not depend on the horizon.  The first time a horizon finds no walk for a
-team of n (P1 and P2 with a given team, and the P3 optimality proof for the smaller
-teams), "n robots are too few" is asked of a second model, an inductive invariant of the
-state graph that bounds the robots in every set of components at every node
-(``encodings.multirobot_invariant``): when CP-SAT finds one, no walk of any length
-exists and the answer is proved at once; when none exists (or its share of the budget,
-:data:`INVARIANT_SECONDS` and :data:`INVARIANT_SHARE`, runs out) the deepening goes on.
+Proofs that do not depend on the horizon.  Whenever a horizon T finds no walk for a team of
+n (P1 and P2 with a given team, and the P3 optimality proof for the smaller teams), two
+further CP-SAT models are asked:
+
+* once per team size, an inductive invariant of the state graph that bounds the robots in
+  every set of components at every node (``encodings.multirobot_invariant``): cheap, sound,
+  not complete;
+* at every such horizon, the *completeness threshold* (``encodings.multirobot_induction``,
+  k-induction after Sheeran, Singh & Stalmarck 2000): when no loop-free path of T + 1
+  steps of the state graph leaves the start states, or none enters the goal states, every
+  shortest walk has at most T steps, so the horizon T already covered all walks.  The state
+  graph is finite, so some horizon always closes the argument: with it the model's answer
+  is complete, and far earlier than the bound B(n) where the state graph allows only
+  short loop-free paths (staircases: at the first horizon).
+
+Each has a share of the budget (:data:`INVARIANT_SECONDS`, :data:`INVARIANT_SHARE`,
+:data:`INDUCTION_SHARE`); one that runs out proves nothing and the deepening goes on, and
+the budget ending gives ``Status.LIMIT``, never a wrong answer.
 """
 from __future__ import annotations
 
 from math import comb
 
 from rearrange.budget import LimitReached
+from rearrange.encodings.multirobot_induction import build_loop_free_model
 from rearrange.encodings.multirobot_invariant import build_invariant_model
 from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk, distances
 from rearrange.encodings.run import solve_cp_sat
@@ -119,15 +131,26 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     best = None  # (walk, N) of the best walk found
     mono = monotone(prep)
     tried = set()  # the team sizes the invariant was asked about
+    proved = set()  # the team sizes proved too small for walks of any length
 
-    def cannot(sizes):
-        """Does an invariant prove every team size in ``sizes`` too small (each asked
-        once, after a horizon has found no walk)?"""
-        fresh = [k for k in sizes if k not in tried]
-        tried.update(fresh)
-        return bool(fresh) and all(
-            too_few(prep, start, goal, k, budget, seed, nodes, start_counts, stats)
-            for k in fresh)
+    def cannot(sizes, T):
+        """Is every team size in ``sizes`` proved too small, for walks of any length, now
+        that no walk of at most ``T`` steps exists for it?  By an invariant (asked once
+        per size) or by the completeness threshold (``shortest_below``: no loop-free
+        path of T + 1 steps)."""
+        for k in sizes:
+            if k in proved:
+                continue
+            if k not in tried:
+                tried.add(k)
+                if too_few(prep, start, goal, k, budget, seed, nodes, start_counts, stats):
+                    proved.add(k)
+                    continue
+            if not shortest_below(prep, start, goal, k, T + 1, budget, seed, start_counts,
+                                  stats, ds, dg):
+                return False
+            proved.add(k)
+        return True
     while True:
         budget.check("CP-SAT walk model")
         if best is None:  # search: a walk of at most T steps (the fewest robots if asked)
@@ -136,7 +159,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                               minimize=minimize, start_counts=start_counts)
             was_min = minimize and team is None
             if dec is None:
-                if T >= bound or (team is not None and cannot([team])):
+                if T >= bound or (team is not None and cannot([team], T)):
                     return "none", None, None, True
                 T = min(2 * T, bound)
                 continue
@@ -148,7 +171,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
             was_min = not mono
             if dec is None:
                 if T >= state_bound(prep, nodes, n) - 1 or \
-                        cannot([n] if mono else range(least, n + 1)):
+                        cannot([n] if mono else range(least, n + 1), T):
                     return "found", best[0], best[1], True
                 T = min(2 * T, state_bound(prep, nodes, n) - 1)
                 continue
@@ -193,6 +216,40 @@ def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,
         if out.feasible:
             stats["cp_invariant_proofs"] = stats.get("cp_invariant_proofs", 0) + 1
     return out.feasible
+
+
+#: The completeness threshold's share of a query, per direction and horizon: at most this
+#: fraction of the time left (the deepening goes on when it runs out).
+INDUCTION_SHARE = 0.4
+
+
+def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, stats=None,
+                   ds=None, dg=None) -> bool:
+    """Is every shortest walk for ``n`` robots shorter than ``k`` steps?  True when no
+    loop-free path of ``k`` steps leaves the start states, or none enters the goal states
+    (``encodings.multirobot_induction``); then a horizon of ``k - 1`` without a walk
+    proves that none exists.  ``False`` proves nothing (such paths exist, or the share of
+    the budget ran out)."""
+    for backward in (True, False):
+        model, _ = build_loop_free_model(prep.ftg, start, goal, n, k, backward=backward,
+                                         start_counts=start_counts, dist_from=ds,
+                                         dist_to=dg)
+        rem = budget.remaining()
+        share = budget if rem is None else budget.sub(INDUCTION_SHARE * rem)
+        try:
+            out = solve_cp_sat(model, share, seed=seed)
+        except LimitReached:
+            if budget.expired():
+                raise
+            continue
+        if stats is not None:
+            stats["cp_induction"] = stats.get("cp_induction", 0) + 1
+            stats["cp_induction_k"] = k
+        if not out.feasible:
+            if stats is not None:
+                stats["cp_induction_proofs"] = stats.get("cp_induction_proofs", 0) + 1
+            return True
+    return False
 
 
 def _solve(prep, start, goal, T, budget, seed, stats, ds, dg, *, team, team_max, minimize,
