@@ -72,7 +72,7 @@ class WalkVars:
     teams: dict = field(default_factory=dict)   # (t, u, v) -> [(var, team)]
     m: dict = field(default_factory=dict)       # (t, k) -> int var
     f: dict = field(default_factory=dict)       # (t, a, b) -> int var
-    team: object = None
+    team: Any = None  # the CP-SAT variable N (or a constant)
     ncomp: dict = field(default_factory=dict)   # node -> number of components
     edges: dict = field(default_factory=dict)   # (u, v) -> FTGEdge
 
