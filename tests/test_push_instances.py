@@ -27,6 +27,7 @@ from hypothesis import strategies as st
 import rearrange
 from rearrange.geometry.grid import apply_move, parse_moves
 from rearrange.io.grid_push import load_grid_push, to_dict
+from rearrange.solver.push.digraph import as_networkx
 from rearrange.solver.push.pushing import push_c_path
 from rearrange.solver.push.precedence import (goal_precedence_graph,
                                               initial_precedence_graph,
@@ -237,7 +238,7 @@ def test_p1_every_permutation_of_nonpreemptive_pushes_works():
 def test_p2_c_must_not_be_pushed_before_a():
     w, r = solved("p2_linear.json")
     mpg = maximal_precedence_graph(w)
-    assert mpg.has_edge("A", "C") and nx.is_directed_acyclic_graph(mpg)
+    assert mpg.has_edge("A", "C") and nx.is_directed_acyclic_graph(as_networkx(mpg))
     assert r.plan["order"].index("A") < r.plan["order"].index("C")
     assert r.stats["backtracks"] == 0 and not r.plan["perturbations"]
     # the robot starts next to C: without the precedence graph Plan() tries C first
@@ -249,7 +250,7 @@ def test_p3_dead_end_corridor_forces_one_order():
     w, r = solved("p3_linear.json")
     mpg = maximal_precedence_graph(w)
     assert set(mpg.edges()) == {("A", "B"), ("A", "C"), ("B", "C")}
-    assert list(nx.topological_sort(mpg)) == ["A", "B", "C"]  # a Hamiltonian path
+    assert list(nx.topological_sort(as_networkx(mpg))) == ["A", "B", "C"]  # a Hamiltonian path
     assert r.plan["order"] == ["A", "B", "C"] and r.stats["backtracks"] == 0
     # nearest-first alone would be wrong: with a null graph Plan() backtracks
     _, blind = solved("p3_linear.json", precedence=False)
@@ -269,7 +270,7 @@ def test_linear_ones_are_solvable_by_the_basic_planner(name):
 
 def _not_linear(w):
     """Lemma 2: a cycle in the MPG proves the problem is not linear."""
-    return not nx.is_directed_acyclic_graph(maximal_precedence_graph(w))
+    return not nx.is_directed_acyclic_graph(as_networkx(maximal_precedence_graph(w)))
 
 
 def test_p4_beta_as_table_1_and_c_pushed_aside_and_back():
@@ -392,7 +393,7 @@ def test_fig13_eight_multicell_cof_bodies_no_perturbation():
     assert w.n == 8 and all(b.contact == "cof" for b in w.bodies)
     sizes = sorted(len(b.shape) for b in w.bodies)
     assert sizes[0] >= 2 and 4 in sizes and 3 in sizes  # dominoes, L-shapes/bars, squares
-    assert nx.is_directed_acyclic_graph(maximal_precedence_graph(w))
+    assert nx.is_directed_acyclic_graph(as_networkx(maximal_precedence_graph(w)))
     assert r.plan["perturbations"] == [] and r.plan["order"][0] == "U"
     # the paper's run: "Plan() was called nine times ... it backtracked only once"; here
     # the backtrack is E's first final contact, which leaves the robot right of the

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 import rearrange
 from rearrange.geometry.grid import replay
+from rearrange.solver.push.digraph import Digraph
 from rearrange.solver.push.perturb_choice import min_feedback_vertex_set
 from rearrange.solver.push.classify import decide_linear
 
@@ -39,7 +40,11 @@ def test_min_fvs_is_minimum(n, data):
     g = nx.DiGraph()
     g.add_nodes_from(nodes)
     g.add_edges_from(edges)
-    got = min_feedback_vertex_set(g, weights, forbidden)
+    ours = Digraph()  # the planners' graph type; networkx's g is the oracle's
+    ours.add_nodes_from(nodes)
+    ours.add_edges_from(edges)
+    got = min_feedback_vertex_set(ours, weights, forbidden)
+    assert got == min_feedback_vertex_set(g, weights, forbidden)
     truth = _brute_fvs(g, weights, forbidden)
     if truth is None:
         assert got is None

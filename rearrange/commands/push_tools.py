@@ -66,6 +66,9 @@ def shortest_cycles(graph, cap: int = 10_000) -> list[list]:
 
     import networkx as nx
 
+    from rearrange.solver.push.digraph import as_networkx
+
+    graph = as_networkx(graph)
     if nx.is_directed_acyclic_graph(graph):
         return []
     for bound in range(2, graph.number_of_nodes() + 1):

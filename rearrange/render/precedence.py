@@ -79,6 +79,9 @@ def precedence_figure(graph: nx.DiGraph, out, title: str | None = None, dpi: int
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
+    from rearrange.solver.push.digraph import as_networkx
+
+    graph = as_networkx(graph)  # the planners' own digraph, or networkx's: drawn by networkx
     n = graph.number_of_nodes()
     size = max(3.5, min(9.0, 2.5 + 0.35 * n))
     fig = Figure(figsize=(size, size + 0.5))

@@ -24,9 +24,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import networkx as nx
-
 from rearrange.geometry.grid import Config, GridWorld
+from rearrange.solver.push.digraph import Digraph, is_directed_acyclic_graph
 from rearrange.solver.push.lplan import Segment, robot_distance
 from rearrange.solver.push.precedence import (PrecedenceContext, add_reason,
                                               goal_precedence_graph,
@@ -54,8 +53,8 @@ class PerturbOutcome:
     config: Config
     segments: list = field(default_factory=list)
     perturbations: list = field(default_factory=list)
-    gi: nx.DiGraph | None = None
-    gg: nx.DiGraph | None = None
+    gi: Digraph | None = None
+    gg: Digraph | None = None
     reason: str = ""
 
 
@@ -74,7 +73,7 @@ def reachable(world: GridWorld, anchors, robot) -> set[int]:
     return out
 
 
-def _refresh(world, graph: nx.DiGraph, kind: str, ctx: PrecedenceContext, cand: int):
+def _refresh(world, graph: Digraph, kind: str, ctx: PrecedenceContext, cand: int):
     """Recompute the edges of one partial graph that enter or leave ``cand`` (Sec. VII-B:
     only those can change when cand moves)."""
     name = world.bodies[cand].name
@@ -127,7 +126,7 @@ class PerturbConfiguration:
             if self.budget.expired():
                 return PerturbOutcome(False, self.config, segments, perts, self.gi, self.gg,
                                       "time limit")
-            if nx.is_directed_acyclic_graph(union(self.gi, self.gg)) and not (force and first):
+            if is_directed_acyclic_graph(union(self.gi, self.gg)) and not (force and first):
                 return PerturbOutcome(True, self.config, segments, perts, self.gi, self.gg)
             first = False
             reach = reachable(w, self.config.anchors, self.config.robot) - handled - tried

@@ -9,21 +9,20 @@ redrawn too: they say nothing about the planners.
 """
 from __future__ import annotations
 
-import networkx as nx
-
 from rearrange.budget import Budget
 from rearrange.geometry.grid import GridWorld
 from rearrange.geometry.maze import MazeSpec, random_maze_world
+from rearrange.solver.push.digraph import Digraph, add_path
 
 
 def flat_planner_solves(world: GridWorld) -> bool:
     """The flat-problem planner: one arbitrary order, one contact per push."""
     from rearrange.solver.push.lplan import SearchStats, lplan_from
 
-    g = nx.DiGraph()
+    g = Digraph()
     names = sorted(b.name for b in world.bodies)
     g.add_nodes_from(names)
-    nx.add_path(g, names)
+    add_path(g, names)
     # max_plan_calls = n: a single descent, the first contact of each push (no backtrack)
     segs, _ = lplan_from(world, world.start, g, Budget(None), max(1, world.n), SearchStats(),
                          prune=False, first_contact=True)

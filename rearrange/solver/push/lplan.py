@@ -38,10 +38,9 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass, field
 
-import networkx as nx
-
 from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import Config, GridWorld
+from rearrange.solver.push.digraph import Digraph
 from rearrange.solver.push.matching import matchable
 from rearrange.solver.push.pushing import push_heuristic, sweep_in
 from rearrange.solver.push.search import (
@@ -110,13 +109,13 @@ class SearchStats:
 class LPlan:
     """One LPLAN run from a configuration (usually Q_0, or ELPLAN's Q_perturb)."""
 
-    def __init__(self, world: GridWorld, config: Config, graph: nx.DiGraph | None,
+    def __init__(self, world: GridWorld, config: Config, graph: Digraph | None,
                  budget: Budget, max_plan_calls: int | None = None,
                  stats: SearchStats | None = None, prune: bool = True,
                  first_contact: bool = False, seed: int = 0):
         self.world = world
         self.config = config
-        self.graph = graph if graph is not None else nx.DiGraph()
+        self.graph = graph if graph is not None else Digraph()
         self.graph.add_nodes_from(b.name for b in world.bodies)
         self.budget = budget
         n = world.n
@@ -276,7 +275,7 @@ class LPlan:
             robot = sp.cell(path.robot)
         return segs
 
-    def _plan(self, remaining: set, anchors: list, robot, graph: nx.DiGraph, free_goals,
+    def _plan(self, remaining: set, anchors: list, robot, graph: Digraph, free_goals,
               level: int):
         """Procedure Plan() of Sec. VI-C: the decisions (body, goal, final region) from
         here on, or None."""

@@ -14,13 +14,12 @@ go to the bodies the greedy rule would take first.
 """
 from __future__ import annotations
 
-import networkx as nx
-
 from rearrange.encodings.fvs import build_fvs_model, cycle_clause, decode_fvs
 from rearrange.encodings.run import solve_maxsat
+from rearrange.solver.push.digraph import Digraph, NoCycle, find_cycle
 
 
-def min_feedback_vertex_set(graph: nx.DiGraph, weights: dict | None = None,
+def min_feedback_vertex_set(graph: Digraph, weights: dict | None = None,
                             forbidden=(), budget=None) -> list | None:
     """A minimum-weight set of nodes whose removal leaves ``graph`` acyclic (sorted), or
     None when no such set avoids ``forbidden``.  Deterministic.  Implicit hitting sets:
@@ -32,8 +31,8 @@ def min_feedback_vertex_set(graph: nx.DiGraph, weights: dict | None = None,
             return None
         rest = graph.subgraph([v for v in vm["nodes"] if v not in set(chosen)])
         try:
-            cycle = nx.find_cycle(rest)
-        except nx.NetworkXNoCycle:
+            cycle = find_cycle(rest)
+        except NoCycle:
             return chosen
         wcnf.append(cycle_clause(vm, [u for u, _ in cycle]))
 

@@ -31,10 +31,9 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-import networkx as nx
-
 from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import GridWorld
+from rearrange.solver.push.digraph import Digraph, NoCycle, add_path, find_cycle
 from rearrange.result import Result, Status
 from rearrange.solver.push.elplan import PerturbConfiguration, Perturbation
 from rearrange.solver.push.lplan import SearchStats, Segment, lplan_from
@@ -84,15 +83,15 @@ def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str 
     return relaxed_infeasibility(world)
 
 
-def _cycles(g: nx.DiGraph, limit: int = 5) -> list[list[str]]:
+def _cycles(g: Digraph, limit: int = 5) -> list[list[str]]:
     """Some cycles of g, deterministically: every 2-cycle (sorted), else the one cycle a
     depth-first search finds (networkx's general cycle order follows string hashing)."""
     out = sorted({tuple(sorted((u, v))) for u, v in g.edges if u != v and g.has_edge(v, u)})
     if out:
         return [list(c) for c in out[:limit]]
     try:
-        cyc = nx.find_cycle(g)
-    except nx.NetworkXNoCycle:
+        cyc = find_cycle(g)
+    except NoCycle:
         return []
     names = [u for u, _ in cyc]
     k = names.index(min(names))
@@ -246,7 +245,7 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
     while True:
         if not (perturb and _cycles(mpg, 1)):
             # a cycle-free MPG (or plain LPLAN): search the reduced permutation net
-            graph = mpg if precedence else nx.DiGraph()
+            graph = mpg if precedence else Digraph()
             ts = time.perf_counter()
             segs, exhausted = search(world, config, graph.copy(), budget, max_plan_calls, st,
                                      prune, seed=seed)
@@ -320,9 +319,9 @@ def flatness(world: GridWorld, budget: Budget, max_n: int, prune: bool = True):
                        f"orders) not checked above {max_n} bodies")
     names = [b.name for b in world.bodies]
     for perm in itertools.permutations(sorted(names)):
-        g = nx.DiGraph()
+        g = Digraph()
         g.add_nodes_from(names)
-        nx.add_path(g, perm)
+        add_path(g, perm)
         segs, exhausted = lplan_from(world, world.start, g, budget, None, SearchStats(),
                                      prune)
         if segs is None:

@@ -1,4 +1,5 @@
-"""Precedence graphs: MPG (Sec. VI-B), IPG and GPG (Sec. VII-A), as networkx DiGraphs.
+"""Precedence graphs: MPG (Sec. VI-B), IPG and GPG (Sec. VII-A), as
+:class:`~rearrange.solver.push.digraph.Digraph` (networkx's interface, without its import).
 
 For every ordered pair (M_i, M_j):
 
@@ -17,11 +18,10 @@ freezing M_i needs M_i's goal, so it is made only for bodies outside groups.
 """
 from __future__ import annotations
 
-import networkx as nx
-
 from rearrange.budget import Budget, LimitReached
 from rearrange.geometry.grid import GridWorld
 from rearrange.progress import Progress
+from rearrange.solver.push.digraph import Digraph
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
 from rearrange.solver.push.space import PushSpace, frozen_blocked
 
@@ -148,7 +148,7 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
             if len(answers) % 16 == 0:
                 bar.update(16)
         bar.close()
-    g = nx.DiGraph()
+    g = Digraph()
     g.add_nodes_from(b.name for b in world.bodies)
     for (kind, i, j), blocked in zip(tests, answers):
         if not blocked:
@@ -161,7 +161,7 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
     return g
 
 
-def add_reason(g: nx.DiGraph, u: str, v: str, reason: dict) -> None:
+def add_reason(g: Digraph, u: str, v: str, reason: dict) -> None:
     if g.has_edge(u, v):
         g[u][v]["reasons"].append(reason)
     else:
@@ -169,20 +169,20 @@ def add_reason(g: nx.DiGraph, u: str, v: str, reason: dict) -> None:
 
 
 def initial_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
-                             stats: dict | None = None, budget=None) -> nx.DiGraph:
+                             stats: dict | None = None, budget=None) -> Digraph:
     """IPG (Sec. VII-A): the precedences that follow from the initial configuration."""
     return _graph(world, anchors or world.start.anchors, "initial", jobs, stats, budget)
 
 
 def goal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
-                          stats: dict | None = None, budget=None) -> nx.DiGraph:
+                          stats: dict | None = None, budget=None) -> Digraph:
     """GPG (Sec. VII-A): the precedences that follow from the goal configuration."""
     return _graph(world, anchors or world.start.anchors, "goal", jobs, stats, budget)
 
 
 def maximal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
                              stats: dict | None = None, budget=None,
-                             progress: bool = False) -> nx.DiGraph:
+                             progress: bool = False) -> Digraph:
     """MPG (Sec. VI-B): both freeze tests for each ordered pair; the union of IPG and GPG.
 
     ``budget`` (a :class:`~rearrange.budget.Budget`) stops construction with LimitReached;
@@ -192,9 +192,9 @@ def maximal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
                   progress)
 
 
-def union(*graphs: nx.DiGraph) -> nx.DiGraph:
+def union(*graphs: Digraph) -> Digraph:
     """The ∪^graph operator of Perturb-Configuration(): nodes and edges, reasons merged."""
-    g = nx.DiGraph()
+    g = Digraph()
     for h in graphs:
         g.add_nodes_from(h.nodes)
         for u, v, data in h.edges(data=True):
@@ -203,7 +203,7 @@ def union(*graphs: nx.DiGraph) -> nx.DiGraph:
     return g
 
 
-def describe_edge(g: nx.DiGraph, u: str, v: str) -> str:
+def describe_edge(g: Digraph, u: str, v: str) -> str:
     """One line of why u must precede v."""
     parts = []
     for r in g[u][v]["reasons"]:

@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import time
 
-import networkx as nx
 import numpy as np
 
 from rearrange.budget import LimitReached
@@ -46,6 +45,7 @@ from rearrange.encodings.push_order import (
     prefix_facts,
 )
 from rearrange.encodings.run import SatRun
+from rearrange.solver.push.digraph import Digraph, add_path
 from rearrange.solver.push.lplan import LPlan, SearchStats
 from rearrange.solver.push.pushing import push_heuristic, pushable_in, sweep_in
 from rearrange.solver.push.search import ForwardSearch, walk_distances
@@ -242,9 +242,9 @@ class OrderCheck:
     def contacts_along(self, order, max_plan_calls):
         """Every contact choice along the order: (segments, None) or (None, dead prefix)."""
         w = self.world
-        g = nx.DiGraph()
+        g = Digraph()
         g.add_nodes_from(b.name for b in w.bodies)
-        nx.add_path(g, [w.bodies[i].name for i in order])
+        add_path(g, [w.bodies[i].name for i in order])
         lp = _AlongOrder(w, self.config, g, self.budget, max_plan_calls, self.st, self.prune,
                          seed=self.seed)
         segs = lp.run()
