@@ -24,6 +24,17 @@ COMMAND_MODULES = [
     "rearrange.commands.schema",
     "rearrange.commands.batch",
 ]
+#: The module that registers each command: ``rearrange solve ...`` imports and registers
+#: only ``core`` (the other modules and their parsers cost a small solve ~5 ms).
+COMMANDS = {
+    "solve": "rearrange.commands.core", "check": "rearrange.commands.core",
+    "render": "rearrange.commands.core", "methods": "rearrange.commands.methods",
+    "classify": "rearrange.commands.push", "generate": "rearrange.commands.push",
+    "import-xsb": "rearrange.commands.push_tools", "precedence": "rearrange.commands.push_tools",
+    "export": "rearrange.commands.pddl", "robots": "rearrange.commands.multirobot",
+    "roadmap": "rearrange.commands.pebble", "schema": "rearrange.commands.schema",
+    "batch": "rearrange.commands.batch",
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,14 +45,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The whole parser; with ``command`` (a word of :data:`COMMANDS`), one holding only
+    the commands of the module that registers it (``--help`` of a command is the same)."""
     parser = _Parser(
         prog="rearrange",
         description="Plan how robots rearrange movable objects in clutter.")
     parser.add_argument("--version", action="version", version="rearrange 0.1.0")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    mods = [importlib.import_module(m) for m in COMMAND_MODULES]
+    names = [COMMANDS[command]] if COMMANDS.get(command) in COMMAND_MODULES else \
+        COMMAND_MODULES
+    mods = [importlib.import_module(m) for m in names]
     for mod in mods:
         mod.register(sub, mods)
     return parser
@@ -58,8 +73,9 @@ def main(argv=None) -> int:
     from rearrange.errors import RearrangeError
 
     t_start = time.perf_counter()  # a command's --time-limit counts from here
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(words[0] if words else None)
+    args = parser.parse_args(words)
     args.t_start = t_start
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("default")

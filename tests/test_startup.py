@@ -76,3 +76,22 @@ def test_instance_files_solve_without_heavy_packages(tmp_path):
                              tmp_path)
         assert code == 0, name
         assert new <= ALLOWED, f"{name}: imported {sorted(new - ALLOWED)}"
+
+
+def test_command_table_names_the_module_of_every_command():
+    """``cli.COMMANDS`` (which module a command line needs) is what the modules
+    register, and a parser built for one command parses it as the whole parser does."""
+    import argparse
+    import importlib
+
+    from rearrange import cli
+
+    registered = {}
+    for m in cli.COMMAND_MODULES:
+        sub = argparse.ArgumentParser().add_subparsers()
+        importlib.import_module(m).register(sub, [])
+        registered.update({name: m for name in sub.choices})
+    assert registered == cli.COMMANDS
+    argv = ["solve", "x.json", "--method", "astar", "--max-states", "10", "--quiet"]
+    assert vars(cli.build_parser("solve").parse_args(argv)) == \
+        vars(cli.build_parser().parse_args(argv))
