@@ -54,8 +54,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version="rearrange 0.1.0")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    names = [COMMANDS[command]] if COMMANDS.get(command) in COMMAND_MODULES else \
-        COMMAND_MODULES
+    module = COMMANDS.get(command) if isinstance(command, str) else None
+    names = [module] if module is not None and module in COMMAND_MODULES else COMMAND_MODULES
     mods = [importlib.import_module(m) for m in names]
     for mod in mods:
         mod.register(sub, mods)

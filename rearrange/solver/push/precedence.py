@@ -192,10 +192,13 @@ def maximal_precedence_graph(world: GridWorld, anchors=None, *, jobs: int = 1,
                   progress)
 
 
-def union(*graphs: Digraph) -> Digraph:
-    """The ∪^graph operator of Perturb-Configuration(): nodes and edges, reasons merged."""
+def union(*graphs: Digraph | None) -> Digraph:
+    """The ∪^graph operator of Perturb-Configuration(): nodes and edges, reasons merged
+    (``None``, a partial graph not built, adds nothing)."""
     g = Digraph()
     for h in graphs:
+        if h is None:
+            continue
         g.add_nodes_from(h.nodes)
         for u, v, data in h.edges(data=True):
             for r in data.get("reasons", []):
