@@ -30,6 +30,8 @@ def _same(ours, theirs):
     assert list(ours.nodes) == list(theirs.nodes)
     assert list(ours.edges) == list(theirs.edges)
     assert list(ours.edges(data=True)) == list(theirs.edges(data=True))
+    assert list(ours.edges(data="reasons")) == list(theirs.edges(data="reasons"))
+    assert list(ours.edges(data="none", default=0)) == list(theirs.edges(data="none", default=0))
     assert ours.number_of_edges() == theirs.number_of_edges()
     assert ours.number_of_nodes() == theirs.number_of_nodes()
     for n in theirs.nodes:

@@ -51,10 +51,15 @@ class _EdgeView:
         u, v = e
         return u in self._succ and v in self._succ[u]
 
-    def __call__(self, data: bool = False) -> Iterator[tuple]:
-        if data:
+    def __call__(self, data: bool | str = False, default: Any = None) -> Iterator[tuple]:
+        """``data=True``: ``(u, v, attrs)``; ``data="key"``: ``(u, v, attrs.get("key"))``
+        (``default`` when absent), as networkx's."""
+        if data is True:
             return ((u, v, d) for u, nbrs in self._succ.items() for v, d in nbrs.items())
-        return iter(self)
+        if data is False:
+            return iter(self)
+        return ((u, v, d.get(data, default)) for u, nbrs in self._succ.items()
+                for v, d in nbrs.items())
 
 
 class Digraph:
