@@ -173,20 +173,61 @@ def test_a_bad_weight_is_refused_before_any_search(method):
         rearrange.solve(_not_eps_linear(), method, weight=0.5)
 
 
-def test_with_a_fallback_elplan_has_its_share_of_the_time(monkeypatch):
+def test_with_a_fallback_elplan_has_the_whole_budget_and_a_cap_on_its_work(monkeypatch):
     from rearrange.solver.push import planners
 
     seen = {}
     real = planners._elplan
 
     def spy(world, budget, *args):
-        seen["elplan"] = budget.remaining()
+        seen["left"], seen["cap"] = budget.remaining(), args[-1]
         return real(world, budget, *args)
 
     monkeypatch.setattr(planners, "_elplan", spy)
     w = _not_eps_linear()
     res = rearrange.solve(w, "elplan", time_limit=100)
-    assert seen["elplan"] <= planners.ELPLAN_SHARE * 100 + 1e-6
+    assert seen["left"] > 90 and seen["cap"] == planners.elplan_work(w.n)
     assert res.status == rearrange.Status.SOLVED and rearrange.check(w, res)
     rearrange.solve(w, "elplan", time_limit=100, fallback=False)
-    assert seen["elplan"] > planners.ELPLAN_SHARE * 100  # the paper's ELPLAN: all of it
+    assert seen["cap"] is None  # the paper's ELPLAN: its n^3 Plan() calls only
+
+
+FIG13 = ROOT / "instances" / "push" / "fig13_eight_linear.json"
+
+
+def test_elplan_stops_at_its_work_cap_and_the_fallback_answers(monkeypatch):
+    from rearrange.solver.push import planners
+
+    w = rearrange.load(str(FIG13))
+    paper = rearrange.solve(w, "elplan")
+    assert paper.plan["class"] == "linear" and paper.stats["pushcpath_calls"] > 2
+    monkeypatch.setattr(planners, "elplan_work", lambda n: 2)
+    res = rearrange.solve(w, "elplan")
+    assert res.stats["pushcpath_calls"] == 2
+    assert res.plan["fallback"] == "astar" and res.status == rearrange.Status.SOLVED
+    assert any("PushCPath() calls" in e for e in res.plan["evidence"])
+    assert rearrange.check(w, res)
+    again = rearrange.solve(w, "elplan", fallback=False)  # no cap without a fallback
+    assert again.plan["class"] == "linear" and again.plan["moves"] == paper.plan["moves"]
+
+
+def test_a_slow_elplan_stage_changes_no_plan(monkeypatch):
+    """A loaded machine, imitated by a stage that sleeps past half the time limit: the
+    stage that answers, and so the plan, is the same as on an idle machine (the time limit
+    is only a hard stop)."""
+    import time as _time
+
+    from rearrange.solver.push import planners
+
+    w = rearrange.load(str(FIG13))
+    idle = rearrange.solve(w, "elplan", time_limit=30)
+    real = planners.static_infeasibility
+
+    def slow(world, budget=None):
+        _time.sleep(0.6 * 5)
+        return real(world, budget)
+
+    monkeypatch.setattr(planners, "static_infeasibility", slow)
+    loaded = rearrange.solve(w, "elplan", time_limit=5)
+    assert loaded.status == idle.status == rearrange.Status.SOLVED
+    assert "fallback" not in loaded.plan and loaded.plan["moves"] == idle.plan["moves"]

@@ -69,8 +69,8 @@ METHODS = {
             Option("persist", bool, False, "Perturb-Configuration goes on with the next "
                    "candidate when one has no admissible perturbation (the paper gives up)"),
             Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
-                   "search the composite space, ELPLAN having half the time limit (false: the "
-                   "paper's ELPLAN, with all of it)"),
+                   "search the composite space, ELPLAN stopping after a count of PushCPath() calls "
+                   "(false: the paper's ELPLAN, with its n^3 Plan() calls only)"),
             _weight("novelty")) + _SEARCH,
         stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
     "lplan": Method(

@@ -9,7 +9,7 @@ placement, since two robot cells of one region are interchangeable.
 
 The search is complete for linear problems (resolution complete: the grid is the
 resolution) unless a budget stops it: ``max_plan_calls`` (default n^3, as in Sec. IX) and
-the time limit.
+the time limit (and, in ELPLAN with a fallback, a cap on its PushCPath() calls).
 
 Beyond the paper (``prune=True``, the default; ``prune=False`` is the paper's Plan()):
 
@@ -105,6 +105,9 @@ class SearchStats:
     contacts_tried: int = 0
     backtracks: int = 0
     extra: dict = field(default_factory=dict)
+    #: a cap on ``pushcpath_calls`` over every search that counts into these stats (None:
+    #: none): a count of work, so that where a search stops never depends on the clock
+    max_pushcpath: int | None = None
 
 
 class LPlan:
@@ -282,7 +285,8 @@ class LPlan:
         here on, or None."""
         st = self.stats
         st.plan_calls += 1
-        if st.plan_calls > self.max_calls or self.budget.expired():
+        if st.plan_calls > self.max_calls or self.budget.expired() or \
+                (st.max_pushcpath is not None and st.pushcpath_calls >= st.max_pushcpath):
             raise LimitReached("time", "Plan() calls or time")
         if self._restart_at is not None and st.plan_calls > self._restart_at:
             raise _Restart()

@@ -122,9 +122,20 @@ def _finish(world, method, status, cls, evidence, segments, perts, st: SearchSta
     return Result(status, plan if status else dict(plan, moves=None), stats)
 
 
-#: With a fallback, the share of the time limit ELPLAN may use before the composite search
-#: takes the rest.
-ELPLAN_SHARE = 0.5
+#: With a fallback, ELPLAN's linear searches stop after ``max(ELPLAN_WORK_MIN,
+#: ELPLAN_WORK_PER_N2 * n**2)`` PushCPath() calls in all (besides the n^3 Plan() calls), and
+#: the composite search takes the time that is left.  A count, not a share of the time, so
+#: that the stage which answers never depends on the machine's load: same instance, seed
+#: and options, same plan.  On 1000 random mazes of 3-10 movables (Tables II-IV) no linear
+#: plan needed more than 564 PushCPath() calls, on Microban I none more than 305; the
+#: largest searches there (Microban I #107 and #144: 8700 calls and more) took 12-30 s.
+ELPLAN_WORK_MIN = 2000
+ELPLAN_WORK_PER_N2 = 20
+
+
+def elplan_work(n: int) -> int:
+    """With a fallback, the PushCPath() calls ELPLAN may make on n bodies."""
+    return max(ELPLAN_WORK_MIN, ELPLAN_WORK_PER_N2 * n * n)
 
 
 def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
@@ -149,19 +160,20 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
     with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
-    ``deadlocks`` and ``corrals``) in the time that is left; ELPLAN then has at most
-    :data:`ELPLAN_SHARE` of the time limit.  ``fallback=False`` is the paper's ELPLAN
-    (Tables II-IV), with all the time."""
+    ``deadlocks`` and ``corrals``) in the time that is left; ELPLAN's searches then stop
+    after :func:`elplan_work` PushCPath() calls.  The time limit is a hard stop for both
+    stages: when it runs out in ELPLAN the answer is LIMIT, never a switch to the fallback,
+    so the stage that answers is decided by counts alone.  ``fallback=False`` is the
+    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
-    # with a fallback, ELPLAN has a share of the time: LPLAN's n^3 Plan() calls take
-    # minutes at 12-16 bodies, and used to leave the complete search no time at all
-    left = budget.remaining()
-    first = budget.sub(ELPLAN_SHARE * left) if fallback and perturb and left is not None \
-        else budget
-    res = _elplan(world, first, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
-                  perturb, flat_check, prune, linear, perturb_choice, persist, progress, t0)
+    # with a fallback, ELPLAN's work is capped: LPLAN's n^3 Plan() calls take minutes at
+    # 12-16 bodies, and used to leave the complete search no time at all
+    cap = elplan_work(world.n) if fallback and perturb else None
+    res = _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls,
+                  perturb, flat_check, prune, linear, perturb_choice, persist, progress, t0,
+                  cap)
     if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
             or budget.expired():
         return res
@@ -201,9 +213,11 @@ def _search_order(weight):
 
 
 def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_calls, perturb,
-            flat_check, prune, linear, perturb_choice, persist, progress, t0) -> Result:
-    """ELPLAN proper, as the paper has it (Sec. VII-C); see :func:`solve_elplan`."""
-    st = SearchStats()
+            flat_check, prune, linear, perturb_choice, persist, progress, t0,
+            max_pushcpath=None) -> Result:
+    """ELPLAN proper, as the paper has it (Sec. VII-C); see :func:`solve_elplan`
+    (``max_pushcpath``: its cap on PushCPath() calls, None for none)."""
+    st = SearchStats(max_pushcpath=max_pushcpath)
     extra: dict = {"time_precedence": 0.0, "time_perturb": 0.0, "time_search": 0.0}
     method = "elplan" if perturb else ("sat-linear" if linear == "sat" else "lplan")
     # LPLAN's search or the SAT model's: the same call, different signatures
@@ -267,7 +281,8 @@ def _elplan(world, budget, seed, epsilon, rounds, precedence, jobs, max_plan_cal
                 return _finish(world, method, Status.SOLVED, cls, evidence, segments, perts,
                                st, extra, t0)
             if exhausted:
-                evidence.append("budget ran out (Plan() calls or time)")
+                evidence.append("budget ran out (Plan() calls or time)" if max_pushcpath is None
+                                else "budget ran out (Plan() calls, PushCPath() calls or time)")
                 extra["budget_hit"] = True
                 return _finish(world, method, Status.LIMIT, "not shown", evidence, [], perts,
                                st, extra, t0)
