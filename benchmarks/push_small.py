@@ -19,6 +19,7 @@ import argparse
 import hashlib
 import json
 import os
+import resource
 import shlex
 import statistics
 import subprocess
@@ -40,11 +41,14 @@ def solve_once(tree: Path, instance: Path, opts: list[str], limit: float, plan: 
     stage times and counters, and whether ``rearrange check`` replays the plan valid."""
     env = dict(os.environ, PYTHONPATH=str(tree))
     t = time.perf_counter()
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run([sys.executable, "-m", "rearrange", "solve", str(instance), "--quiet",
                     "--time-limit", str(limit), "--out", str(plan), *opts], env=env,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=str(tree))
     wall = time.perf_counter() - t
-    row = {"wall": wall, "status": "crashed"}
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime
+    row = {"wall": wall, "cpu": cpu, "status": "crashed"}
     if plan.exists():
         d = json.loads(plan.read_text())
         st = d.get("stats", {})
@@ -68,7 +72,8 @@ def cell(rows: list[dict]) -> str:
     r = rows[0]
     st = r["status"]
     med = statistics.median(x["wall"] for x in rows)
-    txt = f"{st} {med:.2f}s"
+    cpu = statistics.median(x["cpu"] for x in rows)
+    txt = f"{st} {med:.2f}s (cpu {cpu:.2f}s)"
     if r.get("pushes"):
         txt += f" {r['pushes']}p"
     if r.get("valid") is False:
@@ -117,25 +122,34 @@ def main(argv=None) -> int:
              f"`vs_classical.py`; `rearrange solve --time-limit {args.time_limit:g}` as whole "
              f"processes, the trees in turn; median of {args.runs} run(s); 'before' is "
              f"`{before}`. A cell: status, wall seconds, pushes, and for a composite "
-             "fallback its time and states expanded. `[runs differ]`: the runs' status or "
+             "fallback its time and states expanded; `cpu`: user + system seconds of the solve "
+             "process, steadier than wall time on a loaded machine. `[runs differ]`: the runs' status or "
              "moves differ.", "",
              "| instance | " + " | ".join(labels) + " | " +
-             " | ".join(f"{lab} / before" for lab in labels[1:]) + " |",
+             " | ".join(f"{lab} / before (wall, cpu)" for lab in labels[1:]) + " |",
              "|" + " --- |" * (1 + 2 * len(labels) - 1)]
     ratios: dict = {lab: [] for lab in labels[1:]}
+    cpu_ratios: dict = {lab: [] for lab in labels[1:]}
     for row in table:
         b = statistics.median(x["wall"] for x in row["runs"]["before"])
+        bc = statistics.median(x["cpu"] for x in row["runs"]["before"])
         rs = []
         for lab in labels[1:]:
             a = statistics.median(x["wall"] for x in row["runs"][lab])
+            ac = statistics.median(x["cpu"] for x in row["runs"][lab])
             ratios[lab].append(a / b)
-            rs.append(f"{a / b:.2f}")
+            cpu_ratios[lab].append(ac / bc)
+            rs.append(f"{a / b:.2f}, {ac / bc:.2f}")
         lines.append(f"| {row['instance']} | " +
                      " | ".join(cell(row["runs"][lab]) for lab in labels) + " | " +
                      " | ".join(rs) + " |")
-    lines += ["", "Median of the per-instance ratios: " +
+    lines += ["", "Median of the per-instance ratios (wall): " +
               ", ".join(f"{lab} {statistics.median(v):.2f}" for lab, v in ratios.items()) +
-              "; worst: " + ", ".join(f"{lab} {max(v):.2f}" for lab, v in ratios.items()) + ".",
+              "; worst: " + ", ".join(f"{lab} {max(v):.2f}" for lab, v in ratios.items()) +
+              ". CPU (user + system of the solve process): median " +
+              ", ".join(f"{lab} {statistics.median(v):.2f}" for lab, v in cpu_ratios.items()) +
+              "; worst: " + ", ".join(f"{lab} {max(v):.2f}" for lab, v in cpu_ratios.items()) +
+              ".",
               "", machine_note(), ""]
     text = "\n".join(lines)
     print(text)
