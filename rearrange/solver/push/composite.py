@@ -304,7 +304,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         order = _breadth_first
     elif weight == "novelty":
         order = Novelty([{g[0] * W + g[1] for g in world.goal_anchors(i)}
-                         for i in range(world.n)])
+                         for i in range(world.n)], ccs.H * W)
     else:
         def order(g, anchors, h, moved=()):
             return ((h if weight is None else g + weight * h), h)
@@ -482,24 +482,39 @@ class Novelty:
     the bound's plateaus, this spreads the search over placements instead of reshuffling
     the same few bodies (measured on the random mazes: docs/push_search.md)."""
 
-    def __init__(self, goals):
+    def __init__(self, goals, cells: int | None = None):
         self.goals = goals  # per body, the flat goal anchors it may end on
+        # an atom (body i at anchor a) is the int i * cells + a, a pair of atoms the int
+        # atom * n_atoms + atom: sets of small ints hash and compare faster than tuples
+        self.cells = cells if cells is not None else 1 + max(
+            (g for gs in goals for g in gs), default=0)
         self.atoms: dict = {}
         self.pairs: dict = {}
 
     def __call__(self, g, anchors, h, moved=()):
-        key = (h, sum(a in gs for a, gs in zip(anchors, self.goals)))
-        seen = self.atoms.setdefault(key, set())
-        new = [(i, a) for i, a in enumerate(anchors) if (i, a) not in seen]
-        if new:
-            seen.update(new)
+        goals = self.goals
+        on = 0
+        for i, a in enumerate(anchors):
+            if a in goals[i]:
+                on += 1
+        key = (h, on)
+        C = self.cells
+        atoms = [i * C + a for i, a in enumerate(anchors)]
+        seen = self.atoms.get(key)
+        if seen is None:
+            self.atoms[key] = set(atoms)
+            return (1, h)
+        if not seen.issuperset(atoms):
+            seen.update(atoms)
             return (1, h)
         pairs = self.pairs.setdefault(key, set())
         fresh = False
+        M = C * len(anchors)
         for i in moved:
-            for j, a in enumerate(anchors):
+            base = atoms[i] * M
+            for j, x in enumerate(atoms):
                 if j != i:
-                    pr = (i, anchors[i], j, a)
+                    pr = base + x
                     if pr not in pairs:
                         pairs.add(pr)
                         fresh = True
