@@ -42,3 +42,18 @@ def test_sokoban_smoke(tmp_path):
               tmp_path)
     assert "| unlabelled | 2 |" in (tmp_path / "sokoban_microban.md").read_text()
     assert "boxes=" in out
+
+
+def test_push_small_smoke(tmp_path):
+    """This tree against itself on one 3-movable maze: both solve it, with the same plan
+    (the table marks a plan the checker refuses)."""
+    run("benchmarks/push_small.py", "--before", ROOT, "--movables", 3, "--per-size", 1,
+        "--out", tmp_path / "push_small")
+    md = (tmp_path / "push_small.md").read_text()
+    row = next(line for line in md.splitlines() if line.startswith("| maze_n03_s0_000 |"))
+    assert row.count("solved") == 2 and "INVALID" not in row
+    import json
+
+    runs = json.loads((tmp_path / "push_small.json").read_text())[0]["runs"]
+    assert runs["before"][0]["valid"] and runs["after"][0]["valid"]
+    assert runs["before"][0]["moves"] == runs["after"][0]["moves"]
