@@ -349,6 +349,13 @@ def test_render_with_a_plan_check_rejects_names_the_plan(tmp_path, capsys, push_
     assert not out.exists()
     q = write(tmp_path, "q.json", dict(push_plan, moves=7))
     bad_input(capsys, "render", P2, q, "--out", out, names=q, field="field 'moves'")
+    # valid moves, but segments (which only the drawing reads) that do not add up to them
+    segments = copy.deepcopy(push_plan["segments"])
+    segments[-1] = {}
+    r = write(tmp_path, "r.json", dict(push_plan, segments=segments))
+    assert run(capsys, "check", P2, r)[0] == 0
+    bad_input(capsys, "render", P2, r, "--out", out, names=r, field="field 'segments'")
+    assert not out.exists()
 
 
 def test_no_numpy_warnings_before_the_error_line(tmp_path, capsys):

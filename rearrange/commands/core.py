@@ -272,6 +272,11 @@ def cmd_render(args) -> int:
         picture.discard()
         print(stopped(args, "the picture", exc))
         return 1
+    except PlanError as exc:
+        picture.discard()
+        if exc.source is None:  # a drawing's own reading of the plan (its segments)
+            raise PlanError(args.plan or args.instance, exc.where, exc.problem) from None
+        raise
     except (ValueError, TypeError, KeyError, IndexError) as exc:
         picture.discard()
         # a plan check accepted that a drawing code still trips on is the plan's
