@@ -42,6 +42,18 @@ sys.path.insert(0, str(ROOT))
 
 SPACING = 0.13     # start discs this far apart (centres, m), leaving the gripper room
 
+#: The planar randomized-grid worlds by the largest k each is run for: the paper's shelf up to
+#: its k = 8, the same shelf twice as wide (an 8 x 3 goal grid) beyond (docs/pebble.md).
+PLANAR_GRIDS = ((8, "grid.json"), (24, "grid_wide.json"))
+
+
+def planar_grid_file(k: int) -> str:
+    """The bundled randomized-grid world for ``k`` objects (see :data:`PLANAR_GRIDS`)."""
+    for most, name in PLANAR_GRIDS:
+        if k <= most:
+            return name
+    raise SystemExit(f"no bundled planar grid world takes k = {k} (at most {most})")
+
 
 def spread_start(poses, k: int, rng, spacings) -> list[int]:
     """k pose indices whose centres are at least a spacing apart, drawn in random order;
@@ -271,7 +283,16 @@ def main(argv=None):
     arm = args.world == "arm"
     prefix = "arm_" if arm else ""
     grid_file = args.grid_file or str(ROOT / f"instances/pebble/{prefix}grid.json")
-    make_trial = arm_grid_world if arm else grid_world
+    bases: dict = {}          # planar, no --grid-file: each k on its bundled grid world
+
+    def base_for(k):
+        if arm or args.grid_file:
+            return base
+        name = planar_grid_file(k)
+        if name not in bases:
+            bases[name] = rearrange.load(ROOT / "instances/pebble" / name)
+        return bases[name]
+
     if arm and "baseline" not in args.skip:
         args.skip.append("baseline")           # the arrangement search is planar-only
     command = "python benchmarks/pebble.py " + " ".join(argv if argv is not None else sys.argv[1:])
@@ -298,22 +319,24 @@ def main(argv=None):
     cells = []  # (section, key, fields, slots): summarised once the sweep has run
     if "grid" not in args.skip:
         for k in args.k:
-            if not arm and k > len(base.data["grid"]):
-                print(f"grid k={k}: not run, the grid world has {len(base.data['grid'])} goal "
+            kbase = base_for(k)
+            if not arm and k > len(kbase.data["grid"]):
+                print(f"grid k={k}: not run, the grid world has {len(kbase.data['grid'])} goal "
                       "poses", flush=True)
                 continue
             for b in args.b:
                 opts = {} if args.method == "search" else {"b": b}
                 rows = []
                 for t in range(args.trials):
-                    data = None if arm else grid_data(k, t, base)
-                    w = make_trial(k, t, base) if arm else None
+                    data = None if arm else grid_data(k, t, kbase)
+                    w = arm_grid_world(k, t, kbase) if arm else None
                     if w is None:
                         from rearrange.io.pebble import load_pebble
 
                         w = load_pebble(data, f"grid k={k} trial={t}")
                     rows.append(sweep.add(w, data, args.method, args.time_limit, t, **opts))
-                cells.append(("grid", f"k={k} b={b}", {"k": k, "b": b}, rows))
+                cells.append(("grid", f"k={k} b={b}", {"k": k, "b": b,
+                                                       "world": Path(kbase.source).stem}, rows))
     if "nonmonotone" not in args.skip:
         for name, bs in ((prefix + "platform4", args.b),
                          (prefix + "cavity30", [b for b in args.b if b <= 3])):
@@ -327,8 +350,8 @@ def main(argv=None):
                         for t in range(args.trials)]
                 cells.append(("nonmonotone", f"{name} b={b}", {"b": b}, rows))
     if "baseline" not in args.skip:
-        cases = [(f"grid k={k}", grid_data(k, 0, base)) for k in args.k
-                 if k <= len(base.data["grid"])]
+        cases = [(f"grid k={k}", grid_data(k, 0, base_for(k))) for k in args.k
+                 if k <= len(base_for(k).data["grid"])]
         if "nonmonotone" not in args.skip:
             cases += [(n, json.loads((ROOT / f"instances/pebble/{n}.json").read_text()))
                       for n in ("platform4", "cavity30")]
@@ -405,10 +428,10 @@ def to_markdown(res, args) -> str:
              f"{args.time_limit:g} s limit per trial (the paper: k up to 8, b = 1..4, 10 trials, "
              "600 s).", "", "## Randomized grid", "",
              ]
-    lines += _table(["k", "b", "success", "proved infeasible", "mean time s", "length before",
-                     "after", "reduction", "hyper-nodes"],
-                    [[s["k"], s["b"], f"{s['success']:.2f}", s.get("proved_infeasible"),
-                      s["mean_time"],
+    lines += _table(["world", "k", "b", "success", "proved infeasible", "mean time s",
+                     "max time s", "length before", "after", "reduction", "hyper-nodes"],
+                    [[s.get("world", "grid"), s["k"], s["b"], f"{s['success']:.2f}",
+                      s.get("proved_infeasible"), s["mean_time"], s.get("max_time"),
                       s.get("length_before"), s.get("length_after"), s.get("reduction"),
                       s.get("hyper_nodes")] for s in res["grid"].values()])
     if res.get("roadmaps"):

@@ -165,7 +165,7 @@ class HyperGraph:
             if poses is None:                   # no room for a blank pose around this seed
                 misses += 1
                 continue
-            self.create_hypernodes(create_rpg(self.search, poses, self.cache, budget))
+            self.create_hypernodes(create_rpg(self.search, poses, self.cache, budget, self.k))
         return True
 
     # ------------------------------------------------------------------ Sec. IV-E

@@ -32,6 +32,7 @@ from rearrange.solver.pebble.roadmap import MOVE, SWITCH, TRANSFER, TRANSIT
 _EPS = 1e-9        # scipy's csgraph drops zero weights; switch edges get this instead
 _MEMO = 32         # paths remembered per pair of poses (the most recent)
 _SETS = 20000      # connectivity answers remembered (one per set of blocking poses)
+_SMALL = 3         # bounds up to this: conflict sets tried one by one (_small_conflict_set)
 
 
 @dataclass(frozen=True)
@@ -99,9 +100,19 @@ class ConflictSearch:
         self._memo: dict = {}                  # free_path answers, see free_path
         self._reach_memo: dict = {}            # blocked poses -> transit vertices reached
         self._transfer_memo: dict = {}         # blocked poses -> transfer components
+        self._rpg_memo: dict = {}              # RPG pose set -> RPGConflicts
         self.grasps = {}
         for t in self.switch:
             self.grasps.setdefault(int(rm.pose[t]), []).append(t)
+        # the conflict tables of each subset, once (float: a blocking count is one BLAS
+        # matrix-vector product), and the layered graph's sparse structure, once: a query
+        # only rewrites the edge weights (inf: no edge) instead of building a graph
+        self.h_t, self.h_f = rm.hits[self.transit_e], rm.hits[self.transfer_e]
+        self.c_t = self.h_t.astype(np.float32)
+        self.c_f = self.h_f.astype(np.float32)
+        self._csr_t = self._row_sorted(rm.edges[self.transit_e])
+        self._csr_f = self._row_sorted(rm.edges[self.transfer_e])
+        self._layered = self._layered_structure()
 
     # ------------------------------------------------------------------ conflict-free
     def free_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
@@ -149,23 +160,38 @@ class ConflictSearch:
         comp = self._transfer_components(frozenset(rest))
         return bool(set(comp[ends].tolist()) & set(comp[targets].tolist()))
 
-    def _allowed(self, edges, blocked):
-        if not blocked:
-            return np.ones(len(edges), dtype=bool)
-        return ~self.rm.hits[edges][:, sorted(blocked)].any(axis=1)
+    def _blocked_count(self, costs, blocked) -> np.ndarray:
+        """Per edge of a subset, how many poses of ``blocked`` it hits."""
+        vec = np.zeros(self.rm.n_poses, dtype=np.float32)
+        vec[sorted(blocked)] = 1.0
+        return costs @ vec
+
+    @staticmethod
+    def _row_sorted(uv):
+        """An edge list sorted by its first vertex (a CSR row order) and that order."""
+        order = np.argsort(uv[:, 0], kind="stable")
+        return uv[order], order
+
+    def _components(self, structure, keep) -> np.ndarray:
+        """Connected components of the roadmap's vertices over the edges ``keep`` of one
+        subset (CSR built straight from the row-sorted edge list: no sorting per query)."""
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        uv, order = structure
+        uv = uv[keep[order]]
+        indptr = np.zeros(self.V + 1, dtype=np.int64)
+        np.cumsum(np.bincount(uv[:, 0], minlength=self.V), out=indptr[1:])
+        g = csr_matrix((np.ones(len(uv)), uv[:, 1], indptr), shape=(self.V, self.V))
+        return connected_components(g, directed=False)[1]
 
     def _transit_reach(self, blocked: frozenset) -> np.ndarray:
         """``(V,)`` bool: vertices joined to q_s by transit edges hitting no pose of
         ``blocked``."""
         hit = self._reach_memo.get(blocked)
         if hit is None:
-            from scipy.sparse import coo_matrix
-            from scipy.sparse.csgraph import connected_components
-
-            es = self.transit_e[self._allowed(self.transit_e, blocked)]
-            uv = self.rm.edges[es]
-            g = coo_matrix((np.ones(len(es)), (uv[:, 0], uv[:, 1])), shape=(self.V, self.V))
-            _, comp = connected_components(g, directed=False)
+            keep = self._blocked_count(self.c_t, blocked) == 0
+            comp = self._components(self._csr_t, keep)
             hit = comp == comp[self.rm.safe]
             self._remember(self._reach_memo, blocked, hit)
         return hit
@@ -173,13 +199,8 @@ class ConflictSearch:
     def _transfer_components(self, blocked: frozenset) -> np.ndarray:
         comp = self._transfer_memo.get(blocked)
         if comp is None:
-            from scipy.sparse import coo_matrix
-            from scipy.sparse.csgraph import connected_components
-
-            es = self.transfer_e[self._allowed(self.transfer_e, blocked)]
-            uv = self.rm.edges[es]
-            g = coo_matrix((np.ones(len(es)), (uv[:, 0], uv[:, 1])), shape=(self.V, self.V))
-            comp = connected_components(g, directed=False)[1]
+            keep = self._blocked_count(self.c_f, blocked) == 0
+            comp = self._components(self._csr_f, keep)
             self._remember(self._transfer_memo, blocked, comp)
         return comp
 
@@ -202,37 +223,52 @@ class ConflictSearch:
         Dijkstra call); its conflict set bounds the minimum from above."""
         return self._dijkstra(p, p2, occupied, penalty=1e3)
 
+    def _layered_structure(self):
+        """The three-layer graph of the path queries as a fixed CSR structure: reach
+        (transit, layer 0), transfer (layer 1), retract (transit, layer 2), every move edge
+        both ways, and every pose's mode switches from layer 0 to 1 and from 1 to 2 (one
+        way).  Each entry is tagged with where its weight comes from; a query fills the
+        weights and leaves the entries that are no edge for it at inf."""
+        rm, V = self.rm, self.V
+        et, ef = rm.edges[self.transit_e], rm.edges[self.transfer_e]
+        nt, nf = len(et), len(ef)
+        ts = np.array(sorted(self.switch), dtype=np.int64)
+        fs = np.array([self.switch[t] for t in ts.tolist()], dtype=np.int64)
+        rows = np.concatenate([et[:, 0], et[:, 1], V + ef[:, 0], V + ef[:, 1],
+                               2 * V + et[:, 0], 2 * V + et[:, 1], ts, V + fs])
+        cols = np.concatenate([et[:, 1], et[:, 0], V + ef[:, 1], V + ef[:, 0],
+                               2 * V + et[:, 1], 2 * V + et[:, 0], V + fs, 2 * V + ts])
+        order = np.lexsort((cols, rows))
+        indptr = np.zeros(3 * V + 1, dtype=np.int64)
+        np.cumsum(np.bincount(rows, minlength=3 * V), out=indptr[1:])
+        spose = rm.pose[ts] if len(ts) else np.zeros(0, dtype=np.int64)
+        return {"order": order, "indices": cols[order], "indptr": indptr, "nt": nt, "nf": nf,
+                "switch_pose": np.asarray(spose)}
+
     def _dijkstra(self, p, p2, occupied, penalty):
-        from scipy.sparse import coo_matrix
+        from scipy.sparse import csr_matrix
         from scipy.sparse.csgraph import dijkstra
 
-        rm, V = self.rm, self.V
+        rm, V, L = self.rm, self.V, self._layered
         occ = np.zeros(rm.n_poses, dtype=bool)
         occ[list(set(occupied) - {p, p2})] = True
-        h_t, h_f = rm.hits[self.transit_e], rm.hits[self.transfer_e]
-        cost_t = h_t[:, occ].sum(axis=1)
-        cost_f = h_f[:, occ].sum(axis=1)
+        cost_t = self._blocked_count(self.c_t, np.flatnonzero(occ))
+        cost_f = self._blocked_count(self.c_f, np.flatnonzero(occ))
+        w_t = rm.length[self.transit_e] + _EPS
+        w_f = rm.length[self.transfer_e] + _EPS
         if penalty is None:           # conflict-free edges only
-            layers = [(self.transit_e, (cost_t == 0) & ~h_t[:, p], cost_t, 0),
-                      (self.transfer_e, cost_f == 0, cost_f, 1),
-                      (self.transit_e, (cost_t == 0) & ~h_t[:, p2], cost_t, 2)]
+            w_t = np.where(cost_t == 0, w_t, np.inf)
+            w_f = np.where(cost_f == 0, w_f, np.inf)
         else:                         # every edge, conflicts priced
-            layers = [(self.transit_e, ~h_t[:, p], cost_t, 0),
-                      (self.transfer_e, np.ones(len(cost_f), bool), cost_f, 1),
-                      (self.transit_e, ~h_t[:, p2], cost_t, 2)]
-        rows, cols, w = [], [], []
-        for es, keep, cost, layer in layers:
-            uv = rm.edges[es[keep]] + layer * V
-            weight = rm.length[es[keep]] + _EPS + (penalty or 0.0) * cost[keep]
-            rows += [uv[:, 0], uv[:, 1]]
-            cols += [uv[:, 1], uv[:, 0]]
-            w += [weight, weight]
-        for t in self.grasps.get(p, []):
-            rows.append([t]), cols.append([V + self.switch[t]]), w.append([_EPS])
-        for t in self.grasps.get(p2, []):
-            rows.append([V + self.switch[t]]), cols.append([2 * V + t]), w.append([_EPS])
-        g = coo_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))),
-                       shape=(3 * V, 3 * V)).tocsr()
+            w_t = w_t + penalty * cost_t
+            w_f = w_f + penalty * cost_f
+        reach = np.where(self.h_t[:, p], np.inf, w_t)      # the object still on p
+        back = np.where(self.h_t[:, p2], np.inf, w_t)      # the object now on p2
+        sp = L["switch_pose"]
+        weights = np.concatenate([reach, reach, w_f, w_f, back, back,
+                                  np.where(sp == p, _EPS, np.inf),
+                                  np.where(sp == p2, _EPS, np.inf)])
+        g = csr_matrix((weights[L["order"]], L["indices"], L["indptr"]), shape=(3 * V, 3 * V))
         dist, pred = dijkstra(g, indices=rm.safe, return_predecessors=True)
         goal = 2 * V + rm.safe
         if not np.isfinite(dist[goal]):
@@ -262,26 +298,41 @@ class ConflictSearch:
         return poses_of(mask), length
 
     # ------------------------------------------------------------------ exact minimum
-    def minimum_conflict_path(self, p: int, p2: int, occupied) -> ConflictPath | None:
+    def minimum_conflict_path(self, p: int, p2: int, occupied,
+                              bound: int | None = None) -> ConflictPath | None:
         """The path whose conflict set with ``occupied`` (less ``p``, ``p2``) is smallest,
-        or None when the roadmap has no path at all.
+        or None when the roadmap has no path at all -- or, given ``bound``, no path with
+        fewer than ``bound`` conflicts.
 
         Exact: label-setting over conflict sets in order of size with subset dominance, run on
         the layered graph with every conflict-free edge contracted (so a label only changes
-        where an edge hits an occupied pose), pruned by the greedy path's conflict count.  The
-        minimum set ``C`` found, the shortest path avoiding ``occupied - C`` realises it."""
+        where an edge hits an occupied pose), pruned by the greedy path's conflict count and
+        by ``bound``.  The minimum set ``C`` found, the shortest path avoiding
+        ``occupied - C`` realises it.  The search is exponential in the size of the sets it
+        tries (a minimum-label path problem), so ``bound`` is what keeps it cheap: CREATE_RPG
+        passes the RPG's blank count, as no larger set can ever be emptied (see
+        :func:`~rearrange.solver.pebble.rpg.create_rpg`)."""
         fast = self.free_path(p, p2, occupied)
         if fast is not None:
             return fast
-        upper = self.greedy_path(p, p2, occupied)
-        if upper is None:
-            return None
-        if len(upper.conflicts) <= 1:
-            return upper                          # no free path, so one conflict is least
-        best = self._min_conflict_set(p, p2, sorted(set(occupied) - {p, p2}),
-                                      len(upper.conflicts))
-        if best is None:
-            return upper
+        if bound is not None and bound <= 1:
+            return None                           # only a free path would do
+        others = sorted(set(occupied) - {p, p2})
+        if bound is not None:
+            best = (self._small_conflict_set(p, p2, others, bound) if bound <= _SMALL else
+                    self.rpg_conflicts(set(others) | {p, p2}).smallest(p, p2, bound))
+            if best is None:
+                return None
+        else:
+            upper = self.greedy_path(p, p2, occupied)
+            if upper is None:
+                return None
+            if len(upper.conflicts) <= 1:
+                return upper                      # no free path, so one conflict is least
+            limit = len(upper.conflicts) if bound is None else min(bound, len(upper.conflicts))
+            best = self._min_conflict_set(p, p2, others, limit)
+            if best is None:
+                return upper if limit == len(upper.conflicts) else None
         path = self.free_path(p, p2, set(occupied) - best)
         occ = np.zeros(self.rm.n_poses, dtype=bool)
         occ[sorted(set(occupied) - {p, p2})] = True
@@ -293,6 +344,35 @@ class ConflictSearch:
         V = self.V
         return [v for v in path.reach] + [V + v for v in path.transfer] + \
             [2 * V + v for v in path.retract]
+
+    def rpg_conflicts(self, poses):
+        """The contracted conflict graph of one RPG's pose set (the last few kept: CREATE_RPG
+        asks about one RPG's pairs in a row)."""
+        from rearrange.solver.pebble.rpg_conflicts import RPGConflicts
+
+        key = frozenset(int(p) for p in poses)
+        found = self._rpg_memo.get(key)
+        if found is None:
+            found = self._rpg_memo[key] = RPGConflicts(self, key)
+            while len(self._rpg_memo) > 4:
+                del self._rpg_memo[next(iter(self._rpg_memo))]
+        return found
+
+    def _small_conflict_set(self, p, p2, others, bound):
+        """The smallest conflict set below ``bound`` (small), or None: the sets of each size
+        in turn, each decided by :meth:`free_path_exists`.  Its connectivity answers depend
+        on sets of poses that all the pairs of one RPG share (the RPG's poses less the pair
+        and less the set tried), so most are memoised already; for sets of one or two poses
+        this is far cheaper than building the contracted graph of :meth:`_min_conflict_set`
+        for every pair."""
+        rest = set(others)
+        if not self.free_path_exists(p, p2, ()):
+            return None                           # no path even on an empty shelf
+        for size in range(1, bound):
+            for subset in itertools.combinations(others, size):
+                if self.free_path_exists(p, p2, rest.difference(subset)):
+                    return frozenset(subset)
+        return None
 
     def _min_conflict_set(self, p, p2, others, bound):
         """The smallest conflict set (as poses) below ``bound``, or None."""

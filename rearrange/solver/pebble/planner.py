@@ -51,8 +51,8 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
         # more blanks than the pose set can hold beside k objects: RPGs of what fits
         b = max(1, min(int(b), most_objects(world.pose_overlap, candidates) - k))
     hg = HyperGraph(search, world.pose_overlap, k)
-    start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache))[0]
-    goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache))[0]
+    start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache, k=k))[0]
+    goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache, k=k))[0]
     with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),
                   "hyper-graph", quiet=quiet) as bar:
         ok = hg.grow(rng, int(b), start_node, goal_node, candidates, budget, max_rpgs,

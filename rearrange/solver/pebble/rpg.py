@@ -74,7 +74,7 @@ def sample_pumped_arrangement(overlap, n: int, rng, seed=(), candidates=None, tr
     return None
 
 
-def create_rpg(search, poses, cache=None, budget=None) -> RPG:
+def create_rpg(search, poses, cache=None, budget=None, k: int | None = None) -> RPG:
     """CREATE_RPG (Alg. 1) on a given pumped arrangement: every pair's minimum-conflict path
     with every other pose of the RPG occupied.  ``cache`` maps ``(p, p2, others)`` to paths so
     that RPGs sharing poses do not search twice.
@@ -87,12 +87,17 @@ def create_rpg(search, poses, cache=None, budget=None) -> RPG:
     poses = tuple(sorted(poses))
     cache = {} if cache is None else cache
 
-    def cached(kind, search_fn, p, p2, others):
+    # a constrained edge p -> p2 is used (CONNECT_SIBLINGS) only with its conflicts and p2
+    # empty, and an RPG of n poses holding k objects has n - k empty poses: a conflict set
+    # of n - k poses or more can never be emptied, so the exact search looks no further
+    bound = None if k is None else len(poses) - k
+
+    def cached(kind, search_fn, p, p2, others, *extra):
         if budget is not None:                # an RPG of many poses can take a while
             budget.check("CREATE_RPG")
-        key = (kind, p, p2, others)
+        key = (kind, p, p2, others, *extra)
         if key not in cache:
-            cache[key] = search_fn(p, p2, others)
+            cache[key] = search_fn(p, p2, others, *extra)
         return cache[key]
 
     edges, pending = {}, []
@@ -108,7 +113,7 @@ def create_rpg(search, poses, cache=None, budget=None) -> RPG:
     for p, p2, others in pending:
         if rpg.component_of[p] == rpg.component_of[p2]:
             continue
-        path = cached("min", search.minimum_conflict_path, p, p2, others)
+        path = cached("min", search.minimum_conflict_path, p, p2, others, bound)
         if path is not None:
             rpg.constrained.append(path)
     return rpg
