@@ -1,21 +1,24 @@
 """Benchmarks of the pebble-graph planner (Krontiris et al. 2014, Sec. VII).
 
     python benchmarks/pebble.py                      # the reduced sweep committed in results/
-    python benchmarks/pebble.py --k 2 3 4 6 8 10 12 --b 1 2 3 4 --trials 10 --time-limit 600
+    python benchmarks/pebble.py --k 2 3 4 6 8 --b 1 2 3 4 --trials 10 --time-limit 600
                                                      # the paper's sweep (hours)
+    python benchmarks/pebble.py --method auto --k 12 16 --b 1 2 3 4 --trials 10 \
+        --time-limit 300 --skip nonmonotone baseline # beyond the paper, on grid_wide.json
     python benchmarks/pebble.py --world arm --k 2 3 4 6 8 --b 1 2 4 --trials 2 \
         --time-limit 15 --skip baseline              # the 7-DOF arm in 3-D (PyBullet)
     python benchmarks/pebble.py --world arm --k 2 3 4 6 8 --b 1 2 3 4 --trials 10 \
         --time-limit 600 --skip baseline             # ... with the paper's parameters
 
 ``--world planar`` is the top-down shelf (``instances/pebble/grid.json``, ``platform4``,
-``cavity30``); ``--world arm`` the Franka Panda over a 3-D shelf (``arm_grid``,
-``arm_platform4``, ``arm_cavity30``; results in ``pebble_arm.*``, with the roadmap sizes
-beside the paper's).
+``cavity30``; for k > 8 the randomized grid runs on ``grid_wide.json``, the same shelf twice
+as wide, see :data:`PLANAR_GRIDS`); ``--world arm`` the Franka Panda over a 3-D shelf
+(``arm_grid``, ``arm_platform4``, ``arm_cavity30``; results in ``pebble_arm.*``, with the
+roadmap sizes beside the paper's).
 
-* randomized grid: a random start drawn from the pose set, the goal fills the 4 x 3 grid of
-  ``instances/pebble/grid.json`` from the back row; success ratio, mean time, trajectory length
-  before and after smoothing, hyper-nodes;
+* randomized grid: a random start drawn from the pose set, the goal fills the grid of goal
+  poses (4 x 3 in ``grid.json``, 8 x 3 in ``grid_wide.json``) from the back row; success
+  ratio, mean time, trajectory length before and after smoothing, hyper-nodes;
 * non-monotone benchmark 1 (``platform4``, shelf without sides, k = 4) and 2 (``cavity30``, two
   obstacles forming a narrow cavity, k = 3), over ``b``;
 * the baseline: complete breadth-first search over unlabelled arrangements of the pose set on

@@ -26,3 +26,24 @@ def test_benchmark_smoke(tmp_path, pebble_cache, monkeypatch):
     assert base["search"]["status"] == "optimal" and base["search"]["valid"]
     assert (tmp_path / "pebble.md").read_text().startswith("Command:")
     assert (tmp_path / "pebble.png").stat().st_size > 1000
+
+
+def test_the_wide_grid_world_poses_k_12_and_16():
+    """k > 8 runs on grid_wide.json: its trials draw k non-overlapping starts, fill the grid
+    from the back row, and share the instance file's pose set (so one cached roadmap serves
+    every trial); at most 24 objects fit, so k = 16 leaves room for the paper's b <= 4."""
+    import rearrange
+    from rearrange.io.pebble import load_pebble
+    from rearrange.solver.pebble.choose import most_objects
+
+    bench = _module("pebble")
+    assert bench.planar_grid_file(8) == "grid.json"
+    assert bench.planar_grid_file(12) == bench.planar_grid_file(16) == "grid_wide.json"
+    base = rearrange.load(ROOT / "instances/pebble/grid_wide.json")
+    assert len(base.poses) == 48 and len(base.data["grid"]) == 24
+    assert most_objects(base.pose_overlap, range(len(base.poses))) == 24
+    for k in (12, 16):
+        w = load_pebble(bench.grid_data(k, 0, base), f"k={k}")
+        assert w.key == base.key and w.k == k
+        assert [list(w.poses[i]) for i in w.goal] == sorted(base.data["grid"][:k])
+        assert not any(w.pose_overlap[i, j] for i in w.start for j in w.start if i != j)

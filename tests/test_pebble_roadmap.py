@@ -137,3 +137,27 @@ def test_contracted_label_setting_is_exact(tiny_world, tiny_search, data):
     else:
         assert found is not None and len(found) == best
         assert tiny_search.free_path(p, p2, set(others) - found) is not None
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_bounded_minimum_conflict_path_is_minimum_below_its_bound(tiny_world, tiny_search, data):
+    """With a bound (CREATE_RPG's blank count), the path has the fewest conflicts whenever
+    that least number is below the bound, and there is none otherwise: both bounded searches
+    (sets tried one by one for small bounds, the per-RPG contracted graph beyond) against
+    brute force."""
+    P = len(tiny_world.poses)
+    p, p2 = data.draw(st.lists(st.integers(0, P - 1), min_size=2, max_size=2, unique=True))
+    others = data.draw(st.sets(st.integers(0, P - 1).filter(lambda x: x not in (p, p2)),
+                               max_size=6))
+    bound = data.draw(st.integers(1, 6))
+    best = _brute_min_conflicts(tiny_search, p, p2, others)
+    path = tiny_search.minimum_conflict_path(p, p2, others, bound)
+    if best is None or best >= bound:
+        assert path is None
+        return
+    assert path is not None and len(path.conflicts) == best
+    assert _conflicts_of(tiny_search, path, others) == set(path.conflicts)
+    found = tiny_search.rpg_conflicts(set(others) | {p, p2}).smallest(p, p2, bound)
+    assert found is not None and len(found) == best
+    assert tiny_search.free_path(p, p2, set(others) - found) is not None

@@ -76,6 +76,34 @@ def test_rpg_edges_are_free_and_constraints_exact(tiny_world, tiny_search):
         assert tiny_search.free_path(path.pick, path.place, set(poses) - path.conflicts)
 
 
+@pytest.mark.parametrize("blanks", [1, 2, 3, 4])
+def test_rpg_blank_bound_drops_only_unusable_constrained_edges(tiny_world, tiny_search, blanks):
+    """CREATE_RPG with ``k`` searches conflict sets only below the RPG's blank count: every
+    constrained edge it leaves out has at least that many conflicts, and CONNECT_SIBLINGS
+    could not use it under any signature; every edge it keeps has the least conflict count."""
+    from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
+    from rearrange.solver.pebble.signatures import arrangement_with
+
+    k = 2
+    for s in range(6):
+        poses = sample_pumped_arrangement(tiny_world.pose_overlap, k + blanks,
+                                          np.random.default_rng(s))
+        if poses is None:
+            continue
+        full, bounded = create_rpg(tiny_search, poses), create_rpg(tiny_search, poses, k=k)
+        kept = {(c.pick, c.place): c for c in bounded.constrained}
+        for c in full.constrained:
+            if (c.pick, c.place) in kept:
+                assert len(kept[(c.pick, c.place)].conflicts) == len(c.conflicts)
+                continue
+            assert len(c.conflicts) >= blanks
+            for sig in full.signatures(k):
+                for path in (c, c.reversed()):
+                    assert arrangement_with(full.components, sig, must={path.pick},
+                                            avoid=set(path.conflicts) | {path.place}) is None
+        assert all(len(c.conflicts) < blanks for c in bounded.constrained)
+
+
 def test_connect_siblings_edges_are_legal(tiny_world, tiny_search):
     """Every sibling edge's move is free once its pre-arrangement stands, and changes the
     signature as recorded."""
