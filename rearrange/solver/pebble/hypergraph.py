@@ -109,6 +109,8 @@ class HyperGraph:
         filled."""
         rpg = self.rpgs[r]
         for v in siblings:
+            if self.budget is not None:        # crowded RPGs: thousands of signatures
+                self.budget.tick("hyper-graph: CONNECT_SIBLINGS", n=1 + len(rpg.constrained))
             sig = self.nodes[v].signature
             for cpath in rpg.constrained:
                 for path in (cpath, cpath.reversed()):

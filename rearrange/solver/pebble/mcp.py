@@ -298,8 +298,8 @@ class ConflictSearch:
         return poses_of(mask), length
 
     # ------------------------------------------------------------------ exact minimum
-    def minimum_conflict_path(self, p: int, p2: int, occupied,
-                              bound: int | None = None) -> ConflictPath | None:
+    def minimum_conflict_path(self, p: int, p2: int, occupied, bound: int | None = None,
+                              budget=None) -> ConflictPath | None:
         """The path whose conflict set with ``occupied`` (less ``p``, ``p2``) is smallest,
         or None when the roadmap has no path at all -- or, given ``bound``, no path with
         fewer than ``bound`` conflicts.
@@ -308,7 +308,8 @@ class ConflictSearch:
         the layered graph with every conflict-free edge contracted (so a label only changes
         where an edge hits an occupied pose), pruned by the greedy path's conflict count and
         by ``bound``.  The minimum set ``C`` found, the shortest path avoiding
-        ``occupied - C`` realises it.  The search is exponential in the size of the sets it
+        ``occupied - C`` realises it (``budget``, if given, is ticked by the bounded
+        searches).  The search is exponential in the size of the sets it
         tries (a minimum-label path problem), so ``bound`` is what keeps it cheap: CREATE_RPG
         passes the RPG's blank count, as no larger set can ever be emptied (see
         :func:`~rearrange.solver.pebble.rpg.create_rpg`)."""
@@ -319,8 +320,9 @@ class ConflictSearch:
             return None                           # only a free path would do
         others = sorted(set(occupied) - {p, p2})
         if bound is not None:
-            best = (self._small_conflict_set(p, p2, others, bound) if bound <= _SMALL else
-                    self.rpg_conflicts(set(others) | {p, p2}).smallest(p, p2, bound))
+            best = (self._small_conflict_set(p, p2, others, bound, budget) if bound <= _SMALL
+                    else self.rpg_conflicts(set(others) | {p, p2}).smallest(p, p2, bound,
+                                                                            budget))
             if best is None:
                 return None
         else:
@@ -358,7 +360,7 @@ class ConflictSearch:
                 del self._rpg_memo[next(iter(self._rpg_memo))]
         return found
 
-    def _small_conflict_set(self, p, p2, others, bound):
+    def _small_conflict_set(self, p, p2, others, bound, budget=None):
         """The smallest conflict set below ``bound`` (small), or None: the sets of each size
         in turn, each decided by :meth:`free_path_exists`.  Its connectivity answers depend
         on sets of poses that all the pairs of one RPG share (the RPG's poses less the pair
@@ -370,6 +372,8 @@ class ConflictSearch:
             return None                           # no path even on an empty shelf
         for size in range(1, bound):
             for subset in itertools.combinations(others, size):
+                if budget is not None:
+                    budget.tick("minimum-conflict path")
                 if self.free_path_exists(p, p2, rest.difference(subset)):
                     return frozenset(subset)
         return None

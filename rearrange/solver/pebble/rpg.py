@@ -97,7 +97,7 @@ def create_rpg(search, poses, cache=None, budget=None, k: int | None = None) -> 
             budget.check("CREATE_RPG")
         key = (kind, p, p2, others, *extra)
         if key not in cache:
-            cache[key] = search_fn(p, p2, others, *extra)
+            cache[key] = search_fn(p, p2, others, *extra, **({"budget": budget} if extra else {}))
         return cache[key]
 
     edges, pending = {}, []

@@ -87,7 +87,7 @@ class RPGConflicts:
                 self._adj.append(adj)
         return self._adj
 
-    def smallest(self, p: int, p2: int, bound: int):
+    def smallest(self, p: int, p2: int, bound: int, budget=None):
         """The smallest set of poses of ``V_P`` (less ``p``, ``p2``) that a three-segment path
         from ``p`` to ``p2`` must find empty, if it has fewer than ``bound`` poses; else None.
         Label-setting over sets in order of size with subset dominance, on the layers
@@ -107,6 +107,8 @@ class RPGConflicts:
         settled: defaultdict = defaultdict(list)
         heap = [(0, 0, source)]
         while heap:
+            if budget is not None:
+                budget.tick("minimum-conflict path")
             size, mask, node = heapq.heappop(heap)
             done = settled[node]
             if any(d & ~mask == 0 for d in done):
