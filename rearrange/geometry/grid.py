@@ -231,6 +231,13 @@ _DIGIT = re.compile(r"[0-9]")
 _STEP = re.compile(r"([0-9]*)([lurdLURD])")
 
 
+def natural_key(name: str) -> list:
+    """Sort key of body names that puts B2 before B10: the order the loader lists bodies
+    in, and the order searches look at them in, so that a plan does not depend on the
+    order a caller listed the bodies in."""
+    return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.split(r"(\d+)", name) if t]
+
+
 def parse_moves(moves: str, limit: int = MAX_MOVES) -> str:
     """Expand run-length encoded LURD (``3l2U`` -> ``lllUU``); whitespace is ignored.
     Raises ``ValueError`` for a letter that is not a move, a count with no letter, or more

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from rearrange.errors import InstanceError
-from rearrange.geometry.grid import Body, GridWorld
+from rearrange.geometry.grid import Body, GridWorld, natural_key
 
 FLOOR = set(" .-_")
 KNOWN_FIELDS = {"kind", "map", "goal", "contacts", "cof", "max_chain", "interchangeable",
@@ -66,13 +66,6 @@ def _explicit(data, key, source, shape, walls):
             cells.append((cell[0], cell[1]))
         out[str(name)] = cells
     return out
-
-
-def _natural(name: str):
-    """Sort key that puts B2 before B10."""
-    import re
-
-    return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.split(r"(\d+)", name) if t]
 
 
 def _normalize(cells):
@@ -141,7 +134,7 @@ def load_grid_push(data: dict, source: str | None = None) -> GridWorld:
             if name not in cells:
                 raise InstanceError(source, f"{key}.{name}", "unknown body name")
     bodies = []
-    for name in sorted(cells, key=_natural):
+    for name in sorted(cells, key=natural_key):
         if name not in gcells:
             raise InstanceError(source, f"body {name}", "has no goal placement in 'goal'")
         start, shape = _normalize(cells[name])

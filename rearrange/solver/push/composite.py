@@ -25,7 +25,7 @@ from array import array
 
 import numpy as np
 
-from rearrange.geometry.grid import DIRECTIONS, GridWorld
+from rearrange.geometry.grid import DIRECTIONS, GridWorld, natural_key
 from rearrange.geometry.label import label4
 from rearrange.progress import Progress
 from rearrange.result import Status
@@ -48,6 +48,9 @@ class _CCS:
         self._moves: dict = {}
         # contact offsets per body and direction, relative to the anchor, as (dr, dc)
         self.contacts = [contact_offsets(b) for b in world.bodies]
+        # bodies looked at by name, not by listing: equal-priority states are then queued
+        # in the same order however a caller listed the bodies (for a loaded file, the same)
+        self.order = sorted(range(world.n), key=lambda i: natural_key(world.bodies[i].name))
 
     def occupancy(self, anchors) -> list:
         occ = [-1] * (self.H * self.W)
@@ -130,7 +133,7 @@ class _CCS:
         """Yield ``(contact cell, direction, new anchors, robot after, bodies moved)`` of
         every legal push the robot can make from region k (``lab`` a list of labels)."""
         single = self.world.max_chain == 1
-        for i in range(len(anchors)):
+        for i in self.order:
             for name, contacts, lead in self.moves_at(i, anchors[i]):
                 cells = [p for p in contacts if lab[p] == k]
                 if not cells:
@@ -411,7 +414,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         target = packer.next_goal(anchors) if packer is not None else None
         if target is not None:
             if parent is None:
-                movers: list | range = range(len(anchors))
+                movers: list | range = ccs.order
             else:  # the body the last push moved: one cell beyond the robot
                 p0, name0 = pack.unsteps(steps)[-1]
                 movers = [occ[p0 + 2 * ccs.step[name0]]]
