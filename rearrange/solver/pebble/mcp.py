@@ -19,7 +19,6 @@ conflict-free edges are contracted, bounded by a greedy path's conflict count.
 """
 from __future__ import annotations
 
-import heapq
 import itertools
 import math
 from collections import defaultdict
@@ -432,22 +431,12 @@ class ConflictSearch:
             if a != b:
                 adj[a].append((b, mask))
                 adj[b].append((a, mask))
-        settled = defaultdict(list)
-        heap = [(0, 0, source)]
-        while heap:
-            size, mask, node = heapq.heappop(heap)
-            done = settled[node]
-            if any(d & ~mask == 0 for d in done):
-                continue
-            done.append(mask)
-            if node == goal:
-                return frozenset(others[i] for i in range(len(others)) if mask >> i & 1)
-            for nxt, em in adj[node]:
-                nm = mask | em
-                size = bin(nm).count("1")
-                if size < bound and not any(d & ~nm == 0 for d in settled[nxt]):
-                    heapq.heappush(heap, (size, nm, nxt))
-        return None
+        from rearrange.solver.pebble.rpg_conflicts import fewest_conflicts
+
+        mask = fewest_conflicts(source, goal, adj.__getitem__, bound)
+        if mask is None:
+            return None
+        return frozenset(others[i] for i in range(len(others)) if mask >> i & 1)
 
     @staticmethod
     def _smallest_subset(trip, source, goal, others, bound):

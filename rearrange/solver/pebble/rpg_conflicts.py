@@ -27,6 +27,31 @@ from collections import defaultdict
 import numpy as np
 
 
+def fewest_conflicts(source, goal, steps, bound: int, budget=None) -> int | None:
+    """The smallest conflict mask (a bit set) of a path from ``source`` to ``goal``, or
+    None when every path's has ``bound`` bits or more: Dijkstra on the mask's size, a node
+    settled under a mask only when no subset of it settled there before (a label-setting
+    search with dominance).  ``steps(node)`` yields ``(next node, the edge's mask)``."""
+    settled: defaultdict = defaultdict(list)
+    heap = [(0, 0, source)]
+    while heap:
+        if budget is not None:
+            budget.tick("minimum-conflict path")
+        _, mask, node = heapq.heappop(heap)
+        done = settled[node]
+        if any(d & ~mask == 0 for d in done):
+            continue
+        done.append(mask)
+        if node == goal:
+            return mask
+        for nxt, em in steps(node):
+            nm = mask | em
+            size = nm.bit_count()
+            if size < bound and not any(d & ~nm == 0 for d in settled[nxt]):
+                heapq.heappush(heap, (size, nm, nxt))
+    return None
+
+
 class RPGConflicts:
     """Contracted conflict graph of one RPG's pose set (see the module docstring)."""
 
@@ -104,25 +129,15 @@ class RPGConflicts:
             down[x].append(y)
             down[y].append(x)
         source, goal = (0, self.source), (2, self.source)
-        settled: defaultdict = defaultdict(list)
-        heap = [(0, 0, source)]
-        while heap:
-            if budget is not None:
-                budget.tick("minimum-conflict path")
-            size, mask, node = heapq.heappop(heap)
-            done = settled[node]
-            if any(d & ~mask == 0 for d in done):
-                continue
-            done.append(mask)
-            if node == goal:
-                return frozenset(q for q in self.poses if mask & self.bit[q])
+
+        def steps(node):
             layer, c = node
             adj, forbid, free = rule[layer]
-            steps = [((layer, y), m) for y, m in adj.get(c, ()) if not m & forbid]
-            steps += [(y, 0) for y in down.get(node, ())]
-            for nxt, em in steps:
-                nm = mask | (em & ~free)
-                size = nm.bit_count()
-                if size < bound and not any(d & ~nm == 0 for d in settled[nxt]):
-                    heapq.heappush(heap, (size, nm, nxt))
-        return None
+            for y, m in adj.get(c, ()):
+                if not m & forbid:
+                    yield (layer, y), m & ~free
+            for y in down.get(node, ()):
+                yield y, 0
+
+        mask = fewest_conflicts(source, goal, steps, bound, budget)
+        return None if mask is None else frozenset(q for q in self.poses if mask & self.bit[q])
