@@ -134,7 +134,8 @@ class PolygonSet:
         x, y = pts[:, 0:1], pts[:, 1:2]
         y0, y1 = e0[..., 1], e1[..., 1]
         straddle = (y0 > y) != (y1 > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # off the straddling edges (where it is not used) the crossing may be inf or nan
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             xc = e0[..., 0] + (y - y0) * (e1[..., 0] - e0[..., 0]) / (y1 - y0)
         return ((straddle & (x < xc)).sum(axis=-1) % 2) == 1
 
