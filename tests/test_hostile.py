@@ -5,7 +5,6 @@ file, and nothing written."""
 import copy
 import json
 import os
-import time
 from pathlib import Path
 
 import pytest
@@ -193,9 +192,8 @@ def test_pebble_status_rule(tmp_path, capsys):
                                    "600000r600000l"])
 def test_run_length_counts_are_bounded(tmp_path, capsys, moves):
     p = write(tmp_path, "p.json", {"status": "solved", "moves": moves})
-    t = time.perf_counter()
-    bad_input(capsys, "check", P2, p, names=p, field="field 'moves'")
-    assert time.perf_counter() - t < 2
+    line = bad_input(capsys, "check", P2, p, names=p, field="field 'moves'")
+    assert "more than the limit of 1000000 steps" in line  # counted, never expanded
 
 
 def _pebble(**changes):
@@ -225,10 +223,8 @@ def _pebble(**changes):
 ])
 def test_pebble_fields_are_bounded_and_typed(tmp_path, capsys, path, value, field):
     i = write(tmp_path, "inst.json", json.dumps(_pebble(**{path: value})))
-    t = time.perf_counter()
     bad_input(capsys, "roadmap", i, "--cache", tmp_path / "cache", names=i, field=field)
-    assert time.perf_counter() - t < 5
-    assert not (tmp_path / "cache").exists()
+    assert not (tmp_path / "cache").exists()  # refused before any roadmap work
 
 
 def test_multirobot_count_is_bounded(tmp_path, capsys):

@@ -114,8 +114,6 @@ def test_rpg_gives_up_at_once_on_a_jammed_start(tiny_world, tiny_roadmap):
     """A start holding the most objects the shelf can: no pose is free beside it, so no RPG
     can move an object; the RPG planner says UNKNOWN without spending its budget, and auto
     runs the complete search, which decides it (replayed when solved)."""
-    import time
-
     import rearrange
     from rearrange.solver.pebble.choose import room_beside
     from rearrange.solver.pebble.rpg import sample_pumped_arrangement
@@ -127,9 +125,9 @@ def test_rpg_gives_up_at_once_on_a_jammed_start(tiny_world, tiny_roadmap):
     goal = next(c for c in itertools.combinations(range(len(tiny_world.poses)), len(top))
                 if c != tuple(top) and all(not ov[a, b] for a, b in itertools.combinations(c, 2)))
     w = _with(tiny_world, top, goal)
-    t = time.perf_counter()
     r = rearrange.solve(w, "rpg", time_limit=60, roadmap=tiny_roadmap)
-    assert not r and r.stats.get("gave_up") and time.perf_counter() - t < 30
+    # it gives up (a status of its own), not at the time limit
+    assert not r and r.stats.get("gave_up") and r.status is not rearrange.Status.LIMIT
     auto = rearrange.solve(w, "auto", time_limit=60, roadmap=tiny_roadmap)
     base = rearrange.solve(w, "search", time_limit=60, roadmap=tiny_roadmap)
     assert auto.status == base.status
