@@ -22,7 +22,7 @@ changes a plan (a test checks it on random grids).
 from __future__ import annotations
 
 import functools
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
@@ -121,25 +121,29 @@ REGIONS_CACHE_BYTES = 256 * 2**20
 
 class BlockedRegions:
     """The robot's regions on a flat free-cell array with a body's cells blocked: the
-    labels (flat, 0 = blocked) for each placement, computed once and kept within
+    labels (flat, 0 = blocked) for each placement ``key``, whose blocked cells
+    ``cells_of(key)`` gives (the key itself by default: a one-cell body), computed once and
+    kept within
     :data:`REGIONS_CACHE_BYTES`, oldest out.  Each new labelling first checks ``budget``
     (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since labelling is the
     costly step of every search over placements and robot regions."""
 
     def __init__(self, free: np.ndarray, H: int, W: int, budget: Budget | None = None,
-                 where: str = "") -> None:
+                 where: str = "", cells_of: Callable[[Any], Any] | None = None) -> None:
         self.free = np.asarray(free, dtype=bool).ravel()
         self.H, self.W = H, W
         self.budget = budget
         self.where = where
+        self.cells_of = cells_of
         self._labels: dict = {}
         self._cap = max(1, REGIONS_CACHE_BYTES // max(1, H * W * 4))
 
     def __len__(self) -> int:
         return len(self._labels)
 
-    def at(self, key: object, cells: int | np.ndarray) -> np.ndarray:
-        """The labels with ``cells`` (flat indices) blocked; ``key`` names the placement."""
+    def at(self, key: Any) -> np.ndarray:
+        """The labels with the placement ``key``'s cells blocked (looked up first: this is on
+        every search's hot path, so the cells are computed only on a miss)."""
         lab = self._labels.get(key)
         if lab is None:
             if self.budget is not None:
@@ -147,7 +151,7 @@ class BlockedRegions:
             if len(self._labels) >= self._cap:
                 self._labels.pop(next(iter(self._labels)))
             free = self.free.copy()
-            free[cells] = False
+            free[key if self.cells_of is None else self.cells_of(key)] = False
             lab = label4(free.reshape(self.H, self.W))[0].ravel()
             self._labels[key] = lab
         return lab

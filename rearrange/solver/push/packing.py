@@ -174,7 +174,7 @@ def _pulls_off(walls, H: int, W: int, g: int, obstacles, goal_set, live=None,
     regions = BlockedRegions(free, H, W, budget, "the packing order")
 
     def labels_at(c):
-        return regions.at(c, c)
+        return regions.at(c)
 
     lab = labels_at(g)
     starts = sorted({int(lab[g + s]) for s in (1, -1, W, -W)
@@ -207,7 +207,7 @@ def reachable_cells(walls, H: int, W: int, starts, budget=None) -> set[int]:
     regions = BlockedRegions(free, H, W, budget, "the cells bodies can reach")
 
     def labels_at(c):
-        return regions.at(c, c)
+        return regions.at(c)
 
     seen: set = set()
     for s in sorted(set(starts)):

@@ -69,7 +69,9 @@ class PushSpace:
         self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
         # the label arrays are the space's memory: kept within a byte bound, oldest out
-        self._regions = BlockedRegions(self.free, H, W, where="pushing-space search")
+        shape = self.shape_flat
+        self._regions = BlockedRegions(self.free, H, W, where="pushing-space search",
+                                       cells_of=lambda a: a + shape)
 
     # -- geometry ------------------------------------------------------------------
     def flat(self, cell) -> int:
@@ -95,7 +97,7 @@ class PushSpace:
 
     def labels(self, a: int) -> np.ndarray:
         """Robot components (flat label array, 0 = blocked) with the body at anchor a."""
-        return self._regions.at(a, a + self.shape_flat)
+        return self._regions.at(a)
 
     def contact_cell(self, a: int, off) -> int | None:
         """Flat robot cell for a contact offset, or None when it leaves the grid."""
