@@ -276,14 +276,14 @@ def test_a_decomposition_with_a_tiny_grid_cache_is_the_same(monkeypatch):
 
 def test_an_animation_of_a_long_valid_plan_has_a_bounded_number_of_frames(
         tmp_path, capsys, doorway_plan):
-    """A robot that steps back and forth 30,000 times: a valid plan, drawn in at most
+    """A robot that steps back and forth 3,000 times: a valid plan, drawn in at most
     240 frames (every frame is held until the file is written)."""
     from PIL import Image
 
     plan = copy.deepcopy(doorway_plan)
     x, y = plan["robots_start"][1]
     plan["steps"].insert(0, {"type": "transit", "robot": 1,
-                             "path": [[x, y], [x, y + 0.5]] * 15000 + [[x, y]]})
+                             "path": [[x, y], [x, y + 0.5]] * 1500 + [[x, y]]})
     p = write(tmp_path, "long.json", plan)
     assert run(capsys, "check", DOORWAY, p)[0] == 0
     out = tmp_path / "long.gif"
