@@ -13,6 +13,8 @@ import time
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import rearrange
 from rearrange import cli
@@ -234,3 +236,18 @@ def test_a_task_past_its_hard_stop_is_killed_and_the_batch_goes_on(monkeypatch, 
     assert slow["status"] == "limit" and slow["attempts"] == 1  # not retried
     assert slow["error"].startswith("killed at the hard stop")
     assert quick["status"] == "solved" and quick["check"] == "valid"
+
+
+@given(st.integers(0, 5000), st.integers(1, 64))
+def test_dask_groups_cover_the_tasks_and_shrink_to_single_tasks(n, threads):
+    """Guided self-scheduling: the groups take every task once, none is larger than
+    MAX_GROUP, they never grow, and the last ones (one a thread's share) are single tasks,
+    so no worker waits for another's long group at the end."""
+    from rearrange.batch.dask_cluster import GROUPS_PER_THREAD, MAX_GROUP, group_sizes
+
+    sizes = group_sizes(n, threads)
+    assert sum(sizes) == n
+    assert all(1 <= s <= MAX_GROUP for s in sizes)
+    assert sizes == sorted(sizes, reverse=True)
+    tail = min(n, threads * GROUPS_PER_THREAD)
+    assert sizes[len(sizes) - tail:] == [1] * tail

@@ -42,9 +42,29 @@ def _client(scheduler):
 #: Tasks of one Dask task at most: enough to make the scheduler's cost per task small,
 #: few enough that a group that has to run again (its Dask worker died) is little work.
 MAX_GROUP = 16
-#: Groups per worker thread the queued tasks are cut into at least, so that the cluster
-#: balances them (a long instance does not hold a whole share of the batch).
+#: Groups per worker thread the tasks still to send are cut into at least, so that the
+#: cluster balances them (a long instance does not hold a whole share of the batch).
 GROUPS_PER_THREAD = 4
+
+
+def group_sizes(n: int, threads: int) -> list[int]:
+    """Sizes of the groups ``n`` tasks are sent in: guided self-scheduling (Polychronopoulos
+    & Kuck 1987), each group a ``GROUPS_PER_THREAD * threads``-th of the tasks not yet
+    grouped, at most :data:`MAX_GROUP`.  The groups shrink towards the end of the batch,
+    so the last ones are single tasks and no worker idles while another finishes a long
+    group: with equal groups of 16, the batch ended up to a whole group's time after one
+    worker had run out of work.
+
+    >>> group_sizes(40, 2)
+    [5, 4, 3, 3, 3, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
+    """
+    sizes = []
+    share = max(1, threads) * GROUPS_PER_THREAD
+    while n > 0:
+        size = min(MAX_GROUP, max(1, n // share))
+        sizes.append(size)
+        n -= size
+    return sizes
 
 
 class DaskExecutor:
@@ -80,10 +100,11 @@ class DaskExecutor:
         """The queued tasks to the cluster, cut into groups."""
         from rearrange.batch.pool import run_group, run_isolated_group
 
-        threads = max(1, sum(self.client.nthreads().values()))
-        size = max(1, min(MAX_GROUP, len(self.queued) // (threads * GROUPS_PER_THREAD)))
-        for i in range(0, len(self.queued), size):
+        threads = sum(self.client.nthreads().values())
+        i = 0
+        for size in group_sizes(len(self.queued), threads):
             group = self.queued[i:i + size]
+            i += size
             tids = [tid for tid, _ in group]
             # the key names each task and attempt of the group: "...-3.1_4.1_5.2"
             name = "_".join(f"{tid}.{self.attempt[tid]}" for tid in tids)
