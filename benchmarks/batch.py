@@ -7,7 +7,11 @@ them four ways, each a whole command timed by the wall clock:
   does: every instance pays the interpreter's start and the imports);
 * ``rearrange batch DIR --jobs 1`` and ``--jobs 2`` (the local process pool);
 * ``rearrange batch DIR --scheduler ADDRESS`` on a ``distributed.LocalCluster`` of two
-  one-thread worker processes started beforehand (an existing cluster, as a user has).
+  one-thread worker processes started beforehand (an existing cluster, as a user has),
+  once with Dask's default settings and once with
+  :data:`rearrange.batch.dask_cluster.SMALL_MACHINE` (a cluster that shares its cores with
+  the solves: with the defaults its own event loops, profiler and monitors take about an
+  eighth of a core all batch long).
 
 Every way must give the same plans: the plan digests of the batch records and of the
 loop's plan files are compared, and every plan was replayed by the checker.
@@ -86,10 +90,14 @@ def main(argv=None) -> int:
                                  "--out", mazes, "--quiet"), cwd=ROOT, env=ENV, check=True)
     files = sorted(mazes.glob("*.json"))
     load0 = os.getloadavg()
+    import dask
     from distributed import LocalCluster
 
-    DASK = "batch --scheduler (LocalCluster, 2 workers)"
-    walls: dict = {"batch --jobs 1": [], "batch --jobs 2": [], DASK: []}
+    from rearrange.batch.dask_cluster import SMALL_MACHINE
+
+    DASK = "batch --scheduler (LocalCluster, 2 workers, Dask's defaults)"
+    DASK_SMALL = "batch --scheduler (LocalCluster, 2 workers, SMALL_MACHINE settings)"
+    walls: dict = {"batch --jobs 1": [], "batch --jobs 2": [], DASK: [], DASK_SMALL: []}
     runs = {}
     for rep in range(a.repeat):  # interleaved, so that a burst of load hits every way
         for name, how in (("batch --jobs 1", ("--jobs", 1)), ("batch --jobs 2", ("--jobs", 2))):
@@ -97,13 +105,17 @@ def main(argv=None) -> int:
             walls[name].append(runs[name][0])
             print(name, f"{runs[name][0]:.1f} s", flush=True)
         # a fresh cluster each time: its workers import the package in the run, as the
-        # pool's do
-        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                          host="127.0.0.1", dashboard_address=None) as cluster:
-            runs[DASK] = batch(mazes, work / f"dask_{rep}.jsonl", a.time_limit, "--scheduler",
-                               cluster.scheduler_address)
-        walls[DASK].append(runs[DASK][0])
-        print("dask", f"{runs[DASK][0]:.1f} s", flush=True)
+        # pool's do; once with Dask's defaults, once with the settings for a cluster that
+        # shares its cores with the solves (the cluster's own settings: its workers get
+        # them from this process, which runs the scheduler)
+        for name, config in ((DASK, {}), (DASK_SMALL, SMALL_MACHINE)):
+            with dask.config.set(config), LocalCluster(
+                    n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                    dashboard_address=None) as cluster:
+                runs[name] = batch(mazes, work / f"dask{len(config)}_{rep}.jsonl",
+                                   a.time_limit, "--scheduler", cluster.scheduler_address)
+            walls[name].append(runs[name][0])
+            print(name, f"{runs[name][0]:.1f} s", flush=True)
     runs = {name: (statistics.median(walls[name]), d, r) for name, (_, d, r) in runs.items()}
     wall, digests = loop(files, work / "loop_plans", a.time_limit)
     runs = {"one `rearrange solve` process per instance": (wall, digests, None), **runs}
@@ -116,7 +128,7 @@ def main(argv=None) -> int:
     valid = sum(r["check"] == "valid" for r in ref)
     t_loop = runs["one `rearrange solve` process per instance"][0]
     t1, t2 = runs["batch --jobs 1"][0], runs["batch --jobs 2"][0]
-    td = runs[DASK][0]
+    td, ts = runs[DASK][0], runs[DASK_SMALL][0]
     cmd = "python benchmarks/batch.py " + " ".join(argv if argv is not None else sys.argv[1:])
     lines = [f"# Batch runs: {len(files)} small mazes", "", f"Command: `{cmd}`", "",
              f"`rearrange generate maze --movables {a.movables} --count {a.count} --seed "
@@ -138,8 +150,10 @@ def main(argv=None) -> int:
               f"{'yes' if t1 <= t_loop / 3 else 'no'} |",
               f"| `--jobs 2` at least 1.8x `--jobs 1` | {t1 / t2:.2f}x | "
               f"{'yes' if t1 / t2 >= 1.8 else 'no'} |",
-              f"| Dask within 10 % of the local pool (`--jobs 2`) | {td / t2 - 1:+.1%} | "
-              f"{'yes' if abs(td / t2 - 1) <= 0.10 else 'no'} |", ""]
+              f"| Dask within 10 % of the local pool (`--jobs 2`), Dask's defaults | "
+              f"{td / t2 - 1:+.1%} | {'yes' if abs(td / t2 - 1) <= 0.10 else 'no'} |",
+              f"| Dask within 10 % of the local pool (`--jobs 2`), `SMALL_MACHINE` | "
+              f"{ts / t2 - 1:+.1%} | {'yes' if abs(ts / t2 - 1) <= 0.10 else 'no'} |", ""]
     md = "\n".join(lines)
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -39,6 +39,24 @@ def _client(scheduler):
         raise RearrangeError(f"--scheduler {scheduler}: cannot connect: {exc}") from None
 
 
+#: Dask settings for a cluster whose processes share a few cores with the solves (a
+#: ``LocalCluster`` on a laptop, a scheduler on a worker machine).  With Dask's defaults an
+#: idle cluster of a scheduler and two one-thread workers took 12-13 % of a core on this
+#: 2-core machine (its event-loop tick every 20 ms in every server, the workers' sampling
+#: profiler every 10 ms, the system monitor every 0.5 s, work stealing every 0.1 s), taken
+#: from the solves all batch long; with these 3-4 %.  The cluster's own settings, not the
+#: client's: set them where the scheduler and workers start, e.g.
+#: ``with dask.config.set(SMALL_MACHINE): LocalCluster(...)``, or in ``~/.config/dask/``.
+#: (A batch's tasks are whole solves of milliseconds to minutes, so none of them is needed
+#: at that rate: no task is small enough for work stealing to pay, and a worker blocked
+#: for 1 s is no event.)
+SMALL_MACHINE = {
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.profile.enabled": False,
+    "distributed.scheduler.work-stealing": False,
+}
+
 #: Tasks of one Dask task at most: enough to make the scheduler's cost per task small,
 #: few enough that a group that has to run again (its Dask worker died) is little work.
 MAX_GROUP = 16
