@@ -51,12 +51,14 @@ class CheckReport:
     """What the independent checker found: ``valid``, and otherwise the first illegal
     ``step`` (0-based index into the plan) and a ``message``.  A check that ran out of its
     budget is not ``decided``: neither valid nor shown invalid (falsy all the same, since
-    the plan was not shown valid)."""
+    the plan was not shown valid); ``limit`` then says which ran out (``"time"`` or
+    ``"memory"``)."""
 
     valid: bool
     step: int | None = None
     message: str = "valid"
     decided: bool = True
+    limit: str | None = None
 
     def __bool__(self) -> bool:
         return self.valid

@@ -196,10 +196,10 @@ def cmd_check(args) -> int:
 
 def stopped(args, what: str, why: object) -> str:
     """The line a command prints when a budget stops it: which one ran out (``why``: a
-    :class:`LimitReached`, a ``MemoryError`` or the check's message) and that nothing was
-    written."""
-    memory = isinstance(why, MemoryError) or getattr(why, "what", None) == "memory" \
-        or "memory" in str(why)
+    :class:`LimitReached`, a ``MemoryError`` or the undecided
+    :class:`~rearrange.result.CheckReport`) and that nothing was written."""
+    memory = isinstance(why, MemoryError) or "memory" in (getattr(why, "what", None),
+                                                          getattr(why, "limit", None))
     if memory:
         limit = "the memory limit" + (f" of {args.memory_limit:g} MB"
                                       if getattr(args, "memory_limit", None) else "")
@@ -230,7 +230,7 @@ def cmd_render(args) -> int:
         plan = load_plan(args.plan, inst.kind)
         report = check(inst, plan, args.plan, budget)
         if not report.decided:
-            print(stopped(args, "the plan's check", report.message))
+            print(stopped(args, "the plan's check", report))
             return 1
         if not report:
             raise PlanError(args.plan, None if report.step is None else f"step {report.step}",

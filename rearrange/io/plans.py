@@ -85,7 +85,8 @@ def check(instance, plan: dict, source=None, budget=None) -> CheckReport:
     try:  # each kind replays its own parsed plan; the rules above are the same for all
         return adapter(kind).check(instance, plan, source, budget)
     except LimitReached as exc:
-        return CheckReport(False, None, f"the check's {exc.what} limit ran out", decided=False)
+        return CheckReport(False, None, f"the check's {exc.what} limit ran out", decided=False,
+                           limit=exc.what)
 
 
 def is_timing(key: str) -> bool:
