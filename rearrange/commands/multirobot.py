@@ -24,7 +24,7 @@ def register(sub, modules) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--engine", choices=("auto", "propagation", "cpsat"), default=None,
                    help="explicit propagation, the CP-SAT walk model, or the faster per "
-                        "question (default: auto; box worlds only)")
+                        "question (default: auto)")
     p.set_defaults(func=cmd_robots)
 
 
@@ -46,7 +46,7 @@ def cmd_robots(args) -> int:
     import dataclasses
 
     inst = dataclasses.replace(inst, robot_starts=None)
-    options = {} if args.engine is None else {"engine": args.engine}  # box worlds only
+    options = {} if args.engine is None else {"engine": args.engine}
     result = rearrange.solve(inst, method, budget=budget, seed=args.seed,
                              progress=not (args.quiet or args.json), **options)
     plan = result.plan or {}

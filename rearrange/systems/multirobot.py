@@ -19,8 +19,9 @@ _ROBOTS = Option("robots", int, None, "ask for this many robots (default: the in
                  flag="--team-size")
 #: Which reasoning decides the question: the explicit propagation of robot assignments,
 #: the CP-SAT walk model with symbolic counts, or ``auto``, the faster per question as
-#: measured by ``benchmarks/multirobot.py --scale`` (docs/multirobot.md).
-_ENGINE = Option("engine", str, "auto", "propagation (explicit assignments), cpsat (walk "
+#: measured by ``benchmarks/multirobot.py --scale`` (docs/multirobot.md).  The disc
+#: worlds (``systems.multirobot_discs``) declare the same option.
+ENGINE = Option("engine", str, "auto", "propagation (explicit assignments), cpsat (walk "
                  "model with symbolic robot counts) or auto (the faster per question)",
                  choices=("auto", "propagation", "cpsat"))
 #: (with engine="cpsat" the results also carry cp_models, cp_horizon and cp_variables)
@@ -36,17 +37,17 @@ METHODS = {
         "ftg", KIND, "rearrange.solver.multirobot.planner:synthesize",
         "P2 synthesis from the instance's robot starts (P1 existence when it gives none)",
         Guarantees(complete=True, optimal=False, proves_infeasibility=True),
-        options=(_ROBOTS, _ENGINE), stats=_STATS),
+        options=(_ROBOTS, ENGINE), stats=_STATS),
     "p1": Method(
         "p1", KIND, "rearrange.solver.multirobot.planner:exist",
         "P1 existence for some placement of robots.count robots (or of any number)",
         Guarantees(complete=True, optimal=False, proves_infeasibility=True),
-        options=(_ROBOTS, _ENGINE), stats=_STATS),
+        options=(_ROBOTS, ENGINE), stats=_STATS),
     "min-robots": Method(
         "min-robots", KIND, "rearrange.solver.multirobot.optimize:min_robots",
         "P3: the fewest robots that can push the object from start to goal",
         Guarantees(complete=True, optimal="robots", proves_infeasibility=True),
-        options=(_ENGINE,), stats=_STATS),
+        options=(ENGINE,), stats=_STATS),
     "shortest": Method(
         "shortest", KIND, "rearrange.solver.multirobot.optimize:shortest_path",
         "P3: the shortest feasible object path over the FTG and the robots it needs",
@@ -58,7 +59,7 @@ METHODS = {
         "P4: minimum sufficient robots over every feasible start/goal pair",
         Guarantees(complete=True, optimal="exact bound", proves_infeasibility=True),
         options=(Option("points", object, None, "object positions to restrict starts and "
-                        "goals to (Python only)", cli=False), _ENGINE),
+                        "goals to (Python only)", cli=False), ENGINE),
         stats=stats_keys(*_STATS, "msr_team_sizes_tried")),
 }
 # P1 for some placement and P3 choose where the robots start (Sec. 5): the registry

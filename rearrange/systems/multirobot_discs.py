@@ -12,6 +12,7 @@ import dataclasses
 
 from rearrange.options import Guarantees, Method, Option, stats_keys
 from rearrange.result import CheckReport, Result, Status
+from rearrange.systems.multirobot import ENGINE
 
 KIND = "multirobot-discs"
 
@@ -33,16 +34,18 @@ def _method(name, fn, summary, optimal=False, extra=()):
 
 
 METHODS = {
-    "ftg": _method("ftg", "solve_ftg", "P2 synthesis from the robots' starts (P1 without)"),
+    "ftg": _method("ftg", "solve_ftg", "P2 synthesis from the robots' starts (P1 without)",
+                   extra=(ENGINE,)),
     "p1": _method("p1", "solve_p1", "P1: does some placement of robots push it to the goal",
                   extra=(Option("team_size", int, None, "number of robots (default: the "
-                                "instance's, else any)", min=0, max=64, nullable=True),)),
+                                "instance's, else any)", min=0, max=64, nullable=True),
+                         ENGINE)),
     "min-robots": _method("min-robots", "solve_min_robots", "P3: fewest robots, with a plan",
-                          optimal="robots, over the roadmap"),
+                          optimal="robots, over the roadmap", extra=(ENGINE,)),
     "shortest": _method("shortest", "solve_shortest", "P3: shortest object path over the "
                         "roadmap", optimal="path length over FTG walks"),
     "msr": _method("msr", "solve_msr", "P4: minimum sufficient robots over the roadmap",
-                   optimal="exact bound over the roadmap"),
+                   optimal="exact bound over the roadmap", extra=(ENGINE,)),
 }
 # P1 for some placement and P3 choose where the robots start (Sec. 5): the registry
 # refuses them on an instance that fixes the starts, whose plans must start there.
@@ -74,24 +77,25 @@ def _run(query, instance, budget, seed, samples, radius, **kw) -> Result:
 
 
 def solve_ftg(instance, *, budget, seed: int = 0, progress: bool = False, samples=None,
-              radius=None) -> Result:
+              radius=None, engine: str = "auto") -> Result:
     from rearrange.solver.multirobot.planner import synthesize
 
-    return _run(synthesize, instance, budget, seed, samples, radius)
+    return _run(synthesize, instance, budget, seed, samples, radius, engine=engine)
 
 
 def solve_p1(instance, *, budget, seed: int = 0, progress: bool = False, samples=None,
-             radius=None, team_size=None) -> Result:
+             radius=None, team_size=None, engine: str = "auto") -> Result:
     from rearrange.solver.multirobot.planner import exist
 
-    return _run(exist, instance, budget, seed, samples, radius, robots=team_size)
+    return _run(exist, instance, budget, seed, samples, radius, robots=team_size,
+                engine=engine)
 
 
 def solve_min_robots(instance, *, budget, seed: int = 0, progress: bool = False,
-                     samples=None, radius=None) -> Result:
+                     samples=None, radius=None, engine: str = "auto") -> Result:
     from rearrange.solver.multirobot.optimize import min_robots
 
-    return _run(min_robots, instance, budget, seed, samples, radius)
+    return _run(min_robots, instance, budget, seed, samples, radius, engine=engine)
 
 
 def solve_shortest(instance, *, budget, seed: int = 0, progress: bool = False,
@@ -102,11 +106,11 @@ def solve_shortest(instance, *, budget, seed: int = 0, progress: bool = False,
 
 
 def solve_msr(instance, *, budget, seed: int = 0, progress: bool = False, samples=None,
-              radius=None) -> Result:
+              radius=None, engine: str = "auto") -> Result:
     from rearrange.solver.multirobot.msr import minimum_sufficient_robots
 
     return _run(minimum_sufficient_robots, instance, budget, seed, samples, radius,
-                quiet=not progress)
+                quiet=not progress, engine=engine)
 
 
 def load(data: dict, source: str | None = None):
