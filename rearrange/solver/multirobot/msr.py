@@ -97,7 +97,7 @@ def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int 
     quiet = not progress
     prep = prepared(world, (), budget)
     stats = prep.stats()
-    if pick_engine(engine, "p4") == "cpsat":
+    if pick_engine(engine, "p4", kind=getattr(world, "kind", None)) == "cpsat":
         return _msr_cp(prep, points, budget, seed, stats)
     full = reach_sets(prep, None, budget, quiet)
     if full is None:

@@ -44,7 +44,7 @@ def min_robots(world, *, budget: Budget | None = None, seed: int = 0,
     from rearrange.solver.multirobot.planner import _cp_plan, pick_engine
 
     budget, prep, start, goal = setup(world, Budget.of(budget))
-    if pick_engine(engine, "p3") == "cpsat":
+    if pick_engine(engine, "p3", kind=getattr(world, "kind", None)) == "cpsat":
         stats = prep.stats()
         status, plan = _cp_plan(prep, start, goal, budget, seed, "P3-min", stats,
                                 minimize=True)

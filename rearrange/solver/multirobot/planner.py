@@ -140,10 +140,15 @@ def plan_for_team(prep, start, goal, n, budget, question, stats, shortest=False)
 ENGINES = ("auto", "propagation", "cpsat")
 
 
-def pick_engine(engine: str, question: str, team: int | None = None) -> str:
-    """Resolve ``"auto"``: ``"portfolio"`` for P1 with a large fixed team (the CP-SAT walk
-    model finds walks fast but proves infeasibility slowly; propagation enumerates
-    C(n+k-1, k-1) assignments per node), explicit propagation otherwise."""
+def pick_engine(engine: str, question: str, team: int | None = None,
+                kind: str | None = None) -> str:
+    """Resolve ``"auto"``: ``"portfolio"`` for P1 with a large fixed team in a box world
+    (the CP-SAT walk model finds walks fast but proves infeasibility slowly; propagation
+    enumerates C(n+k-1, k-1) assignments per node), explicit propagation otherwise.  In a
+    disc world (``kind`` ``"multirobot-discs"``) propagation for every question: its
+    nodes have at most a few components, so it enumerates little, while the walk model
+    grows with the PRM's thousands of edges (``benchmarks/multirobot_discs_engines.py``,
+    docs/multirobot.md)."""
     if engine not in ENGINES:
         from rearrange.options import OptionError
 
@@ -151,6 +156,8 @@ def pick_engine(engine: str, question: str, team: int | None = None) -> str:
                           f"got {engine!r}")
     if engine != "auto":
         return engine
+    if kind == "multirobot-discs":
+        return "propagation"
     if question == "p1" and team is not None and team >= CPSAT_TEAM:
         return "portfolio"
     return "propagation"
@@ -189,7 +196,7 @@ def synthesize(world, *, budget: Budget | None = None, seed: int = 0, progress: 
     budget, prep, start, goal = setup(world, budget)
     given = prep.given_robots()  # the instance's robot starts
     state = (start, prep.counts_of(start, given))
-    if pick_engine(engine, "p2", len(given)) == "cpsat":
+    if pick_engine(engine, "p2", len(given), getattr(world, "kind", None)) == "cpsat":
         stats = prep.stats()
         status, plan = _cp_plan(prep, start, goal, budget, seed, "P2", stats,
                                 team=len(given), start_counts=state[1], robots=given)
@@ -212,7 +219,7 @@ def exist(world, *, budget: Budget | None = None, seed: int = 0, progress: bool 
     n = robots if robots is not None else world.robot_count
     budget, prep, start, goal = setup(world, budget)
     stats = prep.stats()
-    chosen = pick_engine(engine, "p1", n)
+    chosen = pick_engine(engine, "p1", n, getattr(world, "kind", None))
     if chosen in ("cpsat", "portfolio"):
         share = budget
         if chosen == "portfolio":

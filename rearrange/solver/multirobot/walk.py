@@ -187,7 +187,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
 
 #: The invariant's share of a query: at most this many seconds and this fraction of the
 #: time left (a world without an invariant makes CP-SAT prove that none exists).
-INVARIANT_SECONDS, INVARIANT_SHARE = 5.0, 0.25
+INVARIANT_SECONDS, INVARIANT_SHARE = 30.0, 0.25
 
 
 def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,

@@ -1,0 +1,76 @@
+"""The ``engine`` option of the disc worlds' methods (Lindzey et al. 2014, Sec. 7): both
+engines, explicit propagation and the CP-SAT walk model, give the same answers on the disc
+instances, every plan is replayed by the checker, and ``auto`` is propagation there."""
+import dataclasses
+import os
+
+import pytest
+
+import rearrange
+from rearrange.options import OptionError
+from rearrange.solver.multirobot.planner import pick_engine
+from rearrange.systems import multirobot_discs as MD
+
+HERE = os.path.join(os.path.dirname(__file__), "..", "instances", "multirobot")
+SMALL = ("discs_two_pushers", "discs_no_solution", "discs_wedge_corner")
+
+
+def _load(name, free=True):
+    w = rearrange.load(os.path.join(HERE, name + ".json"))
+    return dataclasses.replace(w, robot_starts=None, robot_count=None) if free else w
+
+
+def test_the_disc_methods_declare_the_engine_the_box_methods_declare():
+    from rearrange.systems import multirobot as MB
+
+    for name in ("ftg", "p1", "min-robots", "msr"):
+        disc = {o.name: o for o in MD.METHODS[name].options}["engine"]
+        box = {o.name: o for o in MB.METHODS[name].options}["engine"]
+        assert disc == box and disc.choices == ("auto", "propagation", "cpsat")
+
+
+def test_an_unknown_engine_is_refused():
+    with pytest.raises(OptionError, match="engine"):
+        rearrange.solve(_load("discs_two_pushers"), "p1", team_size=2, engine="simplex")
+
+
+@pytest.mark.parametrize("name", SMALL)
+def test_both_engines_agree_question_by_question(name):
+    """P1 for 2 and 3 robots, P2 from the instance's starts, P3: the same answer from
+    either engine, and each plan replays."""
+    free, given = _load(name), _load(name, free=False)
+    asks = [(free, "p1", {"team_size": 2}), (free, "p1", {"team_size": 3}),
+            (given, "ftg", {}), (free, "min-robots", {})]
+    for w, method, kw in asks:
+        answers = []
+        for engine in ("propagation", "cpsat"):
+            r = rearrange.solve(w, method, engine=engine, time_limit=120, **kw)
+            assert r.status.value != "limit", (name, method, engine)
+            answers.append((r.status.value if r.status.value != "optimal" else "solved",
+                            (r.plan or {}).get("min_robots")))
+            if r.plan and "steps" in r.plan:
+                assert rearrange.check(w, r), (name, method, engine)
+        assert answers[0] == answers[1], (name, method, kw)
+
+
+def test_auto_is_propagation_on_disc_worlds_for_every_question():
+    """The faster engine measured on the disc worlds (docs/multirobot.md): propagation,
+    even for a team large enough that box worlds ask the model first."""
+    for q in ("p1", "p2", "p3", "p4"):
+        assert pick_engine("auto", q, 8, "multirobot-discs") == "propagation"
+    assert pick_engine("auto", "p1", 8, "multirobot-boxes") == "portfolio"
+    r = rearrange.solve(_load("discs_two_pushers"), "p1", team_size=2, time_limit=60)
+    assert r.status.value == "solved" and "engine" not in r.stats
+    assert rearrange.check(_load("discs_two_pushers"), r)
+
+
+@pytest.mark.slow
+def test_the_model_proves_two_robots_too_few_in_the_alcove():
+    """discs_alcove_three with 2 robots: the CP-SAT engine proves it infeasible (by the
+    inductive invariant, which its share of the budget now lets CP-SAT find on a loaded
+    machine), as propagation does."""
+    w = _load("discs_alcove_three")
+    prop = rearrange.solve(w, "p1", team_size=2, engine="propagation", time_limit=120)
+    r = rearrange.solve(w, "p1", team_size=2, engine="cpsat", time_limit=240)
+    assert prop.status.value == r.status.value == "infeasible"
+    assert r.stats.get("cp_invariant_proofs", 0) + r.stats.get("cp_induction_proofs", 0) >= 1
