@@ -77,7 +77,7 @@ def test_the_model_alone_decides_existence_as_brute_force_does(world, n):
 def test_synthesis_from_given_starts_is_decided_as_brute_force_does(world):
     """P2 (one start state): the start state is the only initial one, and the backward
     paths must not return to it."""
-    if not _usable(world):
+    if not _usable(world) or world.robot_starts is None:  # no room for a robot: no P2
         return
     r = rearrange.solve(world, "ftg", engine="cpsat", time_limit=60)
     assert r.status in (Status.SOLVED, Status.INFEASIBLE), r.stats
@@ -124,3 +124,59 @@ def test_disc_worlds_agree_with_propagation():
         assert r.status is prop.status, (name, n)
         if r.plan is not None:
             assert rearrange.check(w.world, r)
+
+
+def _shortest_walk(prep, start, goal, n):
+    sources = [(start, c) for c in S.initial_assignments(prep.ftg.nodes[start]["ncomp"], n)]
+    found, walk = S.search(prep.ftg, sources, goal, n, Budget(60))
+    return [s for s, _, _, _ in walk] if found == "found" else None
+
+
+@settings(max_examples=25, **SETTINGS)
+@given(st.one_of(corridor_worlds(), integer_worlds()), st.integers(1, 3))
+def test_visit_caps_and_the_recurrence_bound_hold_for_shortest_walks(world, n):
+    """The implied constraints of ``recurrence`` are sound: a shortest walk of the
+    explicit state graph (breadth first over every state) is loop-free, so it stays in
+    each FTG component at most its cap of steps, visits each node capped at one at most
+    once, has at most K steps; and the threshold models with the caps still agree with
+    it (a shortest walk of k or more steps makes both feasible)."""
+    from rearrange.solver.multirobot.recurrence import visit_caps
+    from rearrange.solver.multirobot.walk import relevant, state_bound
+
+    if not _usable(world):
+        return
+    _, prep, start, goal = setup(world, Budget(60))
+    if start == goal:
+        return
+    nodes, ds, dg = relevant(prep, start, goal)
+    if goal not in ds:
+        return
+    found = visit_caps(prep.ftg, nodes, start, goal, n,
+                       lambda c: state_bound(prep, c, n), Budget(120))
+    assert found is not None  # small worlds: the share of the budget suffices
+    caps, K = found
+    walk = _shortest_walk(prep, start, goal, n)
+    if walk is None:
+        return
+    at = [v for v, _ in walk]
+    for comp, cap in caps:
+        assert sum(v in comp for v in at) <= cap, (comp, cap, walk)
+    assert len(walk) - 1 <= K
+    ell = len(walk) - 1
+    for k in sorted({1, ell, max(1, ell - 1)}):
+        for backward in (False, True):
+            model, _ = build_loop_free_model(prep.ftg, start, goal, n, k,
+                                             backward=backward, visits=caps)
+            assert solve_cp_sat(model, Budget(60), seed=0).feasible, (k, backward)
+
+
+@pytest.mark.slow
+def test_a_staircase_of_nineteen_turns_is_proved_by_the_model():
+    """19 turns, 19 robots (one too few): the threshold with the visit caps closes at the
+    first horizon (k = 83), where without them CP-SAT ran out of a minute; propagation
+    agrees."""
+    w = staircase(19)
+    prop = exist(w, robots=19, engine="propagation")
+    r = rearrange.solve(w, "p1", robots=19, engine="cpsat", time_limit=180)
+    assert prop.status is r.status is Status.INFEASIBLE
+    assert r.stats["cp_induction_proofs"] == 1 and r.stats["cp_induction_k"] == 83

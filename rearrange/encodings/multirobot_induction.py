@@ -49,11 +49,16 @@ from rearrange.encodings.multirobot_walk import WalkVars, add_path, distances, f
 
 
 def build_loop_free_model(ftg, start: int, goal: int, n: int, k: int, *, backward: bool,
-                          start_counts=None, dist_from=None, dist_to=None):
+                          start_counts=None, dist_from=None, dist_to=None, visits=()):
     """(model, WalkVars): a loop-free path of ``k`` steps of the state graph for ``n``
     robots, from the start states (``backward=False``) or into the goal states
     (``backward=True``), as the module docstring says.  Infeasible: every shortest walk
-    from start to goal has fewer than ``k`` steps."""
+    from start to goal has fewer than ``k`` steps.
+
+    ``visits``: (set of FTG nodes, most steps) pairs that every loop-free path of the
+    state graph satisfies (``solver.multirobot.recurrence.visit_caps``): implied
+    constraints, linear, that let the LP relaxation count where state distinctness alone
+    leaves CP-SAT a pigeonhole refutation."""
     ds = dist_from if dist_from is not None else distances(ftg, start)
     dg = dist_to if dist_to is not None else distances(ftg, goal, reverse=True)
     nodes = [v for v in sorted(ds) if v in dg]
@@ -89,7 +94,47 @@ def build_loop_free_model(ftg, start: int, goal: int, n: int, k: int, *, backwar
                 if (t, start) in ones:
                     _differs(model, vm, t, start, start_counts)
     _distinct(model, vm)
+    _cap_visits(model, vm, visits)
     return model, vm
+
+
+def build_within_model(ftg, component, n: int, k: int, returns_to=None):
+    """(model, WalkVars): a loop-free path of ``k`` steps of the state graph for ``n``
+    robots that stays inside ``component`` (a set of FTG nodes, only the pushes among
+    them), from any state; with ``returns_to`` a node v, one that starts and ends at v
+    (with other counts, by distinctness).  A loop-free path of the whole state graph
+    visits each strongly connected component of the FTG in one stretch (a walk that left
+    one could not come back), and two visits of v lie in one stretch of v's component;
+    so these models bound its visits (``solver.multirobot.recurrence``).
+
+    >>> import networkx as nx
+    >>> from rearrange.encodings.run import solve_cp_sat
+    >>> from rearrange.solver.multirobot.ftg import FTGEdge
+    >>> g = nx.DiGraph(); g.add_node(0, ncomp=1); g.add_node(1, ncomp=1)
+    >>> g.add_edge(0, 1, edge=FTGEdge(0, 1, (1, 0), (((0, 0), (0, 0)),), ((0, 0),), 1))
+    >>> g.add_edge(1, 0, edge=FTGEdge(1, 0, (-1, 0), (((0, 0), (0, 0)),), ((0, 0),), 1))
+    >>> [solve_cp_sat(build_within_model(g, {0, 1}, 2, k)[0]).feasible for k in (1, 2)]
+    [True, False]
+    """
+    model = cp_model.CpModel()
+    vm = add_path(model, ftg, [sorted(component)] * (k + 1), n, team=n)
+    _distinct(model, vm)
+    if returns_to is not None:
+        model.add(vm.at[0, returns_to] == 1)
+        model.add(vm.at[k, returns_to] == 1)
+    return model, vm
+
+
+def _cap_visits(model, vm: WalkVars, visits):
+    """At most ``cap`` steps of the path at the nodes of each (nodes, cap) pair."""
+    for nodes, cap in visits:
+        xs = [x for (t, v), x in sorted(vm.at.items()) if v in nodes]
+        if len(xs) <= cap:
+            continue
+        if cap == 1:
+            model.add_at_most_one(xs)
+        else:
+            model.add(sum(xs) <= cap)
 
 
 def _differs(model, vm, t, v, counts):

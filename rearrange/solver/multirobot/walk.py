@@ -53,6 +53,7 @@ from rearrange.encodings.multirobot_invariant import build_invariant_model
 from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk, distances
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot.prepare import ncomp
+from rearrange.solver.multirobot.recurrence import visit_caps
 
 
 def relevant(prep, start, goal):
@@ -132,12 +133,14 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     mono = monotone(prep)
     tried = set()  # the team sizes the invariant was asked about
     proved = set()  # the team sizes proved too small for walks of any length
+    stretches: dict = {}  # team size -> (visit caps, recurrence bound K) or None
 
     def cannot(sizes, T):
         """Is every team size in ``sizes`` proved too small, for walks of any length, now
         that no walk of at most ``T`` steps exists for it?  By an invariant (asked once
-        per size) or by the completeness threshold (``shortest_below``: no loop-free
-        path of T + 1 steps)."""
+        per size), by the recurrence bound K (``recurrence``: T >= K) or by the
+        completeness threshold (``shortest_below``: no loop-free path of T + 1 steps,
+        with the visit caps of ``recurrence`` as implied constraints)."""
         for k in sizes:
             if k in proved:
                 continue
@@ -146,8 +149,15 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                 if too_few(prep, start, goal, k, budget, seed, nodes, start_counts, stats):
                     proved.add(k)
                     continue
+                stretches[k] = visit_caps(prep.ftg, nodes, start, goal, k,
+                                          lambda c, k=k: state_bound(prep, c, k), budget,
+                                          seed, stats)
+            caps, K = stretches[k] or ((), None)
+            if K is not None and T >= K:
+                proved.add(k)
+                continue
             if not shortest_below(prep, start, goal, k, T + 1, budget, seed, start_counts,
-                                  stats, ds, dg):
+                                  stats, ds, dg, visits=caps):
                 return False
             proved.add(k)
         return True
@@ -224,7 +234,7 @@ INDUCTION_SHARE = 0.4
 
 
 def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, stats=None,
-                   ds=None, dg=None) -> bool:
+                   ds=None, dg=None, visits=()) -> bool:
     """Is every shortest walk for ``n`` robots shorter than ``k`` steps?  True when no
     loop-free path of ``k`` steps leaves the start states, or none enters the goal states
     (``encodings.multirobot_induction``); then a horizon of ``k - 1`` without a walk
@@ -233,7 +243,7 @@ def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, s
     for backward in (True, False):
         model, _ = build_loop_free_model(prep.ftg, start, goal, n, k, backward=backward,
                                          start_counts=start_counts, dist_from=ds,
-                                         dist_to=dg)
+                                         dist_to=dg, visits=visits)
         rem = budget.remaining()
         share = budget if rem is None else budget.sub(INDUCTION_SHARE * rem)
         try:
