@@ -149,6 +149,12 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                 if too_few(prep, start, goal, k, budget, seed, nodes, start_counts, stats):
                     proved.add(k)
                     continue
+                # the threshold alone, briefly: short staircases close before the caps
+                # would be computed
+                if shortest_below(prep, start, goal, k, T + 1, budget, seed, start_counts,
+                                  stats, ds, dg, seconds=PLAIN_SECONDS):
+                    proved.add(k)
+                    continue
                 stretches[k] = visit_caps(prep.ftg, nodes, start, goal, k,
                                           lambda c, k=k: state_bound(prep, c, k), budget,
                                           seed, stats)
@@ -233,8 +239,13 @@ def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,
 INDUCTION_SHARE = 0.4
 
 
+#: Seconds (per direction) the completeness threshold gets without the visit caps, the
+#: first time a team size asks it.
+PLAIN_SECONDS = 1.0
+
+
 def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, stats=None,
-                   ds=None, dg=None, visits=()) -> bool:
+                   ds=None, dg=None, visits=(), seconds=None) -> bool:
     """Is every shortest walk for ``n`` robots shorter than ``k`` steps?  True when no
     loop-free path of ``k`` steps leaves the start states, or none enters the goal states
     (``encodings.multirobot_induction``); then a horizon of ``k - 1`` without a walk
@@ -246,6 +257,8 @@ def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, s
                                          dist_to=dg, visits=visits)
         rem = budget.remaining()
         share = budget if rem is None else budget.sub(INDUCTION_SHARE * rem)
+        if seconds is not None:
+            share = share.sub(seconds)
         try:
             out = solve_cp_sat(model, share, seed=seed)
         except LimitReached:
