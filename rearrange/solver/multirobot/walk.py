@@ -37,7 +37,11 @@ further CP-SAT models are asked:
   shortest walk has at most T steps, so the horizon T already covered all walks.  The state
   graph is finite, so some horizon always closes the argument: with it the model's answer
   is complete, and far earlier than the bound B(n) where the state graph allows only
-  short loop-free paths (staircases: at the first horizon).
+  short loop-free paths (staircases: at the first horizon).  Asked first briefly alone
+  (:data:`PLAIN_SECONDS`), then with the *visit caps* of ``recurrence`` (per FTG
+  component, decided by small models): implied linear constraints that let CP-SAT's LP
+  count the steps a loop-free path can spend in each component, and whose recurrence
+  bound K closes every horizon T >= K.
 
 Each has a share of the budget (:data:`INVARIANT_SECONDS`, :data:`INVARIANT_SHARE`,
 :data:`INDUCTION_SHARE`); one that runs out proves nothing and the deepening goes on, and
