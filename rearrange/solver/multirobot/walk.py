@@ -37,7 +37,11 @@ further CP-SAT models are asked:
   shortest walk has at most T steps, so the horizon T already covered all walks.  The state
   graph is finite, so some horizon always closes the argument: with it the model's answer
   is complete, and far earlier than the bound B(n) where the state graph allows only
-  short loop-free paths (staircases: at the first horizon).
+  short loop-free paths (staircases: at the first horizon).  Asked first briefly alone
+  (:data:`PLAIN_SECONDS`), then with the *visit caps* of ``recurrence`` (per FTG
+  component, decided by small models): implied linear constraints that let CP-SAT's LP
+  count the steps a loop-free path can spend in each component, and whose recurrence
+  bound K closes every horizon T >= K.
 
 Each has a share of the budget (:data:`INVARIANT_SECONDS`, :data:`INVARIANT_SHARE`,
 :data:`INDUCTION_SHARE`); one that runs out proves nothing and the deepening goes on, and
@@ -53,6 +57,7 @@ from rearrange.encodings.multirobot_invariant import build_invariant_model
 from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk, distances
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot.prepare import ncomp
+from rearrange.solver.multirobot.recurrence import visit_caps
 
 
 def relevant(prep, start, goal):
@@ -132,12 +137,14 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     mono = monotone(prep)
     tried = set()  # the team sizes the invariant was asked about
     proved = set()  # the team sizes proved too small for walks of any length
+    stretches: dict = {}  # team size -> (visit caps, recurrence bound K) or None
 
     def cannot(sizes, T):
         """Is every team size in ``sizes`` proved too small, for walks of any length, now
         that no walk of at most ``T`` steps exists for it?  By an invariant (asked once
-        per size) or by the completeness threshold (``shortest_below``: no loop-free
-        path of T + 1 steps)."""
+        per size), by the recurrence bound K (``recurrence``: T >= K) or by the
+        completeness threshold (``shortest_below``: no loop-free path of T + 1 steps,
+        with the visit caps of ``recurrence`` as implied constraints)."""
         for k in sizes:
             if k in proved:
                 continue
@@ -146,8 +153,21 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                 if too_few(prep, start, goal, k, budget, seed, nodes, start_counts, stats):
                     proved.add(k)
                     continue
+                # the threshold alone, briefly: short staircases close before the caps
+                # would be computed
+                if shortest_below(prep, start, goal, k, T + 1, budget, seed, start_counts,
+                                  stats, ds, dg, seconds=PLAIN_SECONDS):
+                    proved.add(k)
+                    continue
+                stretches[k] = visit_caps(prep.ftg, nodes, start, goal, k,
+                                          lambda c, k=k: state_bound(prep, c, k), budget,
+                                          seed, stats)
+            caps, K = stretches[k] or ((), None)
+            if K is not None and T >= K:
+                proved.add(k)
+                continue
             if not shortest_below(prep, start, goal, k, T + 1, budget, seed, start_counts,
-                                  stats, ds, dg):
+                                  stats, ds, dg, visits=caps):
                 return False
             proved.add(k)
         return True
@@ -187,7 +207,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
 
 #: The invariant's share of a query: at most this many seconds and this fraction of the
 #: time left (a world without an invariant makes CP-SAT prove that none exists).
-INVARIANT_SECONDS, INVARIANT_SHARE = 5.0, 0.25
+INVARIANT_SECONDS, INVARIANT_SHARE = 30.0, 0.25
 
 
 def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,
@@ -223,8 +243,13 @@ def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,
 INDUCTION_SHARE = 0.4
 
 
+#: Seconds (per direction) the completeness threshold gets without the visit caps, the
+#: first time a team size asks it.
+PLAIN_SECONDS = 1.0
+
+
 def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, stats=None,
-                   ds=None, dg=None) -> bool:
+                   ds=None, dg=None, visits=(), seconds=None) -> bool:
     """Is every shortest walk for ``n`` robots shorter than ``k`` steps?  True when no
     loop-free path of ``k`` steps leaves the start states, or none enters the goal states
     (``encodings.multirobot_induction``); then a horizon of ``k - 1`` without a walk
@@ -233,9 +258,11 @@ def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, s
     for backward in (True, False):
         model, _ = build_loop_free_model(prep.ftg, start, goal, n, k, backward=backward,
                                          start_counts=start_counts, dist_from=ds,
-                                         dist_to=dg)
+                                         dist_to=dg, visits=visits)
         rem = budget.remaining()
         share = budget if rem is None else budget.sub(INDUCTION_SHARE * rem)
+        if seconds is not None:
+            share = share.sub(seconds)
         try:
             out = solve_cp_sat(model, share, seed=seed)
         except LimitReached:
