@@ -11,7 +11,11 @@ _CACHE_DIR = Option("cache_dir", str, None, "where roadmaps are cached (default 
 _B = Option("b", int, 2, "blanks: an RPG has k + b poses (Sec. IV-D); fewer when the pose set "
             "cannot hold k + b objects", min=1, max=64, flag="--blanks")
 _GOAL_BIAS = Option("goal_bias", float, 0.5, "share of growth steps whose seed and blanks are "
-                    "drawn towards the other tree's root arrangement", min=0.0, max=1.0)
+                    "directed: grown from a tree's node nearest the other tree towards that "
+                    "tree's nearest arrangement (Sec. IV-D)", min=0.0, max=1.0)
+_SIGNATURES = Option("signatures", str, "reachable", "which signatures of a new RPG become "
+                     "hyper-nodes: those its seed's signature reaches by constrained edges, or "
+                     "all of them (Alg. 2, line 2)", choices=("reachable", "all"))
 METHODS = {
     "auto": Method(
         "auto", KIND, "rearrange.solver.pebble.choose:solve_auto",
@@ -23,7 +27,7 @@ METHODS = {
         options=(_B,
                  Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
                  Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
-                 _GOAL_BIAS,
+                 _GOAL_BIAS, _SIGNATURES,
                  Option("search_queries", int, 30000, "path queries the complete search may "
                         "make before the RPG planner takes over (unbounded when no pose is "
                         "free beside the start or goal)", min=0),
@@ -40,7 +44,7 @@ METHODS = {
         options=(_B,
                  Option("smooth", bool, True, "smooth the plan (Sec. IV-F)"),
                  Option("max_rpgs", int, 5000, "RPGs the hyper-graph may grow to", min=1),
-                 _GOAL_BIAS,
+                 _GOAL_BIAS, _SIGNATURES,
                  _ROADMAP, _CACHE_DIR),
         stats=stats_keys("roadmap_vertices", "roadmap_edges", "hyper_nodes", "hyper_edges",
                          "rpgs", "connect_node_tests", "b_used", "actions", "length"),

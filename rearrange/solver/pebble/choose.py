@@ -47,7 +47,7 @@ def room_beside(overlap, arrangement, poses) -> list:
 
 def solve_auto(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                b: int = 2, smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.5,
-               search_queries: int = 30000, roadmap=None,
+               signatures: str = "reachable", search_queries: int = 30000, roadmap=None,
                cache_dir: str | None = None) -> Result:
     """The complete search or the RPG planner, by the rule of the module docstring."""
     budget = Budget.of(budget)
@@ -69,7 +69,8 @@ def solve_auto(world, *, budget: Budget | None = None, seed: int = 0, progress: 
     if result.stats.get("cut"):
         probe = result.stats
         result = solve_rpg(world, budget=budget, seed=seed, progress=progress, b=b,
-                           smooth=smooth, max_rpgs=max_rpgs, goal_bias=goal_bias, roadmap=rm)
+                           smooth=smooth, max_rpgs=max_rpgs, goal_bias=goal_bias,
+                           signatures=signatures, roadmap=rm)
         chosen, why = "rpg", f"the search was cut after {probe['path_queries']} path queries"
         result.stats.update(probe_states=probe["states"], probe_queries=probe["path_queries"])
     result.stats.update(chosen=chosen, chosen_because=why)

@@ -2,7 +2,7 @@
 
 Offline: the manipulation roadmap (cached).  Online: the start and goal hyper-nodes (RPGs on
 exactly the start and goal poses), bidirectional growth of the hyper-graph with RPGs of
-``k + b`` poses, the query, pebble motion within each RPG, and smoothing (Sec. IV-F).
+``k + b`` poses (:mod:`~rearrange.solver.pebble.growth`), the query, pebble motion within each RPG, and smoothing (Sec. IV-F).
 
 Guarantees: probabilistically complete within the problems whose every grasped pose is
 reachable from q_s (Sec. V) and within the roadmap; not optimal; cannot prove infeasibility
@@ -18,8 +18,8 @@ from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 
 def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False, b: int = 2,
-              smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.5, roadmap=None,
-              cache_dir: str | None = None) -> Result:
+              smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.5,
+              signatures: str = "reachable", roadmap=None, cache_dir: str | None = None) -> Result:
     budget = Budget.of(budget)
     from rearrange.progress import Progress
     from rearrange.solver.pebble.cache import roadmap_for
@@ -50,7 +50,7 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
                                                      "gave_up": f"no pose free beside the {name}"})
         # more blanks than the pose set can hold beside k objects: RPGs of what fits
         b = max(1, min(int(b), most_objects(world.pose_overlap, candidates) - k))
-    hg = HyperGraph(search, world.pose_overlap, k)
+    hg = HyperGraph(search, world.pose_overlap, k, signatures=signatures)
     start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache, k=k))[0]
     goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache, k=k))[0]
     with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),

@@ -1,0 +1,195 @@
+"""Growing the hyper-graph like a bidirectional tree planner (Krontiris et al. 2014, Sec. IV-D).
+
+The paper grows two trees of hyper-nodes, from the start and from the goal hyper-node, "similarly
+to a bidirectional tree sampling-based planner (e.g. EST)": each step selects a node of one tree,
+a seed arrangement agreeing with its signature, and builds an RPG around the seed (Alg. 2).  The
+trees are joined when an RPG holds ``k`` poses on which a node of each tree can put the objects.
+
+Two trees of random seeds meet only by chance in the space of arrangements, and on a crowded
+shelf (``k >= 12``: ``C(48, 12)`` sets of poses) they do not: a profile of a failing ``k = 12``
+trial showed the start tree stalled at 10 of the goal's 12 poses after 2 600 RPGs, every step
+expanding a node drawn uniformly from 17 000.  As in bidirectional planners since RRT-Connect, a
+*directed* step therefore grows a tree from its node nearest to the other tree towards that
+tree's nearest arrangement: :class:`Frontier` keeps, per tree, concrete arrangements of its nodes
+and each one's best match in the other tree (the most common poses), and the step seeds the RPG
+with the node's arrangement closest to the match and takes its blank poses from the match.  Each
+choice is penalised by how often it was expanded, so that a pair that cannot get closer (an object
+in the way of the match's poses) lets its neighbours take over: a best-first search over the
+closest pairs.  Undirected EST steps (low out-degree first) keep the growth probabilistically
+complete.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
+from rearrange.solver.pebble.signatures import arrangement_with
+
+#: how much one expansion of a pair lowers its rank, in common poses: after two expansions a
+#: pair yields to the pairs one pose farther apart
+_TRIED = 0.5
+
+
+class Trees:
+    """Union-find over hyper-nodes that keeps every tree's members (the growth draws from a
+    tree: listing it by scanning all nodes was a third of a ``k = 12`` trial's time)."""
+
+    def __init__(self):
+        self.parent: dict = {}
+        self.members: dict = {}
+
+    def add(self, v) -> None:
+        self.parent[v] = v
+        self.members[v] = [v]
+
+    def find(self, v):
+        root = v
+        while self.parent[root] != root:
+            root = self.parent[root]
+        while self.parent[v] != root:
+            self.parent[v], v = root, self.parent[v]
+        return root
+
+    def union(self, u, v) -> None:
+        a, b = self.find(u), self.find(v)
+        if a == b:
+            return
+        if len(self.members[a]) < len(self.members[b]):
+            a, b = b, a
+        self.parent[b] = a
+        self.members[a] += self.members.pop(b)
+
+
+class Frontier:
+    """Concrete arrangements of the two trees' nodes, each with its nearest arrangement in the
+    other tree (a 0/1 row per arrangement: the overlaps with a new one are one product)."""
+
+    def __init__(self, n_poses: int):
+        self.P = n_poses
+        self.rows = [np.zeros((64, n_poses), dtype=np.float32) for _ in range(2)]
+        self.n = [0, 0]
+        self.node: list[list] = [[], []]
+        self.arr: list[list] = [[], []]
+        self.best = [np.zeros(64), np.zeros(64)]                 # common poses with the match
+        self.match = [np.zeros(64, dtype=np.int64) for _ in range(2)]
+        self.tried = [np.zeros(64), np.zeros(64)]
+        self.seen: list[set] = [set(), set()]
+
+    def add(self, side: int, node: int, arrangement) -> None:
+        arrangement = tuple(sorted(int(p) for p in arrangement))
+        if arrangement in self.seen[side]:
+            return
+        self.seen[side].add(arrangement)
+        i = self.n[side]
+        if i == len(self.rows[side]):                            # grow the arrays by doubling
+            self.rows[side] = np.concatenate([self.rows[side], np.zeros_like(self.rows[side])])
+            for field in (self.best, self.match, self.tried):
+                field[side] = np.concatenate([field[side], np.zeros_like(field[side])])
+        row = np.zeros(self.P, dtype=np.float32)
+        row[list(arrangement)] = 1.0
+        self.rows[side][i] = row
+        self.node[side].append(node)
+        self.arr[side].append(arrangement)
+        self.n[side] += 1
+        o = 1 - side
+        if self.n[o]:
+            common = self.rows[o][:self.n[o]] @ row
+            j = int(np.argmax(common))
+            self.best[side][i], self.match[side][i] = common[j], j
+            better = np.flatnonzero(common > self.best[o][:self.n[o]])
+            self.best[o][better] = common[better]
+            self.match[o][better] = i
+        else:
+            self.best[side][i], self.match[side][i] = -1.0, -1
+
+    def select(self, side: int, rng):
+        """``(node, target, arrangement, tried)``: the node of tree ``side`` whose
+        arrangement is nearest the other tree's (ties drawn at random, repeated choices
+        penalised), that nearest arrangement, the node's own, and how often it was chosen
+        before; None while the other tree has none."""
+        n, o = self.n[side], 1 - side
+        if not n or not self.n[o]:
+            return None
+        score = self.best[side][:n] - _TRIED * self.tried[side][:n]
+        top = np.flatnonzero(score == score.max())
+        i = int(top[int(rng.integers(len(top)))])
+        self.tried[side][i] += 1
+        return (self.node[side][i], self.arr[o][int(self.match[side][i])], self.arr[side][i],
+                int(self.tried[side][i]) - 1)
+
+
+def ranked_arrangement(components, signature, tiers, rng) -> tuple:
+    """The arrangement with ``signature`` that takes, in each component, the poses of
+    ``tiers[0]`` first, then those of ``tiers[1]``, and so on (ties in random order).  With
+    ``(target, not the seed)`` it is a node's arrangement nearest the target and, among
+    those, farthest from the seed: the RPG's move that clears the way (an object taken off a
+    pose the target needs, or out of the arm's way to it) leaves the overlap with the target
+    unchanged, and keeping the seed itself would hide it from the next step."""
+    out = []
+    for comp, count in zip(components, signature):
+        poses = [int(p) for p in rng.permutation(sorted(comp))] if len(comp) > 1 else list(comp)
+        rank = lambda p: next((i for i, t in enumerate(tiers) if p in t), len(tiers))
+        out += sorted(poses, key=rank)[:count]
+    return tuple(sorted(out))
+
+
+def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, max_rpgs: int,
+         progress=None, targets=((), ()), bias: float = 0.0) -> bool:
+    """Grow ``hg`` until its start and goal nodes are connected (Sec. IV-D); False when the
+    budget, ``max_rpgs`` or the room for new RPGs runs out.
+
+    Steps alternate between the two trees.  With probability ``bias`` a step is directed (see
+    the module docstring): the node and target come from :class:`Frontier`; otherwise the node
+    is drawn from its tree with weight ``1 / (1 + out-degree)`` (EST) and the target is the
+    other tree's root arrangement (``targets``).  The seed is the node's arrangement holding
+    the most target poses (Alg. 2 receives it), the blank poses are target poses first."""
+    frontier = Frontier(hg.overlap.shape[0])
+    frontier.add(0, start_node, targets[1])
+    frontier.add(1, goal_node, targets[0])
+    side, misses = 0, 0
+    hg.budget = budget
+    while not hg.connected(start_node, goal_node):
+        if progress is not None:            # seconds used, or RPGs made without a limit
+            progress.done = (int(budget.elapsed()) if budget.time_limit is not None
+                             else len(hg.rpgs)) - 1
+            progress.update(1)
+        if budget.expired() or len(hg.rpgs) >= max_rpgs or misses > 100 * max_rpgs:
+            return False
+        root = (start_node, goal_node)[side]
+        picked = frontier.select(side, rng) if rng.random() < bias else None
+        if picked is not None:
+            u, target = picked[:2]
+        else:
+            tree = hg.trees.members[hg.trees.find(root)]
+            weights = np.array([1.0 / (1 + hg.graph.out_degree(u)) for u in tree])
+            u = tree[int(rng.choice(len(tree), p=weights / weights.sum()))]
+            target = targets[side]
+        target = set(target)
+        nu = hg.nodes[u]
+        comps = hg.rpgs[nu.rpg].components
+        if picked is not None:                # nearest the target, then the pool's own
+            seed = ranked_arrangement(comps, nu.signature, (target, set(picked[2])), rng)
+        else:
+            seed = arrangement_with(comps, nu.signature, rng, prefer=target)
+        assert seed is not None               # a node's signature is attainable
+        # the blanks: the target's poses, except when the pair was expanded before (its
+        # target poses gave no move then) -- random poses, to clear the way to them
+        blanks = target - set(seed) if picked is None or not picked[3] else set()
+        poses = sample_pumped_arrangement(hg.overlap, hg.k + b, rng, seed=seed,
+                                          candidates=candidates, prefer=blanks,
+                                          least=hg.k + min(b, 1))
+        if poses is None:                     # no room for a blank pose around this seed
+            misses += 1
+            side ^= 1
+            continue
+        new = hg.create_hypernodes(create_rpg(hg.search, poses, hg.cache, budget, hg.k),
+                                   seed=seed)
+        tree_root = hg.trees.find(root)
+        rpg = hg.rpgs[-1]
+        away = set(rpg.poses) - set(seed)
+        for v in new:                          # the new nodes that joined this tree
+            if hg.trees.find(v) == tree_root:
+                frontier.add(side, v, ranked_arrangement(rpg.components, hg.nodes[v].signature,
+                                                         (target, away), rng))
+        side ^= 1
+    return True

@@ -1,0 +1,125 @@
+"""The hyper-graph's growth (Sec. IV-D): the trees' union-find, the nearest pairs across the two
+trees, the RPGs CONNECT_NODE is restricted to and the signatures reachable from a seed, each
+against a brute-force count; plans of both signature modes replayed by the checker."""
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from test_pebble_fixtures import pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(1, 12).flatmap(lambda n: st.tuples(
+    st.just(n), st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), max_size=20))))
+def test_trees_match_connected_components(case):
+    from rearrange.solver.pebble.growth import Trees
+
+    n, edges = case
+    trees, g = Trees(), nx.Graph()
+    for v in range(n):
+        trees.add(v)
+        g.add_node(v)
+    for u, v in edges:
+        trees.union(u, v)
+        g.add_edge(u, v)
+    comps = {frozenset(c) for c in nx.connected_components(g)}
+    assert {frozenset(m) for m in trees.members.values()} == comps
+    for c in comps:
+        assert len({trees.find(v) for v in c}) == 1
+
+
+arrangements = st.lists(st.frozensets(st.integers(0, 9), min_size=3, max_size=3), min_size=1,
+                        max_size=12)
+
+
+@settings(max_examples=100, deadline=None)
+@given(arrangements, arrangements, st.lists(st.booleans(), max_size=24))
+def test_frontier_keeps_nearest_matches(a, b, order):
+    """Whatever the order the two trees' arrangements arrive in, each one's recorded match is
+    an arrangement of the other tree with the most common poses."""
+    from rearrange.solver.pebble.growth import Frontier
+
+    f = Frontier(10)
+    queues = [list(a), list(b)]
+    for side in [int(x) for x in order] + [0] * len(a) + [1] * len(b):
+        if queues[side]:
+            f.add(side, len(f.arr[side]), queues[side].pop(0))
+    for side in (0, 1):
+        other = [set(x) for x in f.arr[1 - side]]
+        for i, arr in enumerate(f.arr[side]):
+            most = max(len(set(arr) & o) for o in other)
+            assert f.best[side][i] == most
+            assert len(set(arr) & set(f.arr[1 - side][f.match[side][i]])) == most
+    node, target, own = f.select(0, np.random.default_rng(0))
+    assert len(set(own) & set(target)) == max(f.best[0][:f.n[0]])
+    best = max(f.best[0][:f.n[0]])
+    assert max(len(set(x) & set(target)) for x in f.arr[0]) == best
+
+
+def _rpgs(world, search, n, count):
+    from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
+
+    out = []
+    for s in range(count):
+        poses = sample_pumped_arrangement(world.pose_overlap, n, np.random.default_rng(s))
+        if poses is not None:
+            out.append(create_rpg(search, poses, k=world.k))
+    return out
+
+
+@pytest.mark.parametrize("n", [4, 5])
+def test_reachable_signatures_are_the_sibling_component(tiny_world, tiny_search, n):
+    """The signatures made nodes from a seed are exactly those joined to the seed's node by
+    CONNECT_SIBLINGS' edges when every signature is a node (Alg. 2 as written), and their
+    sibling edges are the same."""
+    from rearrange.solver.pebble.hypergraph import HyperGraph
+    from rearrange.solver.pebble.signatures import arrangement_with
+
+    k, checked = tiny_world.k, 0
+    for rpg in _rpgs(tiny_world, tiny_search, n, 10):
+        full = HyperGraph(tiny_search, tiny_world.pose_overlap, k, signatures="all")
+        nodes = full.create_hypernodes(rpg)
+        siblings = nx.Graph()
+        siblings.add_nodes_from(nodes)
+        siblings.add_edges_from((u, v) for u, v, d in full.graph.edges(data="data")
+                                if d[0] == "sibling")
+        for sig in rpg.signatures(k):
+            seed = arrangement_with(rpg.components, sig)
+            part = HyperGraph(tiny_search, tiny_world.pose_overlap, k)
+            made = part.create_hypernodes(rpg, seed=seed)
+            want = nx.node_connected_component(siblings, full.index[(0, sig)])
+            assert {part.nodes[v].signature for v in made} == \
+                {full.nodes[v].signature for v in want}
+            sig_edges = lambda hg: {(hg.nodes[u].signature, hg.nodes[v].signature, d[2])
+                                    for u, v, d in hg.graph.edges(data="data")}
+            assert sig_edges(part) == {e for e in sig_edges(full) if e[0] in
+                                       {full.nodes[v].signature for v in want}}
+            checked += len(want) > 1
+    assert checked      # some seed reaches another signature
+
+
+def test_overlapping_rpgs_are_those_sharing_k_poses(tiny_world, tiny_search):
+    from rearrange.solver.pebble.hypergraph import HyperGraph
+
+    hg = HyperGraph(tiny_search, tiny_world.pose_overlap, tiny_world.k, signatures="all")
+    for rpg in _rpgs(tiny_world, tiny_search, 4, 12):
+        want = [r for r, other in enumerate(hg.rpgs)
+                if len(set(other.poses) & set(rpg.poses)) >= tiny_world.k]
+        assert hg._overlapping(rpg) == want
+        hg.create_hypernodes(rpg)
+
+
+@pytest.mark.parametrize("signatures", ["reachable", "all"])
+@pytest.mark.parametrize("bias", [0.0, 0.5, 1.0])
+def test_growth_modes_plan_and_replay(tiny_world, tiny_roadmap, signatures, bias):
+    import rearrange
+
+    for seed in (0, 1):
+        r = rearrange.solve(tiny_world, "rpg", time_limit=60, seed=seed, b=2,
+                            roadmap=tiny_roadmap, signatures=signatures, goal_bias=bias)
+        assert r, r.stats
+        assert rearrange.check(tiny_world, r)
