@@ -54,7 +54,8 @@ def test_frontier_keeps_nearest_matches(a, b, order):
             most = max(len(set(arr) & o) for o in other)
             assert f.best[side][i] == most
             assert len(set(arr) & set(f.arr[1 - side][f.match[side][i]])) == most
-    node, target, own = f.select(0, np.random.default_rng(0))
+    node, target, own, tried = f.select(0, np.random.default_rng(0))
+    assert tried == 0 and f.select(0, np.random.default_rng(0))[3] in (0, 1)
     assert len(set(own) & set(target)) == max(f.best[0][:f.n[0]])
     best = max(f.best[0][:f.n[0]])
     assert max(len(set(x) & set(target)) for x in f.arr[0]) == best
