@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
-from rearrange.solver.pebble.signatures import arrangement_with
+from rearrange.solver.pebble.signatures import arrangement_with, signature_of
 
 #: how much one expansion of a pair lowers its rank, in common poses: after two expansions a
 #: pair yields to the pairs one pose farther apart
@@ -133,6 +133,27 @@ def ranked_arrangement(components, signature, tiers, rng) -> tuple:
     return tuple(sorted(out))
 
 
+def reachable_blanks(hg, seed, candidates, b: int, rng) -> list:
+    """Up to ``b`` poses, drawn in random order from those beside ``seed``, to each of which
+    some object of the seed can be moved with the others standing (a conflict-free path):
+    blank poses for an RPG around the seed that give it at least one move.  With ``b = 1`` a
+    uniformly drawn blank on a crowded shelf is almost never such a pose, and the RPG then
+    holds the seed alone; the test is the RPG's own edge test for the pairs it would hold, so
+    its answers are memoised for CREATE_RPG."""
+    taken = set(seed)
+    free = [int(z) for z in candidates if z not in taken
+            and not any(hg.overlap[z, q] for q in taken)]
+    out: list = []
+    for z in (int(z) for z in rng.permutation(free)) if free else ():
+        if any(hg.search.free_path_exists(p, z, taken - {p}) for p in sorted(taken)):
+            out.append(z)
+            if len(out) == b:
+                break
+        if hg.budget is not None:
+            hg.budget.tick("hyper-graph: blank poses")
+    return out
+
+
 def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, max_rpgs: int,
          progress=None, targets=((), ()), bias: float = 0.0) -> bool:
     """Grow ``hg`` until its start and goal nodes are connected (Sec. IV-D); False when the
@@ -173,8 +194,10 @@ def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, m
             seed = arrangement_with(comps, nu.signature, rng, prefer=target)
         assert seed is not None               # a node's signature is attainable
         # the blanks: the target's poses, except when the pair was expanded before (its
-        # target poses gave no move then) -- random poses, to clear the way to them
-        blanks = target - set(seed) if picked is None or not picked[3] else set()
+        # target poses gave no move then) -- poses an object of the seed can move to, to
+        # clear the way to them
+        blanks = (target - set(seed) if picked is None or not picked[3]
+                  else reachable_blanks(hg, seed, candidates, b, rng))
         poses = sample_pumped_arrangement(hg.overlap, hg.k + b, rng, seed=seed,
                                           candidates=candidates, prefer=blanks,
                                           least=hg.k + min(b, 1))
@@ -182,10 +205,15 @@ def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, m
             misses += 1
             side ^= 1
             continue
-        new = hg.create_hypernodes(create_rpg(hg.search, poses, hg.cache, budget, hg.k),
-                                   seed=seed)
+        rpg = create_rpg(hg.search, poses, hg.cache, budget, hg.k)
+        made = (rpg.poses, signature_of(rpg.components, seed))
+        if made in hg.made:                   # this RPG grown from this signature: no news
+            misses += 1
+            side ^= 1
+            continue
+        hg.made.add(made)
+        new = hg.create_hypernodes(rpg, seed=seed)
         tree_root = hg.trees.find(root)
-        rpg = hg.rpgs[-1]
         away = set(rpg.poses) - set(seed)
         for v in new:                          # the new nodes that joined this tree
             if hg.trees.find(v) == tree_root:

@@ -49,6 +49,7 @@ class HyperGraph:
         self.trees = Trees()                     # nodes connected by hyper-edges
         self.cache: dict = {}                    # minimum-conflict paths already searched
         self.connect_calls = 0
+        self.made: set = set()                   # (RPG poses, seed signature) grown so far
         self.budget = None                       # set by grow(): ticked by the long loops
 
     def connected(self, u, v) -> bool:

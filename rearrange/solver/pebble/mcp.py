@@ -147,16 +147,21 @@ class ConflictSearch:
         only on a set of poses (for the complete search: the arrangement before the move, the
         one after, and the ``k - 1`` objects that stay), so it is memoised and shared by all
         the moves that ask it."""
-        rest = set(occupied) - {p, p2}
-        reach = self._transit_reach(frozenset(rest | {p}))
-        back = self._transit_reach(frozenset(rest | {p2}))
+        return self._exists(p, p2, mask_of(occupied) & ~((1 << p) | (1 << p2)))
+
+    def _exists(self, p: int, p2: int, rest: int) -> bool:
+        """:meth:`free_path_exists` with the other occupied poses as a bit mask ``rest``
+        (without ``p`` and ``p2``): the memo keys, so that the many questions of one RPG
+        cost a dictionary lookup each rather than three sets of poses built and hashed."""
+        reach = self._transit_reach(rest | 1 << p)
         ends = [self.switch[t] for t in self.grasps.get(p, []) if reach[t]]
         if not ends:
             return False
+        back = self._transit_reach(rest | 1 << p2)
         targets = [self.switch[t] for t in self.grasps.get(p2, []) if back[t]]
         if not targets:
             return False
-        comp = self._transfer_components(frozenset(rest))
+        comp = self._transfer_components(rest)
         return bool(set(comp[ends].tolist()) & set(comp[targets].tolist()))
 
     def _blocked_count(self, costs, blocked) -> np.ndarray:
@@ -184,21 +189,21 @@ class ConflictSearch:
         g = csr_matrix((np.ones(len(uv)), uv[:, 1], indptr), shape=(self.V, self.V))
         return connected_components(g, directed=False)[1]
 
-    def _transit_reach(self, blocked: frozenset) -> np.ndarray:
+    def _transit_reach(self, blocked: int) -> np.ndarray:
         """``(V,)`` bool: vertices joined to q_s by transit edges hitting no pose of
-        ``blocked``."""
+        ``blocked`` (a bit mask)."""
         hit = self._reach_memo.get(blocked)
         if hit is None:
-            keep = self._blocked_count(self.c_t, blocked) == 0
+            keep = self._blocked_count(self.c_t, poses_of(blocked)) == 0
             comp = self._components(self._csr_t, keep)
             hit = comp == comp[self.rm.safe]
             self._remember(self._reach_memo, blocked, hit)
         return hit
 
-    def _transfer_components(self, blocked: frozenset) -> np.ndarray:
+    def _transfer_components(self, blocked: int) -> np.ndarray:
         comp = self._transfer_memo.get(blocked)
         if comp is None:
-            keep = self._blocked_count(self.c_f, blocked) == 0
+            keep = self._blocked_count(self.c_f, poses_of(blocked)) == 0
             comp = self._components(self._csr_f, keep)
             self._remember(self._transfer_memo, blocked, comp)
         return comp
@@ -366,14 +371,14 @@ class ConflictSearch:
         and less the set tried), so most are memoised already; for sets of one or two poses
         this is far cheaper than building the contracted graph of :meth:`_min_conflict_set`
         for every pair."""
-        rest = set(others)
-        if not self.free_path_exists(p, p2, ()):
+        rest = mask_of(others) & ~((1 << p) | (1 << p2))
+        if not self._exists(p, p2, 0):
             return None                           # no path even on an empty shelf
         for size in range(1, bound):
             for subset in itertools.combinations(others, size):
                 if budget is not None:
                     budget.tick("minimum-conflict path")
-                if self.free_path_exists(p, p2, rest.difference(subset)):
+                if self._exists(p, p2, rest & ~mask_of(subset)):
                     return frozenset(subset)
         return None
 
