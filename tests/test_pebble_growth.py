@@ -124,3 +124,33 @@ def test_growth_modes_plan_and_replay(tiny_world, tiny_roadmap, signatures, bias
                             roadmap=tiny_roadmap, signatures=signatures, goal_bias=bias)
         assert r, r.stats
         assert rearrange.check(tiny_world, r)
+
+
+@pytest.mark.parametrize("b", [1, 2, 3])
+def test_reachable_blanks_against_brute_force(tiny_world, tiny_search, b):
+    """The blank poses offered for an RPG around a seed are free beside it and reachable by
+    one of its objects; when fewer than ``b`` are offered, no other pose is."""
+    from rearrange.solver.pebble.growth import reachable_blanks
+    from rearrange.solver.pebble.hypergraph import HyperGraph
+    from rearrange.solver.pebble.rpg import sample_pumped_arrangement
+
+    hg = HyperGraph(tiny_search, tiny_world.pose_overlap, tiny_world.k)
+    P = len(tiny_world.poses)
+    offered = 0
+    for s in range(10):
+        seed = sample_pumped_arrangement(tiny_world.pose_overlap, tiny_world.k,
+                                         np.random.default_rng(s))
+        if seed is None:
+            continue
+        taken = set(seed)
+
+        def good(z):
+            return z not in taken and not any(tiny_world.pose_overlap[z, q] for q in taken) \
+                and any(tiny_search.free_path(p, z, taken - {p}) is not None for p in taken)
+
+        got = reachable_blanks(hg, seed, range(P), b, np.random.default_rng(s))
+        assert len(got) == len(set(got)) <= b and all(good(z) for z in got)
+        if len(got) < b:
+            assert {z for z in range(P) if good(z)} == set(got)
+        offered += len(got)
+    assert offered
