@@ -188,11 +188,11 @@ def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, m
         target = set(target)
         nu = hg.nodes[u]
         comps = hg.rpgs[nu.rpg].components
-        if picked is not None:                # nearest the target, then the pool's own
-            seed = ranked_arrangement(comps, nu.signature, (target, set(picked[2])), rng)
-        else:
-            seed = arrangement_with(comps, nu.signature, rng, prefer=target)
-        assert seed is not None               # a node's signature is attainable
+        found = (ranked_arrangement(comps, nu.signature, (target, set(picked[2])), rng)
+                 if picked is not None        # nearest the target, then the pool's own
+                 else arrangement_with(comps, nu.signature, rng, prefer=target))
+        assert found is not None              # a node's signature is attainable
+        seed = found
         # the blanks: the target's poses, except when the pair was expanded before (its
         # target poses gave no move then) -- poses an object of the seed can move to, to
         # clear the way to them

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import networkx as nx
 
-from rearrange.solver.pebble.pebble_motion import unlabelled_moves
 from rearrange.solver.pebble.growth import Trees
+from rearrange.solver.pebble.pebble_motion import unlabelled_moves
 from rearrange.solver.pebble.rpg import RPG
 from rearrange.solver.pebble.signatures import arrangement_with, signature_of
 
