@@ -10,7 +10,7 @@ _CACHE_DIR = Option("cache_dir", str, None, "where roadmaps are cached (default 
                     "$REARRANGE_CACHE or ./.cache/pebble)", nullable=True)
 _B = Option("b", int, 2, "blanks: an RPG has k + b poses (Sec. IV-D); fewer when the pose set "
             "cannot hold k + b objects", min=1, max=64, flag="--blanks")
-_GOAL_BIAS = Option("goal_bias", float, 0.9, "share of growth steps whose seed and blanks are "
+_GOAL_BIAS = Option("goal_bias", float, 0.5, "share of growth steps whose seed and blanks are "
                     "directed: grown from a tree's node nearest the other tree towards that "
                     "tree's nearest arrangement (Sec. IV-D)", min=0.0, max=1.0)
 _SIGNATURES = Option("signatures", str, "reachable", "which signatures of a new RPG become "

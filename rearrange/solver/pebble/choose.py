@@ -46,7 +46,7 @@ def room_beside(overlap, arrangement, poses) -> list:
 
 
 def solve_auto(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
-               b: int = 2, smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.9,
+               b: int = 2, smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.5,
                signatures: str = "reachable", search_queries: int = 30000, roadmap=None,
                cache_dir: str | None = None) -> Result:
     """The complete search or the RPG planner, by the rule of the module docstring."""

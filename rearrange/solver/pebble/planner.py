@@ -18,7 +18,7 @@ from rearrange.solver.pebble.plan import action_from_path, plan_length
 
 
 def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: bool = False, b: int = 2,
-              smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.9,
+              smooth: bool = True, max_rpgs: int = 5000, goal_bias: float = 0.5,
               signatures: str = "reachable", roadmap=None, cache_dir: str | None = None) -> Result:
     budget = Budget.of(budget)
     from rearrange.progress import Progress
