@@ -86,6 +86,10 @@ def main(argv=None):
                     help="only levels A to B (1-based, inclusive): a long collection in "
                          "parts, each part's files named by its range")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
+    ap.add_argument("--weight", default=None,
+                    help="ELPLAN's fallback order (default: the method's default)")
+    ap.add_argument("--only", default=None, metavar="N,M,...",
+                    help="only these levels (1-based): the unsolved ones and a sample")
     ap.add_argument("--jobs", type=int, default=1, help="local worker processes")
     ap.add_argument("--scheduler", default=None, help="a Dask scheduler, tcp://HOST:PORT")
     a = ap.parse_args(argv)
@@ -105,6 +109,10 @@ def main(argv=None):
         lo, hi = (int(x) for x in a.levels_range.split("-"))
         levels = levels[lo - 1: hi]
         stem += f"_{lo}-{hi}"
+    if a.only:
+        keep = {int(x) for x in a.only.split(",")}
+        levels = [(k, lv) for k, lv in levels if k + 1 in keep]
+        stem += "_only"
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows, datas = [], []
@@ -117,6 +125,9 @@ def main(argv=None):
             datas.append(data)
     ids = [f"{r['level']}:{r['variant']}" for r in rows]
     opts = {"fallback": False} if a.no_fallback else {}
+    if a.weight is not None:
+        opts["weight"] = None if a.weight == "greedy" else (
+            a.weight if a.weight in ("novelty", "portfolio") else float(a.weight))
     for row, res in zip(rows, run_all([(i, d, "elplan", a.time_limit, opts)
                                        for i, d in zip(ids, datas)], a.jobs, a.scheduler,
                                       out / f"sokoban_{stem}_records.jsonl")):
@@ -141,6 +152,7 @@ def main(argv=None):
         wr.writerows(rows)
     cmd = "python benchmarks/sokoban.py " + " ".join(argv if argv is not None else sys.argv[1:])
     part = f" (levels {a.levels_range} only)" if a.levels_range else ""
+    part += f" (levels {a.only} only)" if a.only else ""
     lines = [f"# Sokoban: {Path(a.levels).name}{part}\n", f"Command: `{cmd}`\n",
              "| variant | levels | solved | by ELPLAN | by the fallback | solved by basic "
              "(of the rest) | median time solved (s) |", "|---|---|---|---|---|---|---|"]

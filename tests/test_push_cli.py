@@ -145,6 +145,9 @@ def test_composite_search_options(tmp_path):
     r = run("solve", inst, "--weight", "novelty", "--macros", "--out", plan)
     assert r.returncode == 0 and "composite search" in r.stdout
     assert run("check", inst, plan).stdout.strip() == "valid"
+    r = run("solve", inst, "--method", "astar", "--weight", "portfolio", "--out", plan)
+    assert r.returncode == 0 and "novelty and greedy orders in turn" in r.stdout
+    assert run("check", inst, plan).stdout.strip() == "valid"
     r = run("solve", inst, "--method", "astar", "--weight", "0.5")
     assert r.returncode == 2 and r.stderr.count("\n") == 1
     assert "option '--weight': must be at least 1, got 0.5" in r.stderr

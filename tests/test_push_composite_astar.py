@@ -20,7 +20,7 @@ from rearrange.solver.push.ccs_heuristic import PushLowerBound
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = WORLDS
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-ORDERS = [1.0, 2.0, None, "novelty"]
+ORDERS = [1.0, 2.0, None, "novelty", "portfolio"]
 
 
 def _world(seed, kind):
@@ -82,6 +82,41 @@ def test_same_options_same_plan(weight, macros):
     assert a.status == b.status and a.plan["moves"] == b.plan["moves"]
     if a:
         assert rearrange.check(w, a)
+
+
+def test_a_portfolio_of_one_order_is_that_order(monkeypatch):
+    """The queues' turns change nothing when there is one queue: the same plan, the same
+    states, as the order alone."""
+    from rearrange.solver.push import composite
+
+    w = random_world(12345, size=7, max_bodies=3)
+    alone = rearrange.solve(w, "astar", weight="novelty")
+    monkeypatch.setattr(composite, "PORTFOLIO", ("novelty",))
+    one = rearrange.solve(w, "astar", weight="portfolio")
+    assert alone.plan["moves"] == one.plan["moves"]
+    assert alone.stats["expanded"] == one.stats["expanded"]
+    assert rearrange.check(w, one)
+
+
+def test_the_portfolio_takes_turns_between_its_orders(monkeypatch):
+    """Two queues over one closed set: the expansions alternate, so the search expands
+    states neither order alone expands first."""
+    from rearrange.solver.push import composite
+
+    w = random_world(777, size=7, max_bodies=3)
+    seen = []
+    real = composite._orders
+
+    def spy(*args):
+        orders = real(*args)
+        return [lambda g, a, h, m=(), o=o, k=k: (seen.append(k), o(g, a, h, m))[1]
+                for k, o in enumerate(orders)]
+    monkeypatch.setattr(composite, "_orders", spy)
+    res = rearrange.solve(w, "astar", weight="portfolio")
+    assert set(seen) == {0, 1}  # every generated state was queued in both orders
+    assert seen.count(0) == seen.count(1)
+    if res:
+        assert rearrange.check(w, res)
 
 
 def _not_eps_linear():

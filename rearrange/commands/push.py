@@ -16,15 +16,15 @@ def positive_int(text: str) -> int:
 
 
 def _weight(text: str):
-    """``--weight``: a number >= 1, ``greedy`` or ``novelty``."""
+    """``--weight``: a number >= 1, ``greedy``, ``novelty`` or ``portfolio``."""
     import argparse
 
-    if text in ("greedy", "novelty"):
+    if text in ("greedy", "novelty", "portfolio"):
         return text
     try:
         w = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, 'greedy' or 'novelty', "
+        raise argparse.ArgumentTypeError(f"expected a number >= 1, 'greedy', 'novelty' or 'portfolio', "
                                          f"got {text!r}")
     if not w >= 1:
         raise argparse.ArgumentTypeError(f"a weight below 1 is not allowed, got {text!r}")

@@ -40,8 +40,9 @@ _SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING
 def _weight(default):
     return Option("weight", float, default, "order of the composite search: a weight >= 1 of "
                   "weighted A* (1: optimal in pushes), 'greedy' (best-first on the bound; "
-                  "None in Python) or 'novelty' (best-first width search)", min=1,
-                  words=("greedy", "novelty"), nullable=True)
+                  "None in Python), 'novelty' (best-first width search) or 'portfolio' (the "
+                  "novelty and greedy orders taking turns over one closed set)", min=1,
+                  words=("greedy", "novelty", "portfolio"), nullable=True)
 
 
 _LINEAR = (_PRECEDENCE, _JOBS, _MAX_PLAN_CALLS, _FLAT_CHECK, _PRUNE)

@@ -303,14 +303,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if not packer.applies:
             packer = None
 
-    if heuristic is None:
-        order = _breadth_first
-    elif weight == "novelty":
-        order = Novelty([{g[0] * W + g[1] for g in world.goal_anchors(i)}
-                         for i in range(world.n)], ccs.H * W)
-    else:
-        def order(g, anchors, h, moved=()):
-            return ((h if weight is None else g + weight * h), h)
+    orders = _orders(world, ccs, heuristic, weight)
 
     # the tests' counters are kept (0) where a test does not apply: one set of keys
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0,
@@ -320,7 +313,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
     def priority(g, anchors, robot, old=None, moved=(), frozen=0):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
         if heuristic is None:
-            return order(g, anchors, 0), None, 0
+            return [order(g, anchors, 0) for order in orders], None, 0
         terms = heuristic.terms(anchors, robot, old, moved)
         if terms is None:
             return None
@@ -330,23 +323,38 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             if dead:
                 stats["deadlocks_freeze"] += 1
                 return None
-        return order(g, anchors, heuristic.bound(terms), moved), terms, frozen
+        h = heuristic.bound(terms)
+        return [order(g, anchors, h, moved) for order in orders], terms, frozen
 
     pr0 = priority(0, start, robot0)
     if pr0 is None:
         stats["dead_ends"] = 1
         return Status.INFEASIBLE, [], stats
-    # heap entries: (priority, tie, g, packed anchors + robot cell, packed terms, frozen
-    # bodies, parent key, the packed pushes [(contact cell, direction), ...] from it)
-    heap = [(pr0[0], 0, 0, pack.key(start, robot0), pack.terms(pr0[1]), pr0[2],
-             None, b"")]
+    # one queue per order; entries: (priority, tie, g, packed anchors + robot cell, packed
+    # terms, frozen bodies, parent key, the packed pushes [(contact cell, direction), ...]
+    # from it).  Several orders take turns, one expansion each, over one closed set (the
+    # alternation of Roeger & Helmert 2010): a state any of them likes is expanded soon.
+    heaps: list[list] = [[] for _ in orders]
+
+    def queue(prs, *entry):
+        for hp, p in zip(heaps, prs):
+            heapq.heappush(hp, (p,) + entry)
+
+    queue(pr0[0], 0, 0, pack.key(start, robot0), pack.terms(pr0[1]), pr0[2], None, b"")
+    turn = 0
     closed: dict = {}  # key (packed anchors + region) -> (parent key, packed pushes)
     touched: set = set()
     tie = 0
     goal_key = None
     check_memory = max_memory is not None
     max_memory = max_memory if check_memory else float("inf")
-    while heap:
+    while True:
+        heap = heaps[turn]
+        if not heap:
+            live = [hp for hp in heaps if hp]
+            if not live:
+                break
+            heap = live[0]
         if budget.expired() or (max_states is not None and stats["generated"] > max_states):
             stats["states"] = len(closed)
             stats["limit"] = "time" if budget.expired() else "states"
@@ -364,6 +372,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if key in closed:
             continue
         closed[key] = (parent, steps)
+        turn = (turn + 1) % len(heaps)
         if ccs.solved(anchors, lab, k):
             goal_key = key
             break
@@ -394,8 +403,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                 continue
             tie += 1
             stats["generated"] += 1
-            heapq.heappush(heap, (pr[0], tie, g + 1, pack.key(new, q),
-                                  pack.terms(pr[1]), pr[2], key, pack.push(p2, name2)))
+            queue(pr[0], tie, g + 1, pack.key(new, q), pack.terms(pr[1]), pr[2], key,
+                  pack.push(p2, name2))
             if macros and len(moved) == 1:
                 roll = _rollout(ccs, heuristic, new, q, moved[0], pr[1])
                 if roll is not None:
@@ -407,10 +416,10 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                             continue
                     tie += 1
                     stats["macros"] = stats.get("macros", 0) + 1
-                    pr2 = order(g + 1 + len(more), new2, heuristic.bound(terms2), moved)
-                    heapq.heappush(heap, (pr2, tie, g + 1 + len(more), pack.key(new2, q2),
-                                          pack.terms(terms2), fr2, key,
-                                          pack.steps([(p2, name2)] + more)))
+                    h2 = heuristic.bound(terms2)
+                    queue([order(g + 1 + len(more), new2, h2, moved) for order in orders],
+                          tie, g + 1 + len(more), pack.key(new2, q2), pack.terms(terms2),
+                          fr2, key, pack.steps([(p2, name2)] + more))
         target = packer.next_goal(anchors) if packer is not None else None
         if target is not None:
             if parent is None:
@@ -432,8 +441,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                 tie += 1
                 stats["generated"] += 1
                 stats["goal_macros"] += 1
-                heapq.heappush(heap, (pr[0], tie, g + len(pushes), pack.key(new, q),
-                                      pack.terms(pr[1]), pr[2], key, pack.steps(pushes)))
+                queue(pr[0], tie, g + len(pushes), pack.key(new, q), pack.terms(pr[1]),
+                      pr[2], key, pack.steps(pushes))
     stats["states"] = len(closed)
     if goal_key is None:
         return Status.INFEASIBLE, [], stats
@@ -473,6 +482,48 @@ def _rollout(ccs, heuristic, anchors, robot, i, terms):
 
 def _breadth_first(g, anchors, h, moved=()):
     return (g, 0)
+
+
+#: The orders ``weight="portfolio"`` alternates: best-first width search, then greedy.
+PORTFOLIO = ("novelty", None)
+
+
+def _orders(world, ccs, heuristic, weight) -> list:
+    """The priority functions ``order(g, anchors, h, moved)`` of the search's queues: one,
+    or for ``weight="portfolio"`` those of :data:`PORTFOLIO`, taking turns."""
+    if heuristic is None:
+        return [_breadth_first]
+    out = []
+    for w in (PORTFOLIO if weight == "portfolio" else (weight,)):
+        W = ccs.W
+        goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)} for i in range(world.n)]
+        if w == "novelty":
+            out.append(Novelty(goals, ccs.H * W))
+        elif w == "packed":
+            out.append(_packed(goals))
+        else:
+            out.append(_weighted(w))
+    return out
+
+
+def _packed(goals):
+    """Most bodies on a goal first, then the least bound: the packing feature of FESS
+    (Shoham & Schaeffer 2020) as an order."""
+    def order(g, anchors, h, moved=()):
+        on = 0
+        for i, a in enumerate(anchors):
+            if a in goals[i]:
+                on += 1
+        return (-on, h)
+    return order
+
+
+def _weighted(weight):
+    """Weighted A*'s priority ``g + weight h`` (greedy, ``h``, for weight None), ties to
+    the lower bound."""
+    def order(g, anchors, h, moved=()):
+        return ((h if weight is None else g + weight * h), h)
+    return order
 
 
 class Novelty:

@@ -202,12 +202,13 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 
 def _search_order(weight):
     """The composite search's ``weight``: a number >= 1, None or "greedy" (greedy
-    best-first, returned as None) or "novelty"; anything else is a ValueError."""
+    best-first, returned as None), "novelty" or "portfolio"; anything else is a ValueError."""
     if weight == "greedy":
         return None
-    if not (weight is None or weight == "novelty" or
+    if not (weight is None or weight in ("novelty", "portfolio") or
             (isinstance(weight, (int, float)) and weight >= 1)):
-        raise ValueError(f"weight must be a number >= 1, 'greedy' or 'novelty', not {weight!r}")
+        raise ValueError(f"weight must be a number >= 1, 'greedy', 'novelty' or 'portfolio', "
+                         f"not {weight!r}")
     return weight
 
 
@@ -395,8 +396,9 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
 
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
     for speed (plans within ``weight`` times the fewest pushes, status ``solved``); ``None``
-    is greedy best-first and ``"novelty"`` best-first width search
-    (:class:`~rearrange.solver.push.composite.Novelty`).  ``macros``: after a push, also
+    is greedy best-first, ``"novelty"`` best-first width search
+    (:class:`~rearrange.solver.push.composite.Novelty`) and ``"portfolio"`` the two taking
+    turns over one closed set.  ``macros``: after a push, also
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
     no longer optimal).  An exhausted search proves the problem infeasible.
     ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
@@ -437,7 +439,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
         status, "not shown")
     how = "fewest pushes" if status == Status.OPTIMAL else (
         "greedy best-first" if weight is None else "best-first width search"
-        if weight == "novelty" else f"weighted A* (w = {weight})")
+        if weight == "novelty" else "novelty and greedy orders in turn"
+        if weight == "portfolio" else f"weighted A* (w = {weight})")
     evidence = {Status.OPTIMAL: [f"composite A*: {how}"],
                 Status.SOLVED: [f"composite search, {how}: a plan"],
                 Status.INFEASIBLE: [_dead_start(world, h) or
