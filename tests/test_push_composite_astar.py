@@ -15,12 +15,13 @@ from oracles.push import min_pushes, random_world
 
 import rearrange
 from rearrange.io.grid_push import load_grid_push
+from rearrange.io.xsb import level_to_instance
 from rearrange.solver.push.ccs_heuristic import PushLowerBound
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = WORLDS
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-ORDERS = [1.0, 2.0, None, "novelty", "portfolio"]
+ORDERS = [1.0, 2.0, None, "novelty", "portfolio", "auto"]
 
 
 def _world(seed, kind):
@@ -89,34 +90,48 @@ def test_a_portfolio_of_one_order_is_that_order(monkeypatch):
     states, as the order alone."""
     from rearrange.solver.push import composite
 
-    w = random_world(12345, size=7, max_bodies=3)
+    rows = ["  ####   ", "###  ####", "#     $ #", "# #  #$ #", "# . .#@ #", "#########"]
+    w = load_grid_push(level_to_instance(rows, "two", labelled=False), "two")
     alone = rearrange.solve(w, "astar", weight="novelty")
     monkeypatch.setattr(composite, "PORTFOLIO", ("novelty",))
     one = rearrange.solve(w, "astar", weight="portfolio")
     assert alone.plan["moves"] == one.plan["moves"]
-    assert alone.stats["expanded"] == one.stats["expanded"]
+    assert alone.stats["expanded"] == one.stats["expanded"] > 10
     assert rearrange.check(w, one)
 
 
-def test_the_portfolio_takes_turns_between_its_orders(monkeypatch):
-    """Two queues over one closed set: the expansions alternate, so the search expands
-    states neither order alone expands first."""
+def test_every_queue_gets_every_state(monkeypatch):
+    """Each generated state is queued in both orders."""
     from rearrange.solver.push import composite
 
-    w = random_world(777, size=7, max_bodies=3)
-    seen = []
+    rows = ["  ####   ", "###  ####", "#     $ #", "# #  #$ #", "# . .#@ #", "#########"]
+    w = load_grid_push(level_to_instance(rows, "two", labelled=False), "two")
+    calls = [0, 0]
     real = composite._orders
 
     def spy(*args):
-        orders = real(*args)
-        return [lambda g, a, h, m=(), o=o, k=k: (seen.append(k), o(g, a, h, m))[1]
-                for k, o in enumerate(orders)]
+        def counted(k, o):
+            def order(g, a, h, m=()):
+                calls[k] += 1
+                return o(g, a, h, m)
+            return order
+        return [counted(k, o) for k, o in enumerate(real(*args))]
     monkeypatch.setattr(composite, "_orders", spy)
     res = rearrange.solve(w, "astar", weight="portfolio")
-    assert set(seen) == {0, 1}  # every generated state was queued in both orders
-    assert seen.count(0) == seen.count(1)
-    if res:
-        assert rearrange.check(w, res)
+    assert calls[0] == calls[1] > 10
+    assert res and rearrange.check(w, res)
+
+
+@pytest.mark.parametrize("labelled", [False, True])
+def test_auto_is_the_portfolio_for_interchangeable_bodies_only(labelled):
+    from rearrange.solver.push.planners import auto_order
+
+    rows = ["  ####   ", "###  ####", "#     $ #", "# #  #$ #", "# . .#@ #", "#########"]
+    w = load_grid_push(level_to_instance(rows, "two", labelled=labelled), "two")
+    assert auto_order(w) == ("novelty" if labelled else "portfolio")
+    res = rearrange.solve(w, "astar", weight="auto")
+    same = rearrange.solve(w, "astar", weight=auto_order(w))
+    assert res.plan["moves"] == same.plan["moves"] and rearrange.check(w, res)
 
 
 def _not_eps_linear():

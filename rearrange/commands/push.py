@@ -16,15 +16,15 @@ def positive_int(text: str) -> int:
 
 
 def _weight(text: str):
-    """``--weight``: a number >= 1, ``greedy``, ``novelty`` or ``portfolio``."""
+    """``--weight``: a number >= 1, ``greedy``, ``novelty``, ``portfolio`` or ``auto``."""
     import argparse
 
-    if text in ("greedy", "novelty", "portfolio"):
+    if text in ("greedy", "novelty", "portfolio", "auto"):
         return text
     try:
         w = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, 'greedy', 'novelty' or 'portfolio', "
+        raise argparse.ArgumentTypeError(f"expected a number >= 1, 'greedy', 'novelty', 'portfolio' or 'auto', "
                                          f"got {text!r}")
     if not w >= 1:
         raise argparse.ArgumentTypeError(f"a weight below 1 is not allowed, got {text!r}")

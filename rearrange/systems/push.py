@@ -40,9 +40,10 @@ _SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING
 def _weight(default):
     return Option("weight", float, default, "order of the composite search: a weight >= 1 of "
                   "weighted A* (1: optimal in pushes), 'greedy' (best-first on the bound; "
-                  "None in Python), 'novelty' (best-first width search) or 'portfolio' (the "
-                  "novelty and greedy orders taking turns over one closed set)", min=1,
-                  words=("greedy", "novelty", "portfolio"), nullable=True)
+                  "None in Python), 'novelty' (best-first width search), 'portfolio' (the "
+                  "novelty and greedy orders taking turns over one closed set) or 'auto' "
+                  "(portfolio when every body is in an interchangeable group, else novelty)",
+                  min=1, words=("greedy", "novelty", "portfolio", "auto"), nullable=True)
 
 
 _LINEAR = (_PRECEDENCE, _JOBS, _MAX_PLAN_CALLS, _FLAT_CHECK, _PRUNE)
@@ -72,7 +73,7 @@ METHODS = {
             Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
                    "search the composite space, ELPLAN stopping after a count of PushCPath() calls "
                    "(false: the paper's ELPLAN, with its n^3 Plan() calls only)"),
-            _weight("novelty")) + _SEARCH,
+            _weight("auto")) + _SEARCH,
         stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
     "lplan": Method(
         "lplan", KIND, "rearrange.solver.push.planners:solve_lplan",

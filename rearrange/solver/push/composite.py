@@ -417,7 +417,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                     tie += 1
                     stats["macros"] = stats.get("macros", 0) + 1
                     h2 = heuristic.bound(terms2)
-                    queue([order(g + 1 + len(more), new2, h2, moved) for order in orders],
+                    queue([order(g + 1 + len(more), new2, h2, moved)
+                           for order in orders],
                           tie, g + 1 + len(more), pack.key(new2, q2), pack.terms(terms2),
                           fr2, key, pack.steps([(p2, name2)] + more))
         target = packer.next_goal(anchors) if packer is not None else None
@@ -486,8 +487,6 @@ def _breadth_first(g, anchors, h, moved=()):
 
 #: The orders ``weight="portfolio"`` alternates: best-first width search, then greedy.
 PORTFOLIO = ("novelty", None)
-
-
 def _orders(world, ccs, heuristic, weight) -> list:
     """The priority functions ``order(g, anchors, h, moved)`` of the search's queues: one,
     or for ``weight="portfolio"`` those of :data:`PORTFOLIO`, taking turns."""
@@ -499,23 +498,9 @@ def _orders(world, ccs, heuristic, weight) -> list:
         goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)} for i in range(world.n)]
         if w == "novelty":
             out.append(Novelty(goals, ccs.H * W))
-        elif w == "packed":
-            out.append(_packed(goals))
         else:
             out.append(_weighted(w))
     return out
-
-
-def _packed(goals):
-    """Most bodies on a goal first, then the least bound: the packing feature of FESS
-    (Shoham & Schaeffer 2020) as an order."""
-    def order(g, anchors, h, moved=()):
-        on = 0
-        for i, a in enumerate(anchors):
-            if a in goals[i]:
-                on += 1
-        return (-on, h)
-    return order
 
 
 def _weighted(weight):

@@ -137,11 +137,21 @@ def elplan_work(n: int) -> int:
     return max(ELPLAN_WORK_MIN, ELPLAN_WORK_PER_N2 * n * n)
 
 
+def auto_order(world: GridWorld) -> str:
+    """The composite search's order for ``weight="auto"``: the portfolio of novelty and
+    greedy when every body belongs to an interchangeable group (Sokoban's boxes), novelty
+    otherwise.  Measured (docs/push_search.md): on Microban the portfolio solves levels
+    neither order solves alone in a minute; on the labelled random mazes of 3-10 movables
+    its greedy queue only costs (``maze_n06_s0_000``: 5 152 expansions instead of 1 860)."""
+    grouped = world.n > 0 and all(g is not None for g in world.group_of)
+    return "portfolio" if grouped else "novelty"
+
+
 def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                  epsilon: int = 3, rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
                  linear: str = "dfs", perturb_choice: str = "beta", persist: bool = False,
-                 fallback: bool = True, weight: float | str | None = "novelty",
+                 fallback: bool = True, weight: float | str | None = "auto",
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
                  corrals: bool = True, perturb: bool = True, packing: bool = True) -> Result:
@@ -158,7 +168,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
-    with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
+    with ``weight``, default ``"auto"`` (:func:`auto_order`), ``macros``, ``max_states``, ``max_memory``,
     ``deadlocks`` and ``corrals``) in the time that is left; ELPLAN's searches then stop
     after :func:`elplan_work` PushCPath() calls.  The time limit is a hard stop for both
     stages: when it runs out in ELPLAN the answer is LIMIT, never a switch to the fallback,
@@ -202,13 +212,14 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 
 def _search_order(weight):
     """The composite search's ``weight``: a number >= 1, None or "greedy" (greedy
-    best-first, returned as None), "novelty" or "portfolio"; anything else is a ValueError."""
+    best-first, returned as None), "novelty", "portfolio" or "auto"; anything else is a
+    ValueError."""
     if weight == "greedy":
         return None
-    if not (weight is None or weight in ("novelty", "portfolio") or
+    if not (weight is None or weight in ("novelty", "portfolio", "auto") or
             (isinstance(weight, (int, float)) and weight >= 1)):
-        raise ValueError(f"weight must be a number >= 1, 'greedy', 'novelty' or 'portfolio', "
-                         f"not {weight!r}")
+        raise ValueError(f"weight must be a number >= 1, 'greedy', 'novelty', 'portfolio' or "
+                         f"'auto', not {weight!r}")
     return weight
 
 
@@ -397,8 +408,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     ``weight`` 1 is A*, optimal in pushes (status ``optimal``); a larger weight trades that
     for speed (plans within ``weight`` times the fewest pushes, status ``solved``); ``None``
     is greedy best-first, ``"novelty"`` best-first width search
-    (:class:`~rearrange.solver.push.composite.Novelty`) and ``"portfolio"`` the two taking
-    turns over one closed set.  ``macros``: after a push, also
+    (:class:`~rearrange.solver.push.composite.Novelty`), ``"portfolio"`` the two taking
+    turns over one closed set and ``"auto"`` one of those (:func:`auto_order`).  ``macros``: after a push, also
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
     no longer optimal).  An exhausted search proves the problem infeasible.
     ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
@@ -413,6 +424,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     from rearrange.solver.push.composite import composite_search
 
     weight = _search_order(weight)
+    if weight == "auto":
+        weight = auto_order(world)
     t0 = time.perf_counter()
     proof = static_infeasibility(world, budget) if static_test else None
     if proof:
