@@ -15,12 +15,13 @@ from oracles.push import min_pushes, random_world
 
 import rearrange
 from rearrange.io.grid_push import load_grid_push
+from rearrange.io.xsb import level_to_instance
 from rearrange.solver.push.ccs_heuristic import PushLowerBound
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = WORLDS
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-ORDERS = [1.0, 2.0, None, "novelty"]
+ORDERS = [1.0, 2.0, None, "novelty", "portfolio", "auto"]
 
 
 def _world(seed, kind):
@@ -82,6 +83,55 @@ def test_same_options_same_plan(weight, macros):
     assert a.status == b.status and a.plan["moves"] == b.plan["moves"]
     if a:
         assert rearrange.check(w, a)
+
+
+def test_a_portfolio_of_one_order_is_that_order(monkeypatch):
+    """The queues' turns change nothing when there is one queue: the same plan, the same
+    states, as the order alone."""
+    from rearrange.solver.push import composite
+
+    rows = ["  ####   ", "###  ####", "#     $ #", "# #  #$ #", "# . .#@ #", "#########"]
+    w = load_grid_push(level_to_instance(rows, "two", labelled=False), "two")
+    alone = rearrange.solve(w, "astar", weight="novelty")
+    monkeypatch.setattr(composite, "PORTFOLIO", ("novelty",))
+    one = rearrange.solve(w, "astar", weight="portfolio")
+    assert alone.plan["moves"] == one.plan["moves"]
+    assert alone.stats["expanded"] == one.stats["expanded"] > 10
+    assert rearrange.check(w, one)
+
+
+def test_every_queue_gets_every_state(monkeypatch):
+    """Each generated state is queued in both orders."""
+    from rearrange.solver.push import composite
+
+    rows = ["  ####   ", "###  ####", "#     $ #", "# #  #$ #", "# . .#@ #", "#########"]
+    w = load_grid_push(level_to_instance(rows, "two", labelled=False), "two")
+    calls = [0, 0]
+    real = composite._orders
+
+    def spy(*args):
+        def counted(k, o):
+            def order(g, a, h, m=()):
+                calls[k] += 1
+                return o(g, a, h, m)
+            return order
+        return [counted(k, o) for k, o in enumerate(real(*args))]
+    monkeypatch.setattr(composite, "_orders", spy)
+    res = rearrange.solve(w, "astar", weight="portfolio")
+    assert calls[0] == calls[1] > 10
+    assert res and rearrange.check(w, res)
+
+
+@pytest.mark.parametrize("labelled", [False, True])
+def test_auto_is_the_portfolio_for_interchangeable_bodies_only(labelled):
+    from rearrange.solver.push.planners import auto_order
+
+    rows = ["  ####   ", "###  ####", "#     $ #", "# #  #$ #", "# . .#@ #", "#########"]
+    w = load_grid_push(level_to_instance(rows, "two", labelled=labelled), "two")
+    assert auto_order(w) == ("novelty" if labelled else "portfolio")
+    res = rearrange.solve(w, "astar", weight="auto")
+    same = rearrange.solve(w, "astar", weight=auto_order(w))
+    assert res.plan["moves"] == same.plan["moves"] and rearrange.check(w, res)
 
 
 def _not_eps_linear():
