@@ -73,7 +73,7 @@ METHODS = {
             Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
                    "search the composite space, ELPLAN stopping after a count of PushCPath() calls "
                    "(false: the paper's ELPLAN, with its n^3 Plan() calls only)"),
-            _weight("auto")) + _SEARCH,
+            _weight("novelty")) + _SEARCH,
         stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
     "lplan": Method(
         "lplan", KIND, "rearrange.solver.push.planners:solve_lplan",

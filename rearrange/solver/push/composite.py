@@ -341,6 +341,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             heapq.heappush(hp, (p,) + entry)
 
     queue(pr0[0], 0, 0, pack.key(start, robot0), pack.terms(pr0[1]), pr0[2], None, b"")
+    turns = PORTFOLIO_TURNS if len(heaps) > 1 else (0,)
     turn = 0
     closed: dict = {}  # key (packed anchors + region) -> (parent key, packed pushes)
     touched: set = set()
@@ -349,7 +350,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
     check_memory = max_memory is not None
     max_memory = max_memory if check_memory else float("inf")
     while True:
-        heap = heaps[turn]
+        heap = heaps[turns[turn]]
         if not heap:
             live = [hp for hp in heaps if hp]
             if not live:
@@ -372,7 +373,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if key in closed:
             continue
         closed[key] = (parent, steps)
-        turn = (turn + 1) % len(heaps)
+        turn = (turn + 1) % len(turns)
         if ccs.solved(anchors, lab, k):
             goal_key = key
             break
@@ -487,6 +488,8 @@ def _breadth_first(g, anchors, h, moved=()):
 
 #: The orders ``weight="portfolio"`` alternates: best-first width search, then greedy.
 PORTFOLIO = ("novelty", None)
+#: The queue each expansion is taken from, in turn (indices into PORTFOLIO).
+PORTFOLIO_TURNS = (0, 1)
 def _orders(world, ccs, heuristic, weight) -> list:
     """The priority functions ``order(g, anchors, h, moved)`` of the search's queues: one,
     or for ``weight="portfolio"`` those of :data:`PORTFOLIO`, taking turns."""

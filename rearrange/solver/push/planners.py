@@ -140,9 +140,9 @@ def elplan_work(n: int) -> int:
 def auto_order(world: GridWorld) -> str:
     """The composite search's order for ``weight="auto"``: the portfolio of novelty and
     greedy when every body belongs to an interchangeable group (Sokoban's boxes), novelty
-    otherwise.  Measured (docs/push_search.md): on Microban the portfolio solves levels
-    neither order solves alone in a minute; on the labelled random mazes of 3-10 movables
-    its greedy queue only costs (``maze_n06_s0_000``: 5 152 expansions instead of 1 860)."""
+    otherwise.  Measured (docs/push_search.md): on Microban the portfolio is much faster on
+    some levels and loses others; on the labelled random mazes of 3-10 movables its greedy
+    queue only costs (``maze_n06_s0_000``: 5 152 expansions instead of 1 860)."""
     grouped = world.n > 0 and all(g is not None for g in world.group_of)
     return "portfolio" if grouped else "novelty"
 
@@ -151,7 +151,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  epsilon: int = 3, rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
                  linear: str = "dfs", perturb_choice: str = "beta", persist: bool = False,
-                 fallback: bool = True, weight: float | str | None = "auto",
+                 fallback: bool = True, weight: float | str | None = "novelty",
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
                  corrals: bool = True, perturb: bool = True, packing: bool = True) -> Result:
@@ -168,7 +168,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 
     ``fallback``: when ELPLAN cannot show the problem ε^k-linear (status unknown, or its
     Plan() budget ran out with time left), search the composite space (:func:`solve_astar`
-    with ``weight``, default ``"auto"`` (:func:`auto_order`), ``macros``, ``max_states``, ``max_memory``,
+    with ``weight``, default the novelty order, ``macros``, ``max_states``, ``max_memory``,
     ``deadlocks`` and ``corrals``) in the time that is left; ELPLAN's searches then stop
     after :func:`elplan_work` PushCPath() calls.  The time limit is a hard stop for both
     stages: when it runs out in ELPLAN the answer is LIMIT, never a switch to the fallback,
