@@ -57,12 +57,14 @@ class CpOutcome:
 
 
 def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0, workers: int = 1,
-                 on_limit: str = "raise") -> CpOutcome:
+                 on_limit: str = "raise", work: float | None = None) -> CpOutcome:
     """Solve a CP-SAT model within the budget (see the module docstring for the statuses).
 
     ``on_limit="return"`` returns ``CpOutcome("limit", solver)`` instead of raising, for
     callers that keep a feasible answer found so far (``"feasible"`` is returned whenever
-    CP-SAT has one)."""
+    CP-SAT has one).  ``work``: CP-SAT's deterministic time limit (its own unit, about a
+    second of one worker), for a call whose giving up must not depend on the machine's
+    load; running out of it raises ``LimitReached("work")``."""
     from ortools.sat.python import cp_model
 
     budget = Budget.of(budget)
@@ -71,6 +73,8 @@ def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0,
     rem = budget.remaining()
     if rem is not None:
         solver.parameters.max_time_in_seconds = max(MIN_SOLVER_SECONDS, rem)
+    if work is not None:
+        solver.parameters.max_deterministic_time = float(work)
     solver.parameters.random_seed = int(seed)
     solver.parameters.num_workers = int(workers)
     code = solver.solve(model)
@@ -84,6 +88,8 @@ def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0,
         raise ValueError(f"CP-SAT says the model is invalid: {model.validate()}")
     if on_limit == "return":
         return CpOutcome("limit", solver)
+    if work is not None and not budget.expired() and solver.wall_time < (rem or float("inf")):
+        raise LimitReached("work", f"CP-SAT call, {work:g} deterministic seconds")
     raise LimitReached("time", "CP-SAT call")
 
 

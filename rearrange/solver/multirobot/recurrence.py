@@ -39,6 +39,14 @@ RECURRENCE_SHARE = 0.3
 #: per-node caps: their models would be the whole threshold question again (a PRM
 #: roadmap is mostly one component).
 RECURRENCE_NODES = 16
+#: CP-SAT's deterministic time one of these models may take.  Past it the component keeps
+#: the trivial bound (its states less one, or the least length shown impossible, less
+#: one) and a node no cap, both sound; the other components still get theirs.  Proving
+#: that no loop-free path of k steps exists is itself a pigeonhole refutation where a
+#: component has many states (three robots in a 10-node corner of a 4 x 6 world took more
+#: than 30 s), the very thing the caps are for.  Deterministic, so that whether a cap is
+#: found does not depend on the machine's load.
+RECURRENCE_MODEL_WORK = 2.0
 #: A component whose loop-free paths are longer than this many steps per node gets the
 #: trivial bound too (and no per-node caps): the doubling would grow its models for
 #: little (what is long within a component is long overall).
@@ -55,25 +63,43 @@ def longest_within(ftg, component, n: int, cap: int, budget, seed: int = 0,
     if len(component) < 2 or cap <= 0:
         return 0
     lo, hi = 0, 1  # a path of lo steps exists; is there one of hi?
-    while hi <= cap and _exists(ftg, component, n, hi, budget, seed, stats):
+    while hi <= cap:
+        found = _exists(ftg, component, n, hi, budget, seed, stats)
+        if found is None:
+            return cap  # undecided: the trivial bound
+        if not found:
+            break
         lo, hi = hi, 2 * hi
         if lo > RECURRENCE_STEPS_PER_NODE * len(component):
             return cap  # too long to be worth bisecting: the trivial bound
     hi = min(hi, cap + 1)
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if _exists(ftg, component, n, mid, budget, seed, stats):
+        found = _exists(ftg, component, n, mid, budget, seed, stats)
+        if found is None:
+            return hi - 1  # no path of hi steps, so none longer (a prefix would be one)
+        if found:
             lo = mid
         else:
             hi = mid
     return lo
 
 
-def _exists(ftg, component, n, k, budget, seed, stats, returns_to=None) -> bool:
+def _exists(ftg, component, n, k, budget, seed, stats, returns_to=None) -> bool | None:
+    """Whether a loop-free path of ``k`` steps exists (``returns_to``: one that leaves
+    that node and comes back); ``None`` when its model runs out of
+    :data:`RECURRENCE_MODEL_WORK` (``budget`` running out raises)."""
     model, _ = build_within_model(ftg, component, n, k, returns_to=returns_to)
     if stats is not None:
         stats["cp_recurrence_models"] = stats.get("cp_recurrence_models", 0) + 1
-    return solve_cp_sat(model, budget, seed=seed).feasible
+    try:
+        return solve_cp_sat(model, budget, seed=seed, work=RECURRENCE_MODEL_WORK).feasible
+    except LimitReached as exc:
+        if exc.what != "work":
+            raise
+        if stats is not None:
+            stats["cp_recurrence_undecided"] = stats.get("cp_recurrence_undecided", 0) + 1
+        return None
 
 
 def visit_caps(ftg, nodes, start, goal, n: int, states, budget, seed: int = 0,
@@ -104,7 +130,7 @@ def visit_caps(ftg, nodes, start, goal, n: int, states, budget, seed: int = 0,
                 if sub.nodes[v]["ncomp"] <= 1 or L < 2:
                     caps.append((frozenset([v]), 1))  # one state, or no room to return
                 elif not any(_exists(sub, comp, n, k, share, seed, stats, returns_to=v)
-                             for k in range(2, L + 1)):
+                             is not False for k in range(2, L + 1)):  # undecided: no cap
                     caps.append((frozenset([v]), 1))
     except LimitReached:
         if budget.expired():
