@@ -5,7 +5,7 @@ through it, and then the executor's transits go through it too (the exact path f
 import math
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
 
@@ -49,6 +49,7 @@ boxes = st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5), st.integers(1, 
 
 
 @settings(max_examples=60, deadline=None)
+@example([(0, 1, 1, 1), (1, 0, 1, 1)], 0.9, 0.75, 0.9, 0.75, 0.0)  # parts meeting at a corner
 @given(boxes, st.floats(0, 1), st.floats(0, 1), st.floats(0, 1), st.floats(0, 1),
        st.sampled_from([0.0, 1e-4, 0.3]))
 def test_the_exact_path_finder_connects_exactly_the_points_of_one_component(
@@ -65,6 +66,8 @@ def test_the_exact_path_finder_connects_exactly_the_points_of_one_component(
     first, last = parts[0], parts[-1]
     a = first.representative_point() if ax < 0.5 else first.exterior.interpolate(ay, normalized=True)
     b = last.representative_point() if bx < 0.5 else last.exterior.interpolate(by, normalized=True)
+    if any(sum(p.distance(q) < 1e-9 for p in parts) > 1 for q in (a, b)):
+        return  # a corner two parts share belongs to both: no "which part" to test
     path = visibility_path(region, (a.x, a.y), (b.x, b.y))
     same = first.equals(last)
     assert (path is not None) == same
