@@ -50,6 +50,7 @@ boxes = st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5), st.integers(1, 
 
 @settings(max_examples=60, deadline=None)
 @example([(0, 1, 1, 1), (1, 0, 1, 1)], 0.9, 0.75, 0.9, 0.75, 0.0)  # parts meeting at a corner
+@example([(0, 1, 1, 1), (1, 0, 1, 1)], 0.1, 0.0, 0.1, 0.0, 0.0)  # ... and a path through it
 @given(boxes, st.floats(0, 1), st.floats(0, 1), st.floats(0, 1), st.floats(0, 1),
        st.sampled_from([0.0, 1e-4, 0.3]))
 def test_the_exact_path_finder_connects_exactly_the_points_of_one_component(

@@ -124,11 +124,27 @@ def reflex_vertices(region) -> list:
     return sorted(set(out))
 
 
+def part_with(region, a):
+    """The polygon of ``region`` that covers ``a`` (the first in the canonical order of
+    :func:`rearrange.geometry.discs.parts` where two touch there), or ``None``.  Paths
+    stay in it: two polygons of a multipolygon that touch at a corner are one closed set,
+    but a path through that point has no clearance at all, and the planner counts them
+    as two components."""
+    from rearrange.geometry.discs import parts
+
+    pt = Point(a)
+    return next((p for p in parts(region) if p.covers(pt)), None)
+
+
 def visibility_path(region, a, b, budget=None):
     """A shortest polyline from ``a`` to ``b`` in the closed ``region`` (``None`` exactly
-    when they are not in one component of it): A* over the reflex vertices, visibility
-    tested lazily, a vectorised ``covers`` per expanded vertex."""
+    when they are not in one component of it, one polygon of :func:`part_with`): A* over
+    the reflex vertices, visibility tested lazily, a vectorised ``covers`` per expanded
+    vertex."""
     a, b = (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
+    region = part_with(region, a)
+    if region is None or not region.covers(Point(b)):
+        return None
     pts = [a, b] + [p for p in reflex_vertices(region) if p != a and p != b]
     shapely.prepare(region)
     xy = np.array(pts)
@@ -169,11 +185,12 @@ def transit_path(region, a, b, h, budget=None, refinements=1):
     a, b = tuple(map(float, a)), tuple(map(float, b))
     if a == b:
         return [a]
+    region = part_with(region, a)
+    if region is None or not region.covers(Point(b)):
+        return None
     pr = prep(region)
     if pr.contains(LineString([a, b])):
         return [a, b]
-    if not (region.covers(Point(a)) and region.covers(Point(b))):
-        return None
     for k in range(refinements + 1):
         pts = _grid_path(region, pr, a, b, h / 2 ** k, budget)
         if pts is not None:
