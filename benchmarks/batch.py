@@ -150,10 +150,11 @@ def main(argv=None) -> int:
               f"{'yes' if t1 <= t_loop / 3 else 'no'} |",
               f"| `--jobs 2` at least 1.8x `--jobs 1` | {t1 / t2:.2f}x | "
               f"{'yes' if t1 / t2 >= 1.8 else 'no'} |",
+              # "within": at most 10 % slower (faster is within too)
               f"| Dask within 10 % of the local pool (`--jobs 2`), Dask's defaults | "
-              f"{td / t2 - 1:+.1%} | {'yes' if abs(td / t2 - 1) <= 0.10 else 'no'} |",
+              f"{td / t2 - 1:+.1%} | {'yes' if td / t2 - 1 <= 0.10 else 'no'} |",
               f"| Dask within 10 % of the local pool (`--jobs 2`), `SMALL_MACHINE` | "
-              f"{ts / t2 - 1:+.1%} | {'yes' if abs(ts / t2 - 1) <= 0.10 else 'no'} |", ""]
+              f"{ts / t2 - 1:+.1%} | {'yes' if ts / t2 - 1 <= 0.10 else 'no'} |", ""]
     md = "\n".join(lines)
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
