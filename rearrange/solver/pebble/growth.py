@@ -21,6 +21,7 @@ complete.
 from __future__ import annotations
 
 import numpy as np
+from networkx.utils import UnionFind
 
 from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
 from rearrange.solver.pebble.signatures import arrangement_with, signature_of
@@ -30,34 +31,29 @@ from rearrange.solver.pebble.signatures import arrangement_with, signature_of
 _TRIED = 0.5
 
 
-class Trees:
-    """Union-find over hyper-nodes that keeps every tree's members (the growth draws from a
-    tree: listing it by scanning all nodes was a third of a ``k = 12`` trial's time)."""
+class Trees(UnionFind):
+    """networkx's union-find over hyper-nodes, keeping every tree's members as well: the
+    growth draws a node from a tree, and listing a tree by scanning all nodes was a third
+    of a ``k = 12`` trial's time."""
 
     def __init__(self):
-        self.parent: dict = {}
+        super().__init__()
         self.members: dict = {}
 
     def add(self, v) -> None:
-        self.parent[v] = v
+        self[v]  # a tree of its own
         self.members[v] = [v]
 
     def find(self, v):
-        root = v
-        while self.parent[root] != root:
-            root = self.parent[root]
-        while self.parent[v] != root:
-            self.parent[v], v = root, self.parent[v]
-        return root
+        return self[v]
 
-    def union(self, u, v) -> None:
-        a, b = self.find(u), self.find(v)
+    def union(self, u, v) -> None:  # type: ignore[override]  (two nodes, not any number)
+        a, b = self[u], self[v]
         if a == b:
             return
-        if len(self.members[a]) < len(self.members[b]):
-            a, b = b, a
-        self.parent[b] = a
-        self.members[a] += self.members.pop(b)
+        super().union(a, b)
+        root = self[a]
+        self.members[root] += self.members.pop(b if root == a else a)
 
 
 class Frontier:
