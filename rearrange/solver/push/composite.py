@@ -490,6 +490,8 @@ def _breadth_first(g, anchors, h, moved=()):
 PORTFOLIO = ("novelty", None)
 #: The queue each expansion is taken from, in turn (indices into PORTFOLIO).
 PORTFOLIO_TURNS = (0, 1)
+
+
 def _orders(world, ccs, heuristic, weight) -> list:
     """The priority functions ``order(g, anchors, h, moved)`` of the search's queues: one,
     or for ``weight="portfolio"`` those of :data:`PORTFOLIO`, taking turns."""
@@ -497,9 +499,9 @@ def _orders(world, ccs, heuristic, weight) -> list:
         return [_breadth_first]
     out = []
     for w in (PORTFOLIO if weight == "portfolio" else (weight,)):
-        W = ccs.W
-        goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)} for i in range(world.n)]
         if w == "novelty":
+            W = ccs.W
+            goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)} for i in range(world.n)]
             out.append(Novelty(goals, ccs.H * W))
         else:
             out.append(_weighted(w))
