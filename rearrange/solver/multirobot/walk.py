@@ -38,7 +38,7 @@ further CP-SAT models are asked:
   graph is finite, so some horizon always closes the argument: with it the model's answer
   is complete, and far earlier than the bound B(n) where the state graph allows only
   short loop-free paths (staircases: at the first horizon).  Asked first briefly alone
-  (:data:`PLAIN_SECONDS`), then with the *visit caps* of ``recurrence`` (per FTG
+  (:data:`PLAIN_WORK`), then with the *visit caps* of ``recurrence`` (per FTG
   component, decided by small models): implied linear constraints that let CP-SAT's LP
   count the steps a loop-free path can spend in each component, and whose recurrence
   bound K closes every horizon T >= K.
@@ -156,7 +156,7 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                 # the threshold alone, briefly: short staircases close before the caps
                 # would be computed
                 if shortest_below(prep, start, goal, k, T + 1, budget, seed, start_counts,
-                                  stats, ds, dg, seconds=PLAIN_SECONDS):
+                                  stats, ds, dg, work=PLAIN_WORK):
                     proved.add(k)
                     continue
                 stretches[k] = visit_caps(prep.ftg, nodes, start, goal, k,
@@ -243,28 +243,27 @@ def too_few(prep, start, goal, n, budget, seed=0, nodes=None, start_counts=None,
 INDUCTION_SHARE = 0.4
 
 
-#: Seconds (per direction) the completeness threshold gets without the visit caps, the
-#: first time a team size asks it.
-PLAIN_SECONDS = 1.0
+#: CP-SAT's deterministic time (about seconds, per direction) the completeness threshold
+#: gets without the visit caps, the first time a team size asks it: deterministic, so that
+#: whether the caps are computed does not depend on the machine's load.
+PLAIN_WORK = 1.0
 
 
 def shortest_below(prep, start, goal, n, k, budget, seed=0, start_counts=None, stats=None,
-                   ds=None, dg=None, visits=(), seconds=None) -> bool:
+                   ds=None, dg=None, visits=(), work=None) -> bool:
     """Is every shortest walk for ``n`` robots shorter than ``k`` steps?  True when no
     loop-free path of ``k`` steps leaves the start states, or none enters the goal states
     (``encodings.multirobot_induction``); then a horizon of ``k - 1`` without a walk
     proves that none exists.  ``False`` proves nothing (such paths exist, or the share of
-    the budget ran out)."""
+    the budget ran out, or ``work``, CP-SAT's deterministic time a direction)."""
     for backward in (True, False):
         model, _ = build_loop_free_model(prep.ftg, start, goal, n, k, backward=backward,
                                          start_counts=start_counts, dist_from=ds,
                                          dist_to=dg, visits=visits)
         rem = budget.remaining()
         share = budget if rem is None else budget.sub(INDUCTION_SHARE * rem)
-        if seconds is not None:
-            share = share.sub(seconds)
         try:
-            out = solve_cp_sat(model, share, seed=seed)
+            out = solve_cp_sat(model, share, seed=seed, work=work)
         except LimitReached:
             if budget.expired():
                 raise
