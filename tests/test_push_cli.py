@@ -57,6 +57,10 @@ def test_solve_json_is_a_plan_file(tmp_path):
     plan = json.loads(r.stdout)
     assert plan["status"] == "solved" and plan["moves"]
     assert plan["stats"]["plan_calls"] >= 2
+    out = tmp_path / "plan.json"
+    out.write_text(r.stdout)
+    checked = run("check", inst, out)
+    assert checked.returncode == 0 and checked.stdout.strip() == "valid"
 
 
 def bad(**changes):

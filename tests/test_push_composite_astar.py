@@ -281,3 +281,4 @@ def test_a_slow_elplan_stage_changes_no_plan(monkeypatch):
     loaded = rearrange.solve(w, "elplan", time_limit=5)
     assert loaded.status == idle.status == rearrange.Status.SOLVED
     assert "fallback" not in loaded.plan and loaded.plan["moves"] == idle.plan["moves"]
+    assert rearrange.check(w, loaded)
