@@ -55,7 +55,12 @@ def replay_all(records) -> None:
 @pytest.fixture(scope="module")
 def cluster():
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+    import dask
+
+    from rearrange.batch.dask_cluster import SMALL_MACHINE
+
+    # the settings docs/batch.md gives for a cluster sharing its cores with the solves
+    with dask.config.set(SMALL_MACHINE), distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as c:
         yield c
 

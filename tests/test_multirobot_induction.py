@@ -180,3 +180,27 @@ def test_a_staircase_of_nineteen_turns_is_proved_by_the_model():
     r = rearrange.solve(w, "p1", robots=19, engine="cpsat", time_limit=180)
     assert prop.status is r.status is Status.INFEASIBLE
     assert r.stats["cp_induction_proofs"] == 1 and r.stats["cp_induction_k"] == 83
+
+
+def test_a_call_out_of_deterministic_work_says_so_and_one_within_it_answers():
+    """``solve_cp_sat(work=)``: a random 3-SAT model at the threshold (400 variables) runs
+    out of a thousandth of a deterministic second and raises ``LimitReached("work")``, not
+    the time limit's; a trivial model within the same work answers."""
+    import random
+
+    from ortools.sat.python import cp_model
+
+    from rearrange.budget import LimitReached
+
+    rng = random.Random(1)
+    model = cp_model.CpModel()
+    v = [model.new_bool_var(f"v{i}") for i in range(400)]
+    for _ in range(1704):
+        model.add_bool_or([v[i] if rng.random() < 0.5 else ~v[i]
+                           for i in rng.sample(range(400), 3)])
+    with pytest.raises(LimitReached) as exc:
+        solve_cp_sat(model, Budget(60), seed=0, work=0.001)
+    assert exc.value.what == "work"
+    easy = cp_model.CpModel()
+    easy.new_bool_var("x")
+    assert solve_cp_sat(easy, Budget(60), seed=0, work=0.001).feasible

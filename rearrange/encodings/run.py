@@ -88,7 +88,7 @@ def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0,
         raise ValueError(f"CP-SAT says the model is invalid: {model.validate()}")
     if on_limit == "return":
         return CpOutcome("limit", solver)
-    if work is not None and not budget.expired() and solver.wall_time < (rem or float("inf")):
+    if work is not None and solver.deterministic_time >= work and not budget.expired():
         raise LimitReached("work", f"CP-SAT call, {work:g} deterministic seconds")
     raise LimitReached("time", "CP-SAT call")
 
