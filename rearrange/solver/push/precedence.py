@@ -111,8 +111,6 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
         budget.check("building the precedence graph")
     if jobs > 1 and len(tests) > 8:
         import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
-        from concurrent.futures import TimeoutError as FuturesTimeout
 
         # group the tests by the pushed body, so that each process computes the sweep and
         # heuristic of a body once; deal the bodies round-robin to balance the load
@@ -121,15 +119,20 @@ def _graph(world: GridWorld, anchors, which: str, jobs: int, stats: dict | None,
             by_j.setdefault(t[2], []).append(t)
         chunks = [[t for j in sorted(by_j)[k::jobs] for t in by_j[j]] for k in range(jobs)]
         rem = None if budget is None else budget.remaining()
-        ex = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("fork"))
+        # a Pool, terminated when done: a ProcessPoolExecutor shut down without waiting
+        # left a worker blocked on its empty task pipe, and the process that had made it
+        # waited for it at exit for ever (benchmarks/scale.py hung so, now and then)
+        pool = mp.get_context("fork").Pool(jobs)
         try:
-            futures = [ex.submit(_run_chunk, (world, tuple(anchors), c, rem)) for c in chunks]
             # the workers stop themselves at the deadline; the wait gives them a second
-            parts = [f.result(timeout=None if rem is None else rem + 1.0) for f in futures]
-        except FuturesTimeout:
+            parts = pool.map_async(_run_chunk, [(world, tuple(anchors), c, rem)
+                                                for c in chunks], chunksize=1).get(
+                timeout=None if rem is None else rem + 1.0)
+        except mp.TimeoutError:
             raise LimitReached("time", "building the precedence graph") from None
         finally:
-            ex.shutdown(wait=False, cancel_futures=True)
+            pool.terminate()
+            pool.join()
         results: dict = {}
         for chunk, (vals, st) in zip(chunks, parts):
             results.update(zip(chunk, vals))
