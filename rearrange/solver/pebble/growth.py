@@ -47,7 +47,7 @@ class Trees(UnionFind):
     def find(self, v):
         return self[v]
 
-    def union(self, u, v) -> None:  # type: ignore[override]  (two nodes, not any number)
+    def union(self, u, v) -> None:  # two nodes (networkx: any number)
         a, b = self[u], self[v]
         if a == b:
             return
