@@ -1,6 +1,7 @@
 """Where the package writes its own small algorithm, it equals the library's on every
-input hypothesis draws: the small-grid labeller against ``scipy.ndimage.label`` (the same
-numbering, so the choice never changes a plan), the bipartite test against brute force."""
+input hypothesis draws: the small-grid labellers against ``scipy.ndimage.label`` (the same
+numbering, so the choice never changes a plan), the pushing spaces' shortcut for a body
+that cuts no region against labelling in full, the bipartite test against brute force."""
 from __future__ import annotations
 
 import itertools
@@ -10,7 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rearrange.geometry import label as label_module
-from rearrange.geometry.label import SCIPY_ABOVE, _label_runs, label4
+from rearrange.geometry.label import (SCIPY_ABOVE, BlockedRegions, _label_runs, label4,
+                                      label_cells)
 from rearrange.solver.push.matching import matchable
 
 
@@ -29,6 +31,52 @@ def test_small_grid_labels_equal_scipy(free):
     want, n = ndimage.label(free, structure=ndimage.generate_binary_structure(2, 1))
     got, m = _label_runs(free)
     assert m == n and (got == want).all()
+
+
+@settings(max_examples=300, deadline=None)
+@given(grids())
+def test_flat_labels_equal_scipy(free):
+    from scipy import ndimage
+
+    want, n = ndimage.label(free, structure=ndimage.generate_binary_structure(2, 1))
+    got, m = label_cells(free.tobytes(), *free.shape)
+    assert m == n and got == want.ravel().tolist()
+
+
+@st.composite
+def placements(draw):
+    """A grid, a body (a polyomino, or any set of cells: the shortcut must decline what it
+    cannot decide) and the anchors to block it at."""
+    if draw(st.booleans()):
+        free = draw(grids(max_side=9))
+    else:   # open rooms with a few walls: where most placements cut nothing
+        H, W = draw(st.integers(1, 9)), draw(st.integers(1, 9))
+        free = np.ones(H * W, dtype=bool)
+        free[draw(st.lists(st.integers(0, H * W - 1), max_size=H * W // 3))] = False
+        free = free.reshape(H, W)
+    H, W = free.shape
+    shape = draw(st.sets(st.tuples(st.integers(0, 2), st.integers(0, 2)), min_size=1,
+                         max_size=4))
+    anchors = draw(st.lists(st.integers(0, H * W - 1), min_size=1, max_size=8))
+    return free, shape, anchors
+
+
+@settings(max_examples=300, deadline=None)
+@given(placements())
+def test_regions_of_a_placement_equal_labelling_in_full(case):
+    free, shape, anchors = case
+    H, W = free.shape
+
+    def cells_of(a):
+        r, c = divmod(a, W)
+        return [(r + dr) * W + c + dc for dr, dc in shape if r + dr < H and c + dc < W]
+
+    regions = BlockedRegions(free, H, W, cells_of=cells_of)
+    for a in anchors:
+        blocked = free.ravel().copy()
+        blocked[cells_of(a)] = False
+        want = label_cells(blocked.tobytes(), H, W)[0]
+        assert regions.at(a) == want
 
 
 def test_large_grids_go_to_scipy_with_the_same_numbering():

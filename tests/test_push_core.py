@@ -46,11 +46,7 @@ def test_push_c_path_is_lexicographically_optimal(seed):
     single = dataclasses.replace(w, bodies=(w.bodies[0],), robot_goal=None, groups=())
     others = [b for b in w.bodies[1:]]
     # replay with the others as walls: they never move in a single-body path
-    walls = w.walls.copy()
-    for b in others:
-        for cell in b.cells(b.start):
-            walls[cell] = True
-    walls.setflags(write=False)
+    walls = w.walls.with_cells(cell for b in others for cell in b.cells(b.start))
     single = dataclasses.replace(single, walls=walls)
     assert replay(single, path.moves), path.moves
 

@@ -15,11 +15,11 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Sequence
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from rearrange.budget import Budget
     from rearrange.result import CheckReport
 
@@ -28,6 +28,105 @@ DIRECTIONS: dict[str, tuple[int, int]] = {"l": (0, -1), "u": (-1, 0), "r": (0, 1
 LETTER: dict[tuple[int, int], str] = {v: k for k, v in DIRECTIONS.items()}
 
 Cell = tuple[int, int]
+
+#: ``bytes.translate`` table that swaps 0 and 1: the free cells of a blocked grid.
+_INVERT = bytes([1, 0] + [0] * 254)
+
+
+class BoolGrid:
+    """An immutable H x W grid of booleans, kept as flat bytes (1 = True, row-major, cell
+    ``(r, c)`` at ``r * W + c``).
+
+    Why not a numpy array, as before: a small pushing problem's whole solve takes less time
+    than importing numpy (``benchmarks/startup.py``), and the search reads single cells,
+    where indexing bytes is several times faster than indexing an array.  Code that works
+    on whole grids converts with ``np.asarray(grid)`` (the array protocol, computed once and
+    kept read-only).
+
+    >>> g = BoolGrid.from_rows(["#.#", "..#"])
+    >>> g.shape, g[0, 0], g[1, 0], g.flat
+    ((2, 3), True, False, b'\\x01\\x00\\x01\\x00\\x00\\x01')
+    >>> g.inverted().flat
+    b'\\x00\\x01\\x00\\x01\\x01\\x00'
+    """
+
+    __slots__ = ("H", "W", "flat", "_array")
+
+    def __init__(self, H: int, W: int, flat: bytes | bytearray) -> None:
+        if len(flat) != H * W:
+            raise ValueError(f"{len(flat)} cells for a {H} x {W} grid")
+        self.H, self.W = H, W
+        self.flat = bytes(flat)
+        self._array: Any = None
+
+    @classmethod
+    def from_rows(cls, rows: Sequence[str], true: str = "#") -> "BoolGrid":
+        """The grid of a map's text rows: True where the character is in ``true``."""
+        W = len(rows[0]) if rows else 0
+        return cls(len(rows), W, bytes(ch in true for row in rows for ch in row))
+
+    @classmethod
+    def of(cls, grid: Any) -> "BoolGrid":
+        """A BoolGrid of a 2-D boolean array or nested sequence (itself if it is one)."""
+        if isinstance(grid, BoolGrid):
+            return grid
+        if hasattr(grid, "tobytes") and hasattr(grid, "shape"):   # a numpy array
+            H, W = grid.shape
+            return cls(H, W, grid.astype(bool).tobytes())
+        rows = [list(row) for row in grid]
+        return cls(len(rows), len(rows[0]) if rows else 0,
+                   bytes(bool(x) for row in rows for x in row))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.H, self.W)
+
+    @property
+    def size(self) -> int:
+        return self.H * self.W
+
+    def __getitem__(self, cell: tuple[int, int]) -> bool:
+        r, c = cell
+        if not (0 <= r < self.H and 0 <= c < self.W):
+            raise IndexError(f"cell {cell} is outside the {self.H} x {self.W} grid")
+        return self.flat[r * self.W + c] == 1
+
+    def cells(self) -> Iterable[tuple[int, int]]:
+        """The True cells, in row-major order."""
+        W = self.W
+        return (divmod(p, W) for p, x in enumerate(self.flat) if x)
+
+    def inverted(self) -> "BoolGrid":
+        return BoolGrid(self.H, self.W, self.flat.translate(_INVERT))
+
+    def with_cells(self, cells: Iterable[tuple[int, int]], value: bool = True) -> "BoolGrid":
+        """A copy with ``cells`` set to ``value``."""
+        out = bytearray(self.flat)
+        for r, c in cells:
+            out[r * self.W + c] = value
+        return BoolGrid(self.H, self.W, out)
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> "np.ndarray":
+        if self._array is None:
+            import numpy as np
+
+            a = np.frombuffer(self.flat, dtype=np.uint8).astype(bool).reshape(self.H, self.W)
+            a.setflags(write=False)
+            self._array = a
+        a = self._array
+        if dtype is not None and dtype is not bool:
+            return a.astype(dtype)
+        return a.copy() if copy else a
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, BoolGrid) and (self.H, self.W, self.flat) == \
+            (other.H, other.W, other.flat)
+
+    def __hash__(self) -> int:
+        return hash((self.H, self.W, self.flat))
+
+    def __repr__(self) -> str:
+        return f"BoolGrid({self.H}, {self.W}, {self.flat!r})"
 
 
 @dataclass(frozen=True)
@@ -65,12 +164,13 @@ class Body:
 class GridWorld:
     """An immutable grid-push instance.
 
-    ``walls`` is a read-only boolean array; ``bodies`` a tuple of :class:`Body`;
+    ``walls`` is a :class:`BoolGrid` (a numpy array or nested lists given here are
+    converted); ``bodies`` a tuple of :class:`Body`;
     ``groups`` tuples of body indices that are interchangeable (similar parts): a group is
     solved when its bodies occupy the group's goal anchors in any assignment.
     """
 
-    walls: np.ndarray
+    walls: BoolGrid
     bodies: tuple[Body, ...]
     robot: Cell
     robot_goal: Cell | None = None
@@ -80,6 +180,10 @@ class GridWorld:
     note: str = ""
     name: str = ""
     kind: str = field(default="grid-push", init=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.walls, BoolGrid):
+            object.__setattr__(self, "walls", BoolGrid.of(self.walls))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -117,7 +221,7 @@ class GridWorld:
         return Config(self.robot_goal, tuple(b.goal for b in self.bodies))
 
     def in_bounds(self, cell: Cell) -> bool:
-        return 0 <= cell[0] < self.walls.shape[0] and 0 <= cell[1] < self.walls.shape[1]
+        return 0 <= cell[0] < self.walls.H and 0 <= cell[1] < self.walls.W
 
     def is_free_static(self, cell: Cell) -> bool:
         return self.in_bounds(cell) and not self.walls[cell]

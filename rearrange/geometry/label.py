@@ -1,5 +1,11 @@
 """4-connected component labelling of a boolean grid, numbered as ``scipy.ndimage.label``.
 
+Two labellers, for the two kinds of caller.  :func:`label_cells` labels flat bytes in pure
+Python and returns a list: the pushing spaces of the small-problem path (ELPLAN, LPLAN,
+the precedence tests) use it, so that a small solve never imports numpy, and read its
+labels cell by cell, where a list is faster than an array.  :func:`label4` labels numpy
+arrays for the composite search, which works on whole arrays.
+
 Why not always ``scipy.ndimage.label``: importing any of scipy pulls in its array-API layer,
 which imports most of numpy's submodules; on a small pushing problem that import cost
 several times the whole search (see ``benchmarks/startup.py``).  Small grids are labelled
@@ -18,15 +24,18 @@ changes a plan (a test checks it on random grids).
 >>> lab, n = label4(np.array([[1, 1, 0], [0, 0, 0], [1, 0, 1]], dtype=bool))
 >>> lab.tolist(), n
 ([[1, 1, 0], [0, 0, 0], [2, 0, 3]], 3)
+>>> label_cells(bytes([1, 1, 0, 0, 0, 0, 1, 0, 1]), 3, 3)
+([1, 1, 0, 0, 0, 0, 2, 0, 3], 3)
 """
 from __future__ import annotations
 
 import functools
+import re
 from typing import TYPE_CHECKING, Any, Callable
 
-import numpy as np
-
 if TYPE_CHECKING:
+    import numpy as np
+
     from rearrange.budget import Budget
 
 #: Grids with more cells than this are labelled by scipy.
@@ -41,9 +50,63 @@ SCIPY_AFTER = 20000
 _calls = 0
 
 
+_RUNS = re.compile(rb"\x01+")
+
+
+def label_cells(free: bytes | bytearray, H: int, W: int) -> tuple[list[int], int]:
+    """``(labels, count)`` of flat cells (``free[r * W + c]`` 1 where free, 0 where
+    blocked): a flat list of labels 1..count, numbered like :func:`label4`, 0 on blocked
+    cells.
+
+    By runs, as :func:`label4`'s small-grid path: the rows are joined with one blocked
+    cell between them, so that one regular-expression scan finds every row's runs of free
+    cells; two runs of neighbouring rows touch when their column intervals overlap, found
+    by a merge over the (sorted) runs; a union-find over the runs keeps each component's
+    first run as its root.  About 1.5 times the numpy run labeller's time on a 16 x 24
+    maze, and no import (``benchmarks/startup.py``).
+    """
+    Wp = W + 1
+    padded = b"\x00".join([free[r * W:(r + 1) * W] for r in range(H)])
+    spans = [m.span() for m in _RUNS.finditer(padded)]
+    n = len(spans)
+    parent = list(range(n))
+    j = 0
+    for i, (s, e) in enumerate(spans):
+        lo, hi = s + Wp, e + Wp          # the interval below this run
+        while j < n and spans[j][1] <= lo:
+            j += 1
+        k = j
+        while k < n and spans[k][0] < hi:
+            a, b = i, k                  # a < b: the root of a component is its first run
+            while parent[a] != a:
+                parent[a] = a = parent[parent[a]]
+            while parent[b] != b:
+                parent[b] = b = parent[parent[b]]
+            if a < b:
+                parent[b] = a
+            elif b < a:
+                parent[a] = b
+            k += 1
+    lab = [0] * (H * W)
+    label = [0] * n
+    count = 0
+    for i, (s, e) in enumerate(spans):
+        p = parent[i]
+        if p == i:
+            count += 1
+            v = label[i] = count
+        else:
+            v = label[i] = label[p]      # p < i: already numbered
+        r = s // Wp                      # back to unpadded cells
+        lab[s - r:e - r] = [v] * (e - s)
+    return lab, count
+
+
 def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
     """``(labels, count)``: labels 1..count of the 4-connected components of ``free``
     (a 2-D boolean array), 0 on blocked cells."""
+    import numpy as np
+
     global _calls
     _calls += 1
     if free.size > SCIPY_ABOVE or _calls > SCIPY_AFTER:
@@ -70,6 +133,8 @@ def _four() -> np.ndarray:
 
 
 def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
+    import numpy as np
+
     H, W = free.shape
     free = np.ascontiguousarray(free, dtype=bool)
     flat = free.ravel()
@@ -114,34 +179,46 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     return lab.reshape(H, W), count
 
 
-#: Bytes of label arrays one :class:`BlockedRegions` keeps (a 200 x 200 room has 40,000
-#: placements of a body, 160 kB of labels each: kept unbounded, they took 6 GB).
+#: Bytes of label lists one :class:`BlockedRegions` keeps (a 200 x 200 room has 40,000
+#: placements of a body, 320 kB of labels each: kept unbounded, they took 6 GB).
 REGIONS_CACHE_BYTES = 256 * 2**20
 
 
-class BlockedRegions:
-    """The robot's regions on a flat free-cell array with a body's cells blocked: the
-    labels (flat, 0 = blocked) for each placement ``key``, whose blocked cells
-    ``cells_of(key)`` gives (the key itself by default: a one-cell body), computed once and
-    kept within
-    :data:`REGIONS_CACHE_BYTES`, oldest out.  Each new labelling first checks ``budget``
-    (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since labelling is the
-    costly step of every search over placements and robot regions."""
+def free_bytes(free: Any) -> bytes:
+    """Flat 0/1 bytes of a boolean grid: bytes, a :class:`~rearrange.geometry.grid.BoolGrid`
+    (its cells), or a numpy array."""
+    if isinstance(free, (bytes, bytearray)):
+        return bytes(free)
+    flat = getattr(free, "flat", None)
+    if isinstance(flat, bytes):
+        return flat
+    return free.astype(bool).tobytes()
 
-    def __init__(self, free: np.ndarray, H: int, W: int, budget: Budget | None = None,
+
+class BlockedRegions:
+    """The robot's regions on flat free cells with a body's cells blocked: the labels (a
+    flat list, 0 = blocked; :func:`label_cells`) for each placement ``key``, whose blocked
+    cells ``cells_of(key)`` gives (the key itself by default: a one-cell body), computed
+    once and kept within :data:`REGIONS_CACHE_BYTES`, oldest out.  Each new labelling first
+    checks ``budget`` (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since
+    labelling is the costly step of every search over placements and robot regions.
+    Callers read the lists and never change them."""
+
+    def __init__(self, free: Any, H: int, W: int, budget: Budget | None = None,
                  where: str = "", cells_of: Callable[[Any], Any] | None = None) -> None:
-        self.free = np.asarray(free, dtype=bool).ravel()
+        self.free = free_bytes(free)
         self.H, self.W = H, W
         self.budget = budget
         self.where = where
         self.cells_of = cells_of
         self._labels: dict = {}
-        self._cap = max(1, REGIONS_CACHE_BYTES // max(1, H * W * 4))
+        self._cap = max(1, REGIONS_CACHE_BYTES // max(1, H * W * 8))
+        self._base: tuple[list[int], dict[int, int]] | None = None
 
     def __len__(self) -> int:
         return len(self._labels)
 
-    def at(self, key: Any) -> np.ndarray:
+    def at(self, key: Any) -> list[int]:
         """The labels with the placement ``key``'s cells blocked (looked up first: this is on
         every search's hot path, so the cells are computed only on a miss)."""
         lab = self._labels.get(key)
@@ -150,8 +227,84 @@ class BlockedRegions:
                 self.budget.check(self.where)
             if len(self._labels) >= self._cap:
                 self._labels.pop(next(iter(self._labels)))
-            free = self.free.copy()
-            free[key if self.cells_of is None else self.cells_of(key)] = False
-            lab = label4(free.reshape(self.H, self.W))[0].ravel()
+            cells = [key] if self.cells_of is None else list(self.cells_of(key))
+            free = bytearray(self.free)
+            for c in cells:
+                free[c] = 0
+            shared = (bytes(free), self.W)
+            lab = _shared.get(shared)
+            if lab is None:
+                lab = self._uncut(cells)
+                if lab is None:
+                    lab = label_cells(free, self.H, self.W)[0]
+                if len(_shared) * max(1, self.H * self.W * 8) >= SHARED_CACHE_BYTES:
+                    _shared.pop(next(iter(_shared)))
+                _shared[shared] = lab
             self._labels[key] = lab
         return lab
+
+    def _uncut(self, cells: list[int]) -> list[int] | None:
+        """The labels with ``cells`` blocked when they cut no region, else None.
+
+        Most placements of a body leave its region in one piece.  Then the labels are the
+        unblocked grid's with the body's cells set to 0, and a small test says so: the free
+        cells next to the body are connected in the body's bounding box grown by one cell
+        (any path through the body's cells goes from one of them to another, and can go
+        round inside the box instead).  The numbering stays the same too, unless the body
+        covers its region's first cell; that case, a region split, and cells in two regions
+        (or touching none) are labelled in full."""
+        H, W, free = self.H, self.W, self.free
+        if self._base is None:
+            base = label_cells(free, H, W)[0]
+            first: dict[int, int] = {}
+            for c, v in enumerate(base):
+                if v and v not in first:
+                    first[v] = c
+            self._base = (base, first)
+        base, first = self._base
+        if not cells:
+            return None
+        blocked = set(cells)
+        region = base[cells[0]]
+        if region == 0 or first[region] in blocked or any(base[c] != region for c in cells):
+            return None
+        rows = [c // W for c in cells]
+        cols = [c % W for c in cells]
+        r0, r1 = max(min(rows) - 1, 0), min(max(rows) + 1, H - 1)
+        c0, c1 = max(min(cols) - 1, 0), min(max(cols) + 1, W - 1)
+        near = set()
+        for c, col in zip(cells, cols):
+            for q, ok in ((c - W, c >= W), (c + W, c + W < H * W), (c - 1, col > 0),
+                          (c + 1, col < W - 1)):
+                if ok and free[q] and q not in blocked:
+                    near.add(q)
+        if not near:
+            return None
+        start = next(iter(near))
+        seen, stack, left = {start}, [start], len(near) - 1
+        while stack and left:
+            c = stack.pop()
+            r, col = divmod(c, W)
+            for q, ok in ((c - W, r > r0), (c + W, r < r1), (c - 1, col > c0),
+                          (c + 1, col < c1)):
+                if ok and q not in seen and free[q] and q not in blocked:
+                    seen.add(q)
+                    stack.append(q)
+                    if q in near:
+                        left -= 1
+        if left:
+            return None
+        lab = base.copy()
+        for c in cells:
+            lab[c] = 0
+        return lab
+
+
+#: Bytes of label lists kept across every :class:`BlockedRegions` of a process, by the
+#: blocked cells themselves.  The planners build a pushing space per body and per frozen
+#: configuration, and many of them block the same cells at some placement (body i at a
+#: with j frozen at b, body j at b with i frozen at a): on the small mazes of
+#: ``benchmarks/vs_classical.py`` 40-55 % of the labellings of a solve repeat one already
+#: made.
+SHARED_CACHE_BYTES = 64 * 2**20
+_shared: dict[tuple[bytes, int], list[int]] = {}

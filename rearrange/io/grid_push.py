@@ -7,10 +7,8 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from rearrange.errors import InstanceError
-from rearrange.geometry.grid import Body, GridWorld, natural_key
+from rearrange.geometry.grid import Body, BoolGrid, GridWorld, natural_key
 
 FLOOR = set(" .-_")
 KNOWN_FIELDS = {"kind", "map", "goal", "contacts", "cof", "max_chain", "interchangeable",
@@ -33,15 +31,15 @@ def _grid(data, key, source):
 
 def _scan(rows, key, source):
     """Walls, robot cells and body cells (by character) of one grid."""
-    walls = np.zeros((len(rows), len(rows[0])), dtype=bool)
+    walls = BoolGrid.from_rows(rows)
     robots, cells = [], {}
     for r, row in enumerate(rows):
         for c, ch in enumerate(row):
-            if ch == "#":
-                walls[r, c] = True
-            elif ch == "@":
+            if ch == "#" or ch in FLOOR:
+                continue
+            if ch == "@":
                 robots.append((r, c))
-            elif ch not in FLOOR:
+            else:
                 cells.setdefault(ch, []).append((r, c))
     return walls, robots, cells
 
@@ -100,9 +98,10 @@ def load_grid_push(data: dict, source: str | None = None) -> GridWorld:
                             f"is {len(grows)}x{len(grows[0])}, map is {len(rows)}x{len(rows[0])}")
     walls, robots, cells = _scan(rows, "map", source)
     gwalls, grobots, gcells = _scan(grows, "goal", source)
-    mismatch = np.argwhere(walls != gwalls)
-    if len(mismatch):
-        r, c = mismatch[0]
+    mismatch = next((p for p, (a, b) in enumerate(zip(walls.flat, gwalls.flat)) if a != b),
+                    None)
+    if mismatch is not None:
+        r, c = divmod(mismatch, walls.W)
         raise InstanceError(source, f"goal row {r} col {c}",
                             "wall does not match the map" if walls[r, c] else
                             "wall that the map does not have")
@@ -148,8 +147,8 @@ def load_grid_push(data: dict, source: str | None = None) -> GridWorld:
                                 "(known: any, cof)")
         centre = cof.get(name)
         if centre is None:
-            centre = (float(np.mean([r for r, _ in cells[name]])),
-                      float(np.mean([c for _, c in cells[name]])))
+            centre = (sum(r for r, _ in cells[name]) / len(cells[name]),
+                      sum(c for _, c in cells[name]) / len(cells[name]))
         elif (not isinstance(centre, list) or len(centre) != 2
               or not all(isinstance(v, (int, float)) for v in centre)):
             raise InstanceError(source, f"cof.{name}", "expected [row, col] numbers")
@@ -177,7 +176,6 @@ def load_grid_push(data: dict, source: str | None = None) -> GridWorld:
                 raise InstanceError(source, f"interchangeable[{g}]",
                                     f"bodies {members[0]} and {name} differ in shape")
         groups.append(tuple(sorted(index[name] for name in members)))
-    walls.setflags(write=False)
     return GridWorld(walls, tuple(bodies), robot, robot_goal, max_chain, tuple(groups),
                      source, str(data.get("note", "")), str(data.get("name", "")))
 

@@ -120,7 +120,7 @@ def draw_config(ax, world: GridWorld, config: Config, colours, cell_in: float,
     from matplotlib.patheffects import withStroke
 
     H, W = world.shape
-    img = np.where(world.walls[..., None], np.array(WALL) / 255, np.array(FLOOR) / 255)
+    img = np.where(np.asarray(world.walls)[..., None], np.array(WALL) / 255, np.array(FLOOR) / 255)
     ax.imshow(img, extent=(0, W, H, 0), interpolation="nearest", zorder=0)
     lw = max(0.6, min(2.0, cell_in * 6))
     for i, b in enumerate(world.bodies):

@@ -63,7 +63,7 @@ def _reverse_distances(sp: PushSpace, goal: int, regions: bool) -> dict:
             if abs(r - r2) + abs(c - c2) != 1 or not sp.can_place(a) or a in dist:
                 continue
             # some cell behind the body must be free for whatever pushes it
-            if any(p is not None and sp.free.flat[p]
+            if any(p is not None and sp.free[p]
                    for p in (sp.contact_cell(a, off) for off in sp.contacts[name])):
                 dist[a] = d
                 dq.append(a)
@@ -120,7 +120,7 @@ class PushLowerBound:
             return 0
         t = self.table[i][j]
         if self.regions:
-            k = int(self.space[i].labels(a)[robot])
+            k = self.space[i].labels(a)[robot]
             return t.get((a, k), INF)
         return t.get(a, INF)
 
@@ -156,7 +156,7 @@ class PushLowerBound:
         may end on, and the index of the least (cached per placement and robot region:
         the rows of a group's assignment repeat)."""
         sp = self.space[i]
-        k = int(sp.labels(a)[robot]) if self.regions else 0
+        k = sp.labels(a)[robot] if self.regions else 0
         key = (self._rowkey[i], a, k)
         r = self._rows.get(key)
         if r is None:

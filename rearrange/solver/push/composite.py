@@ -578,7 +578,7 @@ def _rebuild(ccs: _CCS, closed: dict, goal_key, pack: _Pack) -> Segment:
     moves: list[str] = []
     robot = world.robot[0] * W + world.robot[1]
     for p, name in pushes:
-        walk = walk_moves(ccs.free(anchors), W, robot, p)
+        walk = walk_moves(ccs.free(anchors).tolist(), W, robot, p)
         assert walk is not None  # the search pushed from p: it was in the robot's region
         moves.append(walk)
         moves.append(name.upper())
@@ -589,7 +589,7 @@ def _rebuild(ccs: _CCS, closed: dict, goal_key, pack: _Pack) -> Segment:
             new[j] += ccs.step[name]
         anchors = tuple(new)
     if world.robot_goal is not None:
-        walk = walk_moves(ccs.free(anchors), W, robot,
+        walk = walk_moves(ccs.free(anchors).tolist(), W, robot,
                           world.robot_goal[0] * W + world.robot_goal[1])
         assert walk is not None  # solved() checked the goal cell is in the robot's region
         moves.append(walk)

@@ -48,7 +48,7 @@ class CorralPruning:
             return
         H, W = world.shape
         self.H, self.W = H, W
-        self.wall = [bool(x) for x in world.walls.ravel()]
+        self.wall = [x == 1 for x in world.walls.flat]
         self.shapes = [b.shape for b in world.bodies]
         self.contacts = contacts
         self._geo: dict = {}

@@ -61,8 +61,8 @@ class PerturbOutcome:
 def reachable(world: GridWorld, anchors, robot) -> set[int]:
     """Reachable(): the bodies the robot can touch by flooding its free space."""
     H, W = world.shape
-    blocked = frozen_blocked(world, anchors, -1).ravel()
-    dist = walk_distances(~blocked, W, robot[0] * W + robot[1])
+    free = frozen_blocked(world, anchors, -1).inverted().flat
+    dist = walk_distances(free, W, robot[0] * W + robot[1])
     out = set()
     for i, (b, a) in enumerate(zip(world.bodies, anchors)):
         for r, c in b.cells(a):
@@ -162,8 +162,8 @@ class PerturbConfiguration:
         """select(): deterministic — the nearest to the robot, then by name."""
         w = self.world
         H, W = w.shape
-        blocked = frozen_blocked(w, self.config.anchors, -1).ravel()
-        dist = walk_distances(~blocked, W, self.config.robot[0] * W + self.config.robot[1])
+        free = frozen_blocked(w, self.config.anchors, -1).inverted().flat
+        dist = walk_distances(free, W, self.config.robot[0] * W + self.config.robot[1])
 
         def d(i):
             return robot_distance(w, self.config.anchors, i, dist)
@@ -196,7 +196,7 @@ class PerturbConfiguration:
         (qr, qc), e = cfg.anchors[cand], self.eps
         allowed = {sp.flat((r, c)) for r in range(qr - e, qr + e + 1)
                    for c in range(qc - e, qc + e + 1) if 0 <= r < sp.H and 0 <= c < sp.W}
-        fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))], allowed=allowed)
+        fs = ForwardSearch(sp, [(a0, sp.labels(a0)[r0])], allowed=allowed)
         best: dict[int, tuple] = {}
         for node, dist in fs.dist.items():
             if node[0] != a0 and (node[0] not in best or (dist, node) < best[node[0]]):

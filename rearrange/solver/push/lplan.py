@@ -206,8 +206,8 @@ class LPlan:
 
     def _robot_view(self, anchors, robot):
         """Walking distances from the robot and its region's canonical cell."""
-        blocked = frozen_blocked(self.world, anchors, -1).ravel()
-        dist = walk_distances(~blocked, self.W, self._flat(robot))
+        free = frozen_blocked(self.world, anchors, -1).inverted().flat
+        dist = walk_distances(free, self.W, self._flat(robot))
         return dist, min(dist)
 
     def _order(self, candidates, anchors, dist):
@@ -250,8 +250,8 @@ class LPlan:
         rg = self.world.robot_goal
         if rg is None or rg == robot:
             return tail
-        blocked = frozen_blocked(self.world, anchors, -1).ravel()
-        moves = walk_moves(~blocked, self.W, self._flat(robot), self._flat(rg))
+        free = frozen_blocked(self.world, anchors, -1).inverted().flat
+        moves = walk_moves(free, self.W, self._flat(robot), self._flat(rg))
         if moves is None:
             return None
         return tail + [Segment(None, moves, 0, kind="walk")]
@@ -267,7 +267,7 @@ class LPlan:
             a0, r0 = sp.flat(anchors[i]), sp.flat(robot)
             # the DFS found the node at push distance g: breadth-first to that depth only
             g = self._depth.get((tuple(anchors), i, node))
-            fs = ForwardSearch(sp, [(a0, int(sp.labels(a0)[r0]))], max_pushes=g)
+            fs = ForwardSearch(sp, [(a0, sp.labels(a0)[r0])], max_pushes=g)
             final = None
             if k == len(decisions) - 1 and w.robot_goal is not None:
                 final = sp.flat(w.robot_goal)
@@ -311,7 +311,7 @@ class LPlan:
             goals = [body.goal] if gi is None else sorted(free_goals[gi])
             sp = PushSpace(frozen_blocked(w, anchors, i), body)
             a0, r0 = sp.flat(anchors[i]), sp.flat(robot)
-            k0 = int(sp.labels(a0)[r0])
+            k0 = sp.labels(a0)[r0]
             g2 = graph.copy()
             g2.remove_node(body.name)
             for goal in goals:
@@ -325,7 +325,7 @@ class LPlan:
                 ag = sp.flat(goal)
                 kg = None
                 if last and w.robot_goal is not None:
-                    kg = int(sp.labels(ag)[sp.flat(w.robot_goal)]) if sp.can_place(ag) else -1
+                    kg = sp.labels(ag)[sp.flat(w.robot_goal)] if sp.can_place(ag) else -1
                 st.pushcpath_calls += 1
                 gs = GoalSearch(sp, (a0, k0), ag, self._heuristic(i, goal))
                 while (node := gs.next_goal()) is not None:

@@ -75,9 +75,9 @@ def static_infeasibility(world: GridWorld, budget: Budget | None = None) -> str 
             names = ", ".join(world.bodies[i].name for i in members)
             return f"bodies {names} cannot be matched to distinct reachable goals"
     if world.robot_goal is not None:
-        blocked = frozen_blocked(world, empty, -1).ravel()
+        free = frozen_blocked(world, empty, -1).inverted().flat
         W = world.shape[1]
-        if walk_moves(~blocked, W, world.robot[0] * W + world.robot[1],
+        if walk_moves(free, W, world.robot[0] * W + world.robot[1],
                       world.robot_goal[0] * W + world.robot_goal[1]) is None:
             return "the robot's goal cell is walled off from its start"
     return relaxed_infeasibility(world, budget)

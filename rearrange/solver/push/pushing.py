@@ -42,7 +42,7 @@ def push_c_path(world: GridWorld, body, start: tuple[Cell, Cell], goal, *, froze
         robot_goal, goal = goal
     robot, anchor = start
     a0, r0 = sp.flat(anchor), sp.flat(robot)
-    if not sp.can_place(a0) or sp.blocked[robot] or r0 in set(sp.body_cells(a0).tolist()):
+    if not sp.can_place(a0) or sp.blocked[robot] or r0 in sp.body_cells(a0):
         return None
     cmap = CostMap(sp, [sp.flat(goal)], None if robot_goal is None else sp.flat(robot_goal))
     return cmap.restore(a0, r0)
@@ -80,7 +80,7 @@ def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
     in any world with more obstacles.  Anchors missing from the map cannot reach a goal."""
     dist = {g: 0 for g in goals if sp.can_place(g)}
     frontier = list(dist)
-    free = sp.free.ravel()
+    free = sp.free
     while frontier:
         nxt = []
         for a2 in frontier:
@@ -130,12 +130,12 @@ def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) ->
     robot = None
     for a, p, q, a2 in steps:
         if robot is not None and robot != p:
-            walk = walk_moves(sp.labels(a) > 0, sp.W, robot, p)
+            walk = walk_moves(sp.labels(a), sp.W, robot, p)
             assert walk is not None  # the path's next contact lies in the robot's region
             cells.update(_walk_cells(robot, walk, sp.W))
         cells.add(p)
-        cells.update(sp.body_cells(a).tolist())
-        cells.update(sp.body_cells(a2).tolist())
+        cells.update(sp.body_cells(a))
+        cells.update(sp.body_cells(a2))
         robot = q
     return cells
 

@@ -140,7 +140,7 @@ class OrderCheck:
         if sp.can_place(a0):
             fs = ForwardSearch(sp, [(a0, k) for k in sp.regions_touching(a0)])
             for a, k in fs.dist:
-                seen |= sp.labels(a) == k
+                seen |= np.asarray(sp.labels(a)) == k
                 seen[sp.body_cells(a)] = True
         from scipy import ndimage
 
@@ -226,9 +226,9 @@ class OrderCheck:
             H, W = w.shape
             cells = [(r + dr, c + dc) for r, c in w.bodies[home[-1]].cells(frozen[home[-1]])
                      for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))]
-            regions = {int(lab[r * W + c]) for r, c in cells if 0 <= r < H and 0 <= c < W}
+            regions = {lab[r * W + c] for r, c in cells if 0 <= r < H and 0 <= c < W}
         else:
-            regions = {int(lab[sp.flat(self.config.robot)])}
+            regions = {lab[sp.flat(self.config.robot)]}
         sources = [(a0, k) for k in sp.regions_touching(a0) if k in regions]
         gm = sp.flat(self.goal_of(m, goals))
         if not sources:
@@ -256,8 +256,8 @@ class OrderCheck:
 def _robot_distances(world, config) -> list:
     """The robot's walking distance to a cell next to each body (far: unreachable)."""
     H, W = world.shape
-    blocked = frozen_blocked(world, config.anchors, -1).ravel()
-    dist = walk_distances(~blocked, W, config.robot[0] * W + config.robot[1])
+    free = frozen_blocked(world, config.anchors, -1).inverted().flat
+    dist = walk_distances(free, W, config.robot[0] * W + config.robot[1])
     out = []
     for b, a in zip(world.bodies, config.anchors):
         out.append(min((dist.get(r * W + c, 1 << 30) for r0, c0 in b.cells(a)

@@ -16,8 +16,7 @@ from __future__ import annotations
 import heapq
 from collections import deque
 from dataclasses import dataclass
-
-import numpy as np
+from typing import Sequence
 
 from rearrange.solver.push.space import PushSpace
 
@@ -40,10 +39,13 @@ class PushPath:
         return len(self.moves) - self.pushes
 
 
-def walk_distances(free_flat: np.ndarray, W: int, src: int, targets=None) -> dict[int, int]:
-    """BFS distances from src over free cells (4-connected), layer by layer; with
-    ``targets``, it stops once all of them are reached."""
-    free = free_flat.tolist()
+def walk_distances(cells: Sequence[int], W: int, src: int, targets=None,
+                   region: int | None = None) -> dict[int, int]:
+    """BFS distances from src over flat cells (4-connected), layer by layer: the cells
+    where ``cells`` is non-zero (free cells, 1; or a label list, any region), or with
+    ``region`` those labelled ``region``.  With ``targets``, it stops once all of them are
+    reached."""
+    free = cells if region is None else [x == region for x in cells]
     n = len(free)
     dist = {src: 0}
     frontier = [src]
@@ -67,19 +69,20 @@ def walk_distances(free_flat: np.ndarray, W: int, src: int, targets=None) -> dic
     return dist
 
 
-def walk_moves(free_flat: np.ndarray, W: int, src: int, dst: int) -> str | None:
-    """Shortest walk from src to dst as lower-case letters (deterministic: BFS from dst,
-    then descend taking the first improving neighbour in the order u, l, r, d)."""
+def walk_moves(cells: Sequence[int], W: int, src: int, dst: int) -> str | None:
+    """Shortest walk from src to dst over the non-zero ``cells`` (flat; as in
+    :func:`walk_distances`) as lower-case letters (deterministic: BFS from dst, then
+    descend taking the first improving neighbour in the order u, l, r, d)."""
     if src == dst:
         return ""
-    dist = walk_distances(free_flat, W, dst)
+    dist = walk_distances(cells, W, dst)
     if src not in dist:
         return None
     out, p = [], src
     while p != dst:
         c = p % W
         for q, letter, ok in ((p - W, "u", p >= W), (p - 1, "l", c > 0),
-                              (p + 1, "r", c < W - 1), (p + W, "d", p + W < free_flat.shape[0])):
+                              (p + 1, "r", c < W - 1), (p + W, "d", p + W < len(cells))):
             if ok and dist.get(q, -1) == dist[p] - 1:
                 out.append(letter)
                 p = q
@@ -103,8 +106,7 @@ class CostMap:
             if not space.can_place(g):
                 continue
             lab = space.labels(g)
-            ks = ({int(lab[robot_goal])} - {0}) if robot_goal is not None else \
-                set(int(x) for x in np.unique(lab) if x)
+            ks = ({lab[robot_goal]} - {0}) if robot_goal is not None else set(lab) - {0}
             for k in sorted(ks):
                 self.cost[(g, k)] = 0
                 dq.append((g, k))
@@ -123,16 +125,16 @@ class CostMap:
             return None
         lab = self.space.labels(anchor)
         if robot is not None:
-            return self.cost.get((anchor, int(lab[robot])))
+            return self.cost.get((anchor, lab[robot]))
         ks = set(self.space.regions_touching(anchor))
-        ks |= {int(x) for x in np.unique(lab) if x and self.cost.get((anchor, int(x))) == 0}
+        ks |= {x for x in set(lab) if x and self.cost.get((anchor, x)) == 0}
         vals = [self.cost[(anchor, k)] for k in ks if (anchor, k) in self.cost]
         return min(vals) if vals else None
 
     def restore(self, anchor: int, robot: int) -> PushPath | None:
         """Restoration phase: descend the map from (anchor, robot), pushes-then-moves optimal."""
         lab = self.space.labels(anchor)
-        k = int(lab[robot])
+        k = lab[robot]
         if (anchor, k) not in self.cost:
             return None
         return _cheapest_descent(self.space, anchor, robot, self.cost.get)
@@ -153,12 +155,12 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
         if best.get((a, r), None) != m:
             continue
         lab = space.labels(a)
-        k = int(lab[r])
+        k = lab[r]
         left = togo((a, k))
         if left == 0:
             extra = 0
             if final_robot is not None:
-                dist = walk_distances(lab == k, W, r)
+                dist = walk_distances(lab, W, r, region=k)
                 if final_robot not in dist:
                     continue
                 extra = dist[final_robot]
@@ -168,7 +170,7 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
                     if togo((a2, k2)) == left - 1]
         if not moves_on:
             continue
-        dist = walk_distances(lab == k, W, r, {p for _, p, _, _, _ in moves_on})
+        dist = walk_distances(lab, W, r, {p for _, p, _, _, _ in moves_on}, region=k)
         for name, p, a2, k2, q in moves_on:
             nm = m + dist[p] + 1
             if nm < best.get((a2, q), 1 << 60):
@@ -190,7 +192,7 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
     cur_r = robot
     for (pa, pr), name, p in steps:
         lab = space.labels(pa)
-        w = walk_moves(lab > 0, W, cur_r, p)
+        w = walk_moves(lab, W, cur_r, p)
         assert w is not None  # the contact is in the robot's region: its distance was found
         moves.append(w)
         cells.extend(_trace(cur_r, w, W))
@@ -201,13 +203,13 @@ def _cheapest_descent(space: PushSpace, anchor: int, robot: int, togo,
     a_end = anchors[-1]
     if final_robot is not None:
         lab = space.labels(a_end)
-        w = walk_moves(lab > 0, W, cur_r, final_robot)
+        w = walk_moves(lab, W, cur_r, final_robot)
         assert w is not None  # final_robot was in the robot's region (checked above)
         moves.append(w)
         cells.extend(_trace(cur_r, w, W))
         cur_r = final_robot
     lab = space.labels(a_end)
-    return PushPath("".join(moves), len(steps), a_end, cur_r, int(lab[cur_r]), anchors, cells)
+    return PushPath("".join(moves), len(steps), a_end, cur_r, lab[cur_r], anchors, cells)
 
 
 def _trace(p: int, walk: str, W: int) -> list[int]:
@@ -282,7 +284,7 @@ class ForwardSearch:
         if target not in self.dist:
             return None
         togo = _distance_to(self, target)
-        k0 = int(self.space.labels(start_anchor)[start_robot])
+        k0 = self.space.labels(start_anchor)[start_robot]
         if (start_anchor, k0) not in togo:
             return None
         return _cheapest_descent(self.space, start_anchor, start_robot, togo.get, final_robot)

@@ -11,24 +11,18 @@ components the robot can stand in when the body reaches its goal.
 """
 from __future__ import annotations
 
-import numpy as np
-
-from rearrange.geometry.grid import DIRECTIONS, Body, GridWorld
+from rearrange.geometry.grid import DIRECTIONS, Body, BoolGrid, GridWorld
 from rearrange.geometry.label import BlockedRegions
 
 DIR_ORDER = ("u", "l", "r", "d")  # a fixed order keeps every search deterministic
 
 
-def frozen_blocked(world: GridWorld, anchors, skip: int) -> np.ndarray:
+def frozen_blocked(world: GridWorld, anchors, skip: int) -> BoolGrid:
     """Walls plus every body except ``skip`` frozen at ``anchors`` (FREEZE of Sec. VI-B).
     ``anchors[i] is None`` leaves body i out of the world."""
-    blocked = np.array(world.walls, dtype=bool, copy=True)
-    for i, (b, a) in enumerate(zip(world.bodies, anchors)):
-        if i == skip or a is None:
-            continue
-        for dr, dc in b.shape:
-            blocked[a[0] + dr, a[1] + dc] = True
-    return blocked
+    return world.walls.with_cells(
+        (a[0] + dr, a[1] + dc) for i, (b, a) in enumerate(zip(world.bodies, anchors))
+        if i != skip and a is not None for dr, dc in b.shape)
 
 
 def contact_offsets(body: Body) -> dict[str, list[tuple[int, int]]]:
@@ -51,27 +45,37 @@ def contact_offsets(body: Body) -> dict[str, list[tuple[int, int]]]:
 class PushSpace:
     """Nodes, successors and predecessors of one body's pushing space on a frozen grid."""
 
-    def __init__(self, blocked: np.ndarray, body: Body):
+    def __init__(self, blocked: BoolGrid, body: Body):
+        """``blocked``: a :class:`~rearrange.geometry.grid.BoolGrid` (a numpy array is
+        converted).  ``free``, ``fits`` and the labels are flat: cell ``r * W + c``."""
+        blocked = BoolGrid.of(blocked)
         self.blocked = blocked
-        self.H, self.W = blocked.shape
+        self.H, self.W = H, W = blocked.shape
         self.body = body
-        self.free = ~blocked
-        H, W = self.H, self.W
+        self.free = blocked.inverted().flat
         maxr = max(r for r, _ in body.shape)
         maxc = max(c for _, c in body.shape)
-        fits = np.zeros((H, W), dtype=bool)
-        if maxr < H and maxc < W:
-            fits[: H - maxr, : W - maxc] = True
-            for dr, dc in body.shape:
-                fits[: H - maxr, : W - maxc] &= self.free[dr: H - maxr + dr, dc: W - maxc + dc]
-        self.fits = fits.ravel()
-        self.shape_flat = np.array([dr * W + dc for dr, dc in body.shape], dtype=np.int64)
+        self.shape_flat = tuple(dr * W + dc for dr, dc in body.shape)
+        shape = self.shape_flat
+        # fits[a]: every cell a + s free.  The bytes as one integer, so that the AND over
+        # the body's cells is a few whole-grid operations, not a loop over cells; a byte
+        # shifted in from the next row is cleared below with the anchors whose body leaves
+        # the grid.
+        free_int = int.from_bytes(self.free, "little")
+        acc = free_int
+        for s in shape:
+            acc &= free_int >> (8 * s)
+        fits = bytearray(acc.to_bytes(H * W, "little"))
+        fits[max(0, H - maxr) * W:] = bytes(min(H, maxr) * W)
+        if maxc:
+            for r in range(H):
+                fits[r * W + max(0, W - maxc): r * W + W] = bytes(min(W, maxc))
+        self.fits = bytes(fits)
         self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
-        # the label arrays are the space's memory: kept within a byte bound, oldest out
-        shape = self.shape_flat
+        # the label lists are the space's memory: kept within a byte bound, oldest out
         self._regions = BlockedRegions(self.free, H, W, where="pushing-space search",
-                                       cells_of=lambda a: a + shape)
+                                       cells_of=lambda a: [a + s for s in shape])
 
     # -- geometry ------------------------------------------------------------------
     def flat(self, cell) -> int:
@@ -81,10 +85,10 @@ class PushSpace:
         return divmod(p, self.W)
 
     def can_place(self, a: int) -> bool:
-        return 0 <= a < self.H * self.W and bool(self.fits[a])
+        return 0 <= a < self.H * self.W and self.fits[a] == 1
 
-    def body_cells(self, a: int) -> np.ndarray:
-        return a + self.shape_flat
+    def body_cells(self, a: int) -> list[int]:
+        return [a + s for s in self.shape_flat]
 
     @property
     def budget(self):
@@ -95,7 +99,7 @@ class PushSpace:
     def budget(self, budget) -> None:
         self._regions.budget = budget
 
-    def labels(self, a: int) -> np.ndarray:
+    def labels(self, a: int) -> list[int]:
         """Robot components (flat label array, 0 = blocked) with the body at anchor a."""
         return self._regions.at(a)
 
@@ -126,7 +130,7 @@ class PushSpace:
                 if lab2 is None:
                     lab2 = self.labels(a2)
                 q = p + self.step[name]
-                yield name, p, a2, int(lab2[q]), q
+                yield name, p, a2, lab2[q], q
 
     def predecessors(self, a2: int, k2: int):
         """Yield ``(prev anchor, prev region, direction, contact cell)`` of every push that
@@ -152,7 +156,7 @@ class PushSpace:
                     lab = self.labels(a)
                 if lab[p] == 0:
                     continue
-                yield a, int(lab[p]), name, p
+                yield a, lab[p], name, p
 
     def regions_touching(self, a: int) -> list[int]:
         """Components at anchor a that contain at least one contact cell."""
@@ -162,5 +166,5 @@ class PushSpace:
             for off in self.contacts[name]:
                 p = self.contact_cell(a, off)
                 if p is not None and lab[p]:
-                    ks.add(int(lab[p]))
+                    ks.add(lab[p])
         return sorted(ks)
