@@ -151,3 +151,45 @@ def test_a_valid_file_loads_without_jsonschema():
         "import rearrange.io, rearrange.errors\n"
         "try: rearrange.io.load_data({'kind': 'grid-push', 'map': 3}, 'x')\n"
         "except rearrange.errors.InstanceError: pass")
+
+
+@pytest.mark.parametrize("name", ["grid-push", "plan-grid-push"])
+def test_shipped_compiled_checks_are_made_from_the_shipped_schemas(name):
+    """The checks shipped compiled are current (else: ``python -m
+    rearrange.io.compile_schemas``), are the ones used, and decide as a fresh compile does
+    on every bundled file of their kind and on the documents of the fuzz test's kind."""
+    import importlib
+
+    import fastjsonschema
+
+    from rearrange.io import compile_schemas
+
+    assert name in compile_schemas.SHIPPED
+    module = importlib.import_module(f"rearrange.io.compiled.{name.replace('-', '_')}")
+    assert module.SCHEMA_SHA256 == compile_schemas.digest(name), \
+        "run python -m rearrange.io.compile_schemas"
+    assert S._conforms(name) is module.validate
+    fresh = fastjsonschema.compile(S.schema(name), use_default=False, use_formats=False)
+    docs = [json.loads(p.read_text()) for p in sorted((ROOT / "instances").rglob("*.json"))]
+    docs += [{"kind": "grid-push", "map": ["#@A#"], "goal": ["# A#"], "extra": 1},
+             {"kind": "grid-push", "map": [], "goal": ["#"]}, {"moves": 3}, {"moves": "rR"},
+             {"kind": "grid-push", "moves": "rR", "status": "solved"}, [], "x", None]
+    for doc in docs:
+        want = True
+        try:
+            fresh(doc)
+        except fastjsonschema.JsonSchemaValueException:
+            want = False
+        assert S.conforms(doc, name) == want, doc
+
+
+def test_a_changed_schema_is_compiled_not_checked_by_stale_code(monkeypatch):
+    name = "grid-push"
+    S._conforms.cache_clear()
+    try:
+        text = S.schema_text
+        monkeypatch.setattr(S, "schema_text", lambda n: "{}" if n == name else text(n))
+        assert S._shipped(name) is None
+        assert S._conforms(name).__module__ != "rearrange.io.compiled.grid_push"
+    finally:
+        S._conforms.cache_clear()

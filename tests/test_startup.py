@@ -1,8 +1,8 @@
 """A small push solve imports only what it needs: ``rearrange solve`` of a small maze, in a
 fresh process, loads no numpy, networkx, scipy, OR-Tools, PySAT, matplotlib, shapely or
 jsonschema (each costs 0.05-0.3 s of start-up, more than such a solve's search; see
-``benchmarks/startup.py``).  fastjsonschema (the instance's schema check) is the only
-third-party package it may import."""
+``benchmarks/startup.py``), nor fastjsonschema: the instance's schema check ships
+compiled (``rearrange.io.compile_schemas``).  It imports no third-party package at all."""
 from __future__ import annotations
 
 import json
@@ -15,7 +15,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 #: What a small grid-push solve may import beyond the standard library.
-ALLOWED = {"fastjsonschema"}
+ALLOWED: set[str] = set()
 
 CHILD = r"""
 import json, sys

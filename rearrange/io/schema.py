@@ -77,20 +77,38 @@ def _validator(name: str):
 
 @functools.lru_cache(maxsize=None)
 def _conforms(name: str):
-    """The compiled yes/no check of schema ``name`` (it raises on a document that does not
-    conform); ``use_default=False`` so that it never fills defaults into the document."""
+    """The compiled yes/no check of schema ``name`` (it raises a ``ValueError`` on a
+    document that does not conform); ``use_default=False`` so that it never fills defaults
+    into the document.  The kinds of the small-problem path ship theirs already compiled
+    (:mod:`rearrange.io.compile_schemas`), used while made from this very schema."""
+    shipped = _shipped(name)
+    if shipped is not None:
+        return shipped
     import fastjsonschema
 
     return fastjsonschema.compile(schema(name), use_default=False, use_formats=False)
 
 
-def conforms(data, name: str) -> bool:
-    """Whether ``data`` conforms to schema ``name``, by the compiled check."""
-    from fastjsonschema import JsonSchemaValueException
+def _shipped(name: str):
+    import hashlib
+    import importlib
 
     try:
+        module = importlib.import_module(f"rearrange.io.compiled.{name.replace('-', '_')}")
+    except ImportError:
+        return None
+    text = schema_text(name).encode("utf-8")
+    if module.SCHEMA_SHA256 != hashlib.sha256(text).hexdigest():
+        return None   # the schema was edited since: compile it instead
+    return module.validate
+
+
+def conforms(data, name: str) -> bool:
+    """Whether ``data`` conforms to schema ``name``, by the compiled check (fastjsonschema's
+    exceptions, like the shipped checks', are ``ValueError``)."""
+    try:
         _conforms(name)(data)
-    except JsonSchemaValueException:
+    except ValueError:
         return False
     return True
 
