@@ -264,6 +264,8 @@ class BlockedRegions:
         base, first = self._base
         if not cells:
             return None
+        if len(cells) == 1:
+            return self._uncut_one(cells[0], base, first)
         blocked = set(cells)
         region = base[cells[0]]
         if region == 0 or first[region] in blocked or any(base[c] != region for c in cells):
@@ -298,6 +300,54 @@ class BlockedRegions:
         for c in cells:
             lab[c] = 0
         return lab
+
+    def _uncut_one(self, c: int, base: list[int], first: dict[int, int]) -> list[int] | None:
+        """:meth:`_uncut` for a one-cell body, by the 3 x 3 box's pattern alone."""
+        region = base[c]
+        if region == 0 or first[region] == c:
+            return None
+        H, W, free = self.H, self.W, self.free
+        r, col = divmod(c, W)
+        up, down, left, right = r > 0, r < H - 1, col > 0, col < W - 1
+        ring = 0    # bit i: the i-th cell round the body, clockwise from the one above
+        if up:
+            ring |= free[c - W] | (right and free[c - W + 1]) << 1 | \
+                (left and free[c - W - 1]) << 7
+        if right:
+            ring |= free[c + 1] << 2
+        if down:
+            ring |= (right and free[c + W + 1]) << 3 | free[c + W] << 4 | \
+                (left and free[c + W - 1]) << 5
+        if left:
+            ring |= free[c - 1] << 6
+        if not _ring_connected()[ring]:
+            return None
+        lab = base.copy()
+        lab[c] = 0
+        return lab
+
+
+@functools.cache
+def _ring_connected() -> tuple[bool, ...]:
+    """For each pattern of the 8 cells round a cell (bit i: the i-th clockwise from the one
+    above), whether its free edge-neighbours (bits 0, 2, 4, 6) are at least one and all in
+    one run of free cells round the ring (neighbours in the ring touch by an edge)."""
+    out = []
+    for ring in range(256):
+        free = [(ring >> i) & 1 for i in range(8)]
+        edges = [i for i in (0, 2, 4, 6) if free[i]]
+        if not edges:
+            out.append(False)
+            continue
+        seen, stack = {edges[0]}, [edges[0]]
+        while stack:
+            i = stack.pop()
+            for j in ((i + 1) % 8, (i - 1) % 8):
+                if free[j] and j not in seen:
+                    seen.add(j)
+                    stack.append(j)
+        out.append(all(i in seen for i in edges))
+    return tuple(out)
 
 
 #: Bytes of label lists kept across every :class:`BlockedRegions` of a process, by the

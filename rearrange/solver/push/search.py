@@ -13,6 +13,7 @@ cell)`` restricted to the nodes that lie on push-optimal paths.
 """
 from __future__ import annotations
 
+import functools
 import heapq
 from collections import deque
 from dataclasses import dataclass
@@ -39,14 +40,23 @@ class PushPath:
         return len(self.moves) - self.pushes
 
 
+@functools.lru_cache(maxsize=16)
+def neighbours(n: int, W: int) -> tuple[tuple[int, ...], ...]:
+    """The 4-neighbours of every flat cell of an (n / W) x W grid, computed once a shape:
+    the walks' BFS is the hot loop of the small-problem path."""
+    return tuple(tuple(q for q, ok in ((p - W, p >= W), (p + W, p + W < n),
+                                       (p - 1, p % W > 0), (p + 1, p % W < W - 1)) if ok)
+                 for p in range(n))
+
+
 def walk_distances(cells: Sequence[int], W: int, src: int, targets=None,
                    region: int | None = None) -> dict[int, int]:
     """BFS distances from src over flat cells (4-connected), layer by layer: the cells
     where ``cells`` is non-zero (free cells, 1; or a label list, any region), or with
     ``region`` those labelled ``region``.  With ``targets``, it stops once all of them are
-    reached."""
+    reached (every cell nearer than the farthest target is then in the map)."""
     free = cells if region is None else [x == region for x in cells]
-    n = len(free)
+    nbrs = neighbours(len(free), W)
     dist = {src: 0}
     frontier = [src]
     d = 0
@@ -57,10 +67,8 @@ def walk_distances(cells: Sequence[int], W: int, src: int, targets=None,
         d += 1
         nxt = []
         for p in frontier:
-            c = p % W
-            for q in (p - W if p >= W else -1, p + W if p + W < n else -1,
-                      p - 1 if c > 0 else -1, p + 1 if c < W - 1 else -1):
-                if q >= 0 and free[q] and q not in dist:
+            for q in nbrs[p]:
+                if free[q] and q not in dist:
                     dist[q] = d
                     nxt.append(q)
                     if left is not None:
@@ -75,7 +83,7 @@ def walk_moves(cells: Sequence[int], W: int, src: int, dst: int) -> str | None:
     descend taking the first improving neighbour in the order u, l, r, d)."""
     if src == dst:
         return ""
-    dist = walk_distances(cells, W, dst)
+    dist = walk_distances(cells, W, dst, (src,))
     if src not in dist:
         return None
     out, p = [], src

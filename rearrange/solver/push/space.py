@@ -73,6 +73,11 @@ class PushSpace:
         self.fits = bytes(fits)
         self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
+        # per direction: its step and, per contact offset, the offset flat too (the hot
+        # loops of the searches check bounds by row and column, then index flat)
+        self._pushes = tuple((name, self.step[name], *DIRECTIONS[name],
+                              tuple((dr, dc, dr * W + dc) for dr, dc in self.contacts[name]))
+                             for name in DIR_ORDER)
         # the label lists are the space's memory: kept within a byte bound, oldest out
         self._regions = BlockedRegions(self.free, H, W, where="pushing-space search",
                                        cells_of=lambda a: [a + s for s in shape])
@@ -115,45 +120,51 @@ class PushSpace:
     def successors(self, a: int, k: int):
         """Yield ``(direction, contact cell, new anchor, new region, robot after)`` for every
         push from node (a, k)."""
-        lab = self.labels(a)
-        for name in DIR_ORDER:
-            a2 = a + self.step[name]
-            ar, ac = divmod(a, self.W)
-            dr, dc = DIRECTIONS[name]
-            if not (0 <= ar + dr < self.H and 0 <= ac + dc < self.W) or not self.fits[a2]:
+        at = self._regions.at
+        lab = at(a)
+        H, W, fits = self.H, self.W, self.fits
+        ar, ac = divmod(a, W)
+        for name, step, dr, dc, offsets in self._pushes:
+            if not (0 <= ar + dr < H and 0 <= ac + dc < W):
+                continue
+            a2 = a + step
+            if not fits[a2]:
                 continue
             lab2 = None
-            for off in self.contacts[name]:
-                p = self.contact_cell(a, off)
-                if p is None or lab[p] != k:
+            for orow, ocol, oflat in offsets:
+                if not (0 <= ar + orow < H and 0 <= ac + ocol < W):
+                    continue
+                p = a + oflat
+                if lab[p] != k:
                     continue
                 if lab2 is None:
-                    lab2 = self.labels(a2)
-                q = p + self.step[name]
+                    lab2 = at(a2)
+                q = p + step
                 yield name, p, a2, lab2[q], q
 
     def predecessors(self, a2: int, k2: int):
         """Yield ``(prev anchor, prev region, direction, contact cell)`` of every push that
         ends in node (a2, k2): the reverse transitions of the cost-mapping phase."""
-        lab2 = self.labels(a2)
-        for name in DIR_ORDER:
-            dr, dc = DIRECTIONS[name]
-            ar, ac = divmod(a2, self.W)
-            if not (0 <= ar - dr < self.H and 0 <= ac - dc < self.W):
+        at = self._regions.at
+        lab2 = at(a2)
+        H, W, fits = self.H, self.W, self.fits
+        r2, c2 = divmod(a2, W)
+        for name, step, dr, dc, offsets in self._pushes:
+            ar, ac = r2 - dr, c2 - dc
+            if not (0 <= ar < H and 0 <= ac < W):
                 continue
-            a = a2 - self.step[name]
-            if not self.fits[a]:
+            a = a2 - step
+            if not fits[a]:
                 continue
             lab = None
-            for off in self.contacts[name]:
-                p = self.contact_cell(a, off)
-                if p is None:
+            for orow, ocol, oflat in offsets:
+                if not (0 <= ar + orow < H and 0 <= ac + ocol < W):
                     continue
-                q = p + self.step[name]
-                if lab2[q] != k2:
+                p = a + oflat
+                if lab2[p + step] != k2:
                     continue
                 if lab is None:
-                    lab = self.labels(a)
+                    lab = at(a)
                 if lab[p] == 0:
                     continue
                 yield a, lab[p], name, p
