@@ -253,6 +253,19 @@ def test_relaxed_infeasibility_is_sound(seed):
         assert min_pushes(w) is None
 
 
+@FAST
+@given(SEEDS)
+def test_relaxed_reach_equals_the_fixpoint_on_sets(seed):
+    """The flat relaxed reachability reaches exactly the facts of the set-based oracle."""
+    from oracles.push import relaxed_reach_sets
+
+    from rearrange.solver.push.relaxed import relaxed_reach
+
+    w = random_world(seed, size=5 + seed.randint(0, 2), max_bodies=3, cof=True,
+                     movable=seed.randint(0, 2) != 0)
+    assert relaxed_reach(w) == relaxed_reach_sets(w)
+
+
 def test_relaxed_world_sees_bodies_walling_each_other_in():
     # A and B nose to tail in a one-cell corridor: each alone could be pushed right, but
     # together neither can move (max_chain 1) and the robot never gets between them

@@ -5,12 +5,13 @@ from __future__ import annotations
 import heapq
 import itertools
 import random
-from collections import deque
+from collections import defaultdict, deque
 
 import numpy as np
 
 from rearrange.geometry.grid import (DIRECTIONS, Body, Config, GridWorld, IllegalMove,
                                      apply_move, is_goal, occupancy)
+from rearrange.solver.push.space import DIR_ORDER
 
 
 def random_world(seed, size: int = 6, max_bodies: int = 3, dominoes: bool = True,
@@ -192,3 +193,87 @@ def expand_moves(moves: str, limit: int):
             return "limit"
         i = j + 1
     return "".join(out)
+
+
+def relaxed_reach_sets(world, budget=None):
+    """The relaxed world's fixpoint on sets of cells, as ``relaxed.py`` first computed it:
+    the oracle of the flat version (the fixpoint does not depend on the order facts are
+    found in, so the two must agree exactly).
+    The placements each body reaches, and the robot's cells, in the relaxed world.
+    ``budget`` (a :class:`~rearrange.budget.Budget`) is ticked at every push looked at:
+    with hundreds of bodies the sweep alone can take seconds.
+
+    Event driven: a push that cannot be made yet waits on the one fact it lacks (a cell to
+    become clear, or the robot to reach a pushing cell) and is looked at again only when
+    that fact appears, so every push is examined a few times at most.
+    """
+    occupied = {cell for b in world.bodies for cell in b.cells(b.start)}
+    H, W = world.shape
+    clear = {(r, c) for r in range(H) for c in range(W)
+             if not world.walls[r, c] and (r, c) not in occupied}
+    robot: set = set()
+    at: list[set] = [set() for _ in world.bodies]
+    wait_clear: dict = defaultdict(list)
+    wait_robot: dict = defaultdict(list)
+    queue: deque = deque()
+
+    def add_robot(x):
+        stack = [x]
+        while stack:
+            c = stack.pop()
+            if c in robot:
+                continue
+            robot.add(c)
+            queue.extend(wait_robot.pop(c, ()))
+            r, k = c
+            for q in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1)):
+                if q in clear and q not in robot:
+                    stack.append(q)
+
+    def add_clear(x):
+        if x in clear:
+            return
+        clear.add(x)
+        queue.extend(wait_clear.pop(x, ()))
+        r, k = x
+        if any(q in robot for q in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1))):
+            add_robot(x)
+
+    def add_at(i, a):
+        at[i].add(a)
+        queue.extend((i, a, name) for name in DIR_ORDER)
+
+    for i, b in enumerate(world.bodies):
+        add_at(i, b.start)
+    add_robot(world.robot)
+    while queue:
+        if budget is not None:
+            budget.tick("the relaxed reachability test")
+        i, a, name = att = queue.popleft()
+        b = world.bodies[i]
+        d = DIRECTIONS[name]
+        a2 = (a[0] + d[0], a[1] + d[1])
+        if a2 in at[i]:
+            continue
+        cells = set(b.cells(a))
+        new = b.cells(a2)
+        if not all(world.is_free_static(x) for x in new):
+            continue
+        missing = next((x for x in new if x not in cells and x not in clear), None)
+        if missing is not None:
+            wait_clear[missing].append(att)
+            continue
+        pushers = [(s[0] - d[0], s[1] - d[1]) for s in cells]
+        pushers = [p for p in pushers if p not in cells and world.is_free_static(p)
+                   and b.allows(p, a, d)]
+        ready = [p for p in pushers if p in robot]
+        if not ready:
+            for p in pushers:
+                wait_robot[p].append(att)
+            continue
+        add_at(i, a2)
+        for x in cells - set(new):
+            add_clear(x)
+        for p in ready:
+            add_robot((p[0] + d[0], p[1] + d[1]))
+    return at, robot

@@ -13,24 +13,32 @@ from __future__ import annotations
 from collections import defaultdict, deque
 
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
-from rearrange.solver.push.space import DIR_ORDER
+from rearrange.solver.push.search import neighbours
+from rearrange.solver.push.space import DIR_ORDER, fitting_anchors
 
 
 def relaxed_reach(world: GridWorld, budget=None):
-    """The placements each body reaches, and the robot's cells, in the relaxed world.
-    ``budget`` (a :class:`~rearrange.budget.Budget`) is ticked at every push looked at:
-    with hundreds of bodies the sweep alone can take seconds.
+    """The placements each body reaches, and the robot's cells, in the relaxed world:
+    ``(at, robot)``, a set of anchors per body and a set of cells.  ``budget`` (a
+    :class:`~rearrange.budget.Budget`) is ticked at every push looked at: with hundreds of
+    bodies the sweep alone can take seconds.
 
     Event driven: a push that cannot be made yet waits on the one fact it lacks (a cell to
     become clear, or the robot to reach a pushing cell) and is looked at again only when
-    that fact appears, so every push is examined a few times at most.
+    that fact appears, so every push is examined a few times at most.  On flat cells and
+    bytes, as the pushing spaces are: it runs in every solve.
     """
-    occupied = {cell for b in world.bodies for cell in b.cells(b.start)}
     H, W = world.shape
-    clear = {(r, c) for r in range(H) for c in range(W)
-             if not world.walls[r, c] and (r, c) not in occupied}
-    robot: set = set()
-    at: list[set] = [set() for _ in world.bodies]
+    nbrs = neighbours(H * W, W)
+    clear = bytearray(world.walls.inverted().flat)
+    shapes = [tuple(dr * W + dc for dr, dc in b.shape) for b in world.bodies]
+    for b, shape in zip(world.bodies, shapes):
+        a = b.start[0] * W + b.start[1]
+        for s in shape:
+            clear[a + s] = 0
+    fits = [fitting_anchors(world.walls.inverted().flat, H, W, b.shape) for b in world.bodies]
+    robot = bytearray(H * W)
+    at: list[set[int]] = [set() for _ in world.bodies]
     wait_clear: dict = defaultdict(list)
     wait_robot: dict = defaultdict(list)
     queue: deque = deque()
@@ -39,22 +47,20 @@ def relaxed_reach(world: GridWorld, budget=None):
         stack = [x]
         while stack:
             c = stack.pop()
-            if c in robot:
+            if robot[c]:
                 continue
-            robot.add(c)
-            queue.extend(wait_robot.pop(c, ()))
-            r, k = c
-            for q in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1)):
-                if q in clear and q not in robot:
-                    stack.append(q)
+            robot[c] = 1
+            if c in wait_robot:
+                queue.extend(wait_robot.pop(c))
+            stack.extend(q for q in nbrs[c] if clear[q] and not robot[q])
 
     def add_clear(x):
-        if x in clear:
+        if clear[x]:
             return
-        clear.add(x)
-        queue.extend(wait_clear.pop(x, ()))
-        r, k = x
-        if any(q in robot for q in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1))):
+        clear[x] = 1
+        if x in wait_clear:
+            queue.extend(wait_clear.pop(x))
+        if any(robot[q] for q in nbrs[x]):
             add_robot(x)
 
     def add_at(i, a):
@@ -62,39 +68,48 @@ def relaxed_reach(world: GridWorld, budget=None):
         queue.extend((i, a, name) for name in DIR_ORDER)
 
     for i, b in enumerate(world.bodies):
-        add_at(i, b.start)
-    add_robot(world.robot)
+        add_at(i, b.start[0] * W + b.start[1])
+    add_robot(world.robot[0] * W + world.robot[1])
+    wall = world.walls.flat
     while queue:
         if budget is not None:
             budget.tick("the relaxed reachability test")
         i, a, name = att = queue.popleft()
-        b = world.bodies[i]
-        d = DIRECTIONS[name]
-        a2 = (a[0] + d[0], a[1] + d[1])
-        if a2 in at[i]:
+        dr, dc = DIRECTIONS[name]
+        ar, ac = divmod(a, W)
+        if not (0 <= ar + dr < H and 0 <= ac + dc < W):
             continue
-        cells = set(b.cells(a))
-        new = b.cells(a2)
-        if not all(world.is_free_static(x) for x in new):
+        step = dr * W + dc
+        a2 = a + step
+        if a2 in at[i] or not fits[i][a2]:
             continue
-        missing = next((x for x in new if x not in cells and x not in clear), None)
+        cells = [a + s for s in shapes[i]]
+        body = set(cells)
+        new = [a2 + s for s in shapes[i]]
+        missing = next((x for x in new if x not in body and not clear[x]), None)
         if missing is not None:
             wait_clear[missing].append(att)
             continue
-        pushers = [(s[0] - d[0], s[1] - d[1]) for s in cells]
-        pushers = [p for p in pushers if p not in cells and world.is_free_static(p)
-                   and b.allows(p, a, d)]
-        ready = [p for p in pushers if p in robot]
+        b = world.bodies[i]
+        pushers = []
+        for (sr, sc), x in zip(b.shape, cells):
+            r, c = ar + sr - dr, ac + sc - dc    # behind the body's cell x
+            p = x - step
+            if 0 <= r < H and 0 <= c < W and p not in body and not wall[p] and \
+                    (b.contact == "any" or b.allows((r, c), (ar, ac), (dr, dc))):
+                pushers.append(p)
+        ready = [p for p in pushers if robot[p]]
         if not ready:
             for p in pushers:
                 wait_robot[p].append(att)
             continue
         add_at(i, a2)
-        for x in cells - set(new):
+        for x in body.difference(new):
             add_clear(x)
         for p in ready:
-            add_robot((p[0] + d[0], p[1] + d[1]))
-    return at, robot
+            add_robot(p + step)
+    return ([{divmod(a, W) for a in anchors} for anchors in at],
+            {divmod(c, W) for c in range(H * W) if robot[c]})
 
 
 def relaxed_infeasibility(world: GridWorld, budget=None) -> str | None:

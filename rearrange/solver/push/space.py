@@ -25,6 +25,26 @@ def frozen_blocked(world: GridWorld, anchors, skip: int) -> BoolGrid:
         if i != skip and a is not None for dr, dc in b.shape)
 
 
+def fitting_anchors(free: bytes, H: int, W: int, shape) -> bytes:
+    """Flat 0/1 bytes: 1 at the anchors where a body of cell offsets ``shape`` lies on free
+    cells only (``free`` flat 0/1), inside the grid."""
+    maxr = max(r for r, _ in shape)
+    maxc = max(c for _, c in shape)
+    # the bytes as one integer, so that the AND over the body's cells is a few whole-grid
+    # operations, not a loop over cells; a byte shifted in from the next row is cleared
+    # below with the anchors whose body leaves the grid
+    free_int = int.from_bytes(free, "little")
+    acc = free_int
+    for dr, dc in shape:
+        acc &= free_int >> (8 * (dr * W + dc))
+    fits = bytearray(acc.to_bytes(H * W, "little"))
+    fits[max(0, H - maxr) * W:] = bytes(min(H, maxr) * W)
+    if maxc:
+        for r in range(H):
+            fits[r * W + max(0, W - maxc): r * W + W] = bytes(min(W, maxc))
+    return bytes(fits)
+
+
 def contact_offsets(body: Body) -> dict[str, list[tuple[int, int]]]:
     """Per direction, the robot cells (offsets from the anchor) from which a push is
     legal: adjacent behind one of the body's cells, and allowed by the contact rule."""
@@ -53,24 +73,8 @@ class PushSpace:
         self.H, self.W = H, W = blocked.shape
         self.body = body
         self.free = blocked.inverted().flat
-        maxr = max(r for r, _ in body.shape)
-        maxc = max(c for _, c in body.shape)
-        self.shape_flat = tuple(dr * W + dc for dr, dc in body.shape)
-        shape = self.shape_flat
-        # fits[a]: every cell a + s free.  The bytes as one integer, so that the AND over
-        # the body's cells is a few whole-grid operations, not a loop over cells; a byte
-        # shifted in from the next row is cleared below with the anchors whose body leaves
-        # the grid.
-        free_int = int.from_bytes(self.free, "little")
-        acc = free_int
-        for s in shape:
-            acc &= free_int >> (8 * s)
-        fits = bytearray(acc.to_bytes(H * W, "little"))
-        fits[max(0, H - maxr) * W:] = bytes(min(H, maxr) * W)
-        if maxc:
-            for r in range(H):
-                fits[r * W + max(0, W - maxc): r * W + W] = bytes(min(W, maxc))
-        self.fits = bytes(fits)
+        self.shape_flat = shape = tuple(dr * W + dc for dr, dc in body.shape)
+        self.fits = fitting_anchors(self.free, H, W, body.shape)
         self.contacts = contact_offsets(body)
         self.step = {name: DIRECTIONS[name][0] * W + DIRECTIONS[name][1] for name in DIR_ORDER}
         # per direction: its step and, per contact offset, the offset flat too (the hot
