@@ -14,7 +14,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from rearrange.geometry.grid import Body, Cell, GridWorld
+from rearrange.geometry.grid import Body, BoolGrid, Cell, GridWorld
 
 SHAPES: dict[str, tuple[Cell, ...]] = {
     "1": ((0, 0),),
@@ -184,6 +184,5 @@ def random_maze_world(spec: MazeSpec, seed: int | Sequence[int] | None,
         bodies.append(body)
     free = [tuple(x) for x in np.argwhere(~walls) if tuple(x) not in taken]
     robot = free[int(rng.integers(len(free)))]
-    walls.setflags(write=False)
-    return GridWorld(walls, tuple(bodies), robot, None, 1, (),
+    return GridWorld(BoolGrid.of(walls), tuple(bodies), robot, None, 1, (),
                      note=f"random maze (Sec. IX), seed {seed!r}")
