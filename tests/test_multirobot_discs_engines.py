@@ -7,6 +7,7 @@ import os
 import pytest
 
 import rearrange
+from rearrange.budget import Budget
 from rearrange.options import OptionError
 from rearrange.solver.multirobot.planner import pick_engine
 from rearrange.systems import multirobot_discs as MD
@@ -74,3 +75,27 @@ def test_the_model_proves_two_robots_too_few_in_the_alcove():
     r = rearrange.solve(w, "p1", team_size=2, engine="cpsat", time_limit=240)
     assert prop.status.value == r.status.value == "infeasible"
     assert r.stats.get("cp_invariant_proofs", 0) + r.stats.get("cp_induction_proofs", 0) >= 1
+
+
+@pytest.mark.parametrize("name", SMALL + ("discs_corridor_pinch",))
+def test_both_engines_agree_on_the_minimum_sufficient_robots(name):
+    """P4 decided by the CP-SAT models (the invariant choosing a pair that needs more
+    robots, the walk model joining every pair) equals the explicit propagation's, and
+    the pair the models return needs exactly that many robots: the propagation's reach
+    sets join it with msr robots from some placement and with one fewer from none."""
+    from rearrange.solver.multirobot.discs_prepare import with_prm
+    from rearrange.solver.multirobot.msr import _per_node, minimum_sufficient_robots, \
+        reach_sets
+    from rearrange.solver.multirobot.prepare import prepared
+
+    pw = with_prm(_load(name), None, None, 0)
+    prop = minimum_sufficient_robots(pw, engine="propagation", budget=120)
+    cp = minimum_sufficient_robots(pw, engine="cpsat", budget=120)
+    assert prop.status.value == cp.status.value == "optimal"
+    msr = cp.plan["msr"]
+    assert msr == prop.plan["msr"] >= 2  # tandem pushes: a pair needs two at least
+    assert cp.stats["msr_invariants"] >= 1 and cp.stats["msr_walks"] >= 1
+    prep = prepared(pw, ())
+    s, g = (prep.locate(p) for p in cp.plan["pair"])
+    assert _per_node(prep, reach_sets(prep, msr, Budget(None)), msr)[s] >> g & 1
+    assert not _per_node(prep, reach_sets(prep, msr - 1, Budget(None)), msr - 1).get(s, 0) >> g & 1

@@ -93,3 +93,33 @@ def test_a_longer_staircase_has_no_invariant_but_the_engine_still_decides():
     if r.status is Status.INFEASIBLE:
         assert r.stats.get("cp_invariant_proofs", 0) == 0
         assert r.stats["cp_induction_proofs"] == 1
+
+
+@settings(max_examples=12, **SETTINGS)
+@given(st.one_of(corridor_worlds(), integer_worlds()), st.integers(1, 3))
+def test_the_pair_chosen_by_the_model_is_one_n_robots_cannot_join(world, n):
+    """P4's form of the invariant, the pair chosen by the model among every pair an FTG
+    path joins: sound (explicit propagation from every placement at the chosen start
+    does not reach the chosen goal), and feasible exactly when the model of one of the
+    pairs, asked alone, is."""
+    import networkx as nx
+
+    from rearrange.solver.multirobot.prepare import prepared
+
+    if not _usable(world):
+        return
+    prep = prepared(world, ())
+    pairs = [(s, g) for s in sorted(prep.ftg.nodes)
+             for g in sorted(nx.descendants(prep.ftg, s))][:24]
+    if not pairs:
+        return
+    model, vm = build_invariant_model(prep.ftg, None, None, n, pairs=pairs)
+    out = solve_cp_sat(model, Budget(60), seed=0)
+    alone = [p for p in pairs
+             if solve_cp_sat(build_invariant_model(prep.ftg, *p, n)[0], Budget(60)).feasible]
+    assert out.feasible == bool(alone)
+    if out.feasible:
+        s, g = next(p for p, x in vm.pair.items() if out.solver.value(x))
+        assert (s, g) in alone
+        starts = [(s, c) for c in S.initial_assignments(prep.ftg.nodes[s]["ncomp"], n)]
+        assert S.search(prep.ftg, starts, g, n, Budget(60))[0] == "none"

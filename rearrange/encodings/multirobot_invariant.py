@@ -58,6 +58,7 @@ class InvariantVars:
     high: dict = field(default_factory=dict)    # (v, k) -> U[v,k]
     nodes: list = field(default_factory=list)
     ncomp: dict = field(default_factory=dict)
+    pair: dict = field(default_factory=dict)    # (start, goal) -> x[p], when chosen
 
 
 def _need(team) -> tuple[dict, dict]:
@@ -84,11 +85,18 @@ def subsets(k: int) -> list:
 FULL_TEMPLATE = 4
 
 
-def build_invariant_model(ftg, start: int, goal: int, n: int, *, start_counts=None,
-                          nodes=None) -> tuple[Any, InvariantVars]:
+def build_invariant_model(ftg, start: int | None, goal: int | None, n: int, *,
+                          start_counts=None, nodes=None,
+                          pairs=None) -> tuple[Any, InvariantVars]:
     """The CP-SAT model of an invariant for ``n`` robots over ``nodes`` (default: the
     whole FTG).  ``nodes`` must hold every node that lies on a start-to-goal walk; an
-    edge into a node left out imposes nothing, as no walk reaches the goal from there."""
+    edge into a node left out imposes nothing, as no walk reaches the goal from there.
+
+    ``pairs`` (a list of (start, goal), with ``start`` and ``goal`` ``None``): the model
+    chooses the pair too, ``x[p]`` (bool, exactly one): a feasible model is a pair of the
+    list that ``n`` robots cannot join, from any placement (P4's question "does some
+    pair need more than n robots?", one model for all pairs; ``vm.pair`` maps each pair
+    to its variable)."""
     model = cp_model.CpModel()
     vm = InvariantVars()
     vm.nodes = sorted(ftg.nodes if nodes is None else nodes)
@@ -105,10 +113,13 @@ def build_invariant_model(ftg, start: int, goal: int, n: int, *, start_counts=No
         if k:  # all components together always hold the n robots
             model.add(vm.low[v, sets[v][-1]] == n)
             model.add(vm.high[v, sets[v][-1]] == n)
-    model.add(vm.inside[start] == 1)
-    if goal in keep:
-        model.add(vm.inside[goal] == 0)
-    for S in sets[start][:-1]:  # (the last, all components, holds n already)
+    if pairs is not None:
+        _choose_pair(model, vm, sets, keep, n, pairs)
+    else:
+        model.add(vm.inside[start] == 1)
+        if goal in keep:
+            model.add(vm.inside[goal] == 0)
+    for S in sets[start][:-1] if pairs is None else ():  # (all components hold n already)
         if start_counts is None:  # every placement of the n robots
             model.add(vm.low[start, S] == 0)
             model.add(vm.high[start, S] == n)
@@ -123,6 +134,29 @@ def build_invariant_model(ftg, start: int, goal: int, n: int, *, start_counts=No
         for i, team in enumerate(edge.pushers):
             _team(model, vm, sets, keep, n, j, i, u, v, edge, team)
     return model, vm
+
+
+def _choose_pair(model, vm, sets, keep, n, pairs):
+    """Exactly one pair (start, goal) of ``pairs``: the start in S with every placement
+    of the ``n`` robots within its bounds, the goal out of S."""
+    pairs = sorted({(s, g) for s, g in pairs if s in keep})
+    vm.pair = {p: model.new_bool_var(f"x[{p[0]},{p[1]}]") for p in pairs}
+    model.add_exactly_one(vm.pair.values())
+    starts: dict = {}
+    goals: dict = {}
+    for (s, g), x in vm.pair.items():
+        starts.setdefault(s, []).append(x)
+        if g in keep:
+            goals.setdefault(g, []).append(x)
+    for s, xs in sorted(starts.items()):
+        chosen = model.new_bool_var(f"start[{s}]")
+        model.add(chosen == sum(xs))
+        model.add_implication(chosen, vm.inside[s])
+        for S in sets[s][:-1]:
+            model.add(vm.low[s, S] == 0).only_enforce_if(chosen)
+            model.add(vm.high[s, S] == n).only_enforce_if(chosen)
+    for g, xs in sorted(goals.items()):
+        model.add(vm.inside[g] + sum(xs) <= 1)
 
 
 def _team(model, vm, sets, keep, n, j, i, u, v, edge, team):

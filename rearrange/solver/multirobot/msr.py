@@ -143,28 +143,14 @@ def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
 
 
 def _msr_cp(prep, points, budget, seed, stats) -> Result:
-    """P4 by the CP-SAT walk model.  The bilevel max-min is split soundly into one
-    minimisation per (start, goal) pair: MSR = max over pairs joined for some team of the
-    pair's exact minimum (``walk.cp_walk`` with ``minimize``), 0 when no pair is joined.
-    Pairs whose goal no FTG path reaches are skipped without a model."""
-    import networkx as nx
-
-    from rearrange.solver.multirobot.walk import cp_walk
+    """P4 by the CP-SAT models (``msr_model``: the invariant choosing a pair that needs
+    more robots, the walk model joining every pair)."""
+    from rearrange.solver.multirobot.msr_model import msr_by_model
 
     if points is None:
         sids = sorted(prep.ftg.nodes)
     else:
         sids = sorted({prep.locate(p) for p in points} - {None})
-    best, pair, models = 0, None, 0
-    for s in sids:
-        below = nx.descendants(prep.ftg, s)
-        for g in sids:
-            if g == s or g not in below:
-                continue
-            found, _, n, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats)
-            models += 1
-            if found == "found" and n > best:
-                best, pair = n, (s, g)
-    stats.update(msr_pairs_solved=models, msr_team_sizes_tried=0)
+    best, pair = msr_by_model(prep, sids, budget, seed, stats)
     where = None if pair is None else [prep.node_point(pair[0]), prep.node_point(pair[1])]
     return Result(Status.OPTIMAL, {"msr": best, "pair": where, "stats": stats}, stats)

@@ -103,11 +103,15 @@ def _to_walk(prep, decoded):
 
 
 def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
-            minimize=False, prove=True, stats=None):
+            minimize=False, prove=True, stats=None, at_least=0, deepen=0):
     """("found", walk, N, proven), ("none", None, None, True).  ``team``: fixed N (else
     free); ``minimize``: fewest robots, ``proven`` says whether that minimum is exact
-    (``prove=False``: the fewest over the first horizon that has a walk).
-    Raises ``LimitReached`` when the budget ends first."""
+    (``prove=False``: the fewest over the first horizon that has a walk); ``at_least``:
+    a number of robots the caller has proved necessary (a walk of that many is then
+    the fewest at once); ``deepen``: with a fixed team, the horizon is doubled this many
+    times before proofs are asked (for a caller that expects a walk: the proofs of a
+    short horizon are wasted on a walk that is merely longer).  Raises ``LimitReached``
+    when the budget ends first."""
     stats = {} if stats is None else stats
     if start == goal:
         k, n = ncomp(prep, start), team or 0
@@ -126,8 +130,9 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     size = _team_size(prep)
     # the first push takes a whole team: no walk has fewer robots than the smallest team
     # of an edge on a start-to-goal path (2 in a world of tandem pushes)
-    least = min((len(t) for u in nodes for v in prep.ftg.successors(u) if v in dg
-                 for t in prep.ftg.edges[u, v]["edge"].pushers), default=1)
+    least = max(at_least, min((len(t) for u in nodes for v in prep.ftg.successors(u)
+                               if v in dg for t in prep.ftg.edges[u, v]["edge"].pushers),
+                              default=1))
     if team is not None:
         bound = state_bound(prep, nodes, team) - 1
     else:
@@ -179,9 +184,10 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
                               minimize=minimize, start_counts=start_counts)
             was_min = minimize and team is None
             if dec is None:
-                if T >= bound or (team is not None and cannot([team], T)):
+                if T >= bound or (team is not None and deepen <= 0 and cannot([team], T)):
                     return "none", None, None, True
                 T = min(2 * T, bound)
+                deepen -= 1
                 continue
         else:  # proof: no walk of at most T steps for fewer robots than the best
             n = best[1] - 1

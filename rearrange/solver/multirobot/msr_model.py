@@ -1,0 +1,167 @@
+"""P4, the minimum sufficient robots, decided by CP-SAT models over symbolic robot counts
+(Lindzey et al. 2014, Sec. 6: "a constrained integer minimization problem with bounded
+variables").
+
+MSR = the maximum over (start, goal) pairs that some team joins of the pair's fewest
+robots, a max over pairs of a min.  Asked pair by pair (one P3 minimisation each) that is
+thousands of minimisations on a roadmap of 70 nodes, and the few whose fewest robots
+walk is longer than their first horizon spend seconds each proving the smaller team too
+small at horizons where a longer walk still exists.  Where more robots never hurt
+(``walk.monotone``: true of box and disc worlds) the question splits by the team size n
+instead:
+
+*does some pair need more than n robots?*  One inductive-invariant model
+(``encodings.multirobot_invariant`` with the pair chosen by the model: ``x[s,g]``) looks
+for a pair and a certificate that n robots cannot join it from any placement.  Feasible,
+the pair's exact P3 minimum (the walk model, ``walk.cp_walk``) is a lower bound m > n on
+the MSR, and the question is asked again for m; infeasible (or out of its deterministic
+work) it proves nothing, and
+
+*does n suffice for every pair?*  Every remaining pair gets a walk of the walk model for
+n robots, but one walk answers many pairs: every state of a node is a start placement, so
+each stretch of a walk from node a to node b is a walk for the pair (a, b), and walks
+found for n robots join where one ends in a state another passes through (the steps are
+transitions of the state graph for n robots: their closure is reachability the models
+proved).  A pair that the walk model proves n robots cannot join (its horizon bound and
+completeness threshold make that exact) is either joined by no team (``cp_walk`` without a
+team: skipped) or has a minimum m > n, which becomes the bound; monotonicity keeps what
+n robots were shown to do true for m.
+
+So the answer is exact: a pair whose proven minimum is the bound (or, when no pair needs
+more than the smallest pusher team, any pair, which needs a whole team for its first
+push), and a walk of that many robots for every pair some team joins.  Where more robots
+can hurt the split is unsound, and every pair gets its own minimisation.
+"""
+from __future__ import annotations
+
+import networkx as nx
+
+from rearrange.budget import LimitReached
+from rearrange.encodings.multirobot_invariant import build_invariant_model
+from rearrange.encodings.run import solve_cp_sat
+from rearrange.solver.multirobot import search as S
+from rearrange.solver.multirobot.prepare import ncomp
+from rearrange.solver.multirobot.walk import cp_walk, monotone
+
+#: CP-SAT's deterministic time (about seconds) the pair-choosing invariant may take per
+#: team size: deterministic, so that whether it speeds the question up does not depend on
+#: the load; running out proves nothing (the walks decide).
+CHOOSE_WORK = 30.0
+#: The walks for every pair: the horizon is doubled this many times before the walk
+#: model is asked to prove a team too small (a pair the invariant did not pick is
+#: expected to have a walk; its proofs at a short horizon would be wasted).
+DEEPEN = 3
+
+
+def msr_by_model(prep, sids, budget, seed, stats):
+    """(msr, (start, goal) or None) over the pairs of ``sids`` an FTG path joins."""
+    sset = set(sids)
+    pairs = [(s, g) for s in sids for g in sorted(nx.descendants(prep.ftg, s) & sset)]
+    stats.update(msr_pairs=len(pairs), msr_invariants=0, msr_walks=0,
+                 msr_team_sizes_tried=0)
+    if not pairs:
+        return 0, None
+    if not monotone(prep):
+        return _pair_by_pair(prep, pairs, budget, seed, stats)
+    # the first push of any pair takes a whole pusher team
+    n = min(len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers)
+    unjoined: set = set()  # pairs no team joins
+    done: set = set()      # pairs a walk of at most n robots joins
+    witness = None
+    # does some pair need more than n robots?  (the invariant picks it)
+    while True:
+        budget.check("P4 model")
+        stats["msr_team_sizes_tried"] += 1
+        pair = _pair_beyond(prep, [p for p in pairs if p not in unjoined and p not in done],
+                            n, budget, seed, stats)
+        if pair is None:
+            break
+        found, walk, m, _ = cp_walk(prep, *pair, budget, seed, minimize=True, stats=stats,
+                                    at_least=n + 1)
+        if found != "found":
+            unjoined.add(pair)
+            continue
+        n, witness = m, pair  # m > n: the invariant proved n too few
+        done |= _stretches(walk, sset)
+    # does n suffice for every pair?  (walks of the walk model, composed)
+    graph = nx.DiGraph()  # the state transitions walks for n robots took
+    reach: dict = {}
+    # the farthest pairs first: their walks are long, and their stretches join many pairs
+    far = {s: nx.single_source_shortest_path_length(prep.ftg, s) for s in sids}
+    for s, g in sorted(pairs, key=lambda p: (-far[p[0]][p[1]], p)):
+        if (s, g) in done or (s, g) in unjoined:
+            continue
+        if s not in reach:
+            reach[s] = _reached(prep, graph, s, n)
+        if g in reach[s]:
+            continue
+        budget.check("P4 model")
+        stats["msr_walks"] += 1
+        found, walk, _, _ = cp_walk(prep, s, g, budget, seed, team=n, stats=stats,
+                                    deepen=DEEPEN)
+        if found != "found":  # proved: n robots cannot; does any team?
+            found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True,
+                                        stats=stats, at_least=n + 1)
+            if found != "found":
+                unjoined.add((s, g))
+                continue
+            # a bound m > n; what n robots did, m robots do (monotone)
+            stats["msr_team_sizes_tried"] += 1
+            done |= {(a, b) for a in sids for b in _reached(prep, graph, a, n)
+                     if b in sset and b != a}
+            n, witness = m, (s, g)
+            graph, reach = nx.DiGraph(), {}
+            done |= _stretches(walk, sset)
+            continue
+        nx.add_path(graph, [state for state, _, _, _ in walk])
+        reach = {}
+    if witness is None:  # nobody needs more than the smallest team: any joined pair
+        witness = next((p for p in pairs if p not in unjoined), None)
+        if witness is None:
+            return 0, None
+    return n, witness
+
+
+def _pair_beyond(prep, pairs, n, budget, seed, stats):
+    """A pair of ``pairs`` that an inductive invariant proves ``n`` robots cannot join,
+    or ``None`` (none has one, or the model's work ran out)."""
+    if not pairs:
+        return None
+    model, vm = build_invariant_model(prep.ftg, None, None, n, pairs=pairs)
+    stats["msr_invariants"] += 1
+    try:
+        out = solve_cp_sat(model, budget, seed=seed, work=CHOOSE_WORK)
+    except LimitReached as exc:
+        if exc.what != "work":
+            raise
+        return None
+    if not out.feasible:
+        return None
+    return next(p for p, x in sorted(vm.pair.items()) if out.solver.value(x))
+
+
+def _stretches(walk, sids) -> set:
+    """The pairs (a, b) of ``sids`` that stretches of ``walk`` join."""
+    nodes = [state[0] for state, _, _, _ in walk]
+    return {(a, b) for i, a in enumerate(nodes) for b in nodes[i + 1:]
+            if a != b and a in sids and b in sids}
+
+
+def _reached(prep, graph, s, n) -> set:
+    """The nodes the walks in ``graph`` reach from a placement of ``n`` robots at s."""
+    out = set()
+    for counts in S.initial_assignments(ncomp(prep, s), n):
+        if (s, counts) in graph:
+            out |= {v for v, _ in nx.descendants(graph, (s, counts))}
+    return out
+
+
+def _pair_by_pair(prep, pairs, budget, seed, stats):
+    """Where more robots can hurt: one exact P3 minimisation per pair."""
+    best, pair = 0, None
+    for s, g in pairs:
+        found, _, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats)
+        stats["msr_walks"] += 1
+        if found == "found" and m > best:
+            best, pair = m, (s, g)
+    return best, pair
