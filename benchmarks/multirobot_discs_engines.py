@@ -108,14 +108,19 @@ def main(argv=None):
     ap.add_argument("--limit", type=float, default=10.0, help="seconds per query")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
+    load = os.getloadavg()[0]
     rows = run(args.quick, args.limit, args.seed)
-    text = table(rows)
+    load = (round(load, 2), round(os.getloadavg()[0], 2))
+    text = table(rows) + (f"\n(limit {args.limit:g} s a query; load average {load[0]} at the "
+                          f"start, {load[1]} at the end, 2 cores shared with other "
+                          "engineers' jobs)")
     out = os.path.join(HERE, "results", "multirobot_discs_engines.json")
     with open(out[:-5] + ".txt", "w") as fh:
         fh.write(text + "\n")
     with open(out, "w") as fh:
         json.dump({"seed": args.seed, "quick": args.quick, "limit": args.limit,
-                   "note": "2 cores shared with other engineers' jobs", "rows": rows},
+                   "note": "2 cores shared with other engineers' jobs",
+                   "load_average": load, "rows": rows},
                   fh, indent=1)
     print(f"written {out}")
     return 0

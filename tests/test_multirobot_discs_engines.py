@@ -84,8 +84,8 @@ def test_both_engines_agree_on_the_minimum_sufficient_robots(name):
     the pair the models return needs exactly that many robots: the propagation's reach
     sets join it with msr robots from some placement and with one fewer from none."""
     from rearrange.solver.multirobot.discs_prepare import with_prm
-    from rearrange.solver.multirobot.msr import _per_node, minimum_sufficient_robots, \
-        reach_sets
+    from rearrange.solver.multirobot.msr import (_per_node, minimum_sufficient_robots,
+                                                 reach_sets)
     from rearrange.solver.multirobot.prepare import prepared
 
     pw = with_prm(_load(name), None, None, 0)

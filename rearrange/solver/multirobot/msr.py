@@ -17,7 +17,8 @@ connected components so that one pass over the acyclic condensation makes it con
 
 The bound is finally obtained as a CP-SAT integer minimisation of sum_k m_k over the
 start node's assignments that reach the goal (``encodings.multirobot``), which must and
-does agree with the propagation.
+does agree with the propagation.  ``engine="cpsat"`` decides P4 by CP-SAT models over
+symbolic robot counts instead (``msr_model``), the cross-check of this propagation.
 """
 from __future__ import annotations
 
@@ -90,7 +91,8 @@ def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int 
 
     ``points``: optionally, object positions to restrict starts and goals to (the strata
     containing them); by default every position of Q_M^free counts.  ``engine``:
-    propagation (default) or the CP-SAT walk model, pair by pair."""
+    propagation (default) or the CP-SAT models (``msr_model``: an invariant choosing a
+    pair that needs more robots, walks of the walk model for every pair)."""
     from rearrange.solver.multirobot.planner import pick_engine
 
     budget = Budget.of(budget)
