@@ -99,3 +99,12 @@ def test_both_engines_agree_on_the_minimum_sufficient_robots(name):
     s, g = (prep.locate(p) for p in cp.plan["pair"])
     assert _per_node(prep, reach_sets(prep, msr, Budget(None)), msr)[s] >> g & 1
     assert not _per_node(prep, reach_sets(prep, msr - 1, Budget(None)), msr - 1).get(s, 0) >> g & 1
+
+
+def test_the_models_answer_of_the_minimum_sufficient_robots_is_reproducible():
+    """Same world and seed, same bound and same pair (the pair-choosing invariant runs on
+    CP-SAT's deterministic time, not on the clock)."""
+    w = _load("discs_wedge_corner")
+    a, b = (rearrange.solve(w, "msr", engine="cpsat", time_limit=120) for _ in range(2))
+    assert a.status.value == b.status.value == "optimal"
+    assert a.plan["msr"] == b.plan["msr"] and a.plan["pair"] == b.plan["pair"]
