@@ -17,7 +17,8 @@ connected components so that one pass over the acyclic condensation makes it con
 
 The bound is finally obtained as a CP-SAT integer minimisation of sum_k m_k over the
 start node's assignments that reach the goal (``encodings.multirobot``), which must and
-does agree with the propagation.
+does agree with the propagation.  ``engine="cpsat"`` decides P4 by CP-SAT models over
+symbolic robot counts instead (``msr_model``), the cross-check of this propagation.
 """
 from __future__ import annotations
 
@@ -90,7 +91,8 @@ def minimum_sufficient_robots(world, *, budget: Budget | None = None, seed: int 
 
     ``points``: optionally, object positions to restrict starts and goals to (the strata
     containing them); by default every position of Q_M^free counts.  ``engine``:
-    propagation (default) or the CP-SAT walk model, pair by pair."""
+    propagation (default) or the CP-SAT models (``msr_model``: an invariant choosing a
+    pair that needs more robots, walks of the walk model for every pair)."""
     from rearrange.solver.multirobot.planner import pick_engine
 
     budget = Budget.of(budget)
@@ -143,28 +145,14 @@ def _cp_sat_bound(prep, layers, start, goal, seed, budget) -> int:
 
 
 def _msr_cp(prep, points, budget, seed, stats) -> Result:
-    """P4 by the CP-SAT walk model.  The bilevel max-min is split soundly into one
-    minimisation per (start, goal) pair: MSR = max over pairs joined for some team of the
-    pair's exact minimum (``walk.cp_walk`` with ``minimize``), 0 when no pair is joined.
-    Pairs whose goal no FTG path reaches are skipped without a model."""
-    import networkx as nx
-
-    from rearrange.solver.multirobot.walk import cp_walk
+    """P4 by the CP-SAT models (``msr_model``: the invariant choosing a pair that needs
+    more robots, the walk model joining every pair)."""
+    from rearrange.solver.multirobot.msr_model import msr_by_model
 
     if points is None:
         sids = sorted(prep.ftg.nodes)
     else:
         sids = sorted({prep.locate(p) for p in points} - {None})
-    best, pair, models = 0, None, 0
-    for s in sids:
-        below = nx.descendants(prep.ftg, s)
-        for g in sids:
-            if g == s or g not in below:
-                continue
-            found, _, n, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats)
-            models += 1
-            if found == "found" and n > best:
-                best, pair = n, (s, g)
-    stats.update(msr_pairs_solved=models, msr_team_sizes_tried=0)
+    best, pair = msr_by_model(prep, sids, budget, seed, stats)
     where = None if pair is None else [prep.node_point(pair[0]), prep.node_point(pair[1])]
     return Result(Status.OPTIMAL, {"msr": best, "pair": where, "stats": stats}, stats)
