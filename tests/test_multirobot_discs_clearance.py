@@ -78,3 +78,48 @@ def test_the_exact_path_finder_connects_exactly_the_points_of_one_component(
         assert path[0] == (a.x, a.y) and path[-1] == (b.x, b.y)
         grid = transit_path(region, (a.x, a.y), (b.x, b.y), 0.25)
         assert grid is not None and math.dist(grid[-1], path[-1]) == 0
+
+
+#: coordinates in millimetres up to 3 m: degenerate floats (1e-221) say nothing of polygons
+MM = st.integers(0, 3000).map(lambda v: v / 1000)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(MM, MM), min_size=2, max_size=5), st.floats(0.05, 1.0),
+       st.floats(0, 1), st.floats(0, 2 * math.pi), st.floats(0, 1))
+def test_a_pusher_sweep_holds_every_point_the_disc_covers(points, radius, where, angle, depth):
+    """The executor's sweep of a pusher (step in, push, step back), with the radius
+    inflated as the planner inflates every radius (``DiscWorld.rr``: its polygons' chords
+    then lie outside the true circle), contains every point within ``radius`` of the
+    polyline, turns included: a robot parked outside it is clear."""
+    from rearrange.geometry.discs import ARC
+    from rearrange.solver.multirobot.discs_execute import _swept
+
+    sweep = _swept(points, radius * ARC + 1e-9)
+    k = min(int(where * (len(points) - 1)), len(points) - 2)
+    a, b = points[k], points[k + 1]
+    t = where * (len(points) - 1) - k
+    on = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+    inside = Point(on[0] + depth * radius * math.cos(angle),
+                   on[1] + depth * radius * math.sin(angle))
+    assert LineString(points).distance(inside) <= radius + 1e-9
+    assert sweep.covers(inside)
+
+
+def test_a_robot_parked_by_the_pushers_turn_is_clear_of_them():
+    """The two-pusher room with the object moved to the ends of the pair P4 names: the
+    fewest-robots plan used to park a robot 0.2 mm inside a pusher's sweep (the polyline
+    buffer's simplification), and the replay found them overlapping."""
+    import os
+
+    import dataclasses
+
+    w = rearrange.load(os.path.join(os.path.dirname(__file__), "..", "instances",
+                                    "multirobot", "discs_two_pushers.json"))
+    w = dataclasses.replace(w, object_start=(2.487406, 0.808969),
+                            object_goal=(1.012594, 3.191031), robot_starts=None,
+                            robot_count=None)
+    r = rearrange.solve(w, "min-robots", time_limit=240)
+    assert r.status.value in ("solved", "optimal")
+    report = rearrange.check(w, r)
+    assert report, report

@@ -120,8 +120,7 @@ class Executor:
         comps1, comps2 = robot_components(w, q1), robot_components(w, q2)
         geo = [pusher_geometry(w, q1, q2, n) for n in normals]
         blocked = [swept_object(w, q1, q2)]
-        blocked += [LineString([s1, c1, c2, s2]).buffer(2 * w.rr, quad_segs=QUAD_SEGS)
-                    for c1, c2, s1, s2 in geo]
+        blocked += [_swept([s1, c1, c2, s2], 2 * w.rr) for c1, c2, s1, s2 in geo]
         safe = parts(spaces(w).robot_free.difference(shapely.union_all(blocked)))
         regions = {}
         for r, t in sorted(targets.items()):
@@ -242,6 +241,16 @@ class Executor:
         self.push(m, q2, pushers, normals, targets, depth + 1)
 
 
+def _swept(points, radius):
+    """The region a disc of ``radius`` sweeps along the polyline ``points``, as a polygon
+    that contains it: the union of each segment's own buffer.  Not the polyline's buffer:
+    GEOS simplifies a line by up to 1 % of the distance before offsetting it, and at the
+    pushers' turn (step in, push, step back a hair) that cut a robot's parking spot 0.2 mm
+    into the sweep, so the replay found two robots overlapping."""
+    pieces = [LineString([a, b]) if a != b else Point(a) for a, b in zip(points, points[1:])]
+    return shapely.union_all([g.buffer(radius, quad_segs=QUAD_SEGS) for g in pieces])
+
+
 def _inside(s, comps, k):
     return k is not None and component_of(comps, s.representative_point()) == k
 
@@ -252,9 +261,11 @@ def execute(world, ftg, walk, robots) -> tuple[list, list]:
     first = walk[0][0][0]
     ex.q = tuple(ftg.nodes[first]["pos"])
     path = [list(ex.q)]
+    marks = []    # (index of the first step of a push, its FTG edge)
     for (node, counts), edge, team, flow in walk:
         if edge is None:
             break
+        marks.append((len(ex.steps), (edge.u, edge.v)))
         comps1 = ftg.nodes[edge.u]["comps"]
         comps2 = ftg.nodes[edge.v]["comps"]
         where = [component_of(comps1, p) for p in ex.robots]
@@ -284,7 +295,28 @@ def execute(world, ftg, walk, robots) -> tuple[list, list]:
             exc.edge = (edge.u, edge.v)  # the planner may look for a walk without it
             raise
         path.append(list(q2))
+    _replay(world, robots, ex.steps, path, marks)
     return ex.steps, path
+
+
+def _replay(world, robots, steps, path, marks) -> None:
+    """The trajectories through the independent checker before they leave the planner:
+    the executor works on buffered polygons, the checker on exact distances, and a plan
+    that fails the check is an :class:`ExecutionError` on the push it failed in (so the
+    planner looks for a walk without that edge), never a returned plan."""
+    import dataclasses
+
+    from rearrange.geometry.discs_check import check_plan
+
+    ends = dataclasses.replace(world, object_start=tuple(path[0]), object_goal=tuple(path[-1]))
+    report = check_plan(ends, robots, [(s["object"], s["robots"]) for s in steps])
+    if report.valid:
+        return
+    exc = ExecutionError(f"the trajectories fail the replay at step {report.step}: "
+                         f"{report.message}")
+    if report.step is not None:
+        exc.edge = next((edge for first, edge in reversed(marks) if first <= report.step), None)
+    raise exc
 
 
 __all__ = ["execute", "ExecutionError", "pusher_teams"]
