@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import functools
 import re
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Iterable
 
 if TYPE_CHECKING:
     import numpy as np
@@ -69,7 +69,7 @@ def label_cells(free: bytes | bytearray, H: int, W: int) -> tuple[list[int], int
     padded = b"\x00".join([free[r * W:(r + 1) * W] for r in range(H)])
     spans = [m.span() for m in _RUNS.finditer(padded)]
     n = len(spans)
-    parent = list(range(n))
+    contacts = []
     j = 0
     for i, (s, e) in enumerate(spans):
         lo, hi = s + Wp, e + Wp          # the interval below this run
@@ -77,29 +77,43 @@ def label_cells(free: bytes | bytearray, H: int, W: int) -> tuple[list[int], int
             j += 1
         k = j
         while k < n and spans[k][0] < hi:
-            a, b = i, k                  # a < b: the root of a component is its first run
-            while parent[a] != a:
-                parent[a] = a = parent[parent[a]]
-            while parent[b] != b:
-                parent[b] = b = parent[parent[b]]
-            if a < b:
-                parent[b] = a
-            elif b < a:
-                parent[a] = b
+            contacts.append((i, k))
             k += 1
+    label, count = _number_runs(n, contacts)
     lab = [0] * (H * W)
-    label = [0] * n
-    count = 0
     for i, (s, e) in enumerate(spans):
-        p = parent[i]
-        if p == i:
-            count += 1
-            v = label[i] = count
-        else:
-            v = label[i] = label[p]      # p < i: already numbered
+        v = label[i]
         r = s // Wp                      # back to unpadded cells
         lab[s - r:e - r] = [v] * (e - s)
     return lab, count
+
+
+def _number_runs(nruns: int, contacts: Iterable[tuple[int, int]],
+                 first: int = 0) -> tuple[list[int], int]:
+    """``(label, count)``: the component label 1..count of each run ``first`` ..
+    ``first + nruns - 1`` (runs numbered in raster order), given the pairs of runs that
+    touch; a union-find whose roots are the smallest run, so that components are numbered
+    in the raster order of their first cell, as ``scipy.ndimage.label`` numbers them."""
+    parent = list(range(first + nruns))
+    for a, b in contacts:
+        while parent[a] != a:
+            parent[a] = a = parent[parent[a]]
+        while parent[b] != b:
+            parent[b] = b = parent[parent[b]]
+        if a < b:
+            parent[b] = a
+        elif b < a:
+            parent[a] = b
+    label = [0] * (first + nruns)
+    count = 0
+    for r in range(first, first + nruns):
+        p = parent[r]
+        if p == r:
+            count += 1
+            label[r] = count
+        else:
+            label[r] = label[p]    # p < r: already numbered
+    return label, count
 
 
 def label4(free: np.ndarray) -> tuple[np.ndarray, int]:
@@ -152,26 +166,8 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     first[1:] &= ~both[:-1]
     first[::W] = both[::W]
     cells = np.flatnonzero(first)
-    parent = list(range(nruns + 1))
-    for b, a in zip(run_of[cells].tolist(), run_of[cells + W].tolist()):
-        # b: the upper run (smaller number), a: the lower; roots are the smallest run
-        while parent[a] != a:
-            parent[a] = a = parent[parent[a]]
-        while parent[b] != b:
-            parent[b] = b = parent[parent[b]]
-        if a < b:
-            parent[b] = a
-        elif b < a:
-            parent[a] = b
-    label = [0] * (nruns + 1)
-    count = 0
-    for r in range(1, nruns + 1):
-        p = parent[r]
-        if p == r:
-            count += 1
-            label[r] = count
-        else:
-            label[r] = label[p]    # p < r: already numbered
+    label, count = _number_runs(nruns, zip(run_of[cells].tolist(), run_of[cells + W].tolist()),
+                                first=1)
     # np.take, not fancy indexing: out of memory (a search at its memory limit), numpy's
     # fancy indexing was seen to crash the process where take raises MemoryError
     lab = np.take(np.array(label, dtype=np.int32), run_of)
