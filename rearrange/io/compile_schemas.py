@@ -8,8 +8,8 @@ which Python imports from their bytecode in a fraction of a millisecond.  Each m
 records the SHA-256 of the schema it was made from; :func:`rearrange.io.schema.conforms`
 uses it only while that matches the shipped schema, and compiles otherwise, so an edited
 schema is never checked by stale code (a test also fails until the modules are made
-again).  The generated code raises its own ``ValueError`` subclass instead of importing
-fastjsonschema's.
+again).  The generated code raises the ``ValueError`` subclass of
+:mod:`rearrange.io.compiled` instead of importing fastjsonschema's.
 
     python -m rearrange.io.compile_schemas        # after editing a schema in SHIPPED
 """
@@ -27,19 +27,7 @@ SHIPPED = ("grid-push", "plan-grid-push")
 OUT = Path(__file__).with_name("compiled")
 
 _IMPORT = "from fastjsonschema import JsonSchemaValueException, JsonSchemaValuesException\n"
-_OWN = '''
-
-class JsonSchemaValueException(ValueError):
-    """A document that does not conform (the name of fastjsonschema's class)."""
-
-    def __init__(self, message, value=None, name=None, definition=None, rule=None):
-        super().__init__(message)
-        self.message, self.value, self.name = message, value, name
-        self.definition, self.rule = definition, rule
-
-
-JsonSchemaValuesException = JsonSchemaValueException
-'''
+_OWN = "from rearrange.io.compiled import JsonSchemaValueException, JsonSchemaValuesException\n"
 
 
 def module_name(name: str) -> str:

@@ -4,18 +4,7 @@
 SCHEMA_SHA256 = "0bd2f6fff60ad96788bac536f913c7646c7e8453ba51839086d500b0acc45855"
 VERSION = "2.22.3"
 from decimal import Decimal
-
-
-class JsonSchemaValueException(ValueError):
-    """A document that does not conform (the name of fastjsonschema's class)."""
-
-    def __init__(self, message, value=None, name=None, definition=None, rule=None):
-        super().__init__(message)
-        self.message, self.value, self.name = message, value, name
-        self.definition, self.rule = definition, rule
-
-
-JsonSchemaValuesException = JsonSchemaValueException
+from rearrange.io.compiled import JsonSchemaValueException, JsonSchemaValuesException
 
 
 NoneType = type(None)

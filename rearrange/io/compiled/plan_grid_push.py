@@ -4,18 +4,7 @@
 SCHEMA_SHA256 = "20c68a7eb5cb5fa4f6bbd7cc93bb43d7d833f66ff84aaf20990f006e959e7084"
 VERSION = "2.22.3"
 from decimal import Decimal
-
-
-class JsonSchemaValueException(ValueError):
-    """A document that does not conform (the name of fastjsonschema's class)."""
-
-    def __init__(self, message, value=None, name=None, definition=None, rule=None):
-        super().__init__(message)
-        self.message, self.value, self.name = message, value, name
-        self.definition, self.rule = definition, rule
-
-
-JsonSchemaValuesException = JsonSchemaValueException
+from rearrange.io.compiled import JsonSchemaValueException, JsonSchemaValuesException
 
 
 NoneType = type(None)
