@@ -31,7 +31,7 @@ from rearrange.solver.pebble.roadmap import MOVE, SWITCH, TRANSFER, TRANSIT
 _EPS = 1e-9        # scipy's csgraph drops zero weights; switch edges get this instead
 _MEMO = 32         # paths remembered per pair of poses (the most recent)
 _SETS = 20000      # connectivity answers remembered (one per set of blocking poses)
-_SMALL = 3         # bounds up to this: conflict sets tried one by one (_small_conflict_set)
+_SMALL = 4         # bounds up to this: conflict sets tried one by one, on the reach table
 
 
 @dataclass(frozen=True)
@@ -100,6 +100,7 @@ class ConflictSearch:
         self._reach_memo: dict = {}            # blocked poses -> transit vertices reached
         self._transfer_memo: dict = {}         # blocked poses -> transfer components
         self._rpg_memo: dict = {}              # RPG pose set -> RPGConflicts
+        self._table_memo: dict = {}            # (RPG pose set, size) -> ReachTable
         self.grasps = {}
         for t in self.switch:
             self.grasps.setdefault(int(rm.pose[t]), []).append(t)
@@ -136,6 +137,17 @@ class ConflictSearch:
             memo[0].append((self._touched(path), path))
             del memo[0][:-_MEMO]
         return path
+
+    def maybe_free(self, table, p: int, p2: int) -> bool:
+        """False when, with every pose of ``table``'s pose set but ``p`` and ``p2``
+        occupied, no grasp of ``p`` or none of ``p2`` is reached from q_s: then
+        :meth:`free_path` has no answer.  Read off the RPG's reach table, so that CREATE_RPG
+        runs the memoised connectivity of :meth:`free_path_exists` only for the pairs that
+        pass (most pairs of a crowded RPG fail here)."""
+        there = table.bit((p2,))
+        home = table.bit((p,))
+        return (any(table.under(t) >> there & 1 for t in self.grasps.get(p, []))
+                and any(table.under(t) >> home & 1 for t in self.grasps.get(p2, [])))
 
     def free_path_exists(self, p: int, p2: int, occupied) -> bool:
         """Whether :meth:`free_path` has an answer, from connectivity alone: the reach segment
@@ -317,7 +329,13 @@ class ConflictSearch:
         tries (a minimum-label path problem), so ``bound`` is what keeps it cheap: CREATE_RPG
         passes the RPG's blank count, as no larger set can ever be emptied (see
         :func:`~rearrange.solver.pebble.rpg.create_rpg`)."""
-        fast = self.free_path(p, p2, occupied)
+        if bound is not None and len(set(occupied) | {p, p2}) <= 52:
+            # CREATE_RPG's question: its reach table (built for the pair's free test)
+            # settles most pairs without a connectivity labelling
+            table = self.rpg_reach(set(occupied) | {p, p2}, max(1, bound))
+            fast = self.free_path(p, p2, occupied) if self.maybe_free(table, p, p2) else None
+        else:
+            fast = self.free_path(p, p2, occupied)
         if fast is not None:
             return fast
         if bound is not None and bound <= 1:
@@ -364,16 +382,64 @@ class ConflictSearch:
                 del self._rpg_memo[next(iter(self._rpg_memo))]
         return found
 
+    def rpg_reach(self, poses, size: int):
+        """The :class:`~rearrange.solver.pebble.rpg_reach.ReachTable` of a pose set (the last
+        few kept: CREATE_RPG asks about one RPG's pairs in a row)."""
+        from rearrange.solver.pebble.rpg_reach import ReachTable
+
+        key = (frozenset(int(p) for p in poses), int(size))
+        found = self._table_memo.get(key)
+        if found is None:
+            found = self._table_memo[key] = ReachTable(self, key[0], key[1])
+            while len(self._table_memo) > 4:
+                del self._table_memo[next(iter(self._table_memo))]
+        return found
+
     def _small_conflict_set(self, p, p2, others, bound, budget=None):
         """The smallest conflict set below ``bound`` (small), or None: the sets of each size
-        in turn, each decided by :meth:`free_path_exists`.  Its connectivity answers depend
-        on sets of poses that all the pairs of one RPG share (the RPG's poses less the pair
-        and less the set tried), so most are memoised already; for sets of one or two poses
-        this is far cheaper than building the contracted graph of :meth:`_min_conflict_set`
-        for every pair."""
+        in turn (the first in ``itertools.combinations`` order), each decided as
+        :meth:`free_path_exists` decides, its reach and retract segments read off the RPG's
+        :class:`~rearrange.solver.pebble.rpg_reach.ReachTable` (one table answers every
+        pair and every set tried, where a sparse labelling per blocking set was most of
+        CREATE_RPG's time), its transfer from the memoised transfer components (asked only
+        when both ends are reached).  For sets of one to three poses this is far cheaper
+        than the label-setting search on the contracted graph."""
         rest = mask_of(others) & ~((1 << p) | (1 << p2))
         if not self._exists(p, p2, 0):
             return None                           # no path even on an empty shelf
+        table = self.rpg_reach(set(others) | {p, p2}, bound)
+        # per grasp: its transfer twin and the sets of empty poses under which it is reached
+        reach = [(self.switch[t], table.under(t)) for t in self.grasps.get(p, [])]
+        back = [(self.switch[t], table.under(t)) for t in self.grasps.get(p2, [])]
+        if not any(r for _, r in reach) or not any(r for _, r in back):
+            return None
+        lp, lq = 1 << table.local[p], 1 << table.local[p2]
+        local = [1 << table.local[o] for o in others]
+        for size in range(1, bound):
+            for subset in itertools.combinations(range(len(others)), size):
+                if budget is not None:
+                    budget.tick("minimum-conflict path")
+                s = sum(local[i] for i in subset)
+                there = table.number[s | lq]      # reach: p2 and the set empty, p occupied
+                ends = [f for f, r in reach if r >> there & 1]
+                if not ends:
+                    continue
+                home = table.number[s | lp]       # retract: p and the set empty
+                targets = [f for f, r in back if r >> home & 1]
+                if not targets:
+                    continue
+                chosen = [others[i] for i in subset]
+                comp = self._transfer_components(rest & ~mask_of(chosen))
+                if set(comp[ends].tolist()) & set(comp[targets].tolist()):
+                    return frozenset(chosen)
+        return None
+
+    def _small_conflict_set_by_labelling(self, p, p2, others, bound, budget=None):
+        """:meth:`_small_conflict_set` with one memoised sparse labelling per blocking set
+        (the reference the tests compare the reach tables with)."""
+        rest = mask_of(others) & ~((1 << p) | (1 << p2))
+        if not self._exists(p, p2, 0):
+            return None
         for size in range(1, bound):
             for subset in itertools.combinations(others, size):
                 if budget is not None:

@@ -100,10 +100,17 @@ def create_rpg(search, poses, cache=None, budget=None, k: int | None = None) -> 
             cache[key] = search_fn(p, p2, others, *extra, **({"budget": budget} if extra else {}))
         return cache[key]
 
+    # which grasps the empty arm reaches with all but a few of the RPG's poses occupied,
+    # for every such few at once: it settles most pairs' free test and every set the
+    # bounded minimum-conflict search tries (rpg_reach.py)
+    table = search.rpg_reach(poses, max(1, bound or 1)) if len(poses) <= 52 else None
     edges, pending = {}, []
     for i, p in enumerate(poses):
         for p2 in poses[i + 1:]:
             others = frozenset(poses) - {p, p2}
+            if table is not None and not search.maybe_free(table, p, p2):
+                pending.append((p, p2, others))
+                continue
             path = cached("free", search.free_path, p, p2, others)
             if path is not None:
                 edges[(p, p2)] = path
