@@ -6,12 +6,17 @@ import itertools
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_pebble_fixtures import (  # noqa: F401
+    TINY,
+    pebble_cache,
+    tiny_roadmap,
+    tiny_search,
+    tiny_world,
+)
 
 from rearrange.solver.pebble.mcp import mask_of
 from rearrange.solver.pebble.roadmap import TRANSIT
 from rearrange.solver.pebble.rpg_reach import ReachTable
-
-from test_pebble_fixtures import TINY, pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
 
 
 def _pose_set(data, P, least=2):
