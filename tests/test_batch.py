@@ -256,3 +256,22 @@ def test_dask_groups_cover_the_tasks_and_shrink_to_single_tasks(n, threads):
     assert sizes == sorted(sizes, reverse=True)
     tail = min(n, threads * GROUPS_PER_THREAD)
     assert sizes[len(sizes) - tail:] == [1] * tail
+
+
+def test_a_worker_whose_pool_has_gone_ends_quietly():
+    """A worker started as the pool closes (a replacement for one that crashed at the end
+    of a batch) finds its pipe closed: it returns instead of raising BrokenPipeError,
+    which multiprocessing would print as a traceback."""
+    import multiprocessing as mp
+    import signal
+
+    from rearrange.batch.pool import _worker_main
+
+    ours, theirs = mp.Pipe()
+    ours.close()
+    handler = signal.getsignal(signal.SIGINT)
+    try:
+        assert _worker_main(theirs) is None
+    finally:
+        signal.signal(signal.SIGINT, handler)
+        theirs.close()

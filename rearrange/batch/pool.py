@@ -45,16 +45,22 @@ def _worker_main(conn) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from rearrange.batch.worker import run_task
 
-    conn.send("ready")
-    while True:
-        try:
-            msg = conn.recv()
-        except (EOFError, OSError):
-            return
-        if msg is None:
-            return
-        tid, payload = msg
-        conn.send((tid, run_task(payload)))
+    # a pipe the pool has closed (the batch ended, or gave up on this worker) ends the
+    # worker quietly: a send into it raises BrokenPipeError, which would otherwise print
+    # a traceback as the worker exits
+    try:
+        conn.send("ready")
+        while True:
+            try:
+                msg = conn.recv()
+            except (EOFError, OSError):
+                return
+            if msg is None:
+                return
+            tid, payload = msg
+            conn.send((tid, run_task(payload)))
+    except (BrokenPipeError, OSError):
+        return
 
 
 class _Worker:
