@@ -34,7 +34,13 @@ _CORRALS = Option("corrals", bool, True, "composite search: PI-corral pruning an
 _PACKING = Option("packing", bool, True, "composite search, except A* at weight 1: also "
                   "push the body just moved to the next goal of a packing order found by "
                   "retrograde search, as one step (one-cell bodies)")
-_SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING)
+_TUNNELS = Option("tunnels", bool, True, "composite search, except A* at weight 1: push a "
+                  "body on through a one-wide tunnel as one step (one-cell bodies)")
+_LEARNED = Option("learned", bool, True, "composite search, with --deadlocks: cut the "
+                  "deadlock patterns of 2-4 bodies a bounded sub-search proves dead "
+                  "(one-cell bodies)")
+_SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING, _TUNNELS,
+           _LEARNED)
 
 
 def _weight(default):
@@ -101,7 +107,8 @@ METHODS = {
                    proves_infeasibility=True),
         options=(_weight(1.0),) + _SEARCH,
         stats=stats_keys("states", "expanded", "generated", "dead_ends", "deadlocks_freeze",
-                         "deadlocks_corral", "corral_pruned", "goal_macros")),
+                         "deadlocks_corral", "corral_pruned", "goal_macros",
+                         "tunnel_macros", "deadlocks_learned")),
 }
 DEFAULT_METHOD = "elplan"
 

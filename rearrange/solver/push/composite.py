@@ -173,7 +173,8 @@ class _CCS:
 def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_000,
                      heuristic=None, weight: float | str | None = 1.0, macros: bool = False,
                      progress: bool = False, max_memory: float | None = None,
-                     deadlocks: bool = True, corrals: bool = True, packing: bool = True):
+                     deadlocks: bool = True, corrals: bool = True, packing: bool = True,
+                     tunnels: bool = True, learned: bool = True):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
     (the time, ``max_states`` generated states or ``max_memory`` megabytes of the process
     ran out: ``stats["limit"]`` says which).
@@ -187,7 +188,11 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
     PI-corral when there is one (:mod:`~rearrange.solver.push.corral`: a plan of the fewest
     pushes survives, so every guarantee stays); ``packing`` adds goal macros along a
     packing order (:mod:`~rearrange.solver.push.packing`: extra successors, so
-    completeness stays; not at weight 1).  OPTIMAL is claimed only when the search is uninformed
+    completeness stays; not at weight 1); ``tunnels`` pushes a body on through a one-wide
+    tunnel as one step (:mod:`~rearrange.solver.push.tunnel`: a plan of the fewest pushes
+    survives; not at weight 1); ``learned`` (with ``deadlocks``) adds the deadlock patterns
+    a bounded sub-search proves during the search (:mod:`~rearrange.solver.push.learned`:
+    they only cut states with no plan).  OPTIMAL is claimed only when the search is uninformed
     or A* with weight 1 (the heuristic must then be consistent).
     """
     # the search makes millions of small objects and no reference cycles: the cyclic
@@ -207,7 +212,7 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
                    quiet=not progress)
     try:
         return _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory,
-                       deadlocks, corrals, packing)
+                       deadlocks, corrals, packing, tunnels, learned)
     finally:
         bar.close()
         if enabled:
@@ -275,7 +280,7 @@ def _bar_by_states(max_states, max_memory) -> bool:
 
 
 def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
-            corrals, packing):
+            corrals, packing, tunnels=True, learned=True):
     by_states = _bar_by_states(max_states, max_memory)
     ccs = _CCS(world)
     W = ccs.W
@@ -303,12 +308,25 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if not packer.applies:
             packer = None
 
+    tunnel = None
+    if tunnels and heuristic is not None and weight != 1:
+        from rearrange.solver.push.tunnel import TunnelMacros
+        tunnel = TunnelMacros(world)
+        if not (tunnel.applies and tunnel.any):
+            tunnel = None
+    table = None
+    if learned and freeze is not None:
+        from rearrange.solver.push.learned import DeadlockTable
+        table = DeadlockTable(world, budget)
+        if not table.applies:
+            table = None
+
     orders = _orders(world, ccs, heuristic, weight)
 
     # the tests' counters are kept (0) where a test does not apply: one set of keys
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0,
              "deadlocks_freeze": 0, "deadlocks_corral": 0, "corral_pruned": 0,
-             "goal_macros": 0}
+             "goal_macros": 0, "tunnel_macros": 0, "deadlocks_learned": 0}
 
     def priority(g, anchors, robot, old=None, moved=(), frozen=0):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
@@ -322,6 +340,9 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                                        range(len(anchors)), frozen, robot)
             if dead:
                 stats["deadlocks_freeze"] += 1
+                return None
+            if table is not None and old is not None and table.dead(anchors, moved[0]):
+                stats["deadlocks_learned"] += 1
                 return None
         h = heuristic.bound(terms)
         return [order(g, anchors, h, moved) for order in orders], terms, frozen
@@ -398,15 +419,25 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         for p2, name2, new, q, moved in ccs.pushes(anchors, occ, lab, k):
             if allowed is not None and (moved[0], name2) not in allowed:
                 continue
-            pr = priority(g + 1, new, q, terms, moved, frozen)
+            run = tunnel.run(occ, moved[0], new[moved[0]], name2) if tunnel else None
+            if run:
+                # pushed on through the tunnel: the robot ends behind the body
+                i, d = moved[0], ccs.step[name2]
+                steps2 = pack.steps([(p2, name2)] + [(c - 2 * d, name2) for c in run])
+                new = new[:i] + (run[-1],) + new[i + 1:]
+                q = run[-1] - d
+                stats["tunnel_macros"] += 1
+            else:
+                steps2 = pack.push(p2, name2)
+            g2 = g + 1 + (len(run) if run else 0)
+            pr = priority(g2, new, q, terms, moved, frozen)
             if pr is None:
                 stats["dead_ends"] += 1
                 continue
             tie += 1
             stats["generated"] += 1
-            queue(pr[0], tie, g + 1, pack.key(new, q), pack.terms(pr[1]), pr[2], key,
-                  pack.push(p2, name2))
-            if macros and len(moved) == 1:
+            queue(pr[0], tie, g2, pack.key(new, q), pack.terms(pr[1]), pr[2], key, steps2)
+            if macros and len(moved) == 1 and not run:
                 roll = _rollout(ccs, heuristic, new, q, moved[0], pr[1])
                 if roll is not None:
                     new2, q2, terms2, more = roll

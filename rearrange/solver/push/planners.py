@@ -154,7 +154,8 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  fallback: bool = True, weight: float | str | None = "novelty",
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
-                 corrals: bool = True, perturb: bool = True, packing: bool = True) -> Result:
+                 corrals: bool = True, perturb: bool = True, packing: bool = True,
+                 tunnels: bool = True, learned: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -191,7 +192,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
         alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,
                           macros=macros, progress=progress, static_test=False,
                           max_memory=max_memory, deadlocks=deadlocks, corrals=corrals,
-                          packing=packing)
+                          packing=packing, tunnels=tunnels, learned=learned)
     except LimitReached:
         alt = Result(Status.LIMIT, {"evidence": ["composite search budget ran out (time)"]},
                      {"time_total": round(time.perf_counter() - t0, 6)})
@@ -402,6 +403,7 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
                 weight: float | str | None = 1.0, max_states: int | None = None,
                 macros: bool = False, max_memory: float | None = None,
                 deadlocks: bool = True, corrals: bool = True, packing: bool = True,
+                tunnels: bool = True, learned: bool = True,
                 static_test: bool = True) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
@@ -418,7 +420,9 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     :data:`DEFAULT_MAX_MEMORY_MB` without one); ``max_states``: an optional cap on the states generated.  ``deadlocks``: cut
     freeze deadlocks (:mod:`~rearrange.solver.push.deadlock`); ``corrals``: PI-corral
     pruning and corral deadlocks (:mod:`~rearrange.solver.push.corral`); ``packing``: goal
-    macros along a packing order, except at weight 1 (:mod:`~rearrange.solver.push.packing`)."""
+    macros along a packing order, except at weight 1 (:mod:`~rearrange.solver.push.packing`);
+    ``tunnels``: tunnel macros, except at weight 1 (:mod:`~rearrange.solver.push.tunnel`);
+    ``learned``: the learned deadlock table (:mod:`~rearrange.solver.push.learned`)."""
     budget = Budget.of(budget)
     from rearrange.solver.push.ccs_heuristic import PushLowerBound
     from rearrange.solver.push.composite import composite_search
@@ -445,7 +449,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     status, segments, out = composite_search(world, budget, max_states, heuristic=h,
                                              weight=weight, macros=macros, progress=progress,
                                              max_memory=max_memory, deadlocks=deadlocks,
-                                             corrals=corrals, packing=packing)
+                                             corrals=corrals, packing=packing,
+                                             tunnels=tunnels, learned=learned)
     extra.update(out)
     seq = f"{world.max_chain}-sequential"
     cls = {Status.OPTIMAL: seq, Status.SOLVED: seq, Status.INFEASIBLE: "infeasible"}.get(

@@ -1,0 +1,180 @@
+"""A deadlock table learned during the composite search (one-cell bodies, ``max_chain`` 1),
+beyond the paper.
+
+The learned deadlock patterns of Sokoban solvers (Junghanns & Schaeffer, AIJ 2001, Sec. 4,
+"pattern searches"; YASS, Sokolution): a small set of bodies, here the body just pushed
+and up to three bodies around it, is proved dead by a bounded sub-search on the walls with
+those bodies alone; the pattern is stored, and any later state that holds it is cut.
+
+**The sub-search.**  On the world with only the pattern's bodies (every other body
+removed), breadth-first search over (the pattern's anchors, the robot's region), from
+every region the robot could stand in, through the legal single pushes.  It *succeeds* at
+a state where every pattern body is on a goal it may end on -- or, to stop early on the
+patterns that are plainly alive, where every cell the pattern started on is empty.  It
+fails when it exhausts every state reachable without a success; it gives up (unknown,
+the pattern is kept alive) after :data:`SUB_NODES` states.
+
+**Why a failed pattern is dead.**  Take a state that holds the pattern and has a plan.
+Remove the other bodies: every push of the plan that moves a pattern body is still legal
+(fewer bodies only free cells: the robot reaches more, each destination is still free),
+and the pushes of the removed bodies are dropped.  So from the robot's region of the sub-
+world that holds its cell, the sub-search reaches the pattern's bodies all on their goals,
+a success (an earlier success only stops it sooner).  Extra success states never make a
+live pattern fail.  A pattern that fails from every robot region is therefore dead wherever
+the robot is and whatever the other bodies do, and the table holds only such patterns:
+it cuts only states with no plan, so every guarantee of the search stays.
+
+A pattern is a set of (cell, goal set) pairs: bodies that may end on the same goals are
+interchangeable in it, so one pattern serves every labelling of equal bodies.
+"""
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from rearrange.geometry.grid import GridWorld
+
+#: States one pattern's sub-search may visit before it gives up (the pattern kept alive).
+SUB_NODES = 200
+#: Most bodies around the pushed one in a pattern.
+MAX_OTHERS = 3
+
+
+class DeadlockTable:
+    """Dead patterns proved by sub-searches, and their matching in later states."""
+
+    def __init__(self, world: GridWorld, budget=None):
+        self.applies = world.max_chain == 1 and all(b.shape == ((0, 0),)
+                                                    for b in world.bodies)
+        if not self.applies:
+            return
+        self.budget = budget
+        H, W = world.shape
+        self.W, self.cells = W, H * W
+        walls = np.asarray(world.walls, dtype=bool)
+        self.free0 = (~walls).ravel().tolist()
+        # the neighbours of each free cell, in the order u, l, r, d (none off the grid)
+        self.nbrs = []
+        for p in range(H * W):
+            r, c = divmod(p, W)
+            self.nbrs.append([q for q, ok in ((p - W, r > 0), (p - 1, c > 0), (p + 1, c < W - 1),
+                                              (p + W, r < H - 1)) if ok and self.free0[q]])
+        self.goals = [frozenset(g[0] * W + g[1] for g in world.goal_anchors(i))
+                      for i in range(world.n)]
+        # the 8 cells around a cell, nearest first (the sides, then the corners)
+        self.around = [-W, -1, 1, W, -W - 1, -W + 1, W - 1, W + 1]
+        self.known: dict = {}  # pattern -> dead (bool), every pattern tried
+        self.dead_at: dict = {}  # cell -> dead patterns holding that cell
+        self.tried = 0
+
+    def dead(self, anchors, i: int) -> bool:
+        """Whether the state holds a dead pattern around body i (the body just pushed)."""
+        b = anchors[i]
+        at = {a: j for j, a in enumerate(anchors)}
+        goals = self.goals
+        for pat in self.dead_at.get(b, ()):
+            if all(at.get(c, -1) >= 0 and goals[at[c]] == g for c, g in pat):
+                return True
+        W = self.W
+        r, c = divmod(b, W)
+        others = []
+        for o in self.around:
+            q = b + o
+            j = at.get(q)
+            if j is not None and abs(q // W - r) <= 1 and abs(q % W - c) <= 1:
+                others.append(j)
+                if len(others) == MAX_OTHERS:
+                    break
+        if not others:
+            return False
+        members = [i] + others
+        if all(anchors[j] in goals[j] for j in members):
+            return False  # every body home: a goal pattern, not worth a sub-search
+        pat = frozenset((anchors[j], goals[j]) for j in members)
+        dead = self.known.get(pat)
+        if dead is None:
+            dead = self._prove(pat)
+            self.known[pat] = dead
+            if dead:
+                for cell, _ in pat:
+                    self.dead_at.setdefault(cell, []).append(pat)
+        return dead
+
+    def _regions(self, occupied) -> list:
+        """The smallest cell of every region of free cells around ``occupied``."""
+        seen = set(occupied)
+        out = []
+        for p in range(self.cells):
+            if self.free0[p] and p not in seen:
+                out.append(p)
+                seen.add(p)
+                stack = [p]
+                while stack:
+                    x = stack.pop()
+                    for y in self.nbrs[x]:
+                        if y not in seen:
+                            seen.add(y)
+                            stack.append(y)
+        return out
+
+    def _region(self, occupied, start) -> tuple:
+        """(the cells of the robot's region from ``start``, its smallest cell)."""
+        seen = {start}
+        stack = [start]
+        nbrs = self.nbrs
+        while stack:
+            x = stack.pop()
+            for y in nbrs[x]:
+                if y not in seen and y not in occupied:
+                    seen.add(y)
+                    stack.append(y)
+        return seen, min(seen)
+
+    def _prove(self, pat) -> bool:
+        """Whether the sub-search fails from every robot region (the pattern is dead)."""
+        if self.budget is not None:
+            self.budget.tick()
+        self.tried += 1
+        cells0 = tuple(sorted(c for c, _ in pat))
+        goal_of = dict(pat)
+        goals = tuple(goal_of[c] for c in cells0)  # goal set of each pattern body, in order
+        W = self.W
+        steps = (-W, -1, 1, W)
+        start_cells = set(cells0)
+        seen: set = set()
+        nodes = 0
+        for start in self._regions(set(cells0)):
+            if (cells0, start) in seen:
+                continue
+            dq = deque([(cells0, start)])
+            seen.add((cells0, start))
+            while dq:
+                cells, robot = dq.popleft()
+                nodes += 1
+                if nodes > SUB_NODES:
+                    return False  # unknown: kept alive
+                occupied = set(cells)
+                region, _ = self._region(occupied, robot)
+                for k, x in enumerate(cells):
+                    for d in steps:
+                        behind, dest = x - d, x + d
+                        if behind not in region or behind not in self.nbrs[x] \
+                                or not self._can_step(x, d, dest) or dest in occupied:
+                            continue
+                        new = list(cells)
+                        new[k] = dest
+                        if all(new[m] in goals[m] for m in range(len(new))) or \
+                                start_cells.isdisjoint(new):
+                            return False  # a success: the pattern is alive
+                        nocc = occupied - {x} | {dest}
+                        _, rmin = self._region(nocc, x)
+                        key = (tuple(new), rmin)
+                        if key not in seen:
+                            seen.add(key)
+                            dq.append(key)
+        return True
+
+    def _can_step(self, x: int, d: int, dest: int) -> bool:
+        """A free cell ``dest`` one step ``d`` from ``x`` (not across the grid's edge)."""
+        return 0 <= dest < self.cells and dest in self.nbrs[x]
