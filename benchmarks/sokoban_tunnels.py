@@ -7,7 +7,8 @@ worker process of the batch layer, the variants of a level one after the other (
 see about the same load): ``base`` (``tunnels`` and ``learned`` off: the search before
 them), ``tunnels``, ``learned`` and ``both`` (the new default).  The table gives, per level
 and variant, the status, the seconds and the nodes the composite search expanded, and the
-counts of tunnel macros and learned-deadlock cuts; every plan is replayed by the checker
+counts of tunnel macros and learned-deadlock cuts ("- exp": the time ran out inside a step of
+the search, which then reports no counts); every plan is replayed by the checker
 (``valid``).  The summary counts levels solved and the summed expansions on the levels
 every variant solved.
 
@@ -90,7 +91,7 @@ def main(argv=None):
             r = by[(k, v)]
             s = (f"**{r['seconds']:.1f} s**" if r["solved"] else f"{r['status']} "
                  f"{r['seconds']:.0f} s")
-            s += f", {r['expanded'] or 0} exp"
+            s += f", {r['expanded']} exp" if r["expanded"] is not None else ", - exp"
             if r["tunnel_macros"]:
                 s += f", {r['tunnel_macros']} tun"
             if r["learned"]:

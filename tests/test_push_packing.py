@@ -118,3 +118,33 @@ def test_the_order_is_none_when_no_goal_can_be_emptied():
     walls = np.ones((3, 3), dtype=bool)
     walls[1, 1] = False  # one goal cell walled in: no body can ever be pulled off it
     assert packing_order(walls.ravel(), 3, 3, [4]) is None
+
+
+@FAST
+@given(sokoban_worlds(max_bodies=3))
+def test_a_remembered_failed_macro_search_answers_as_a_fresh_one(w):
+    """The memo of exhausted macro searches changes no answer: every reachable state and
+    body asked of one PackingMacros, in turn, gets the answer of a new one."""
+    from test_push_deadlock import _reachable
+    from rearrange.geometry.label import label4
+
+    shared = PackingMacros(w)
+    if not shared.applies:
+        return
+    H, W = w.shape
+    asked = 0
+    for c in _reachable(w, limit=300):
+        anchors = tuple(a[0] * W + a[1] for a in c.anchors)
+        target_goal = shared.next_goal(anchors)
+        if target_goal is None:
+            continue
+        free = ~np.asarray(w.walls, dtype=bool)
+        for r, cc in c.anchors:
+            free[r, cc] = False
+        lab = label4(free)[0].ravel().tolist()
+        k = lab[c.robot[0] * W + c.robot[1]]
+        for i in range(w.n):
+            got = shared.macro(anchors, lab, k, i, target_goal)
+            assert got == PackingMacros(w).macro(anchors, lab, k, i, target_goal)
+            asked += 1
+    target(float(asked))

@@ -38,6 +38,8 @@ from rearrange.solver.push.space import DIR_ORDER
 #: Nodes (placement, robot region) one macro's search may visit: a macro is a shortcut,
 #: not a second search.
 MACRO_NODES = 400
+#: Failed macro searches remembered (then forgotten all at once): see ``macro``.
+FAILED_KEPT = 20_000
 
 
 class PackingMacros:
@@ -50,6 +52,9 @@ class PackingMacros:
         self.applies = world.max_chain == 1 and all(b.shape == ((0, 0),)
                                                     for b in world.bodies)
         self.order: list[int] = []
+        # (target, the other bodies' anchors) -> nodes of a macro search that exhausted
+        # without reaching the target: a later search from any of them fails too
+        self._failed: dict = {}
         if not self.applies:
             return
         W = self.W
@@ -86,10 +91,17 @@ class PackingMacros:
         if target not in self.goals[i] or anchors[i] in self.goals[i]:
             return None  # a body on a goal stays: moving it would empty a filled goal
         W, N = self.W, self.H * self.W
-        free = ~self.walls
         others = [a for j, a in enumerate(anchors) if j != i]
-        free[others] = False
         a0 = anchors[i]
+        # the bodies that stand still and the target decide the search: one that exhausted
+        # from a node fails from every node it visited (the siblings of a state, which push
+        # body i elsewhere, and their children ask again and again)
+        memo = (target, tuple(others))
+        failed = self._failed.get(memo)
+        if failed is not None and (a0, k) in failed:
+            return None
+        free = ~self.walls
+        free[others] = False
         labels: dict[int, list] = {a0: lab}
 
         def labels_at(a):
@@ -128,6 +140,13 @@ class PackingMacros:
                         pushes.append((p, name))
                     return pushes[::-1]
                 dq.append(nxt)
+        if not dq:  # exhausted, not cut short by MACRO_NODES
+            if len(self._failed) >= FAILED_KEPT:
+                self._failed.clear()
+            if failed is None:
+                self._failed[memo] = set(parent)
+            else:
+                failed.update(parent)
         return None
 
 
