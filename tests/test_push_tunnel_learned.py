@@ -147,6 +147,12 @@ def test_a_learned_dead_pattern_has_no_plan_from_any_robot_cell(w):
     for c in _reachable(w, limit=600):
         flat = tuple(a[0] * W + a[1] for a in c.anchors)
         for i in range(w.n):
+            # as the search asks: the occupancy before body i came (here: from nowhere)
+            occ = [-1] * (H * W)
+            for j, a in enumerate(flat):
+                if j != i:
+                    occ[a] = j
+            assert table.dead(flat, i, occ, -1) == DeadlockTable(w).dead(flat, i)
             if table.dead(flat, i) and checked < 3:
                 checked += 1
                 for robot in _robot_cells(w, c.anchors)[:6]:

@@ -328,7 +328,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
              "deadlocks_freeze": 0, "deadlocks_corral": 0, "corral_pruned": 0,
              "goal_macros": 0, "tunnel_macros": 0, "deadlocks_learned": 0}
 
-    def priority(g, anchors, robot, old=None, moved=(), frozen=0):
+    def priority(g, anchors, robot, old=None, moved=(), frozen=0, occ=None, parent=()):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
         if heuristic is None:
             return [order(g, anchors, 0) for order in orders], None, 0
@@ -341,7 +341,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             if dead:
                 stats["deadlocks_freeze"] += 1
                 return None
-            if table is not None and old is not None and table.dead(anchors, moved[0]):
+            if table is not None and old is not None and \
+                    table.dead(anchors, moved[0], occ, parent[moved[0]]):
                 stats["deadlocks_learned"] += 1
                 return None
         h = heuristic.bound(terms)
@@ -430,7 +431,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             else:
                 steps2 = pack.push(p2, name2)
             g2 = g + 1 + (len(run) if run else 0)
-            pr = priority(g2, new, q, terms, moved, frozen)
+            pr = priority(g2, new, q, terms, moved, frozen, occ, anchors)
             if pr is None:
                 stats["dead_ends"] += 1
                 continue
@@ -467,7 +468,7 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                 new = anchors[:i] + (target,) + anchors[i + 1:]
                 p_last, name_last = pushes[-1]
                 q = p_last + ccs.step[name_last]
-                pr = priority(g + len(pushes), new, q, terms, (i,), frozen)
+                pr = priority(g + len(pushes), new, q, terms, (i,), frozen, occ, anchors)
                 if pr is None:
                     stats["dead_ends"] += 1
                     continue

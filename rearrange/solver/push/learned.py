@@ -60,45 +60,75 @@ class DeadlockTable:
             r, c = divmod(p, W)
             self.nbrs.append([q for q, ok in ((p - W, r > 0), (p - 1, c > 0), (p + 1, c < W - 1),
                                               (p + W, r < H - 1)) if ok and self.free0[q]])
-        self.goals = [frozenset(g[0] * W + g[1] for g in world.goal_anchors(i))
-                      for i in range(world.n)]
-        # the 8 cells around a cell, nearest first (the sides, then the corners)
-        self.around = [-W, -1, 1, W, -W - 1, -W + 1, W - 1, W + 1]
+        goals = [frozenset(g[0] * W + g[1] for g in world.goal_anchors(i))
+                 for i in range(world.n)]
+        # bodies with the same goals are alike in a pattern: gid numbers the goal sets
+        self.gsets: list = []
+        index: dict = {}
+        for g in goals:
+            if g not in index:
+                index[g] = len(self.gsets)
+                self.gsets.append(g)
+        self.gid = [index[g] for g in goals]
+        self.goals = goals
+        self.K = len(self.gsets)
+        # the free cells of the 8 around each cell, nearest first (the sides, then the
+        # corners), none across the grid's edge
+        self.near = []
+        for p in range(H * W):
+            r, c = divmod(p, W)
+            self.near.append([(r + dr) * W + c + dc for dr, dc in
+                              ((-1, 0), (0, -1), (0, 1), (1, 0), (-1, -1), (-1, 1), (1, -1),
+                               (1, 1))
+                              if 0 <= r + dr < H and 0 <= c + dc < W
+                              and self.free0[(r + dr) * W + c + dc]])
+        # a pattern is the sorted tuple of cell * K + gid of its bodies
         self.known: dict = {}  # pattern -> dead (bool), every pattern tried
         self.dead_at: dict = {}  # cell -> dead patterns holding that cell
         self.tried = 0
 
-    def dead(self, anchors, i: int) -> bool:
-        """Whether the state holds a dead pattern around body i (the body just pushed)."""
+    def dead(self, anchors, i: int, occ=None, was: int = -1) -> bool:
+        """Whether the state holds a dead pattern around body i (the body just pushed).
+        ``occ``: the body on each cell before body i moved there from cell ``was`` (-1
+        for none; the other bodies stood still), to save building it."""
         b = anchors[i]
-        at = {a: j for j, a in enumerate(anchors)}
-        goals = self.goals
+        if occ is None:
+            at = dict(zip(anchors, range(len(anchors)))).get
+        else:
+            def at(c, _occ=occ, _b=b, _i=i, _was=was):
+                if c == _b:
+                    return _i
+                j = _occ[c] if c != _was else -1
+                return j if j >= 0 else None
+        gid, K = self.gid, self.K
         for pat in self.dead_at.get(b, ()):
-            if all(at.get(c, -1) >= 0 and goals[at[c]] == g for c, g in pat):
+            for v in pat:
+                j = at(v // K)
+                if j is None or gid[j] != v % K:
+                    break
+            else:
                 return True
-        W = self.W
-        r, c = divmod(b, W)
         others = []
-        for o in self.around:
-            q = b + o
-            j = at.get(q)
-            if j is not None and abs(q // W - r) <= 1 and abs(q % W - c) <= 1:
+        for q in self.near[b]:
+            j = at(q)
+            if j is not None:
                 others.append(j)
                 if len(others) == MAX_OTHERS:
                     break
         if not others:
             return False
         members = [i] + others
+        goals = self.goals
         if all(anchors[j] in goals[j] for j in members):
             return False  # every body home: a goal pattern, not worth a sub-search
-        pat = frozenset((anchors[j], goals[j]) for j in members)
+        pat = tuple(sorted(anchors[j] * K + gid[j] for j in members))
         dead = self.known.get(pat)
         if dead is None:
             dead = self._prove(pat)
             self.known[pat] = dead
             if dead:
-                for cell, _ in pat:
-                    self.dead_at.setdefault(cell, []).append(pat)
+                for v in pat:
+                    self.dead_at.setdefault(v // K, []).append(pat)
         return dead
 
     def _regions(self, occupied) -> list:
@@ -136,9 +166,9 @@ class DeadlockTable:
         if self.budget is not None:
             self.budget.tick()
         self.tried += 1
-        cells0 = tuple(sorted(c for c, _ in pat))
-        goal_of = dict(pat)
-        goals = tuple(goal_of[c] for c in cells0)  # goal set of each pattern body, in order
+        K = self.K
+        cells0 = tuple(v // K for v in pat)
+        goals = tuple(self.gsets[v % K] for v in pat)  # each pattern body's goals, in order
         W = self.W
         steps = (-W, -1, 1, W)
         start_cells = set(cells0)
