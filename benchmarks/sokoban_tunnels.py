@@ -36,10 +36,13 @@ def main(argv=None):
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("levels")
-    ap.add_argument("--only", required=True, metavar="N,M,...", help="levels (1-based)")
+    ap.add_argument("--only", required=True, metavar="N,M,...",
+                    help="levels (1-based), or all")
     ap.add_argument("--time-limit", type=float, default=60.0)
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--labelled", action="store_true",
+                    help="the labelled variants (each box to its row-major goal)")
     ap.add_argument("--name", default=None, help="results file stem")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     a = ap.parse_args(argv)
@@ -50,12 +53,13 @@ def main(argv=None):
                 "rearrange.solver.push.learned"):
         importlib.import_module(mod)
     levels = read_levels(a.levels)
-    keep = [int(x) for x in a.only.split(",")]
+    keep = ([int(x) for x in a.only.split(",")] if a.only != "all" else
+            list(range(1, len(levels) + 1)))
     variants = a.variants.split(",")
     tasks = []
     for k in keep:
         title, board = levels[k - 1]
-        data = level_to_instance(board, title, labelled=False)
+        data = level_to_instance(board, title, labelled=a.labelled)
         for v in variants:
             tasks.append(Task(f"{k}:{v}", data=data, method="elplan", time_limit=a.time_limit,
                               options=dict(VARIANTS[v])))
@@ -81,7 +85,9 @@ def main(argv=None):
     (out / f"{stem}.json").write_text(json.dumps(rows, indent=1) + "\n")
     cmd = "python benchmarks/sokoban_tunnels.py " + " ".join(
         argv if argv is not None else sys.argv[1:])
-    lines = [f"# Tunnel macros and learned deadlocks: {Path(a.levels).name}, levels {a.only}\n",
+    kind = "labelled" if a.labelled else "unlabelled"
+    lines = [f"# Tunnel macros and learned deadlocks: {Path(a.levels).name} ({kind}), "
+             f"levels {a.only}\n",
              f"Command: `{cmd}`\n",
              "| level | " + " | ".join(variants) + " |", "|---" * (len(variants) + 1) + "|"]
     by = {(r["level"], r["variant"]): r for r in rows}

@@ -3,7 +3,8 @@ beyond the paper.
 
 The learned deadlock patterns of Sokoban solvers (Junghanns & Schaeffer, AIJ 2001, Sec. 4,
 "pattern searches"; YASS, Sokolution): a small set of bodies, here the body just pushed
-and up to three bodies around it, is proved dead by a bounded sub-search on the walls with
+(when a wall is beside it: in the open, patterns are alive, and trying them cost a third of
+the search's time on 18-box levels) and up to three bodies around it, is proved dead by a bounded sub-search on the walls with
 those bodies alone; the pattern is stored, and any later state that holds it is cut.
 
 **The sub-search.**  On the world with only the pattern's bodies (every other body
@@ -34,6 +35,7 @@ from collections import deque
 import numpy as np
 
 from rearrange.geometry.grid import GridWorld
+from rearrange.geometry.label import label4
 
 #: States one pattern's sub-search may visit before it gives up (the pattern kept alive).
 SUB_NODES = 200
@@ -53,7 +55,8 @@ class DeadlockTable:
         H, W = world.shape
         self.W, self.cells = W, H * W
         walls = np.asarray(world.walls, dtype=bool)
-        self.free0 = (~walls).ravel().tolist()
+        self.free_grid = ~walls
+        self.free0 = self.free_grid.ravel().tolist()
         # the neighbours of each free cell, in the order u, l, r, d (none off the grid)
         self.nbrs = []
         for p in range(H * W):
@@ -82,6 +85,8 @@ class DeadlockTable:
                                (1, 1))
                               if 0 <= r + dr < H and 0 <= c + dc < W
                               and self.free0[(r + dr) * W + c + dc]])
+        # cells with a wall beside them (on a side, not a corner)
+        self.walled = [self.free0[p] and len(self.nbrs[p]) < 4 for p in range(H * W)]
         # a pattern is the sorted tuple of cell * K + gid of its bodies
         self.known: dict = {}  # pattern -> dead (bool), every pattern tried
         self.dead_at: dict = {}  # cell -> dead patterns holding that cell
@@ -115,8 +120,8 @@ class DeadlockTable:
                 others.append(j)
                 if len(others) == MAX_OTHERS:
                     break
-        if not others:
-            return False
+        if not others or not self.walled[b]:
+            return False  # only patterns against a wall are tried: in the open they live
         members = [i] + others
         goals = self.goals
         if all(anchors[j] in goals[j] for j in members):
@@ -131,35 +136,12 @@ class DeadlockTable:
                     self.dead_at.setdefault(v // K, []).append(pat)
         return dead
 
-    def _regions(self, occupied) -> list:
-        """The smallest cell of every region of free cells around ``occupied``."""
-        seen = set(occupied)
-        out = []
-        for p in range(self.cells):
-            if self.free0[p] and p not in seen:
-                out.append(p)
-                seen.add(p)
-                stack = [p]
-                while stack:
-                    x = stack.pop()
-                    for y in self.nbrs[x]:
-                        if y not in seen:
-                            seen.add(y)
-                            stack.append(y)
-        return out
-
-    def _region(self, occupied, start) -> tuple:
-        """(the cells of the robot's region from ``start``, its smallest cell)."""
-        seen = {start}
-        stack = [start]
-        nbrs = self.nbrs
-        while stack:
-            x = stack.pop()
-            for y in nbrs[x]:
-                if y not in seen and y not in occupied:
-                    seen.add(y)
-                    stack.append(y)
-        return seen, min(seen)
+    def _labels(self, cells) -> np.ndarray:
+        """Labels of the regions of free cells around the pattern's bodies on ``cells``
+        (flat; 0 on walls and bodies), numbered in raster order of their first cell."""
+        free = self.free_grid.copy()
+        free.ravel()[list(cells)] = False
+        return label4(free)[0].ravel()
 
     def _prove(self, pat) -> bool:
         """Whether the sub-search fails from every robot region (the pattern is dead)."""
@@ -171,40 +153,47 @@ class DeadlockTable:
         goals = tuple(self.gsets[v % K] for v in pat)  # each pattern body's goals, in order
         W = self.W
         steps = (-W, -1, 1, W)
+        nbrs = self.nbrs
         start_cells = set(cells0)
-        seen: set = set()
+        lab0 = self._labels(cells0)
+        # one robot cell in each region: the region's first cell
+        _, firsts = np.unique(lab0, return_index=True)
+        starts = [int(f) for f in firsts if lab0[f] > 0]
+        expanded: set = set()
         nodes = 0
-        for start in self._regions(set(cells0)):
-            if (cells0, start) in seen:
-                continue
+        for start in starts:
+            # a node is (cells, robot cell); its key, (cells, first cell of the robot's
+            # region), is only worked out when it is taken from the queue: one labelling
+            # per node expanded, none per node generated
             dq = deque([(cells0, start)])
-            seen.add((cells0, start))
+            queued = {(cells0, start)}
             while dq:
                 cells, robot = dq.popleft()
+                lab = self._labels(cells) if cells != cells0 else lab0
+                k = lab[robot]
+                key = (cells, int(np.argmax(lab == k)))
+                if key in expanded:
+                    continue
+                expanded.add(key)
                 nodes += 1
                 if nodes > SUB_NODES:
                     return False  # unknown: kept alive
+                labl = lab.tolist()
                 occupied = set(cells)
-                region, _ = self._region(occupied, robot)
-                for k, x in enumerate(cells):
+                for m, x in enumerate(cells):
+                    near = nbrs[x]
                     for d in steps:
                         behind, dest = x - d, x + d
-                        if behind not in region or behind not in self.nbrs[x] \
-                                or not self._can_step(x, d, dest) or dest in occupied:
+                        if behind not in near or labl[behind] != k or dest not in near \
+                                or dest in occupied:
                             continue
                         new = list(cells)
-                        new[k] = dest
-                        if all(new[m] in goals[m] for m in range(len(new))) or \
+                        new[m] = dest
+                        if all(new[j] in goals[j] for j in range(len(new))) or \
                                 start_cells.isdisjoint(new):
                             return False  # a success: the pattern is alive
-                        nocc = occupied - {x} | {dest}
-                        _, rmin = self._region(nocc, x)
-                        key = (tuple(new), rmin)
-                        if key not in seen:
-                            seen.add(key)
-                            dq.append(key)
+                        child = (tuple(new), x)  # the robot ends where the body was
+                        if child not in queued:
+                            queued.add(child)
+                            dq.append(child)
         return True
-
-    def _can_step(self, x: int, d: int, dest: int) -> bool:
-        """A free cell ``dest`` one step ``d`` from ``x`` (not across the grid's edge)."""
-        return 0 <= dest < self.cells and dest in self.nbrs[x]
