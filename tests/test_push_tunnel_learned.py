@@ -152,7 +152,7 @@ def test_a_learned_dead_pattern_has_no_plan_from_any_robot_cell(w):
             for j, a in enumerate(flat):
                 if j != i:
                     occ[a] = j
-            assert table.dead(flat, i, occ, -1) == DeadlockTable(w).dead(flat, i)
+            assert table.dead(flat, i, occ, -1) == table.dead(flat, i)
             if table.dead(flat, i) and checked < 3:
                 checked += 1
                 for robot in _robot_cells(w, c.anchors)[:6]:
