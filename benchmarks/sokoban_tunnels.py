@@ -37,7 +37,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("levels")
     ap.add_argument("--only", required=True, metavar="N,M,...",
-                    help="levels (1-based), or all")
+                    help="levels (1-based; ranges A-B), or all")
     ap.add_argument("--time-limit", type=float, default=60.0)
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--jobs", type=int, default=1)
@@ -53,8 +53,15 @@ def main(argv=None):
                 "rearrange.solver.push.learned"):
         importlib.import_module(mod)
     levels = read_levels(a.levels)
-    keep = ([int(x) for x in a.only.split(",")] if a.only != "all" else
-            list(range(1, len(levels) + 1)))
+    keep = []
+    for part in a.only.split(","):
+        if part == "all":
+            keep += range(1, len(levels) + 1)
+        elif "-" in part:
+            lo, hi = (int(x) for x in part.split("-"))
+            keep += range(lo, hi + 1)
+        else:
+            keep.append(int(part))
     variants = a.variants.split(",")
     tasks = []
     for k in keep:
@@ -104,13 +111,14 @@ def main(argv=None):
                 s += f", {r['learned']} learned"
             cells.append(s)
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
-    lines += ["", "| variant | solved | expanded on the levels all variants solved |",
-              "|---|---|---|"]
+    lines += ["", "| variant | solved | proved infeasible | expanded on the levels all variants "
+              "solved |", "|---|---|---|---|"]
     common = [k for k in keep if all(by[(k, v)]["solved"] for v in variants)]
     for v in variants:
         n = sum(by[(k, v)]["solved"] for k in keep)
         exp = sum(by[(k, v)]["expanded"] or 0 for k in common)
-        lines.append(f"| {v} | {n}/{len(keep)} | {exp} ({len(common)} levels) |")
+        inf = sum(by[(k, v)]["status"] == "infeasible" for k in keep)
+        lines.append(f"| {v} | {n}/{len(keep)} | {inf} | {exp} ({len(common)} levels) |")
     md = "\n".join(lines) + "\n"
     (out / f"{stem}.md").write_text(md)
     print(md)

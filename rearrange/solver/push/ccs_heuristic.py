@@ -111,6 +111,9 @@ class PushLowerBound:
         self._rowkey = [kinds.setdefault((id(self.space[i]), self.goals[i]), len(kinds))
                         for i in range(world.n)]
         self._assign: dict = {}
+        # the rows of the group members a push left in place, for the siblings of one
+        # expansion: (the parent's terms object, {member: row})
+        self._siblings: tuple = (None, {})
         self.singles = [i for i in range(world.n) if world.group_of[i] is None]
         self.position = {i: pos for pos, i in enumerate(self.singles)}
 
@@ -145,7 +148,7 @@ class PushLowerBound:
                 return None
             out[self.position[i]] = t
         for gi in todo_groups:
-            c = self.group_cost(gi, anchors, robot)
+            c = self.group_cost(gi, anchors, robot, old, moved)
             if c >= INF:
                 return None
             out[n_single + gi] = c
@@ -165,9 +168,31 @@ class PushLowerBound:
             self._rows[key] = r
         return r
 
-    def group_cost(self, gi: int, anchors, robot: int) -> int:
-        """The cheapest assignment of group gi's members to its goals (INF: none)."""
-        rows = [self.row(i, anchors[i], robot) for i in self.world.groups[gi]]
+    def group_cost(self, gi: int, anchors, robot: int, old=None, moved=()) -> int:
+        """The cheapest assignment of group gi's members to its goals (INF: none).
+
+        With ``old`` (the parent's terms) and ``moved``: the rows of the members the push
+        left in place are the parent's -- their placements are the same, and the robot's
+        region in their push spaces too, since the robot reached its new cell without
+        crossing them -- so the children of one expansion, which share ``old``, look each
+        such row up once."""
+        members = self.world.groups[gi]
+        if old is None:
+            rows = [self.row(i, anchors[i], robot) for i in members]
+        else:
+            parent, kept = self._siblings
+            if parent is not old:
+                kept = {}
+                self._siblings = (old, kept)
+            rows = []
+            for i in members:
+                if i in moved:
+                    rows.append(self.row(i, anchors[i], robot))
+                else:
+                    r = kept.get(i)
+                    if r is None:
+                        r = kept[i] = self.row(i, anchors[i], robot)
+                    rows.append(r)
         # the common case first: every member's nearest goal is a different one
         best = {j for _, j in rows}
         if len(best) == len(rows):
