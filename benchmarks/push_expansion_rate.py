@@ -65,7 +65,7 @@ def main(argv=None):
                ("this (default)", str(ROOT), {})]
     cmd = "python benchmarks/push_expansion_rate.py " + " ".join(
         argv if argv is not None else sys.argv[1:])
-    lines = [f"# Composite search: nodes expanded per CPU-second\n", f"Command: `{cmd}`\n",
+    lines = ["# Composite search: nodes expanded per CPU-second\n", f"Command: `{cmd}`\n",
              f"Each run stops after {a.states} generated states; least CPU of {a.repeat}.\n",
              "| level | tree | expanded | generated | CPU s | expanded / CPU s | vs baseline |",
              "|---|---|---|---|---|---|---|"]

@@ -12,7 +12,8 @@ the search, which then reports no counts); every plan is replayed by the checker
 (``valid``).  The summary counts levels solved and the summed expansions on the levels
 every variant solved.
 
-    python benchmarks/sokoban_tunnels.py ../shared/data/sokoban/Microban.xsb --only 122,139,153 --time-limit 60
+    python benchmarks/sokoban_tunnels.py ../shared/data/sokoban/Microban.xsb \
+        --only 122,139,153 --time-limit 60
 """
 from __future__ import annotations
 
@@ -93,8 +94,8 @@ def main(argv=None):
     cmd = "python benchmarks/sokoban_tunnels.py " + " ".join(
         argv if argv is not None else sys.argv[1:])
     kind = "labelled" if a.labelled else "unlabelled"
-    lines = [f"# Tunnel macros and learned deadlocks: {Path(a.levels).name} ({kind}), "
-             f"levels {a.only}\n",
+    lines = [(f"# Tunnel macros and learned deadlocks: {Path(a.levels).name} ({kind}), "
+             f"levels {a.only}\n"),
              f"Command: `{cmd}`\n",
              "| level | " + " | ".join(variants) + " |", "|---" * (len(variants) + 1) + "|"]
     by = {(r["level"], r["variant"]): r for r in rows}
@@ -111,8 +112,8 @@ def main(argv=None):
                 s += f", {r['learned']} learned"
             cells.append(s)
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
-    lines += ["", "| variant | solved | proved infeasible | expanded on the levels all variants "
-              "solved |", "|---|---|---|---|"]
+    lines += ["", ("| variant | solved | proved infeasible | expanded on the levels all variants "
+              "solved |"), "|---|---|---|---|"]
     common = [k for k in keep if all(by[(k, v)]["solved"] for v in variants)]
     for v in variants:
         n = sum(by[(k, v)]["solved"] for k in keep)

@@ -126,12 +126,13 @@ def test_a_remembered_failed_macro_search_answers_as_a_fresh_one(w):
     """The memo of exhausted macro searches changes no answer: every reachable state and
     body asked of one PackingMacros, in turn, gets the answer of a new one."""
     from test_push_deadlock import _reachable
+
     from rearrange.geometry.label import label4
 
     shared = PackingMacros(w)
     if not shared.applies:
         return
-    H, W = w.shape
+    W = w.shape[1]
     asked = 0
     for c in _reachable(w, limit=300):
         anchors = tuple(a[0] * W + a[1] for a in c.anchors)

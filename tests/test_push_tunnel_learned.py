@@ -21,8 +21,8 @@ from test_push_deadlock import _at, _reachable
 import rearrange
 from rearrange.budget import Budget
 from rearrange.geometry.grid import DIRECTIONS, Body, Config, GridWorld
-from rearrange.io.xsb import level_to_instance
 from rearrange.io.grid_push import load_grid_push
+from rearrange.io.xsb import level_to_instance
 from rearrange.solver.push.ccs_heuristic import PushLowerBound
 from rearrange.solver.push.deadlock import FreezeTest
 from rearrange.solver.push.learned import DeadlockTable

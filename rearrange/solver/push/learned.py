@@ -4,8 +4,9 @@ beyond the paper.
 The learned deadlock patterns of Sokoban solvers (Junghanns & Schaeffer, AIJ 2001, Sec. 4,
 "pattern searches"; YASS, Sokolution): a small set of bodies, here the body just pushed
 (when a wall is beside it: in the open, patterns are alive, and trying them cost a third of
-the search's time on 18-box levels) and up to three bodies around it, is proved dead by a bounded sub-search on the walls with
-those bodies alone; the pattern is stored, and any later state that holds it is cut.
+the search's time on 18-box levels) and up to three bodies around it, is proved dead by a
+bounded sub-search on the walls with those bodies alone; the pattern is stored, and any
+later state that holds it is cut.
 
 **The sub-search.**  On the world with only the pattern's bodies (every other body
 removed), breadth-first search over (the pattern's anchors, the robot's region), from
