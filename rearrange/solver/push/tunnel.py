@@ -83,7 +83,7 @@ class TunnelMacros:
         tunnel = self.tunnel[self.axis[name]]
         d = self.step[name]
         goals = self.goals[i]
-        out = []
+        out: list[int] = []
         if not tunnel[b - d]:
             return out
         along_row = self.axis[name] == 0
