@@ -5,7 +5,8 @@ Each level (of a collection, ``--only``) is solved by ELPLAN with its composite-
 fallback (the default method) under each variant, one level and variant at a time in a
 worker process of the batch layer, the variants of a level one after the other (so they
 see about the same load): ``base`` (``tunnels`` and ``learned`` off: the search before
-them), ``tunnels``, ``learned`` and ``both`` (the new default).  The table gives, per level
+them), ``tunnels``, ``learned``, ``both`` and ``default`` (the method's defaults: tunnels on,
+learned off).  The table gives, per level
 and variant, the status, the seconds and the nodes the composite search expanded, and the
 counts of tunnel macros and learned-deadlock cuts ("- exp": the time ran out inside a step of
 the search, which then reports no counts); every plan is replayed by the checker
@@ -28,7 +29,8 @@ sys.path.insert(0, str(ROOT))
 VARIANTS = {"base": {"tunnels": False, "learned": False},
             "tunnels": {"tunnels": True, "learned": False},
             "learned": {"tunnels": False, "learned": True},
-            "both": {}}
+            "both": {"tunnels": True, "learned": True},
+            "default": {}}
 
 
 def main(argv=None):

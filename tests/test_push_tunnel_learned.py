@@ -119,13 +119,13 @@ def test_the_searches_with_tunnels_and_learned_deadlocks_are_complete(w):
     tunnels) stays optimal in pushes."""
     truth = min_pushes(w)
     for weight in ("novelty", None):
-        res = solve_astar(w, budget=Budget(60), weight=weight)
+        res = solve_astar(w, budget=Budget(60), weight=weight, learned=True)
         if truth is None:
             assert res.status == rearrange.Status.INFEASIBLE
         else:
             assert res.status == rearrange.Status.SOLVED, res.plan["evidence"]
             assert rearrange.check(w, res)
-    res = solve_astar(w, budget=Budget(60), weight=1.0)
+    res = solve_astar(w, budget=Budget(60), weight=1.0, learned=True)
     if truth is not None:
         assert res.status == rearrange.Status.OPTIMAL and res.plan["n_pushes"] == truth
         assert rearrange.check(w, res)
@@ -183,7 +183,7 @@ def test_a_pattern_the_bound_and_the_freeze_test_miss_is_learned():
     assert table.dead(flat, 1) and table.dead(flat, 0)
     for cell in _robot_cells(w, w.start.anchors):
         assert min_pushes(_at(w, Config(cell, w.start.anchors))) is None
-    res = solve_astar(w, budget=Budget(60), weight="novelty", packing=False)
+    res = solve_astar(w, budget=Budget(60), weight="novelty", packing=False, learned=True)
     assert res.status == rearrange.Status.INFEASIBLE
 
 
@@ -209,7 +209,8 @@ def test_tunnel_macros_shorten_the_search_on_a_corridor_level():
     assert on.plan["n_pushes"] == best.plan["n_pushes"]
 
 
-@pytest.mark.parametrize("options", [{}, {"tunnels": False, "learned": False}])
+@pytest.mark.parametrize("options", [{}, {"learned": True},
+                                     {"tunnels": False, "learned": False}])
 def test_the_search_with_both_is_deterministic(options):
     board = ["#########",
              "#@ $  . #",

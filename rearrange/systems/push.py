@@ -36,9 +36,10 @@ _PACKING = Option("packing", bool, True, "composite search, except A* at weight 
                   "retrograde search, as one step (one-cell bodies)")
 _TUNNELS = Option("tunnels", bool, True, "composite search, except A* at weight 1: push a "
                   "body on through a one-wide tunnel as one step (one-cell bodies)")
-_LEARNED = Option("learned", bool, True, "composite search, with --deadlocks: cut the "
+_LEARNED = Option("learned", bool, False, "composite search, with --deadlocks: cut the "
                   "deadlock patterns of 2-4 bodies a bounded sub-search proves dead "
-                  "(one-cell bodies)")
+                  "(one-cell bodies; off by default: ~5 % fewer nodes for ~10 % more "
+                  "CPU a node on Microban)")
 _SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING, _TUNNELS,
            _LEARNED)
 

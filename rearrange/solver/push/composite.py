@@ -174,7 +174,7 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
                      heuristic=None, weight: float | str | None = 1.0, macros: bool = False,
                      progress: bool = False, max_memory: float | None = None,
                      deadlocks: bool = True, corrals: bool = True, packing: bool = True,
-                     tunnels: bool = True, learned: bool = True):
+                     tunnels: bool = True, learned: bool = False):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
     (the time, ``max_states`` generated states or ``max_memory`` megabytes of the process
     ran out: ``stats["limit"]`` says which).
@@ -280,7 +280,7 @@ def _bar_by_states(max_states, max_memory) -> bool:
 
 
 def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
-            corrals, packing, tunnels=True, learned=True):
+            corrals, packing, tunnels=True, learned=False):
     by_states = _bar_by_states(max_states, max_memory)
     ccs = _CCS(world)
     W = ccs.W

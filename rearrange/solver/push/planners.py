@@ -155,7 +155,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
                  corrals: bool = True, perturb: bool = True, packing: bool = True,
-                 tunnels: bool = True, learned: bool = True) -> Result:
+                 tunnels: bool = True, learned: bool = False) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -403,7 +403,7 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
                 weight: float | str | None = 1.0, max_states: int | None = None,
                 macros: bool = False, max_memory: float | None = None,
                 deadlocks: bool = True, corrals: bool = True, packing: bool = True,
-                tunnels: bool = True, learned: bool = True,
+                tunnels: bool = True, learned: bool = False,
                 static_test: bool = True) -> Result:
     """Composite-space search under the relaxation's lower bound (beyond the paper).
 
