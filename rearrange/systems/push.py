@@ -38,7 +38,7 @@ _TUNNELS = Option("tunnels", bool, True, "composite search, except A* at weight 
                   "body on through a one-wide tunnel as one step (one-cell bodies)")
 _LEARNED = Option("learned", bool, False, "composite search, with --deadlocks: cut the "
                   "deadlock patterns of 2-4 bodies a bounded sub-search proves dead "
-                  "(one-cell bodies; off by default: ~5 % fewer nodes for ~10 % more "
+                  "(one-cell bodies; off by default: a twentieth fewer nodes for a tenth more "
                   "CPU a node on Microban)")
 _SEARCH = (_MAX_STATES_OPT, _MACROS, _MAX_MEMORY, _DEADLOCKS, _CORRALS, _PACKING, _TUNNELS,
            _LEARNED)
