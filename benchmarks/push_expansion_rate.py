@@ -62,7 +62,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     off = {"tunnels": False, "learned": False}
     configs = [("baseline", a.baseline, {}), ("this, tunnels and learned off", str(ROOT), off),
-               ("this (default)", str(ROOT), {})]
+               ("this, tunnels and learned on", str(ROOT),
+                {"tunnels": True, "learned": True})]
     cmd = "python benchmarks/push_expansion_rate.py " + " ".join(
         argv if argv is not None else sys.argv[1:])
     lines = ["# Composite search: nodes expanded per CPU-second\n", f"Command: `{cmd}`\n",
