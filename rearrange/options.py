@@ -96,6 +96,12 @@ class Option:
         return "".join(f" or {w!r}" for w in self.words)
 
     @property
+    def cli_help(self) -> str:
+        """The help as argparse takes it: argparse formats help texts with ``%``, so a
+        literal ``%`` ("50 % of the budget") is doubled."""
+        return self.help.replace("%", "%%")
+
+    @property
     def cli_flag(self) -> str:
         if self.flag:
             return self.flag

@@ -235,3 +235,23 @@ def test_a_check_that_runs_out_is_undecided_not_invalid(tmp_path, capsys):
     plan.write_text(json.dumps(rearrange.plan_to_dict(inst, res)))
     assert main(["check", str(path), str(plan), "--time-limit", "1e-9"]) == 1
     assert capsys.readouterr().out.strip() == "undecided: the check's time limit ran out"
+
+
+@pytest.mark.parametrize("command", ["solve", "batch"])
+def test_a_percent_sign_in_an_option_help_is_printed_not_a_crash(monkeypatch, capsys, command):
+    """argparse formats help texts with ``%``: a declared help saying "50 %" must print."""
+    import dataclasses
+
+    from rearrange.cli import main
+    from rearrange.systems import adapter
+
+    ad = adapter("grid-push")
+    m = ad.METHODS[ad.DEFAULT_METHOD]
+    first = next(o for o in m.options if o.cli)
+    marked = dataclasses.replace(first, help=first.help + " (50 % of it)")
+    options = tuple(marked if o is first else o for o in m.options)
+    monkeypatch.setitem(ad.METHODS, ad.DEFAULT_METHOD, dataclasses.replace(m, options=options))
+    with pytest.raises(SystemExit) as exit_:
+        main([command, "--help"])
+    assert exit_.value.code == 0
+    assert "50 % of it" in capsys.readouterr().out

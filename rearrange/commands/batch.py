@@ -86,10 +86,10 @@ def add_solve_flags(p) -> None:
             "declare them)"))
         dest = "opt_" + flag[2:].replace("-", "_")
         if o.type is bool:
-            g.add_argument(flag, dest=dest, action="store_true", default=None, help=o.help)
+            g.add_argument(flag, dest=dest, action="store_true", default=None, help=o.cli_help)
         else:
             metavar = "|".join(o.choices) if o.choices else o.type.__name__.upper()
-            g.add_argument(flag, dest=dest, default=None, metavar=metavar, help=o.help)
+            g.add_argument(flag, dest=dest, default=None, metavar=metavar, help=o.cli_help)
 
 
 def _methods():

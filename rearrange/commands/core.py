@@ -69,7 +69,8 @@ def add_method_options(p) -> None:
             g = groups.get(m.kind)
             if g is None:
                 g = groups[m.kind] = p.add_argument_group(f"{m.kind} options")
-            text = f"{o.help} (methods: {', '.join(users)}; default {o.default!r})"
+            text = f"{o.cli_help} (methods: {', '.join(users)}; default " + \
+                f"{o.default!r})".replace("%", "%%")
             dest = "opt_" + flag[2:].replace("-", "_")
             if o.type is bool:
                 g.add_argument(flag, dest=dest, action="store_true", default=None, help=text)
