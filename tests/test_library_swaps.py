@@ -76,7 +76,7 @@ def test_regions_of_a_placement_equal_labelling_in_full(case):
         blocked = free.ravel().copy()
         blocked[cells_of(a)] = False
         want = label_cells(blocked.tobytes(), H, W)[0]
-        assert regions.at(a) == want
+        assert list(regions.at(a)) == want
 
 
 def test_large_grids_go_to_scipy_with_the_same_numbering():

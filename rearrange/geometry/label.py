@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import functools
 import re
-from typing import TYPE_CHECKING, Any, Callable, Iterable
+from array import array
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Union
 
 if TYPE_CHECKING:
     import numpy as np
@@ -180,6 +181,26 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
 REGIONS_CACHE_BYTES = 256 * 2**20
 
 
+#: The labels of one placement as kept: ``bytes`` (a label a byte) while a grid has fewer
+#: than 256 regions, else an ``array('I')``.  A list held 8 bytes a cell; indexing either is
+#: as fast, and a cell's label is an ``int`` all the same.
+Labels = Union[bytes, "array[int]"]
+
+
+def compact(lab: list[int], count: int) -> Labels:
+    """A label list in the form :class:`BlockedRegions` keeps (:data:`Labels`)."""
+    return bytes(lab) if count < 256 else array("I", lab)
+
+
+def _mutable(lab: Labels) -> bytearray | array:
+    """A copy to set cells in (then :func:`_frozen`)."""
+    return bytearray(lab) if isinstance(lab, bytes) else array("I", lab)
+
+
+def _frozen(lab: bytearray | array) -> Labels:
+    return bytes(lab) if isinstance(lab, bytearray) else lab
+
+
 def free_bytes(free: Any) -> bytes:
     """Flat 0/1 bytes of a boolean grid: bytes, a :class:`~rearrange.geometry.grid.BoolGrid`
     (its cells), or a numpy array."""
@@ -193,7 +214,7 @@ def free_bytes(free: Any) -> bytes:
 
 class BlockedRegions:
     """The robot's regions on flat free cells with a body's cells blocked: the labels (a
-    flat list, 0 = blocked; :func:`label_cells`) for each placement ``key``, whose blocked
+    flat :data:`Labels`, 0 = blocked; :func:`label_cells`) for each placement ``key``, whose blocked
     cells ``cells_of(key)`` gives (the key itself by default: a one-cell body), computed
     once and kept within :data:`REGIONS_CACHE_BYTES`, oldest out.  Each new labelling first
     checks ``budget`` (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since
@@ -208,13 +229,13 @@ class BlockedRegions:
         self.where = where
         self.cells_of = cells_of
         self._labels: dict = {}
-        self._cap = max(1, REGIONS_CACHE_BYTES // max(1, H * W * 8))
-        self._base: tuple[list[int], dict[int, int]] | None = None
+        self._cap = max(1, REGIONS_CACHE_BYTES // max(1, H * W * 4))
+        self._base: tuple[Labels, dict[int, int]] | None = None
 
     def __len__(self) -> int:
         return len(self._labels)
 
-    def at(self, key: Any) -> list[int]:
+    def at(self, key: Any) -> Labels:
         """The labels with the placement ``key``'s cells blocked (looked up first: this is on
         every search's hot path, so the cells are computed only on a miss)."""
         lab = self._labels.get(key)
@@ -232,14 +253,14 @@ class BlockedRegions:
             if lab is None:
                 lab = self._uncut(cells)
                 if lab is None:
-                    lab = label_cells(free, self.H, self.W)[0]
-                if len(_shared) * max(1, self.H * self.W * 8) >= SHARED_CACHE_BYTES:
+                    lab = compact(*label_cells(free, self.H, self.W))
+                if len(_shared) * max(1, self.H * self.W * 5) >= SHARED_CACHE_BYTES:
                     _shared.pop(next(iter(_shared)))
                 _shared[shared] = lab
             self._labels[key] = lab
         return lab
 
-    def _uncut(self, cells: list[int]) -> list[int] | None:
+    def _uncut(self, cells: list[int]) -> Labels | None:
         """The labels with ``cells`` blocked when they cut no region, else None.
 
         Most placements of a body leave its region in one piece.  Then the labels are the
@@ -251,7 +272,7 @@ class BlockedRegions:
         (or touching none) are labelled in full."""
         H, W, free = self.H, self.W, self.free
         if self._base is None:
-            base = label_cells(free, H, W)[0]
+            base = compact(*label_cells(free, H, W))
             first: dict[int, int] = {}
             for c, v in enumerate(base):
                 if v and v not in first:
@@ -292,12 +313,12 @@ class BlockedRegions:
                         left -= 1
         if left:
             return None
-        lab = base.copy()
+        lab = _mutable(base)
         for c in cells:
             lab[c] = 0
-        return lab
+        return _frozen(lab)
 
-    def _uncut_one(self, c: int, base: list[int], first: dict[int, int]) -> list[int] | None:
+    def _uncut_one(self, c: int, base: Labels, first: dict[int, int]) -> Labels | None:
         """:meth:`_uncut` for a one-cell body, by the 3 x 3 box's pattern alone."""
         region = base[c]
         if region == 0 or first[region] == c:
@@ -318,9 +339,9 @@ class BlockedRegions:
             ring |= free[c - 1] << 6
         if not _ring_connected()[ring]:
             return None
-        lab = base.copy()
+        lab = _mutable(base)
         lab[c] = 0
-        return lab
+        return _frozen(lab)
 
 
 @functools.cache
@@ -353,4 +374,4 @@ def _ring_connected() -> tuple[bool, ...]:
 #: ``benchmarks/vs_classical.py`` 40-55 % of the labellings of a solve repeat one already
 #: made.
 SHARED_CACHE_BYTES = 64 * 2**20
-_shared: dict[tuple[bytes, int], list[int]] = {}
+_shared: dict[tuple[bytes, int], Labels] = {}

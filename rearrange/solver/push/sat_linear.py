@@ -140,7 +140,7 @@ class OrderCheck:
         if sp.can_place(a0):
             fs = ForwardSearch(sp, [(a0, k) for k in sp.regions_touching(a0)])
             for a, k in fs.dist:
-                seen |= np.asarray(sp.labels(a)) == k
+                seen |= np.fromiter(sp.labels(a), dtype=np.int64) == k
                 seen[sp.body_cells(a)] = True
         from scipy import ndimage
 

@@ -12,7 +12,7 @@ components the robot can stand in when the body reaches its goal.
 from __future__ import annotations
 
 from rearrange.geometry.grid import DIRECTIONS, Body, BoolGrid, GridWorld
-from rearrange.geometry.label import BlockedRegions
+from rearrange.geometry.label import BlockedRegions, Labels
 
 DIR_ORDER = ("u", "l", "r", "d")  # a fixed order keeps every search deterministic
 
@@ -108,8 +108,8 @@ class PushSpace:
     def budget(self, budget) -> None:
         self._regions.budget = budget
 
-    def labels(self, a: int) -> list[int]:
-        """Robot components (flat label array, 0 = blocked) with the body at anchor a."""
+    def labels(self, a: int) -> Labels:
+        """Robot components (flat labels, 0 = blocked) with the body at anchor a."""
         return self._regions.at(a)
 
     def contact_cell(self, a: int, off) -> int | None:
