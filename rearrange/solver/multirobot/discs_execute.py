@@ -267,7 +267,6 @@ def execute(world, ftg, walk, robots) -> tuple[list, list]:
             break
         marks.append((len(ex.steps), (edge.u, edge.v)))
         comps1 = ftg.nodes[edge.u]["comps"]
-        comps2 = ftg.nodes[edge.v]["comps"]
         where = [component_of(comps1, p) for p in ex.robots]
         have = tuple(where.count(k) for k in range(len(comps1)))
         if have != tuple(counts):

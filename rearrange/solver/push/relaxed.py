@@ -30,13 +30,14 @@ def relaxed_reach(world: GridWorld, budget=None):
     """
     H, W = world.shape
     nbrs = neighbours(H * W, W)
-    clear = bytearray(world.walls.inverted().flat)
+    floor = world.walls.inverted().flat
+    clear = bytearray(floor)
     shapes = [tuple(dr * W + dc for dr, dc in b.shape) for b in world.bodies]
     for b, shape in zip(world.bodies, shapes):
         a = b.start[0] * W + b.start[1]
         for s in shape:
             clear[a + s] = 0
-    fits = [fitting_anchors(world.walls.inverted().flat, H, W, b.shape) for b in world.bodies]
+    fits = [fitting_anchors(floor, H, W, b.shape) for b in world.bodies]
     robot = bytearray(H * W)
     at: list[set[int]] = [set() for _ in world.bodies]
     wait_clear: dict = defaultdict(list)
