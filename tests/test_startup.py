@@ -71,11 +71,17 @@ def test_small_push_solves_import_no_heavy_package(mazes, tmp_path):
 
 def test_instance_files_solve_without_heavy_packages(tmp_path):
     """The small shipped push instances that ELPLAN solves (perturbations included)."""
+    import rearrange
+    from rearrange.io.plans import load_plan
+
     for name in ("p1_flat.json", "p2_linear.json", "p4_eps_linear.json"):
-        code, new = _imports(["solve", ROOT / "instances" / "push" / name, "--quiet"],
+        path = ROOT / "instances" / "push" / name
+        code, new = _imports(["solve", path, "--quiet", "--out", tmp_path / "plan.json"],
                              tmp_path)
         assert code == 0, name
         assert new <= ALLOWED, f"{name}: imported {sorted(new - ALLOWED)}"
+        inst = rearrange.load(path)
+        assert rearrange.check(inst, load_plan(tmp_path / "plan.json", inst.kind)), name
 
 
 def test_command_table_names_the_module_of_every_command():
