@@ -103,6 +103,8 @@ def test_stats_keys_are_the_declared_ones():
         m = next(x for x in methods(inst.kind) if x.name == name)
         missing = [k for k in m.stats if k not in res.stats]
         assert not missing, (path, name, missing)
+        if res:  # every case here plans: its plan is replayed
+            assert rearrange.check(inst, res), (path, name)
 
 
 # -- one budget: an instance no method can finish in a second ----------------------------
