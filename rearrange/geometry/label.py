@@ -176,8 +176,8 @@ def _label_runs(free: np.ndarray) -> tuple[np.ndarray, int]:
     return lab.reshape(H, W), count
 
 
-#: Bytes of label lists one :class:`BlockedRegions` keeps (a 200 x 200 room has 40,000
-#: placements of a body, 320 kB of labels each: kept unbounded, they took 6 GB).
+#: Bytes of labels one :class:`BlockedRegions` keeps (a 200 x 200 room has 40,000
+#: placements of a body, up to 160 kB of labels each: kept unbounded, they took 6 GB).
 REGIONS_CACHE_BYTES = 256 * 2**20
 
 
@@ -213,13 +213,13 @@ def free_bytes(free: Any) -> bytes:
 
 
 class BlockedRegions:
-    """The robot's regions on flat free cells with a body's cells blocked: the labels (a
-    flat :data:`Labels`, 0 = blocked; :func:`label_cells`) for each placement ``key``, whose blocked
-    cells ``cells_of(key)`` gives (the key itself by default: a one-cell body), computed
+    """The robot's regions on flat free cells with a body's cells blocked: the labels
+    (flat :data:`Labels`, 0 = blocked; :func:`label_cells`) for each placement ``key``, whose
+    blocked cells ``cells_of(key)`` gives (the key itself by default: a one-cell body), computed
     once and kept within :data:`REGIONS_CACHE_BYTES`, oldest out.  Each new labelling first
     checks ``budget`` (a :class:`~rearrange.budget.Budget`; ``None``: unlimited), since
     labelling is the costly step of every search over placements and robot regions.
-    Callers read the lists and never change them."""
+    The labels of one placement are shared (across spaces, too): callers only read them."""
 
     def __init__(self, free: Any, H: int, W: int, budget: Budget | None = None,
                  where: str = "", cells_of: Callable[[Any], Any] | None = None) -> None:
