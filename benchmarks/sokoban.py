@@ -127,7 +127,7 @@ def main(argv=None):
     opts = {"fallback": False} if a.no_fallback else {}
     if a.weight is not None:
         opts["weight"] = None if a.weight == "greedy" else (
-            a.weight if a.weight in ("novelty", "portfolio", "auto") else float(a.weight))
+            a.weight if a.weight in ("novelty", "portfolio", "fess", "auto") else float(a.weight))
     for row, res in zip(rows, run_all([(i, d, "elplan", a.time_limit, opts)
                                        for i, d in zip(ids, datas)], a.jobs, a.scheduler,
                                       out / f"sokoban_{stem}_records.jsonl")):

@@ -48,9 +48,11 @@ def _weight(default):
     return Option("weight", float, default, "order of the composite search: a weight >= 1 of "
                   "weighted A* (1: optimal in pushes), 'greedy' (best-first on the bound; "
                   "None in Python), 'novelty' (best-first width search), 'portfolio' (the "
-                  "novelty and greedy orders taking turns over one closed set) or 'auto' "
+                  "novelty and greedy orders taking turns over one closed set), 'fess' (those "
+                  "two and a FESS-like feature-space order in turn) or 'auto' "
                   "(portfolio when every body is in an interchangeable group, else novelty)",
-                  min=1, words=("greedy", "novelty", "portfolio", "auto"), nullable=True)
+                  min=1, words=("greedy", "novelty", "portfolio", "fess", "auto"),
+                  nullable=True)
 
 
 _LINEAR = (_PRECEDENCE, _JOBS, _MAX_PLAN_CALLS, _FLAT_CHECK, _PRUNE)

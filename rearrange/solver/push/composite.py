@@ -322,6 +322,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             table = None
 
     orders = _orders(world, ccs, heuristic, weight)
+    # orders that read the expanded state's floor (the feature-space order)
+    watchers = [o for o in orders if hasattr(o, "expanding")]
 
     # the tests' counters are kept (0) where a test does not apply: one set of keys
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0,
@@ -363,7 +365,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             heapq.heappush(hp, (p,) + entry)
 
     queue(pr0[0], 0, 0, pack.key(start, robot0), pack.terms(pr0[1]), pr0[2], None, b"")
-    turns = PORTFOLIO_TURNS if len(heaps) > 1 else (0,)
+    turns = PORTFOLIO_TURNS if weight == "portfolio" and len(heaps) > 1 else \
+        tuple(range(len(heaps)))
     turn = 0
     closed: dict = {}  # key (packed anchors + region) -> (parent key, packed pushes)
     touched: set = set()
@@ -396,6 +399,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
             continue
         closed[key] = (parent, steps)
         turn = (turn + 1) % len(turns)
+        for o in watchers:
+            o.expanding(anchors, lab, max(lab))
         if ccs.solved(anchors, lab, k):
             goal_key = key
             break
@@ -522,19 +527,28 @@ def _breadth_first(g, anchors, h, moved=()):
 PORTFOLIO = ("novelty", None)
 #: The queue each expansion is taken from, in turn (indices into PORTFOLIO).
 PORTFOLIO_TURNS = (0, 1)
+#: The orders of ``weight="fess"``: the feature-space order beside the portfolio's two.
+FESS_PORTFOLIO = ("novelty", None, "fess")
 
 
 def _orders(world, ccs, heuristic, weight) -> list:
     """The priority functions ``order(g, anchors, h, moved)`` of the search's queues: one,
-    or for ``weight="portfolio"`` those of :data:`PORTFOLIO`, taking turns."""
+    or for ``weight="portfolio"`` those of :data:`PORTFOLIO` and for ``weight="fess"`` those
+    of :data:`FESS_PORTFOLIO`, taking turns."""
     if heuristic is None:
         return [_breadth_first]
     out = []
-    for w in (PORTFOLIO if weight == "portfolio" else (weight,)):
+    for w in (PORTFOLIO if weight == "portfolio" else FESS_PORTFOLIO if weight == "fess"
+              else (weight,)):
         if w == "novelty":
             W = ccs.W
             goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)} for i in range(world.n)]
             out.append(Novelty(goals, ccs.H * W))
+        elif w == "fess":
+            from rearrange.solver.push.fess import FeatureOrder
+            W = ccs.W
+            goals = [{g[0] * W + g[1] for g in world.goal_anchors(i)} for i in range(world.n)]
+            out.append(FeatureOrder(world, goals, ccs.free0, ccs.shapes, ccs.step))
         else:
             out.append(_weighted(w))
     return out

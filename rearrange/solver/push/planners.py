@@ -213,14 +213,14 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 
 def _search_order(weight):
     """The composite search's ``weight``: a number >= 1, None or "greedy" (greedy
-    best-first, returned as None), "novelty", "portfolio" or "auto"; anything else is a
-    ValueError."""
+    best-first, returned as None), "novelty", "portfolio", "fess" or "auto"; anything else
+    is a ValueError."""
     if weight == "greedy":
         return None
-    if not (weight is None or weight in ("novelty", "portfolio", "auto") or
+    if not (weight is None or weight in ("novelty", "portfolio", "fess", "auto") or
             (isinstance(weight, (int, float)) and weight >= 1)):
-        raise ValueError(f"weight must be a number >= 1, 'greedy', 'novelty', 'portfolio' or "
-                         f"'auto', not {weight!r}")
+        raise ValueError(f"weight must be a number >= 1, 'greedy', 'novelty', 'portfolio', "
+                         f"'fess' or 'auto', not {weight!r}")
     return weight
 
 
@@ -411,7 +411,9 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     for speed (plans within ``weight`` times the fewest pushes, status ``solved``); ``None``
     is greedy best-first, ``"novelty"`` best-first width search
     (:class:`~rearrange.solver.push.composite.Novelty`), ``"portfolio"`` the two taking
-    turns over one closed set and ``"auto"`` one of those (:func:`auto_order`).  ``macros``: after a push, also
+    turns over one closed set, ``"fess"`` those two and the feature-space order of
+    :mod:`~rearrange.solver.push.fess` in turn, and ``"auto"`` one of those
+    (:func:`auto_order`).  ``macros``: after a push, also
     keep pushing that body while its bound drops, as one successor (fewer, longer steps;
     no longer optimal).  An exhausted search proves the problem infeasible.
     ``static_test=False`` skips :func:`static_infeasibility` (for a caller that ran it).
@@ -458,7 +460,8 @@ def solve_astar(world: GridWorld, *, budget: Budget | None = None, seed: int = 0
     how = "fewest pushes" if status == Status.OPTIMAL else (
         "greedy best-first" if weight is None else "best-first width search"
         if weight == "novelty" else "novelty and greedy orders in turn"
-        if weight == "portfolio" else f"weighted A* (w = {weight})")
+        if weight == "portfolio" else "novelty, greedy and feature-space orders in turn"
+        if weight == "fess" else f"weighted A* (w = {weight})")
     evidence = {Status.OPTIMAL: [f"composite A*: {how}"],
                 Status.SOLVED: [f"composite search, {how}: a plan"],
                 Status.INFEASIBLE: [_dead_start(world, h) or
