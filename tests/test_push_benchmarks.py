@@ -44,6 +44,18 @@ def test_sokoban_smoke(tmp_path):
     assert "boxes=" in out
 
 
+def test_sokoban_orders_smoke(tmp_path):
+    if not LEVELS.exists():
+        import pytest
+
+        pytest.skip("shared Sokoban data not present")
+    out = run("benchmarks/sokoban_orders.py", "--levels", "I#1,I#2", "--weights",
+              "novelty,fess", "--max-states", 5000, "--data", LEVELS.parent, "--out", tmp_path)
+    md = (tmp_path / "sokoban_orders.md").read_text()
+    assert "| novelty | 2/2 |" in md and "| fess | 2/2 |" in md and "INVALID" not in md
+    assert "| I#1 | 2 |" in out
+
+
 def test_push_small_smoke(tmp_path):
     """This tree against itself on one 3-movable maze: both solve it, with the same plan
     (the table marks a plan the checker refuses)."""
