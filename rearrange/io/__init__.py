@@ -11,9 +11,12 @@ from __future__ import annotations
 
 from contextvars import ContextVar
 
-from rearrange.io.files import (check_output_path, read_json, write_json_atomic,  # noqa: F401
-                                write_text_atomic)
-
+from rearrange.io.files import (  # noqa: F401
+    check_output_path,
+    read_json,
+    write_json_atomic,
+    write_text_atomic,
+)
 
 #: The budget of the command that is loading an instance, for loaders whose work is sized by
 #: the file (pebble's sampled stable poses): ``budget.check()`` raises ``LimitReached``.

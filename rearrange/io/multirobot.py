@@ -21,12 +21,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import math
-from numbers import Real
-
 from rearrange.errors import InstanceError, PlanError
-from rearrange.io.files import check_top_level
 from rearrange.geometry.boxes import BoxWorld, unit_world
+from rearrange.io.fields import listed, section, team, vector
+from rearrange.io.fields import number as _num
+from rearrange.io.files import check_top_level
 
 #: The tolerance's range (docs/input_limits.md).
 MIN_TOLERANCE, MAX_TOLERANCE = 1e-9, 0.1
@@ -34,40 +33,16 @@ MIN_TOLERANCE, MAX_TOLERANCE = 1e-9, 0.1
 MIN_SIZE_TOLERANCES = 10
 #: Coordinates stay within this many tolerances of the origin (exact integer units).
 MAX_UNITS = 1e12
+#: Robots in a team (docs/input_limits.md).
+MAX_ROBOTS = 100
 #: Points in all the transit paths of one plan together.
 MAX_PLAN_POINTS = 1_000_000
 
 KNOWN = {"kind", "workspace", "obstacles", "object", "robots", "tolerance", "name", "note"}
 
 
-def _num(source, where, v, error=InstanceError):
-    if isinstance(v, bool) or not isinstance(v, Real):
-        raise error(source, where, f"expected a number, got {_short(v)}")
-    try:
-        f = float(v)
-    except OverflowError:
-        raise error(source, where, "number too large") from None
-    if not math.isfinite(f):
-        raise error(source, where, f"{f!r} is not a finite number")
-    return f
-
-
-def _short(v) -> str:
-    text = repr(v)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
 def _vec(source, where, v, n, error=InstanceError):
-    """A list of ``n`` numbers as a float tuple; ``error`` is the class to raise (the
-    same checks serve instance and plan files)."""
-    if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise error(source, where, f"expected a list of {n} numbers, got {_short(v)}")
-    return tuple(_num(source, _item(where, i), x, error) for i, x in enumerate(v))
-
-
-def _item(where, i):
-    """The place of item ``i`` of ``where``: ``field 'a[0]'`` -> ``field 'a[0][1]'``."""
-    return f"{where[:-1]}[{i}]'" if where.endswith("'") else f"{where}[{i}]"
+    return vector(source, where, v, n, error)
 
 
 def _box(source, where, v):
@@ -84,32 +59,14 @@ def _size(source, where, v):
     return s
 
 
-def _obj(source, where, v):
-    if not isinstance(v, dict):
-        raise InstanceError(source, where, "expected an object")
-    return v
-
-
 def parse(data: dict, source: str | None = None) -> BoxWorld:
     """A JSON dict -> :class:`BoxWorld` (validated)."""
     check_top_level(data, source, "multirobot-boxes", KNOWN, ("workspace", "object", "robots"))
     ws = _box(source, "field 'workspace'", data["workspace"])
-    obstacles = data.get("obstacles", [])
-    if not isinstance(obstacles, list):
-        raise InstanceError(source, "field 'obstacles'", "expected a list of boxes")
-    obs = tuple(_box(source, f"field 'obstacles[{i}]'", o) for i, o in enumerate(obstacles))
-    obj = _obj(source, "field 'object'", data["object"])
-    rob = _obj(source, "field 'robots'", data["robots"])
-    for name, d, allowed in (("object", obj, {"size", "start", "goal"}),
-                             ("robots", rob, {"size", "count", "start"})):
-        bad = sorted(set(d) - allowed)
-        if bad:
-            raise InstanceError(source, f"field '{name}.{bad[0]}'", "unknown field")
-    for f in ("size", "start"):
-        if f not in obj:
-            raise InstanceError(source, "field 'object'", f"missing field {f!r}")
-    if "size" not in rob:
-        raise InstanceError(source, "field 'robots'", "missing field 'size'")
+    obs = tuple(listed(source, "obstacles", data.get("obstacles", []), _box, "boxes"))
+    obj = section(source, "object", data["object"], {"size", "start", "goal"},
+                  ("size", "start"))
+    rob = section(source, "robots", data["robots"], {"size", "count", "start"}, ("size",))
     tol = _num(source, "field 'tolerance'", data.get("tolerance", 1e-6))
     if not MIN_TOLERANCE <= tol <= MAX_TOLERANCE:
         raise InstanceError(source, "field 'tolerance'",
@@ -119,20 +76,7 @@ def parse(data: dict, source: str | None = None) -> BoxWorld:
     start = _vec(source, "field 'object.start'", obj["start"], 2)
     goal = _vec(source, "field 'object.goal'", obj["goal"], 2) if obj.get("goal") is not None \
         else None
-    count = rob.get("count")
-    if count is not None and (isinstance(count, bool) or not isinstance(count, int)
-                              or count < 0):
-        raise InstanceError(source, "field 'robots.count'", "expected a non-negative integer")
-    starts = None
-    if rob.get("start") is not None:
-        if not isinstance(rob["start"], list):
-            raise InstanceError(source, "field 'robots.start'", "expected a list of positions")
-        starts = tuple(_vec(source, f"field 'robots.start[{i}]'", p, 2)
-                       for i, p in enumerate(rob["start"]))
-        if count is not None and count != len(starts):
-            raise InstanceError(source, "field 'robots.count'",
-                                f"count {count} but {len(starts)} start positions")
-        count = len(starts)
+    count, starts = team(source, rob, lambda src, w, v: _vec(src, w, v, 2), MAX_ROBOTS)
     for f in ("name", "note"):
         if f in data and not isinstance(data[f], str):
             raise InstanceError(source, f"field {f!r}", "expected a string")

@@ -24,7 +24,6 @@ instance fixes (robot starts, robot count).
 from __future__ import annotations
 
 import math
-from numbers import Real
 from typing import Any
 
 import shapely
@@ -32,8 +31,10 @@ from shapely.geometry import Point, Polygon
 from shapely.validation import explain_validity
 
 from rearrange.errors import InstanceError, PlanError
-from rearrange.io.files import check_top_level
 from rearrange.geometry.discs import DiscWorld
+from rearrange.io.fields import item as _item
+from rearrange.io.fields import listed, number, section, team, vector
+from rearrange.io.files import check_top_level
 
 KNOWN = {"kind", "workspace", "obstacles", "object", "robots", "tolerance", "name", "note"}
 MAX_VERTICES = 20_000
@@ -42,25 +43,11 @@ MAX_ROBOTS = 64
 
 
 def _num(source, where, v, error=InstanceError):
-    if isinstance(v, bool) or not isinstance(v, Real):
-        raise error(source, where, f"expected a number, got {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise error(source, where, f"must be finite, got {v!r}")
-    if abs(v) > MAX_COORD:
-        raise error(source, where, f"magnitude above the limit {MAX_COORD:g}: {v!r}")
-    return v
+    return number(source, where, v, error, MAX_COORD)
 
 
 def _vec(source, where, v, error=InstanceError):
-    if not isinstance(v, (list, tuple)) or len(v) != 2:
-        raise error(source, where, f"expected [x, y], got {v!r}")
-    return (_num(source, _item(where, 0), v[0], error),
-            _num(source, _item(where, 1), v[1], error))
-
-
-def _item(where, i):
-    return f"{where[:-1]}[{i}]'"
+    return vector(source, where, v, 2, error, MAX_COORD)
 
 
 def _polygon(source, where, v) -> Polygon:
@@ -88,18 +75,6 @@ def _polygon(source, where, v) -> Polygon:
     return g
 
 
-def _section(source, name, d, allowed, required):
-    if not isinstance(d, dict):
-        raise InstanceError(source, f"field {name!r}", "expected an object")
-    bad = sorted(set(d) - allowed)
-    if bad:
-        raise InstanceError(source, f"field '{name}.{bad[0]}'", "unknown field")
-    for f in required:
-        if f not in d:
-            raise InstanceError(source, f"field {name!r}", f"missing field {f!r}")
-    return d
-
-
 def _radius(source, where, v):
     r = _num(source, where, v)
     if r <= 0:
@@ -111,18 +86,14 @@ def parse(data: dict, source: str | None = None) -> DiscWorld:
     """A JSON dict -> :class:`DiscWorld` (validated)."""
     check_top_level(data, source, "multirobot-discs", KNOWN, ("workspace", "object", "robots"))
     ws = _polygon(source, "field 'workspace'", data["workspace"])
-    obstacles = data.get("obstacles", [])
-    if not isinstance(obstacles, list):
-        raise InstanceError(source, "field 'obstacles'", "expected a list of polygons")
-    obs = [_polygon(source, f"field 'obstacles[{i}]'", o) for i, o in enumerate(obstacles)]
+    obs = listed(source, "obstacles", data.get("obstacles", []), _polygon, "polygons")
     nv = sum(len(r.coords) for g in [ws, *obs] for r in [g.exterior, *g.interiors])
     if nv > MAX_VERTICES:
         raise InstanceError(source, "field 'obstacles'",
                             f"{nv} vertices, above the limit {MAX_VERTICES}")
-    obj = _section(source, "object", data["object"], {"radius", "start", "goal"},
-                   ("radius", "start"))
-    rob = _section(source, "robots", data["robots"], {"radius", "count", "start"},
-                   ("radius",))
+    obj = section(source, "object", data["object"], {"radius", "start", "goal"},
+                  ("radius", "start"))
+    rob = section(source, "robots", data["robots"], {"radius", "count", "start"}, ("radius",))
     rm = _radius(source, "field 'object.radius'", obj["radius"])
     rr = _radius(source, "field 'robots.radius'", rob["radius"])
     tol = _num(source, "field 'tolerance'", data.get("tolerance", 1e-6))
@@ -132,22 +103,7 @@ def parse(data: dict, source: str | None = None) -> DiscWorld:
     start = _vec(source, "field 'object.start'", obj["start"])
     goal = _vec(source, "field 'object.goal'", obj["goal"]) \
         if obj.get("goal") is not None else None
-    count = rob.get("count")
-    if count is not None and (isinstance(count, bool) or not isinstance(count, int)
-                              or not 0 <= count <= MAX_ROBOTS):
-        raise InstanceError(source, "field 'robots.count'",
-                            f"expected a whole number in [0, {MAX_ROBOTS}]")
-    starts = None
-    if rob.get("start") is not None:
-        if not isinstance(rob["start"], list) or len(rob["start"]) > MAX_ROBOTS:
-            raise InstanceError(source, "field 'robots.start'",
-                                f"expected a list of at most {MAX_ROBOTS} positions")
-        starts = tuple(_vec(source, f"field 'robots.start[{i}]'", p)
-                       for i, p in enumerate(rob["start"]))
-        if count is not None and count != len(starts):
-            raise InstanceError(source, "field 'robots.count'",
-                                f"count {count} but {len(starts)} start positions")
-        count = len(starts)
+    count, starts = team(source, rob, _vec, MAX_ROBOTS)
     for f in ("name", "note"):
         if f in data and not isinstance(data[f], str):
             raise InstanceError(source, f"field {f!r}", "expected a string")

@@ -28,9 +28,8 @@ Schema (defaults in brackets)::
 """
 from __future__ import annotations
 
-from typing import NoReturn
-
 import math
+from typing import NoReturn
 
 import numpy as np
 
