@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import statistics
 import sys
 from pathlib import Path
@@ -44,6 +45,11 @@ def main(argv=None) -> int:
     ap.add_argument("--opt-time-limit", type=float, default=60.0,
                     help="the optimal configuration, per level")
     ap.add_argument("--jobs", type=int, default=1, help="local worker processes (ours)")
+    ap.add_argument("--opt-from", default=None, metavar="CSV",
+                    help="take the optimum from an earlier run's CSV (Fast Downward's answer "
+                         "does not change with our planner) instead of running it again")
+    ap.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
+                    help="an option of our method, as JSON (e.g. improve=0)")
     ap.add_argument("--workdir", default="/tmp/sokoban_optimal")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"
                                          / "sokoban_optimal"))
@@ -58,6 +64,11 @@ def main(argv=None) -> int:
                               if a.levels_range else range(len(levels)))]
     work = Path(a.workdir)
     work.mkdir(parents=True, exist_ok=True)
+    options = {k: json.loads(v) for k, _, v in (o.partition("=") for o in a.option)}
+    earlier = {}
+    if a.opt_from:
+        with open(a.opt_from, newline="") as fh:
+            earlier = {int(r["level"]): r for r in csv.DictReader(fh)}
     rows, runs = [], []
     for n in chosen:
         title, board = levels[n - 1]
@@ -66,16 +77,22 @@ def main(argv=None) -> int:
         write_json_atomic(path, data)
         rows.append({"level": n, "boxes": len(data.get("bodies", {})), "path": path,
                      "world": load_grid_push(data, str(path))})
-        runs.append((str(n), data, "elplan", a.time_limit, {}))
+        runs.append((str(n), data, "elplan", a.time_limit, options))
     for row, res in zip(rows, run_all(runs, a.jobs, None, work / "ours_records.jsonl")):
         ok = res["status"] in ("solved", "optimal") and res["valid"]
         row.update(ours_status=res["status"] if ok or res["valid"] is None else "invalid",
                    ours_seconds=res["seconds"], ours_pushes=res["pushes"] if ok else None)
     for row in rows:
-        peer = run_peer("lmcut-pushes", row["world"], row["path"], work, a.opt_time_limit, driver)
-        ok = peer["status"] == "solved" and peer.get("valid")
-        row.update(opt_status=peer["status"] if ok or "valid" not in peer else "invalid",
-                   opt_seconds=peer["time"], opt_pushes=peer.get("pushes") if ok else None)
+        if row["level"] in earlier:
+            e = earlier[row["level"]]
+            row.update(opt_status=e["opt_status"], opt_seconds=float(e["opt_seconds"]),
+                       opt_pushes=int(e["opt_pushes"]) if e["opt_pushes"] else None)
+        else:
+            peer = run_peer("lmcut-pushes", row["world"], row["path"], work, a.opt_time_limit,
+                            driver)
+            ok = peer["status"] == "solved" and peer.get("valid")
+            row.update(opt_status=peer["status"] if ok or "valid" not in peer else "invalid",
+                       opt_seconds=peer["time"], opt_pushes=peer.get("pushes") if ok else None)
         both = row["ours_pushes"] is not None and row["opt_pushes"]
         row["ratio"] = row["ours_pushes"] / row["opt_pushes"] if both else None
         print(f"{row['level']:4d} boxes={row['boxes']:2d} ours {row['ours_status']:8s} "
@@ -100,9 +117,11 @@ def write(rows, a, command: str) -> None:
     near = sum(x <= NEAR + 1e-9 for x in ratios)
     lines = [f"# Push counts against the fewest pushes: {Path(a.levels).name}\n",
              f"Command: `{command}`\n",
-             f"Ours: ELPLAN with its fallback, {a.time_limit:g} s a level; the optimum: Fast "
+             f"Ours: ELPLAN with its fallback{''.join(', ' + o for o in a.option)}, "
+             f"{a.time_limit:g} s a level; the optimum: Fast "
              f"Downward A* with LM-cut on the push-cost export, {a.opt_time_limit:g} s and "
-             f"2 GB a level. Both plans replayed by the checker. {machine_note()}\n",
+             f"2 GB a level{' (taken from ' + a.opt_from + ')' if a.opt_from else ''}. Both "
+             f"plans replayed by the checker. {machine_note()}\n",
              "| levels | ours solved | optimum found | both | median ratio | worst ratio "
              f"| within {NEAR}x |", "|---|---|---|---|---|---|---|",
              f"| {len(rows)} | {sum(r['ours_pushes'] is not None for r in rows)} | "

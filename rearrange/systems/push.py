@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from rearrange.options import Guarantees, Method, Option, stats_keys
+from rearrange.solver.push.improve import IMPROVE_STATES
 
 KIND = "grid-push"
 
@@ -63,7 +64,7 @@ METHODS = {
         "Perturb-Configuration + LPLAN (Sec. VII), falling back to the composite search "
         "when the problem is not shown epsilon^k-linear",
         Guarantees(complete="with its fallback (default), within the time and state budget",
-                   optimal=False,
+                   optimal="pushes, when the improvement search ends (status optimal)",
                    proves_infeasibility="static test; the fallback's exhausted search"),
         options=_LINEAR + (
             Option("epsilon", int, 3, "radius of the perturbation neighbourhood in cells",
@@ -80,7 +81,12 @@ METHODS = {
             Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
                    "search the composite space, ELPLAN stopping after a count of PushCPath() calls "
                    "(false: the paper's ELPLAN, with its n^3 Plan() calls only)"),
-            _weight("novelty")) + _SEARCH,
+            _weight("novelty"),
+            Option("improve", int, "auto", "once a plan is found, A* looks for one with "
+                   "fewer pushes, generating at most this many states (0: off; 'auto': "
+                   f"{IMPROVE_STATES} when every body is in an interchangeable group, as in "
+                   "Sokoban, else off); status optimal when it finds one or proves there is "
+                   "none", min=0, words=("auto",))) + _SEARCH,
         stats=stats_keys(*_PUSH_STATS, "mpg_edges")),
     "lplan": Method(
         "lplan", KIND, "rearrange.solver.push.planners:solve_lplan",

@@ -174,7 +174,7 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
                      heuristic=None, weight: float | str | None = 1.0, macros: bool = False,
                      progress: bool = False, max_memory: float | None = None,
                      deadlocks: bool = True, corrals: bool = True, packing: bool = True,
-                     tunnels: bool = True, learned: bool = False):
+                     tunnels: bool = True, learned: bool = False, bound: int | None = None):
     """Returns ``(status, segments, stats)``; status OPTIMAL, SOLVED, INFEASIBLE or LIMIT
     (the time, ``max_states`` generated states or ``max_memory`` megabytes of the process
     ran out: ``stats["limit"]`` says which).
@@ -194,6 +194,10 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
     a bounded sub-search proves during the search (:mod:`~rearrange.solver.push.learned`:
     they only cut states with no plan).  OPTIMAL is claimed only when the search is uninformed
     or A* with weight 1 (the heuristic must then be consistent).
+
+    ``bound`` (A* at weight 1 with a heuristic): only plans of fewer pushes are wanted, so a
+    state whose pushes so far plus its lower bound reach it is cut (counted as a dead end);
+    INFEASIBLE then says that no plan has fewer than ``bound`` pushes.
     """
     # the search makes millions of small objects and no reference cycles: the cyclic
     # collector would only walk them over and over (a third of the time at 20 bodies)
@@ -212,7 +216,7 @@ def composite_search(world: GridWorld, budget, max_states: int | None = 3_000_00
                    quiet=not progress)
     try:
         return _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory,
-                       deadlocks, corrals, packing, tunnels, learned)
+                       deadlocks, corrals, packing, tunnels, learned, bound)
     finally:
         bar.close()
         if enabled:
@@ -280,8 +284,10 @@ def _bar_by_states(max_states, max_memory) -> bool:
 
 
 def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memory, deadlocks,
-            corrals, packing, tunnels=True, learned=False):
+            corrals, packing, tunnels=True, learned=False, bound=None):
     by_states = _bar_by_states(max_states, max_memory)
+    if bound is not None and (heuristic is None or weight != 1 or macros):
+        raise ValueError("a bound on the pushes needs A* at weight 1 with a lower bound")
     ccs = _CCS(world)
     W = ccs.W
     n_terms = len(heuristic.singles) + len(world.groups) if heuristic is not None else 0
@@ -346,6 +352,8 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
                 stats["deadlocks_learned"] += 1
                 return None
         h = heuristic.bound(terms)
+        if bound is not None and g + h >= bound:
+            return None  # no plan through here has fewer than ``bound`` pushes
         return [order(g, anchors, h, moved) for order in orders], terms, frozen
 
     pr0 = priority(0, start, robot0)

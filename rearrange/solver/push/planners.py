@@ -43,6 +43,7 @@ from rearrange.solver.push.pushing import body_space, pushable_in
 from rearrange.solver.push.relaxed import relaxed_infeasibility
 from rearrange.solver.push.search import walk_moves
 from rearrange.solver.push.space import frozen_blocked
+from rearrange.solver.push.improve import IMPROVE_STATES
 
 #: The composite search's memory budget (MB, the whole process) when the budget sets none.
 DEFAULT_MAX_MEMORY_MB = 2048.0
@@ -147,6 +148,16 @@ def auto_order(world: GridWorld) -> str:
     return "portfolio" if grouped else "novelty"
 
 
+def auto_improve(world: GridWorld) -> int:
+    """The improvement's state cap for ``improve="auto"``: :data:`IMPROVE_STATES` when every
+    body belongs to an interchangeable group (Sokoban's boxes, where a plan is judged by its
+    pushes), else 0.  Measured (docs/push_search.md): on Microban I it brings most plans to
+    the fewest pushes; on the labelled mazes of 3-10 movables its cap runs out without a
+    shorter plan on the larger ones and would triple a solve's time."""
+    grouped = world.n > 0 and all(g is not None for g in world.group_of)
+    return IMPROVE_STATES if grouped else 0
+
+
 def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
                  epsilon: int = 3, rounds: int = 2, precedence: bool = True, jobs: int = 1,
                  max_plan_calls: int | None = None, flat_check: int = 4, prune: bool = True,
@@ -155,7 +166,8 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
                  corrals: bool = True, perturb: bool = True, packing: bool = True,
-                 tunnels: bool = True, learned: bool = False) -> Result:
+                 tunnels: bool = True, learned: bool = False,
+                 improve: int | str = "auto") -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -174,7 +186,44 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     after :func:`elplan_work` PushCPath() calls.  The time limit is a hard stop for both
     stages: when it runs out in ELPLAN the answer is LIMIT, never a switch to the fallback,
     so the stage that answers is decided by counts alone.  ``fallback=False`` is the
-    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls."""
+    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls.
+
+    ``improve``: once a plan is found, A* looks for one with fewer pushes, generating at
+    most this many states (:mod:`~rearrange.solver.push.improve`; 0: off, as with
+    ``fallback=False``; ``"auto"``: :func:`auto_improve`).  When it finds one, or exhausts
+    every plan of fewer pushes, the status is ``optimal``: the plan has the fewest
+    pushes."""
+    improve = auto_improve(world) if improve == "auto" else improve
+    if not isinstance(improve, int) or isinstance(improve, bool) or improve < 0:
+        raise ValueError(f"improve must be a count of states >= 0 or 'auto', not {improve!r}")
+    res = _solve_elplan(world, budget, seed, progress, epsilon, rounds, precedence, jobs,
+                        max_plan_calls, flat_check, prune, linear, perturb_choice, persist,
+                        fallback, weight, max_states, macros, max_memory, deadlocks, corrals,
+                        perturb, packing, tunnels, learned)
+    budget = Budget.of(budget)
+    if not (improve and fallback and perturb) or res.status != Status.SOLVED \
+            or budget.expired():
+        return res
+    from rearrange.solver.push.improve import fewer_pushes
+
+    t0 = time.perf_counter() - res.stats["time_total"]
+    extra = {k: res.plan[k] for k in ("fallback",) if k in res.plan}
+
+    def segments_of(segments):
+        return dict(_plan_dict(world, Status.OPTIMAL, "elplan", res.plan["class"], [],
+                               segments, [], {}), **extra)
+
+    out = fewer_pushes(world, res, budget, improve, segments_of, max_memory=max_memory,
+                       deadlocks=deadlocks, corrals=corrals)
+    out.stats["time_total"] = round(time.perf_counter() - t0, 6)
+    return out
+
+
+def _solve_elplan(world, budget, seed, progress, epsilon, rounds, precedence, jobs,
+                  max_plan_calls, flat_check, prune, linear, perturb_choice, persist, fallback,
+                  weight, max_states, macros, max_memory, deadlocks, corrals, perturb, packing,
+                  tunnels, learned) -> Result:
+    """ELPLAN and its fallback: the first plan (see :func:`solve_elplan`)."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
