@@ -119,8 +119,9 @@ def write(rows, a, command: str) -> None:
              f"Command: `{command}`\n",
              f"Ours: ELPLAN with its fallback{''.join(', ' + o for o in a.option)}, "
              f"{a.time_limit:g} s a level; the optimum: Fast "
-             f"Downward A* with LM-cut on the push-cost export, {a.opt_time_limit:g} s and "
-             f"2 GB a level{' (taken from ' + a.opt_from + ')' if a.opt_from else ''}. Both "
+             f"Downward A* with LM-cut on the push-cost export, "
+             + (f"taken from {a.opt_from} (its limits)" if a.opt_from else
+                f"{a.opt_time_limit:g} s and 2 GB a level") + ". Both "
              f"plans replayed by the checker. {machine_note()}\n",
              "| levels | ours solved | optimum found | both | median ratio | worst ratio "
              f"| within {NEAR}x |", "|---|---|---|---|---|---|---|",
