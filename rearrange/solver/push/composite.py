@@ -545,7 +545,7 @@ def _orders(world, ccs, heuristic, weight) -> list:
     of :data:`FESS_PORTFOLIO`, taking turns."""
     if heuristic is None:
         return [_breadth_first]
-    out = []
+    out: list = []
     for w in (PORTFOLIO if weight == "portfolio" else FESS_PORTFOLIO if weight == "fess"
               else (weight,)):
         if w == "novelty":

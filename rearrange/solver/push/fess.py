@@ -50,7 +50,7 @@ class FeatureOrder:
         W = self.W
         self.ring = _ring(W)
         self.uses: dict = {}
-        self._parent = None  # (anchors, labels, regions) of the state being expanded
+        self._parent: tuple | None = None  # (anchors, labels, regions) of the state being expanded
 
     def expanding(self, anchors, lab, regions: int) -> None:
         self._parent = (anchors, lab, regions)
