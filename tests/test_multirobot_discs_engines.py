@@ -108,3 +108,26 @@ def test_the_models_answer_of_the_minimum_sufficient_robots_is_reproducible():
     a, b = (rearrange.solve(w, "msr", engine="cpsat", time_limit=120) for _ in range(2))
     assert a.status.value == b.status.value == "optimal"
     assert a.plan["msr"] == b.plan["msr"] and a.plan["pair"] == b.plan["pair"]
+
+
+@pytest.mark.slow
+def test_both_engines_agree_on_the_alcoves_minimum_sufficient_robots():
+    """discs_alcove_three (266 nodes, 58,938 pairs an FTG path joins, 520 of them by no
+    team): the models decide P4 as propagation does, the pairs no team joins proved so
+    by the occupancy invariant (518) and by invariants for enough robots (the rest), and
+    the pair they name needs exactly that many robots."""
+    from rearrange.solver.multirobot.discs_prepare import with_prm
+    from rearrange.solver.multirobot.msr import (_per_node, minimum_sufficient_robots,
+                                                 reach_sets)
+    from rearrange.solver.multirobot.prepare import prepared
+
+    pw = with_prm(_load("discs_alcove_three"), None, None, 0)
+    prop = minimum_sufficient_robots(pw, engine="propagation", budget=120)
+    cp = minimum_sufficient_robots(pw, engine="cpsat", budget=600)
+    assert prop.status.value == cp.status.value == "optimal"
+    msr = cp.plan["msr"]
+    assert msr == prop.plan["msr"]
+    prep = prepared(pw, ())
+    s, g = (prep.locate(p) for p in cp.plan["pair"])
+    assert _per_node(prep, reach_sets(prep, msr, Budget(None)), msr)[s] >> g & 1
+    assert not _per_node(prep, reach_sets(prep, msr - 1, Budget(None)), msr - 1).get(s, 0) >> g & 1

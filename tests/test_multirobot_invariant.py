@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 
 import rearrange
 from rearrange.budget import Budget
-from rearrange.encodings.multirobot_invariant import build_invariant_model, decode_invariant
+from rearrange.encodings.multirobot_invariant import (build_invariant_model, decode_invariant,
+                                                  decode_pair)
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.result import Status
 from rearrange.solver.multirobot import search as S
@@ -119,7 +120,7 @@ def test_the_pair_chosen_by_the_model_is_one_n_robots_cannot_join(world, n):
              if solve_cp_sat(build_invariant_model(prep.ftg, *p, n)[0], Budget(60)).feasible]
     assert out.feasible == bool(alone)
     if out.feasible:
-        s, g = next(p for p, x in vm.pair.items() if out.solver.value(x))
+        s, g = decode_pair(out.solver, vm)
         assert (s, g) in alone
         starts = [(s, c) for c in S.initial_assignments(prep.ftg.nodes[s]["ncomp"], n)]
         assert S.search(prep.ftg, starts, g, n, Budget(60))[0] == "none"

@@ -58,7 +58,7 @@ class InvariantVars:
     high: dict = field(default_factory=dict)    # (v, k) -> U[v,k]
     nodes: list = field(default_factory=list)
     ncomp: dict = field(default_factory=dict)
-    pair: dict = field(default_factory=dict)    # (start, goal) -> x[p], when chosen
+    pair: dict = field(default_factory=dict)    # (start, goal) -> (start[s], s[g]), when chosen
 
 
 def _need(team) -> tuple[dict, dict]:
@@ -137,26 +137,30 @@ def build_invariant_model(ftg, start: int | None, goal: int | None, n: int, *,
 
 
 def _choose_pair(model, vm, sets, keep, n, pairs):
-    """Exactly one pair (start, goal) of ``pairs``: the start in S with every placement
-    of the ``n`` robots within its bounds, the goal out of S."""
-    pairs = sorted({(s, g) for s, g in pairs if s in keep})
-    vm.pair = {p: model.new_bool_var(f"x[{p[0]},{p[1]}]") for p in pairs}
-    model.add_exactly_one(vm.pair.values())
-    starts: dict = {}
+    """Exactly one start of ``pairs`` (``start[s]``): in S with every placement of the
+    ``n`` robots within its bounds, and some goal it is paired with out of S.  The goal
+    is not a variable: any of the start's goals outside S is proved unreachable, and
+    ``vm.pair`` maps each pair to ``(start[s], s[g])``.  (A boolean per pair, exactly
+    one of them, was 58,000 literals on a 266-node roadmap, and CP-SAT's presolve spent
+    most of a minute on them.)"""
     goals: dict = {}
-    for (s, g), x in vm.pair.items():
-        starts.setdefault(s, []).append(x)
-        if g in keep:
-            goals.setdefault(g, []).append(x)
-    for s, xs in sorted(starts.items()):
-        chosen = model.new_bool_var(f"start[{s}]")
-        model.add(chosen == sum(xs))
-        model.add_implication(chosen, vm.inside[s])
+    for s, g in sorted(set(pairs)):
+        if s in keep:
+            goals.setdefault(s, []).append(g)
+    chosen = {s: model.new_bool_var(f"start[{s}]") for s in sorted(goals)}
+    model.add_exactly_one(chosen.values())
+    for s, x in chosen.items():
+        model.add_implication(x, vm.inside[s])
         for S in sets[s][:-1]:
-            model.add(vm.low[s, S] == 0).only_enforce_if(chosen)
-            model.add(vm.high[s, S] == n).only_enforce_if(chosen)
-    for g, xs in sorted(goals.items()):
-        model.add(vm.inside[g] + sum(xs) <= 1)
+            model.add(vm.low[s, S] == 0).only_enforce_if(x)
+            model.add(vm.high[s, S] == n).only_enforce_if(x)
+        outs = [g for g in goals[s] if g in keep]
+        if len(outs) < len(goals[s]):  # a goal off the given nodes is never reached
+            continue
+        model.add_bool_or([vm.inside[g].Not() for g in outs]).only_enforce_if(x)
+    for s, gs in goals.items():
+        for g in gs:
+            vm.pair[s, g] = (chosen[s], vm.inside[g] if g in keep else None)
 
 
 def _team(model, vm, sets, keep, n, j, i, u, v, edge, team):
@@ -261,3 +265,10 @@ def decode_invariant(solver, vm: InvariantVars) -> dict:
     return {v: {S: (solver.value(vm.low[v, S]), solver.value(vm.high[v, S]))
                 for S in subsets(vm.ncomp[v])}
             for v in vm.nodes if solver.value(vm.inside[v])}
+
+
+def decode_pair(solver, vm: InvariantVars):
+    """The first pair (start, goal) of a pair-choosing model's solution: its start
+    chosen, its goal outside S (every such pair is proved out of reach)."""
+    return next(p for p, (x, inside) in sorted(vm.pair.items())
+                if solver.value(x) and (inside is None or not solver.value(inside)))

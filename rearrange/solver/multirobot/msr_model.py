@@ -37,11 +37,12 @@ from __future__ import annotations
 import networkx as nx
 
 from rearrange.budget import LimitReached
-from rearrange.encodings.multirobot_invariant import build_invariant_model
+from rearrange.encodings.multirobot_invariant import build_invariant_model, decode_pair
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.prepare import ncomp
-from rearrange.solver.multirobot.walk import cp_walk, monotone
+from rearrange.solver.multirobot.walk import (cp_walk, monotone, occupancy_bound, relevant,
+                                              too_few)
 
 #: CP-SAT's deterministic time (about seconds) the pair-choosing invariant may take per
 #: team size: deterministic, so that whether it speeds the question up does not depend on
@@ -51,12 +52,18 @@ CHOOSE_WORK = 30.0
 #: model is asked to prove a team too small (a pair the invariant did not pick is
 #: expected to have a walk; its proofs at a short horizon would be wasted).
 DEEPEN = 3
+#: Horizons the walk model gets for a pair's fewest robots before an invariant is asked
+#: whether any team joins it (an unjoinable pair would deepen to the occupancy bound).
+GIVE_UP = 2
 
 
 def msr_by_model(prep, sids, budget, seed, stats):
     """(msr, (start, goal) or None) over the pairs of ``sids`` an FTG path joins."""
     sset = set(sids)
-    pairs = [(s, g) for s in sids for g in sorted(nx.descendants(prep.ftg, s) & sset)]
+    # pairs an FTG path joins, less those the occupancy invariant proves no team joins
+    may = may_reach(prep.ftg)
+    pairs = [(s, g) for s in sids for g in sorted(nx.descendants(prep.ftg, s) & sset)
+             if may[g] >> s & 1]
     stats.update(msr_pairs=len(pairs), msr_invariants=0, msr_walks=0,
                  msr_team_sizes_tried=0)
     if not pairs:
@@ -76,11 +83,10 @@ def msr_by_model(prep, sids, budget, seed, stats):
                             n, budget, seed, stats)
         if pair is None:
             break
-        found, walk, m, _ = cp_walk(prep, *pair, budget, seed, minimize=True, stats=stats,
-                                    at_least=n + 1)
-        if found != "found":
-            unjoined.add(pair)
-            continue
+        m, walk = _minimum(prep, *pair, n, budget, seed, stats)
+        if m is None:  # no team joins it; asking again costs a model of the whole
+            unjoined.add(pair)  # roadmap, while the walks below find such pairs cheaply
+            break
         n, witness = m, pair  # m > n: the invariant proved n too few
         done |= _stretches(walk, sset)
     # does n suffice for every pair?  (walks of the walk model, composed)
@@ -100,9 +106,8 @@ def msr_by_model(prep, sids, budget, seed, stats):
         found, walk, _, _ = cp_walk(prep, s, g, budget, seed, team=n, stats=stats,
                                     deepen=DEEPEN)
         if found != "found":  # proved: n robots cannot; does any team?
-            found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True,
-                                        stats=stats, at_least=n + 1)
-            if found != "found":
+            m, walk = _minimum(prep, s, g, n, budget, seed, stats)
+            if m is None:
                 unjoined.add((s, g))
                 continue
             # a bound m > n; what n robots did, m robots do (monotone)
@@ -122,6 +127,84 @@ def msr_by_model(prep, sids, budget, seed, stats):
     return n, witness
 
 
+def _minimum(prep, s, g, n, budget, seed, stats):
+    """(the fewest robots, a walk of that many) for a pair ``n`` robots are proved unable
+    to join, or (None, None) when no team joins it.  The walk model is asked first for
+    two horizons (a walk of n + 1 is then optimal at once); without one, an invariant
+    for :func:`enough` robots proves no team can, or the exact minimisation decides."""
+    found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats,
+                                at_least=n + 1, give_up=GIVE_UP)
+    if found == "unknown":
+        nodes = relevant(prep, s, g)[0]
+        stats["msr_no_team_invariants"] = stats.get("msr_no_team_invariants", 0) + 1
+        if too_few(prep, s, g, enough(prep, nodes), budget, seed, nodes, stats=stats):
+            return None, None
+        found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats,
+                                    at_least=n + 1)
+    return (m, walk) if found == "found" else (None, None)
+
+
+def enough(prep, nodes) -> int:
+    """A team that joins a pair if any team does: some team joins it iff the occupancy
+    abstraction has a walk, which then has a walk of fewer than ``occupancy_bound``
+    steps, and a walk of T pushes needs no more robots than its pushers (``walk``); more
+    robots never hurt (monotone).  So an invariant for this many robots proves that no
+    team joins the pair."""
+    size = max([len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers]
+               + [1])
+    return size * max(1, occupancy_bound(prep, nodes) - 1)
+
+
+def may_reach(ftg) -> dict:
+    """{node v: bitset of the starts s from which some team might push the object to v}:
+    the least inductive invariant of the *occupancy template* "the object never reaches
+    v from s" / "component k of v is empty whenever the object is at v", over all starts
+    at once (one bit per start; Lindzey et al. 2014, Sec. 5's manipulation and
+    conservation constraints, over-approximated).  From s every placement is allowed, so
+    every component of s may be occupied; a push u -> v may be made from s when the
+    object may be at u and every source component of one of its teams may be occupied;
+    it then may occupy the team's end components and every component related to an
+    occupied one (the m = 0 rule is dropped: that only allows more).  By induction on a
+    walk, a state (v, m) reachable from s has s in ``reach[v]`` and s in ``occ[v, k]``
+    for every k with m_k > 0: a goal v whose bits lack s is joined by no team (on the
+    alcove world 518 of the 520 such pairs).  It proves only that: every count and
+    every pair it leaves is decided by the CP-SAT models."""
+    reach = {v: 1 << v for v in ftg.nodes}
+    occ = {(v, k): 1 << v for v in ftg.nodes for k in range(ftg.nodes[v]["ncomp"])}
+    out: dict = {}
+    for u, v, d in ftg.edges(data=True):
+        out.setdefault(u, []).append((v, d["edge"]))
+    work = sorted(ftg.nodes)
+    queued = set(work)
+    while work:
+        u = work.pop()
+        queued.discard(u)
+        for v, e in out.get(u, ()):
+            changed = False
+            for team in e.pushers:
+                bits = reach[u]
+                for b, _ in team:
+                    bits &= occ[u, b]
+                if not bits:
+                    continue
+                if bits & ~reach[v]:
+                    reach[v] |= bits
+                    changed = True
+                for c in {c for _, c in team}:
+                    if bits & ~occ[v, c]:
+                        occ[v, c] |= bits
+                        changed = True
+                for a, c in e.relation:
+                    more = bits & occ[u, a] & ~occ[v, c]
+                    if more:
+                        occ[v, c] |= more
+                        changed = True
+            if changed and v not in queued:
+                work.append(v)
+                queued.add(v)
+    return reach
+
+
 def _pair_beyond(prep, pairs, n, budget, seed, stats):
     """A pair of ``pairs`` that an inductive invariant proves ``n`` robots cannot join,
     or ``None`` (none has one, or the model's work ran out)."""
@@ -137,7 +220,7 @@ def _pair_beyond(prep, pairs, n, budget, seed, stats):
         return None
     if not out.feasible:
         return None
-    return next(p for p, x in sorted(vm.pair.items()) if out.solver.value(x))
+    return decode_pair(out.solver, vm)
 
 
 def _stretches(walk, sids) -> set:

@@ -103,8 +103,10 @@ def _to_walk(prep, decoded):
 
 
 def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
-            minimize=False, prove=True, stats=None, at_least=0, deepen=0):
-    """("found", walk, N, proven), ("none", None, None, True).  ``team``: fixed N (else
+            minimize=False, prove=True, stats=None, at_least=0, deepen=0, give_up=None):
+    """("found", walk, N, proven), ("none", None, None, True), or, when ``give_up``
+    horizons found no walk for a free team, ("unknown", None, None, False) (for a caller
+    with a cheaper proof that no team can).  ``team``: fixed N (else
     free); ``minimize``: fewest robots, ``proven`` says whether that minimum is exact
     (``prove=False``: the fewest over the first horizon that has a walk); ``at_least``:
     a number of robots the caller has proved necessary (a walk of that many is then
@@ -186,6 +188,10 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
             if dec is None:
                 if T >= bound or (team is not None and deepen <= 0 and cannot([team], T)):
                     return "none", None, None, True
+                if team is None and give_up is not None:
+                    give_up -= 1
+                    if give_up <= 0:
+                        return "unknown", None, None, False
                 T = min(2 * T, bound)
                 deepen -= 1
                 continue
