@@ -131,12 +131,13 @@ SCALE_WORLDS = ((5, 12, 8), (20, 20, 12), (40, 24, 16), (60, 30, 20))
 SCALE_TEAMS = (2, 5, 10, 20, 30)
 
 
-def _p3_p4(row: dict, w, limit) -> None:
+def _p3_p4(row: dict, w, limit, p4_only=False) -> None:
     """P3 (fewest robots) and P4 (minimum sufficient robots) by each engine, answers and
     times into ``row``."""
     for eng in ("propagation", "cpsat"):
-        r, t = _run("min-robots", w, limit, engine=eng)
-        row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
+        if not p4_only:
+            r, t = _run("min-robots", w, limit, engine=eng)
+            row[f"p3_{eng}"], row[f"t_p3_{eng}"] = _answer(r, "min_robots"), t
         r, t = _run("msr", w, limit, engine=eng)
         row[f"p4_{eng}"], row[f"t_p4_{eng}"] = _answer(r, "msr"), t
 
@@ -159,7 +160,7 @@ def _answer(r, key=None):
     return r.status.value
 
 
-def scale(quick=False, seed=0, limit=20.0):
+def scale(quick=False, seed=0, limit=20.0, p4_only=False):
     """Both engines on worlds with growing obstacles and teams (see the module doc)."""
     rng = random.Random(seed)
     worlds = SCALE_WORLDS[:2] if quick else SCALE_WORLDS
@@ -175,11 +176,13 @@ def scale(quick=False, seed=0, limit=20.0):
             prepared(w, ())
             row = {"obstacles": k, "world": rep, "ftg_nodes": prep.ftg.number_of_nodes(),
                    "ftg_edges": prep.ftg.number_of_edges(), "t_prepare": t_prep}
-            _p3_p4(row, w, limit)
+            _p3_p4(row, w, limit, p4_only)
             rows.append(dict(row, question="P3/P4", team=None))
             for n in teams:
                 trow = {"obstacles": k, "world": rep, "question": "P1/P2", "team": n}
-                starts = _starts(w, prep, n, rng)
+                starts = _starts(w, prep, n, rng)  # (drawn with --p4-only too: same worlds)
+                if p4_only:
+                    continue
                 wn = dataclasses.replace(w, robot_count=n, robot_starts=starts)
                 for eng in ("propagation", "cpsat"):
                     r, t = _run("p1", wn, limit, robots=n, engine=eng)
@@ -299,9 +302,35 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--scale", action="store_true", help="both engines, teams of 2-30")
     ap.add_argument("--limit", type=float, default=20.0, help="seconds per query (--scale)")
+    ap.add_argument("--p4-only", action="store_true",
+                    help="with --scale: only P4, both engines, on the same lattice worlds "
+                         "(multirobot_scale_p4.json)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args(argv)
     results = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results")
+    if args.scale and args.p4_only:
+        load = os.getloadavg()[0]
+        rows = [r for r in scale(args.quick, args.seed, args.limit, p4_only=True)
+                if r["question"] == "P3/P4"]
+        lines = [f"{'obs':>5} {'nodes':>6} {'edges':>6} {'P4 prop':>8} {'s':>7} "
+                 f"{'P4 cp':>8} {'s':>7}"]
+        for r in rows:
+            lines.append(f"{r['obstacles']:>5} {r['ftg_nodes']:>6} {r['ftg_edges']:>6} "
+                         f"{str(r['p4_propagation']):>8} {r['t_p4_propagation']:>7.2f} "
+                         f"{str(r['p4_cpsat']):>8} {r['t_p4_cpsat']:>7.2f}")
+        load = (round(load, 2), round(os.getloadavg()[0], 2))
+        text = "\n".join(lines) + (f"\n(limit {args.limit:g} s a query; load average "
+                                   f"{load[0]} at the start, {load[1]} at the end, 2 cores "
+                                   "shared with other engineers' jobs)")
+        print(text)
+        out = args.out or os.path.join(results, "multirobot_scale_p4.json")
+        with open(os.path.splitext(out)[0] + ".txt", "w") as fh:
+            fh.write(text + "\n")
+        with open(out, "w") as fh:
+            json.dump({"seed": args.seed, "limit": args.limit, "load_average": load,
+                       "note": "2 cores shared with other engineers' jobs", "rows": rows},
+                      fh, indent=1)
+        return 0
     if args.scale:
         rows = scale(args.quick, args.seed, args.limit)
         srows = stairs(args.quick, args.limit)

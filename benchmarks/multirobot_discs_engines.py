@@ -4,13 +4,16 @@ robot assignments against the CP-SAT walk model, question by question, on the in
 ``instances/multirobot/discs_*.json`` and on random polygon worlds of 5-20 obstacles
 (``benchmarks/multirobot_discs.polygon_world``).
 
-    python benchmarks/multirobot_discs_engines.py [--quick] [--limit S] [--seed S]
+    python benchmarks/multirobot_discs_engines.py [--quick] [--limit S] [--p4-limit S]
+        [--seed S] [--only p4]
 
 Questions: P1 for teams of 2 and 3 (some placement), P2 from the instance's robot starts
 (instances only), P3 fewest robots, P4 MSR.  The decomposition and PRM FTG are built once
 per world before the clock starts (both engines read the same cached preparation).  Prints
 a table and writes benchmarks/results/multirobot_discs_engines.json and ``.txt``.  A query
-that hits ``--limit`` is shown as ``limit`` (its time is a lower bound).
+that hits ``--limit`` (``--p4-limit`` for P4, default the same) is shown as ``limit`` (its
+time is a lower bound); ``--only`` asks one question (the table is then written to
+``multirobot_discs_engines_<question>.txt`` and ``.json``).
 """
 from __future__ import annotations
 
@@ -67,7 +70,7 @@ def _query(question, w, limit, eng):
     return ans, el
 
 
-def run(quick=False, limit=10.0, seed=0):
+def run(quick=False, limit=10.0, seed=0, p4_limit=None, only=None):
     rows = []
     for name, w in worlds(quick, seed):
         free = dataclasses.replace(w, robot_starts=None, robot_count=None)
@@ -79,9 +82,12 @@ def run(quick=False, limit=10.0, seed=0):
         t_prep = time.perf_counter() - t
         qs = ["p1-2", "p1-3"] + (["p2"] if w.robot_starts is not None else []) + ["p3", "p4"]
         for q in qs:
+            if only is not None and q != only:
+                continue
             row = {"world": name, "question": q, "t_prepare": round(t_prep, 2)}
             for eng in ENGINES:
-                row[eng], row[f"t_{eng}"] = _query(q, w, limit, eng)
+                lim = p4_limit if q == "p4" and p4_limit is not None else limit
+                row[eng], row[f"t_{eng}"] = _query(q, w, lim, eng)
             rows.append(row)
             print(table([row], head=not rows[:-1]), flush=True)
     return rows
@@ -106,19 +112,25 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="one random world")
     ap.add_argument("--limit", type=float, default=10.0, help="seconds per query")
+    ap.add_argument("--p4-limit", type=float, default=None,
+                    help="seconds per P4 query (default: --limit)")
+    ap.add_argument("--only", choices=("p1-2", "p1-3", "p2", "p3", "p4"), default=None)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     load = os.getloadavg()[0]
-    rows = run(args.quick, args.limit, args.seed)
+    rows = run(args.quick, args.limit, args.seed, args.p4_limit, args.only)
     load = (round(load, 2), round(os.getloadavg()[0], 2))
-    text = table(rows) + (f"\n(limit {args.limit:g} s a query; load average {load[0]} at the "
+    p4 = "" if args.p4_limit is None else f", {args.p4_limit:g} s for P4"
+    text = table(rows) + (f"\n(limit {args.limit:g} s a query{p4}; load average {load[0]} at the "
                           f"start, {load[1]} at the end, 2 cores shared with other "
                           "engineers' jobs)")
-    out = os.path.join(HERE, "results", "multirobot_discs_engines.json")
+    tail = "" if args.only is None else "_" + args.only.replace("-", "")
+    out = os.path.join(HERE, "results", f"multirobot_discs_engines{tail}.json")
     with open(out[:-5] + ".txt", "w") as fh:
         fh.write(text + "\n")
     with open(out, "w") as fh:
         json.dump({"seed": args.seed, "quick": args.quick, "limit": args.limit,
+                   "p4_limit": args.p4_limit, "only": args.only,
                    "note": "2 cores shared with other engineers' jobs",
                    "load_average": load, "rows": rows},
                   fh, indent=1)

@@ -35,6 +35,7 @@ can hurt the split is unsound, and every pair gets its own minimisation.
 from __future__ import annotations
 
 import networkx as nx
+import numpy as np
 
 from rearrange.budget import LimitReached
 from rearrange.encodings.multirobot_invariant import build_invariant_model, decode_pair
@@ -97,8 +98,11 @@ def msr_by_model(prep, sids, budget, seed, stats):
     for s, g in sorted(pairs, key=lambda p: (-far[p[0]][p[1]], p)):
         if (s, g) in done or (s, g) in unjoined:
             continue
-        if s not in reach:
-            reach[s] = _reached(prep, graph, s, n)
+        if g in reach.get(s, ()):
+            continue
+        # the walks only grow, so a cached set holds nodes still reached; it is
+        # brought up to date only when it lacks the goal
+        reach[s] = _reached(prep, graph, s, n)
         if g in reach[s]:
             continue
         budget.check("P4 model")
@@ -119,7 +123,6 @@ def msr_by_model(prep, sids, budget, seed, stats):
             done |= _stretches(walk, sset)
             continue
         nx.add_path(graph, [state for state, _, _, _ in walk])
-        reach = {}
     if witness is None:  # nobody needs more than the smallest team: any joined pair
         witness = next((p for p in pairs if p not in unjoined), None)
         if witness is None:
@@ -169,40 +172,56 @@ def may_reach(ftg) -> dict:
     for every k with m_k > 0: a goal v whose bits lack s is joined by no team (on the
     alcove world 518 of the 520 such pairs).  It proves only that: every count and
     every pair it leaves is decided by the CP-SAT models."""
-    reach = {v: 1 << v for v in ftg.nodes}
-    occ = {(v, k): 1 << v for v in ftg.nodes for k in range(ftg.nodes[v]["ncomp"])}
-    out: dict = {}
-    for u, v, d in ftg.edges(data=True):
-        out.setdefault(u, []).append((v, d["edge"]))
-    work = sorted(ftg.nodes)
-    queued = set(work)
-    while work:
-        u = work.pop()
-        queued.discard(u)
-        for v, e in out.get(u, ()):
-            changed = False
-            for team in e.pushers:
-                bits = reach[u]
-                for b, _ in team:
-                    bits &= occ[u, b]
-                if not bits:
-                    continue
-                if bits & ~reach[v]:
-                    reach[v] |= bits
-                    changed = True
-                for c in {c for _, c in team}:
-                    if bits & ~occ[v, c]:
-                        occ[v, c] |= bits
-                        changed = True
-                for a, c in e.relation:
-                    more = bits & occ[u, a] & ~occ[v, c]
-                    if more:
-                        occ[v, c] |= more
-                        changed = True
-            if changed and v not in queued:
-                work.append(v)
-                queued.add(v)
-    return reach
+    nodes = sorted(ftg.nodes)
+    row = {v: i for i, v in enumerate(nodes)}
+    base, k = {}, 0  # occ rows: node v's components from base[v]
+    for v in nodes:
+        base[v], k = k, k + ftg.nodes[v]["ncomp"]
+    words = (len(nodes) + 63) // 64
+    # starts as bits of uint64 words, one row per node / per component
+    reach = np.zeros((len(nodes), words), dtype=np.uint64)
+    occ = np.zeros((k, words), dtype=np.uint64)
+    for v in nodes:
+        bit = np.uint64(1) << np.uint64(row[v] % 64)
+        reach[row[v], row[v] // 64] |= bit
+        for c in range(ftg.nodes[v]["ncomp"]):
+            occ[base[v] + c, row[v] // 64] |= bit
+    # the pushes as index arrays: per team its edge, node u, two sources (one twice for a
+    # single robot or a tandem from one component); its ends; the relations of the edges
+    t_edge, t_u, t_b1, t_b2, ends, rel, e_v = [], [], [], [], [], [], []
+    for j, (u, v, d) in enumerate(sorted(ftg.edges(data=True), key=lambda e: e[:2])):
+        e_v.append(row[v])
+        for team in d["edge"].pushers:
+            srcs = [base[u] + b for b, _ in team]
+            ends += [(len(t_edge), base[v] + c) for c in {c for _, c in team}]
+            t_edge.append(j)
+            t_u.append(row[u])
+            t_b1.append(srcs[0])
+            t_b2.append(srcs[-1])
+        rel += [(j, base[u] + a, base[v] + c) for a, c in d["edge"].relation]
+    t_edge, t_u, t_b1, t_b2, e_v = (np.asarray(x, dtype=np.int64)
+                                    for x in (t_edge, t_u, t_b1, t_b2, e_v))
+    ends = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
+    rel = np.asarray(rel, dtype=np.int64).reshape(-1, 3)
+    while True:  # a round over every push at once, to the fixpoint (bits only grow)
+        before = (reach.copy(), occ.copy())
+        bits = reach[t_u] & occ[t_b1] & occ[t_b2]
+        used = np.zeros((len(e_v), words), dtype=np.uint64)
+        np.bitwise_or.at(used, t_edge, bits)
+        np.bitwise_or.at(reach, e_v, used)
+        np.bitwise_or.at(occ, ends[:, 1], bits[ends[:, 0]])
+        np.bitwise_or.at(occ, rel[:, 2], used[rel[:, 0]] & occ[rel[:, 1]])
+        if np.array_equal(before[0], reach) and np.array_equal(before[1], occ):
+            break
+    out = {}
+    for v in nodes:
+        b = 0
+        for w in range(words - 1, -1, -1):
+            b = (b << 64) | int(reach[row[v], w])
+        # bit i of b is the start nodes[i]; the callers index by node id
+        out[v] = sum(1 << nodes[i] for i in range(len(nodes)) if b >> i & 1) \
+            if nodes != list(range(len(nodes))) else b
+    return out
 
 
 def _pair_beyond(prep, pairs, n, budget, seed, stats):

@@ -77,17 +77,26 @@ def occupancy_bound(prep, nodes) -> int:
     return sum(max(1, 2 ** ncomp(prep, v) - 1) for v in nodes)
 
 
+def _cached(ftg, key, compute):
+    """A property of the FTG, computed once and kept in its graph attributes (P4 asks
+    the walk model thousands of times on one roadmap of thousands of edges)."""
+    if key not in ftg.graph:
+        ftg.graph[key] = compute()
+    return ftg.graph[key]
+
+
 def _team_size(prep) -> int:
-    return max([len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers]
-               + [1])
+    return _cached(prep.ftg, "walk_team_size", lambda: max(
+        [len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers] + [1]))
 
 
 def monotone(prep) -> bool:
     """Do more robots never hurt?  True when every pusher may also move as a plain robot
     (each team pair is in the edge's relation): an extra robot then shadows one already
     there, pushers included, so a walk for n robots is one for n + 1."""
-    return all(p in set(d["edge"].relation) for _, _, d in prep.ftg.edges(data=True)
-               for t in d["edge"].pushers for p in t)
+    return _cached(prep.ftg, "walk_monotone", lambda: all(
+        p in set(d["edge"].relation) for _, _, d in prep.ftg.edges(data=True)
+        for t in d["edge"].pushers for p in t))
 
 
 def _to_walk(prep, decoded):
@@ -130,10 +139,10 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     if goal not in ds:
         return "none", None, None, True
     size = _team_size(prep)
-    # the first push takes a whole team: no walk has fewer robots than the smallest team
-    # of an edge on a start-to-goal path (2 in a world of tandem pushes)
-    least = max(at_least, min((len(t) for u in nodes for v in prep.ftg.successors(u)
-                               if v in dg for t in prep.ftg.edges[u, v]["edge"].pushers),
+    # the first push leaves the start along an edge towards the goal and takes a whole
+    # team: no walk has fewer robots than the smallest such team (2 with tandem pushes)
+    least = max(at_least, min((len(t) for v in prep.ftg.successors(start) if v in dg
+                               for t in prep.ftg.edges[start, v]["edge"].pushers),
                               default=1))
     if team is not None:
         bound = state_bound(prep, nodes, team) - 1
