@@ -8,14 +8,15 @@ thousands of minimisations on a roadmap of 70 nodes, and the few whose fewest ro
 walk is longer than their first horizon spend seconds each proving the smaller team too
 small at horizons where a longer walk still exists.  Where more robots never hurt
 (``walk.monotone``: true of box and disc worlds) the question splits by the team size n
-instead:
+instead.  First the pairs no team joins are set aside: :func:`may_reach`, the least
+occupancy invariant, clears most at once, and :func:`enough` robots' invariant the rest.
 
 *does some pair need more than n robots?*  One inductive-invariant model
-(``encodings.multirobot_invariant`` with the pair chosen by the model: ``x[s,g]``) looks
-for a pair and a certificate that n robots cannot join it from any placement.  Feasible,
-the pair's exact P3 minimum (the walk model, ``walk.cp_walk``) is a lower bound m > n on
-the MSR, and the question is asked again for m; infeasible (or out of its deterministic
-work) it proves nothing, and
+(``encodings.multirobot_invariant`` with the start chosen by the model: ``start[s]``,
+some goal of it outside S) looks for a pair and a certificate that n robots cannot join
+it from any placement, once per team size.  Feasible, the pair's exact P3 minimum (the
+walk model, ``walk.cp_walk``) is a lower bound m > n on the MSR, and the question is
+asked again for m; infeasible (or out of its deterministic work) it proves nothing, and
 
 *does n suffice for every pair?*  Every remaining pair gets a walk of the walk model for
 n robots, but one walk answers many pairs: every state of a node is a start placement, so

@@ -18,9 +18,11 @@ walk is found or T reaches a length every shortest walk fits in:
   T >= B(N_T - 1) - 1 (every walk of a smaller team then fits in the horizon: B grows with
   n).  Where more robots never hurt (:func:`monotone`, true of box worlds) the proof
   model fixes the team to N_T - 1 instead of bounding it.  No walk needs fewer robots
-  than the smallest pusher team of an edge on a start-to-goal path (its first push takes
-  a whole team), so N_T equal to that is exact at once: 1 in box worlds, 2 with tandems.  A walk of T pushes never needs more than one robot per pusher (a robot that never
-  pushes can be taken out: its flow is removed unit by unit), so N <= T * team size.
+  than the smallest pusher team of an edge from the start towards the goal (its first
+  push takes a whole team), so N_T equal to that is exact at once: 1 in box worlds, 2
+  with tandems.  A walk of T pushes never needs more than one robot per pusher (a robot
+  that never pushes can be taken out: its flow is removed unit by unit), so
+  N <= T * team size.
 
 The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
 
