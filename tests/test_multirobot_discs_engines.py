@@ -131,3 +131,46 @@ def test_both_engines_agree_on_the_alcoves_minimum_sufficient_robots():
     s, g = (prep.locate(p) for p in cp.plan["pair"])
     assert _per_node(prep, reach_sets(prep, msr, Budget(None)), msr)[s] >> g & 1
     assert not _per_node(prep, reach_sets(prep, msr - 1, Budget(None)), msr - 1).get(s, 0) >> g & 1
+
+
+@pytest.mark.parametrize("name", SMALL + ("discs_corridor_pinch",))
+def test_the_occupancy_invariant_never_clears_a_pair_some_team_joins(name):
+    """``may_reach`` is sound: every goal the occupancy abstraction (some team) reaches
+    from a start keeps that start's bit, and it clears only pairs no team joins."""
+    import networkx as nx
+
+    from rearrange.solver.multirobot.discs_prepare import with_prm
+    from rearrange.solver.multirobot.msr import _per_node, reach_sets
+    from rearrange.solver.multirobot.msr_model import may_reach
+    from rearrange.solver.multirobot.prepare import prepared
+
+    prep = prepared(with_prm(_load(name), None, None, 0), ())
+    may = may_reach(prep.ftg)
+    some = _per_node(prep, reach_sets(prep, None, Budget(None)), None)
+    pairs = [(s, g) for s in prep.ftg for g in nx.descendants(prep.ftg, s)]
+    assert pairs
+    for s, g in pairs:
+        if some.get(s, 0) >> g & 1:
+            assert may[g] >> s & 1, (s, g)
+
+
+@pytest.mark.slow
+def test_both_engines_agree_on_a_random_roadmaps_minimum_sufficient_robots():
+    """A random polygon world of 5 obstacles (811 nodes, 615,000 pairs): the models'
+    P4 equals propagation's."""
+    import random
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "benchmarks"))
+    from multirobot_discs import polygon_world
+
+    from rearrange.solver.multirobot.discs_prepare import with_prm
+    from rearrange.solver.multirobot.msr import minimum_sufficient_robots
+
+    w = dataclasses.replace(polygon_world(random.Random(5), 5), robot_starts=None,
+                            robot_count=None)
+    pw = with_prm(w, None, None, 0)
+    prop = minimum_sufficient_robots(pw, engine="propagation", budget=120)
+    cp = minimum_sufficient_robots(pw, engine="cpsat", budget=600)
+    assert prop.status.value == cp.status.value == "optimal"
+    assert cp.plan["msr"] == prop.plan["msr"]
