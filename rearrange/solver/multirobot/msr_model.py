@@ -189,29 +189,29 @@ def may_reach(ftg) -> dict:
             occ[base[v] + c, row[v] // 64] |= bit
     # the pushes as index arrays: per team its edge, node u, two sources (one twice for a
     # single robot or a tandem from one component); its ends; the relations of the edges
-    t_edge, t_u, t_b1, t_b2, ends, rel, e_v = [], [], [], [], [], [], []
+    teams: list = []  # (edge, u, first source, second source)
+    ends: list = []   # (team, occ row of an end component)
+    rel: list = []    # (edge, occ row at u, occ row at v)
+    heads: list = []  # per edge, the row of v
     for j, (u, v, d) in enumerate(sorted(ftg.edges(data=True), key=lambda e: e[:2])):
-        e_v.append(row[v])
+        heads.append(row[v])
         for team in d["edge"].pushers:
             srcs = [base[u] + b for b, _ in team]
-            ends += [(len(t_edge), base[v] + c) for c in {c for _, c in team}]
-            t_edge.append(j)
-            t_u.append(row[u])
-            t_b1.append(srcs[0])
-            t_b2.append(srcs[-1])
+            ends += [(len(teams), base[v] + c) for c in {c for _, c in team}]
+            teams.append((j, row[u], srcs[0], srcs[-1]))
         rel += [(j, base[u] + a, base[v] + c) for a, c in d["edge"].relation]
-    t_edge, t_u, t_b1, t_b2, e_v = (np.asarray(x, dtype=np.int64)
-                                    for x in (t_edge, t_u, t_b1, t_b2, e_v))
-    ends = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
-    rel = np.asarray(rel, dtype=np.int64).reshape(-1, 3)
+    tm = np.asarray(teams, dtype=np.int64).reshape(-1, 4)
+    en = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
+    rl = np.asarray(rel, dtype=np.int64).reshape(-1, 3)
+    hd = np.asarray(heads, dtype=np.int64)
     while True:  # a round over every push at once, to the fixpoint (bits only grow)
         before = (reach.copy(), occ.copy())
-        bits = reach[t_u] & occ[t_b1] & occ[t_b2]
-        used = np.zeros((len(e_v), words), dtype=np.uint64)
-        np.bitwise_or.at(used, t_edge, bits)
-        np.bitwise_or.at(reach, e_v, used)
-        np.bitwise_or.at(occ, ends[:, 1], bits[ends[:, 0]])
-        np.bitwise_or.at(occ, rel[:, 2], used[rel[:, 0]] & occ[rel[:, 1]])
+        bits = reach[tm[:, 1]] & occ[tm[:, 2]] & occ[tm[:, 3]]
+        used = np.zeros((len(hd), words), dtype=np.uint64)
+        np.bitwise_or.at(used, tm[:, 0], bits)
+        np.bitwise_or.at(reach, hd, used)
+        np.bitwise_or.at(occ, en[:, 1], bits[en[:, 0]])
+        np.bitwise_or.at(occ, rl[:, 2], used[rl[:, 0]] & occ[rl[:, 1]])
         if np.array_equal(before[0], reach) and np.array_equal(before[1], occ):
             break
     out = {}
