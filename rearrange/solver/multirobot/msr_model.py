@@ -8,14 +8,15 @@ thousands of minimisations on a roadmap of 70 nodes, and the few whose fewest ro
 walk is longer than their first horizon spend seconds each proving the smaller team too
 small at horizons where a longer walk still exists.  Where more robots never hurt
 (``walk.monotone``: true of box and disc worlds) the question splits by the team size n
-instead:
+instead.  First the pairs no team joins are set aside: :func:`may_reach`, the least
+occupancy invariant, clears most at once, and :func:`enough` robots' invariant the rest.
 
 *does some pair need more than n robots?*  One inductive-invariant model
-(``encodings.multirobot_invariant`` with the pair chosen by the model: ``x[s,g]``) looks
-for a pair and a certificate that n robots cannot join it from any placement.  Feasible,
-the pair's exact P3 minimum (the walk model, ``walk.cp_walk``) is a lower bound m > n on
-the MSR, and the question is asked again for m; infeasible (or out of its deterministic
-work) it proves nothing, and
+(``encodings.multirobot_invariant`` with the start chosen by the model: ``start[s]``,
+some goal of it outside S) looks for a pair and a certificate that n robots cannot join
+it from any placement, once per team size.  Feasible, the pair's exact P3 minimum (the
+walk model, ``walk.cp_walk``) is a lower bound m > n on the MSR, and the question is
+asked again for m; infeasible (or out of its deterministic work) it proves nothing, and
 
 *does n suffice for every pair?*  Every remaining pair gets a walk of the walk model for
 n robots, but one walk answers many pairs: every state of a node is a start placement, so
@@ -35,13 +36,15 @@ can hurt the split is unsound, and every pair gets its own minimisation.
 from __future__ import annotations
 
 import networkx as nx
+import numpy as np
 
 from rearrange.budget import LimitReached
-from rearrange.encodings.multirobot_invariant import build_invariant_model
+from rearrange.encodings.multirobot_invariant import build_invariant_model, decode_pair
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.prepare import ncomp
-from rearrange.solver.multirobot.walk import cp_walk, monotone
+from rearrange.solver.multirobot.walk import (cp_walk, monotone, occupancy_bound, relevant,
+                                              too_few)
 
 #: CP-SAT's deterministic time (about seconds) the pair-choosing invariant may take per
 #: team size: deterministic, so that whether it speeds the question up does not depend on
@@ -51,12 +54,18 @@ CHOOSE_WORK = 30.0
 #: model is asked to prove a team too small (a pair the invariant did not pick is
 #: expected to have a walk; its proofs at a short horizon would be wasted).
 DEEPEN = 3
+#: Horizons the walk model gets for a pair's fewest robots before an invariant is asked
+#: whether any team joins it (an unjoinable pair would deepen to the occupancy bound).
+GIVE_UP = 2
 
 
 def msr_by_model(prep, sids, budget, seed, stats):
     """(msr, (start, goal) or None) over the pairs of ``sids`` an FTG path joins."""
     sset = set(sids)
-    pairs = [(s, g) for s in sids for g in sorted(nx.descendants(prep.ftg, s) & sset)]
+    # pairs an FTG path joins, less those the occupancy invariant proves no team joins
+    may = may_reach(prep.ftg)
+    pairs = [(s, g) for s in sids for g in sorted(nx.descendants(prep.ftg, s) & sset)
+             if may[g] >> s & 1]
     stats.update(msr_pairs=len(pairs), msr_invariants=0, msr_walks=0,
                  msr_team_sizes_tried=0)
     if not pairs:
@@ -76,11 +85,10 @@ def msr_by_model(prep, sids, budget, seed, stats):
                             n, budget, seed, stats)
         if pair is None:
             break
-        found, walk, m, _ = cp_walk(prep, *pair, budget, seed, minimize=True, stats=stats,
-                                    at_least=n + 1)
-        if found != "found":
-            unjoined.add(pair)
-            continue
+        m, walk = _minimum(prep, *pair, n, budget, seed, stats)
+        if m is None:  # no team joins it; asking again costs a model of the whole
+            unjoined.add(pair)  # roadmap, while the walks below find such pairs cheaply
+            break
         n, witness = m, pair  # m > n: the invariant proved n too few
         done |= _stretches(walk, sset)
     # does n suffice for every pair?  (walks of the walk model, composed)
@@ -91,8 +99,11 @@ def msr_by_model(prep, sids, budget, seed, stats):
     for s, g in sorted(pairs, key=lambda p: (-far[p[0]][p[1]], p)):
         if (s, g) in done or (s, g) in unjoined:
             continue
-        if s not in reach:
-            reach[s] = _reached(prep, graph, s, n)
+        if g in reach.get(s, ()):
+            continue
+        # the walks only grow, so a cached set holds nodes still reached; it is
+        # brought up to date only when it lacks the goal
+        reach[s] = _reached(prep, graph, s, n)
         if g in reach[s]:
             continue
         budget.check("P4 model")
@@ -100,9 +111,8 @@ def msr_by_model(prep, sids, budget, seed, stats):
         found, walk, _, _ = cp_walk(prep, s, g, budget, seed, team=n, stats=stats,
                                     deepen=DEEPEN)
         if found != "found":  # proved: n robots cannot; does any team?
-            found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True,
-                                        stats=stats, at_least=n + 1)
-            if found != "found":
+            m, walk = _minimum(prep, s, g, n, budget, seed, stats)
+            if m is None:
                 unjoined.add((s, g))
                 continue
             # a bound m > n; what n robots did, m robots do (monotone)
@@ -114,12 +124,105 @@ def msr_by_model(prep, sids, budget, seed, stats):
             done |= _stretches(walk, sset)
             continue
         nx.add_path(graph, [state for state, _, _, _ in walk])
-        reach = {}
     if witness is None:  # nobody needs more than the smallest team: any joined pair
         witness = next((p for p in pairs if p not in unjoined), None)
         if witness is None:
             return 0, None
     return n, witness
+
+
+def _minimum(prep, s, g, n, budget, seed, stats):
+    """(the fewest robots, a walk of that many) for a pair ``n`` robots are proved unable
+    to join, or (None, None) when no team joins it.  The walk model is asked first for
+    two horizons (a walk of n + 1 is then optimal at once); without one, an invariant
+    for :func:`enough` robots proves no team can, or the exact minimisation decides."""
+    found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats,
+                                at_least=n + 1, give_up=GIVE_UP)
+    if found == "unknown":
+        nodes = relevant(prep, s, g)[0]
+        stats["msr_no_team_invariants"] = stats.get("msr_no_team_invariants", 0) + 1
+        if too_few(prep, s, g, enough(prep, nodes), budget, seed, nodes, stats=stats):
+            return None, None
+        found, walk, m, _ = cp_walk(prep, s, g, budget, seed, minimize=True, stats=stats,
+                                    at_least=n + 1)
+    return (m, walk) if found == "found" else (None, None)
+
+
+def enough(prep, nodes) -> int:
+    """A team that joins a pair if any team does: some team joins it iff the occupancy
+    abstraction has a walk, which then has a walk of fewer than ``occupancy_bound``
+    steps, and a walk of T pushes needs no more robots than its pushers (``walk``); more
+    robots never hurt (monotone).  So an invariant for this many robots proves that no
+    team joins the pair."""
+    size = max([len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers]
+               + [1])
+    return size * max(1, occupancy_bound(prep, nodes) - 1)
+
+
+def may_reach(ftg) -> dict:
+    """{node v: bitset of the starts s from which some team might push the object to v}:
+    the least inductive invariant of the *occupancy template* "the object never reaches
+    v from s" / "component k of v is empty whenever the object is at v", over all starts
+    at once (one bit per start; Lindzey et al. 2014, Sec. 5's manipulation and
+    conservation constraints, over-approximated).  From s every placement is allowed, so
+    every component of s may be occupied; a push u -> v may be made from s when the
+    object may be at u and every source component of one of its teams may be occupied;
+    it then may occupy the team's end components and every component related to an
+    occupied one (the m = 0 rule is dropped: that only allows more).  By induction on a
+    walk, a state (v, m) reachable from s has s in ``reach[v]`` and s in ``occ[v, k]``
+    for every k with m_k > 0: a goal v whose bits lack s is joined by no team (on the
+    alcove world 518 of the 520 such pairs).  It proves only that: every count and
+    every pair it leaves is decided by the CP-SAT models."""
+    nodes = sorted(ftg.nodes)
+    row = {v: i for i, v in enumerate(nodes)}
+    base, k = {}, 0  # occ rows: node v's components from base[v]
+    for v in nodes:
+        base[v], k = k, k + ftg.nodes[v]["ncomp"]
+    words = (len(nodes) + 63) // 64
+    # starts as bits of uint64 words, one row per node / per component
+    reach = np.zeros((len(nodes), words), dtype=np.uint64)
+    occ = np.zeros((k, words), dtype=np.uint64)
+    for v in nodes:
+        bit = np.uint64(1) << np.uint64(row[v] % 64)
+        reach[row[v], row[v] // 64] |= bit
+        for c in range(ftg.nodes[v]["ncomp"]):
+            occ[base[v] + c, row[v] // 64] |= bit
+    # the pushes as index arrays: per team its edge, node u, two sources (one twice for a
+    # single robot or a tandem from one component); its ends; the relations of the edges
+    teams: list = []  # (edge, u, first source, second source)
+    ends: list = []   # (team, occ row of an end component)
+    rel: list = []    # (edge, occ row at u, occ row at v)
+    heads: list = []  # per edge, the row of v
+    for j, (u, v, d) in enumerate(sorted(ftg.edges(data=True), key=lambda e: e[:2])):
+        heads.append(row[v])
+        for team in d["edge"].pushers:
+            srcs = [base[u] + b for b, _ in team]
+            ends += [(len(teams), base[v] + c) for c in {c for _, c in team}]
+            teams.append((j, row[u], srcs[0], srcs[-1]))
+        rel += [(j, base[u] + a, base[v] + c) for a, c in d["edge"].relation]
+    tm = np.asarray(teams, dtype=np.int64).reshape(-1, 4)
+    en = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
+    rl = np.asarray(rel, dtype=np.int64).reshape(-1, 3)
+    hd = np.asarray(heads, dtype=np.int64)
+    while True:  # a round over every push at once, to the fixpoint (bits only grow)
+        before = (reach.copy(), occ.copy())
+        bits = reach[tm[:, 1]] & occ[tm[:, 2]] & occ[tm[:, 3]]
+        used = np.zeros((len(hd), words), dtype=np.uint64)
+        np.bitwise_or.at(used, tm[:, 0], bits)
+        np.bitwise_or.at(reach, hd, used)
+        np.bitwise_or.at(occ, en[:, 1], bits[en[:, 0]])
+        np.bitwise_or.at(occ, rl[:, 2], used[rl[:, 0]] & occ[rl[:, 1]])
+        if np.array_equal(before[0], reach) and np.array_equal(before[1], occ):
+            break
+    out = {}
+    for v in nodes:
+        b = 0
+        for w in range(words - 1, -1, -1):
+            b = (b << 64) | int(reach[row[v], w])
+        # bit i of b is the start nodes[i]; the callers index by node id
+        out[v] = sum(1 << nodes[i] for i in range(len(nodes)) if b >> i & 1) \
+            if nodes != list(range(len(nodes))) else b
+    return out
 
 
 def _pair_beyond(prep, pairs, n, budget, seed, stats):
@@ -137,7 +240,7 @@ def _pair_beyond(prep, pairs, n, budget, seed, stats):
         return None
     if not out.feasible:
         return None
-    return next(p for p, x in sorted(vm.pair.items()) if out.solver.value(x))
+    return decode_pair(out.solver, vm)
 
 
 def _stretches(walk, sids) -> set:

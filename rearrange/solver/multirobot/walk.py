@@ -18,9 +18,11 @@ walk is found or T reaches a length every shortest walk fits in:
   T >= B(N_T - 1) - 1 (every walk of a smaller team then fits in the horizon: B grows with
   n).  Where more robots never hurt (:func:`monotone`, true of box worlds) the proof
   model fixes the team to N_T - 1 instead of bounding it.  No walk needs fewer robots
-  than the smallest pusher team of an edge on a start-to-goal path (its first push takes
-  a whole team), so N_T equal to that is exact at once: 1 in box worlds, 2 with tandems.  A walk of T pushes never needs more than one robot per pusher (a robot that never
-  pushes can be taken out: its flow is removed unit by unit), so N <= T * team size.
+  than the smallest pusher team of an edge from the start towards the goal (its first
+  push takes a whole team), so N_T equal to that is exact at once: 1 in box worlds, 2
+  with tandems.  A walk of T pushes never needs more than one robot per pusher (a robot
+  that never pushes can be taken out: its flow is removed unit by unit), so
+  N <= T * team size.
 
 The bounds are worst cases; a time budget that ends first gives ``Status.LIMIT``.
 
@@ -77,17 +79,26 @@ def occupancy_bound(prep, nodes) -> int:
     return sum(max(1, 2 ** ncomp(prep, v) - 1) for v in nodes)
 
 
+def _cached(ftg, key, compute):
+    """A property of the FTG, computed once and kept in its graph attributes (P4 asks
+    the walk model thousands of times on one roadmap of thousands of edges)."""
+    if key not in ftg.graph:
+        ftg.graph[key] = compute()
+    return ftg.graph[key]
+
+
 def _team_size(prep) -> int:
-    return max([len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers]
-               + [1])
+    return _cached(prep.ftg, "walk_team_size", lambda: max(
+        [len(t) for _, _, d in prep.ftg.edges(data=True) for t in d["edge"].pushers] + [1]))
 
 
 def monotone(prep) -> bool:
     """Do more robots never hurt?  True when every pusher may also move as a plain robot
     (each team pair is in the edge's relation): an extra robot then shadows one already
     there, pushers included, so a walk for n robots is one for n + 1."""
-    return all(p in set(d["edge"].relation) for _, _, d in prep.ftg.edges(data=True)
-               for t in d["edge"].pushers for p in t)
+    return _cached(prep.ftg, "walk_monotone", lambda: all(
+        p in set(d["edge"].relation) for _, _, d in prep.ftg.edges(data=True)
+        for t in d["edge"].pushers for p in t))
 
 
 def _to_walk(prep, decoded):
@@ -103,8 +114,10 @@ def _to_walk(prep, decoded):
 
 
 def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
-            minimize=False, prove=True, stats=None, at_least=0, deepen=0):
-    """("found", walk, N, proven), ("none", None, None, True).  ``team``: fixed N (else
+            minimize=False, prove=True, stats=None, at_least=0, deepen=0, give_up=None):
+    """("found", walk, N, proven), ("none", None, None, True), or, when ``give_up``
+    horizons found no walk for a free team, ("unknown", None, None, False) (for a caller
+    with a cheaper proof that no team can).  ``team``: fixed N (else
     free); ``minimize``: fewest robots, ``proven`` says whether that minimum is exact
     (``prove=False``: the fewest over the first horizon that has a walk); ``at_least``:
     a number of robots the caller has proved necessary (a walk of that many is then
@@ -128,10 +141,10 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
     if goal not in ds:
         return "none", None, None, True
     size = _team_size(prep)
-    # the first push takes a whole team: no walk has fewer robots than the smallest team
-    # of an edge on a start-to-goal path (2 in a world of tandem pushes)
-    least = max(at_least, min((len(t) for u in nodes for v in prep.ftg.successors(u)
-                               if v in dg for t in prep.ftg.edges[u, v]["edge"].pushers),
+    # the first push leaves the start along an edge towards the goal and takes a whole
+    # team: no walk has fewer robots than the smallest such team (2 with tandem pushes)
+    least = max(at_least, min((len(t) for v in prep.ftg.successors(start) if v in dg
+                               for t in prep.ftg.edges[start, v]["edge"].pushers),
                               default=1))
     if team is not None:
         bound = state_bound(prep, nodes, team) - 1
@@ -186,6 +199,10 @@ def cp_walk(prep, start, goal, budget, seed=0, team=None, start_counts=None,
             if dec is None:
                 if T >= bound or (team is not None and deepen <= 0 and cannot([team], T)):
                     return "none", None, None, True
+                if team is None and give_up is not None:
+                    give_up -= 1
+                    if give_up <= 0:
+                        return "unknown", None, None, False
                 T = min(2 * T, bound)
                 deepen -= 1
                 continue
