@@ -155,7 +155,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  max_states: int | None = None, macros: bool = False,
                  max_memory: float | None = None, deadlocks: bool = True,
                  corrals: bool = True, perturb: bool = True, packing: bool = True,
-                 tunnels: bool = True, learned: bool = False) -> Result:
+                 tunnels: bool = True, learned: bool = False, serial: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -174,7 +174,10 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     after :func:`elplan_work` PushCPath() calls.  The time limit is a hard stop for both
     stages: when it runs out in ELPLAN the answer is LIMIT, never a switch to the fallback,
     so the stage that answers is decided by counts alone.  ``fallback=False`` is the
-    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls."""
+    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls.  ``serial`` (with the
+    fallback): before the composite search, the serial planner of
+    :mod:`~rearrange.solver.push.serial` (from its ``SERIAL_MIN_N`` bodies on; a count of
+    work holds it too)."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
     t0 = time.perf_counter()
@@ -187,6 +190,11 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
             or budget.expired():
         return res
+    if serial:
+        from rearrange.solver.push.serial import serial_stage
+        found = serial_stage(world, budget, res, t0)
+        if found is not None:
+            return found
     # ELPLAN ran the static infeasibility test already
     try:
         alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,

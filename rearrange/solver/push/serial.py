@@ -1,0 +1,489 @@
+"""Serial planning with parking: one body at a time, the others as obstacles, blockers
+moved aside (beyond the paper; its Sec. VI-VII machinery with an unbounded perturbation).
+
+The paper's ELPLAN perturbs bodies within ε cells once (or k times, Def. 6) and then needs
+a linear plan (Def. 1): every body pushed home in one nonpreemptive push, in an order of
+the precedence graph.  Crowded mazes of 20 and more labelled bodies are rarely ε^k-linear
+for a small ε: a body's way home runs through several others, which must go somewhere
+out of the way first, and they may have to move again later.  This module searches the
+space that the paper's two kinds of step span, with the robot's true reachability:
+
+* a **goal push**: a nonpreemptive push of one body onto its goal, the others frozen
+  (PushCPath of Sec. IV, :class:`~rearrange.solver.push.search.CostMap`), allowed only when
+  every body still away from home can still be pushed home with the bodies at home frozen
+  (LPLAN's forward check, Sec. VI-C), and preferred for bodies whose goal lies on no other
+  pending body's way home (the precedence relation of the MPG, Sec. VI-A, read as a
+  packing order: fill first the goals that block no one);
+* a **parking push**: a perturbation (Sec. VII-A) without the ε bound, of a body that lies
+  on the swept cells (:func:`~rearrange.solver.push.pushing.sweep_in`) of the next body's
+  way home, to the nearest placement off those cells (and, when possible, off the goals
+  still to be filled) from which it can still reach its own goal in the static world.
+
+The steps are searched depth first, goal pushes before parking pushes, with every visited
+configuration (anchors and the robot's region) remembered so that no step sequence comes
+back to one; a branch whose steps all fail or revisit is backtracked.  The work, counted in
+single-body searches, is capped (:data:`WORK_PER_N`), never the clock, so that the same
+instance, seed and options give the same plan.
+
+It is incomplete: it proves nothing when it fails (the composite search, which is
+complete, then takes the time that is left).  It applies to labelled bodies (no
+interchangeable groups) with ``max_chain`` 1.
+"""
+from __future__ import annotations
+
+from rearrange.geometry.grid import DIRECTIONS, GridWorld
+from rearrange.solver.push.lplan import Segment
+from rearrange.solver.push.pushing import body_space, pushable_in, push_heuristic, sweep_in
+from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, PushPath,
+                                         walk_distances, walk_moves)
+from rearrange.solver.push.space import frozen_blocked
+
+#: Below this many bodies ELPLAN's fallback goes straight to the composite search, which
+#: solves the random mazes of 3-10 bodies within a second or two (Tables II-IV).
+SERIAL_MIN_N = 12
+#: The single-body searches the serial planner may make, per body.
+WORK_PER_N = 400
+#: Pushes a parking search may look ahead, and parking placements tried per blocker.
+PARK_PUSHES = 40
+PARK_CHOICES = 2
+PARK_TRIES = 12
+#: Pending bodies whose blockers a configuration's parking pushes clear, best first.
+TARGETS = 2
+#: The cost of a cell of another body on a way home, against 1 a push (see ``_way``).
+CROSS_COST = 20
+
+
+class _OutOfWork(Exception):
+    pass
+
+
+class SerialPlanner:
+    """The depth-first search of goal pushes and parking pushes described above."""
+
+    def __init__(self, world: GridWorld, budget, max_work: int | None = None,
+                 reroute: bool = False, targets: int = 2):
+        self.world = world
+        self.reroute = reroute  # parking places off the re-routed way too
+        self.targets = targets
+        self.budget = budget
+        self.H, self.W = world.shape
+        W = self.W
+        self.n = world.n
+        self.applies = world.max_chain == 1 and not world.groups and world.n > 0
+        self.max_work = max_work if max_work is not None else WORK_PER_N * max(1, world.n)
+        self.work = 0
+        self.stats = {"serial_work": 0, "serial_goal_pushes": 0, "serial_parks": 0,
+                      "serial_backtracks": 0}
+        if not self.applies:
+            return
+        self.goal = [b.goal[0] * W + b.goal[1] for b in world.bodies]
+        self.goal_cells = [frozenset(self.goal[i] + dr * W + dc for dr, dc in b.shape)
+                           for i, b in enumerate(world.bodies)]
+        # the static world: a placement from which a body cannot reach its goal even alone
+        # is never a parking place (the dead squares of the lower bound)
+        empty = [None] * self.n
+        self.static = []
+        for i in range(self.n):
+            sp = body_space(world, i, empty, budget)
+            self.static.append((sp, CostMap(sp, [self.goal[i]])))
+        # pushes to the goal in the walls-only world: a lower bound in every world, the
+        # single-body searches' A* heuristic
+        self._h = [push_heuristic(sp, [self.goal[i]]) for i, (sp, _) in
+                   enumerate(self.static)]
+        self._sweeps: dict = {}
+
+    # -- helpers ---------------------------------------------------------------------------
+    def _tick(self, k: int = 1) -> None:
+        self.work += k
+        self.stats["serial_work"] = self.work
+        if self.work > self.max_work:
+            raise _OutOfWork
+        self.budget.check("serial planner")
+
+    def _cells(self, i: int, a: int) -> list[int]:
+        W = self.W
+        return [a + dr * W + dc for dr, dc in self.world.bodies[i].shape]
+
+    def _cells_anchor(self, a: int) -> tuple[int, int]:
+        return divmod(a, self.W)
+
+    def _frozen(self, anchors, keep) -> list:
+        """Cell anchors of the bodies in ``keep`` (the others left out of the world)."""
+        return [divmod(a, self.W) if j in keep else None for j, a in enumerate(anchors)]
+
+    def _alive_static(self, i: int, a: int) -> bool:
+        return self.static[i][1].cost_from(a) is not None
+
+    def _sweep(self, i: int, anchors, home: frozenset):
+        """The cells of one way home of body i with only the bodies at home frozen (None:
+        there is none).  A way found before from the same placement is kept while it
+        touches no body at home (bodies that left home only free space)."""
+        key = (i, anchors[i])
+        old = self._sweeps.get(key)
+        if old is not None:
+            home0, cells = old
+            if home0 == home:
+                return cells
+            if cells is not None and all(cells.isdisjoint(self.goal_cells[j])
+                                         for j in home if j != i):
+                return cells
+        self._tick()
+        sp = body_space(self.world, i, self._frozen(anchors, home - {i}), self.budget)
+        cells = sweep_in(sp, anchors[i], [self.goal[i]], self._h[i])
+        if len(self._sweeps) > 50_000:
+            self._sweeps.clear()
+        self._sweeps[key] = (home, cells)
+        return cells
+
+    def _home(self, anchors) -> frozenset:
+        return frozenset(i for i in range(self.n) if anchors[i] == self.goal[i])
+
+    def _key(self, anchors, robot: int):
+        free = bytearray(frozen_blocked(self.world, self._frozen(anchors, range(self.n)),
+                                        -1).inverted().flat)
+        region = walk_distances(free, self.W, robot)
+        return tuple(anchors), min(region)
+
+    # -- the steps ---------------------------------------------------------------------------
+    def _order(self, anchors, home) -> list[int]:
+        """Pending bodies, those whose goal blocks fewest other pending ways home first."""
+        pending = [i for i in range(self.n) if i not in home]
+        sweeps = {j: self._sweep(j, anchors, home) for j in pending}
+        score = {}
+        for i in pending:
+            score[i] = sum(1 for j in pending if j != i and sweeps[j] is not None
+                           and not self.goal_cells[i].isdisjoint(sweeps[j]))
+        return sorted(pending, key=lambda i: (score[i], sweeps[i] is None,
+                                              self.world.bodies[i].name))
+
+    def _goal_push(self, anchors, robot, i, home):
+        """The moves that push body i home from here, or None (no way, or a way that
+        strands another pending body)."""
+        self._tick()
+        sp = body_space(self.world, i, self._frozen(anchors, set(range(self.n)) - {i}),
+                        self.budget)
+        if not sp.can_place(anchors[i]) or sp.labels(anchors[i])[robot] == 0:
+            return None
+        path = _a_star_path(sp, anchors[i], robot, self.goal[i], self._h[i])
+        if path is None:
+            return None
+        new = anchors[:i] + (self.goal[i],) + anchors[i + 1:]
+        home2 = home | {i}
+        for j in range(self.n):
+            if j in home2:
+                continue
+            s = self._sweep(j, anchors, home)
+            if s is not None and self.goal_cells[i].isdisjoint(s):
+                continue  # i at home leaves that way open
+            self._tick()
+            spj = body_space(self.world, j, self._frozen(new, home2), self.budget)
+            if not pushable_in(spj, anchors[j], [self.goal[j]], self._h[j]):
+                return None
+        return path
+
+    def _way(self, i, anchors, robot, home, movable):
+        """The cells of the way home of body i that crosses the fewest cells of the bodies
+        in ``movable`` (they are left out, the others frozen): Dijkstra over its
+        placements, each push costing 1 plus :data:`CROSS_COST` per such cell under the
+        body or the robot; then the robot's walks between the pushes.  None: no way."""
+        import heapq
+
+        self._tick()
+        keep = set(range(self.n)) - movable - {i}
+        sp = body_space(self.world, i, self._frozen(anchors, keep), self.budget)
+        a0, goal = anchors[i], self.goal[i]
+        if not sp.can_place(a0):
+            return None
+        occ = set()
+        for j in movable:
+            if j != i:
+                occ.update(self._cells(j, anchors[j]))
+        H, W = self.H, self.W
+        dist, parent = {a0: 0}, {a0: None}
+        heap = [(0, a0)]
+        while heap:
+            d, a = heapq.heappop(heap)
+            if d != dist[a]:
+                continue
+            if a == goal:
+                break
+            ar, ac = divmod(a, W)
+            for name, step in sp.step.items():
+                dr, dc = DIRECTIONS[name]
+                if not (0 <= ar + dr < H and 0 <= ac + dc < W):
+                    continue
+                a2 = a + step
+                if not sp.fits[a2]:
+                    continue
+                best = None
+                for off in sp.contacts[name]:
+                    p = sp.contact_cell(a, off)
+                    if p is not None and sp.free[p]:
+                        c = p in occ
+                        best = c if best is None else min(best, c)
+                if best is None:
+                    continue
+                over = sum(1 for x in self._cells(i, a2) if x in occ) + best
+                d2 = d + 1 + CROSS_COST * over
+                if d2 < dist.get(a2, 1 << 60):
+                    dist[a2] = d2
+                    parent[a2] = (a, name)
+                    heapq.heappush(heap, (d2, a2))
+        if goal not in dist:
+            return None
+        steps = []
+        a = goal
+        while parent[a] is not None:
+            prev, name = parent[a]
+            steps.append((prev, name))
+            a = prev
+        steps.reverse()
+        cells = set(self._cells(i, a0))
+        walk_from = robot
+        for a, name in steps:
+            cs = [p for off in sp.contacts[name]
+                  if (p := sp.contact_cell(a, off)) is not None and sp.free[p]]
+            p = min(cs, key=lambda x: (x in occ, x))
+            free = bytearray(sp.free)
+            for x in self._cells(i, a):
+                free[x] = 0
+            walk = walk_moves(free, W, walk_from, p) if free[walk_from] else None
+            if walk is None:
+                # a body at home walls the robot off: through the walls only, so that the
+                # bodies on that walk become blockers
+                free = bytearray(self.world.walls.inverted().flat)
+                for x in self._cells(i, a):
+                    free[x] = 0
+                walk = walk_moves(free, W, walk_from, p)
+            if walk is not None:
+                q = walk_from
+                for ch in walk:
+                    q += {"u": -W, "d": W, "l": -1, "r": 1}[ch]
+                    cells.add(q)
+            cells.add(p)
+            cells.update(self._cells(i, a + sp.step[name]))
+            walk_from = p + sp.step[name]
+        return cells
+
+    def _blockers(self, anchors, robot, i, home):
+        """Bodies on the cells of body i's way home that crosses fewest of them (the
+        robot's walk to the body included), nearest to the robot first."""
+        movable = set(range(self.n)) - home
+        sweep = self._way(i, anchors, robot, home, movable)
+        if sweep is None:  # a body at home is in the way: any other body may have to move
+            movable = set(range(self.n))
+            sweep = self._way(i, anchors, robot, home, movable)
+            if sweep is None:
+                return [], movable, set()
+        free = bytearray(self.world.walls.inverted().flat)
+        dist = walk_distances(free, self.W, robot)
+        out = [j for j in range(self.n)
+               if j != i and not sweep.isdisjoint(self._cells(j, anchors[j]))]
+        out.sort(key=lambda j: (min(dist.get(c, 1 << 30) for c in self._cells(j, anchors[j])), j))
+        return out, movable, sweep
+
+    def _parkings(self, anchors, robot, j, i, home, movable, avoid, soft):
+        """Up to PARK_CHOICES pushing paths of body j (a blocker of body i's way home) to
+        placements off that way's cells ``avoid``, or else off the way that body i then
+        takes (recomputed with j parked: the way may go round it); fewest pushes first and
+        those off ``soft`` (goals still to fill) before the others; j must keep a way home
+        past the bodies at home."""
+        self._tick()
+        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
+                        self.budget)
+        a0 = anchors[j]
+        if not sp.can_place(a0):
+            return []
+        k0 = sp.labels(a0)[robot]
+        if k0 == 0:
+            return []
+        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
+        cands = []
+        for (a, k), d in fs.dist.items():
+            if d == 0 or not self._alive_static(j, a):
+                continue
+            cells = self._cells(j, a)
+            cands.append((not avoid.isdisjoint(cells), not soft.isdisjoint(cells), d, a, k))
+        cands.sort()
+        # a parking place must leave the body a way home past the bodies at home (they
+        # never move again unless they block a way): else the search strands it there
+        others = home - {j}
+        sph = body_space(self.world, j, self._frozen(anchors, others), self.budget)
+        hj = self._h[j]
+        out, seen, tries = [], set(), 0
+        for on_way, _, _, a, k in cands:
+            if a in seen:
+                continue
+            seen.add(a)
+            if on_way:
+                if not self.reroute:
+                    break
+                tries += 1
+                if tries > PARK_TRIES:
+                    break
+            self._tick()
+            if not pushable_in(sph, a, [self.goal[j]], hj):
+                continue
+            path = fs.path_to(a0, robot, (a, k))
+            if path is None:
+                continue
+            if on_way:
+                new = anchors[:j] + (a,) + anchors[j + 1:]
+                way = self._way(i, new, path.robot, home - {j}, movable)
+                if way is None or not way.isdisjoint(self._cells(j, a)):
+                    continue
+            out.append(path)
+            if len(out) >= PARK_CHOICES:
+                break
+        return out
+
+    def _steps(self, anchors, robot):
+        """Yield ``(body, path, kind)`` steps from a configuration, best first."""
+        home = self._home(anchors)
+        order = self._order(anchors, home)
+        for i in order:
+            path = self._goal_push(anchors, robot, i, home)
+            if path is not None:
+                yield i, path, "push"
+        pending_goals = set()
+        for i in order:
+            pending_goals |= self.goal_cells[i]
+        tried = 0
+        for i in order:
+            if tried >= self.targets:
+                break
+            blockers, movable, sweep = self._blockers(anchors, robot, i, home)
+            if blockers:
+                tried += 1
+            for j in blockers:
+                soft = pending_goals - self.goal_cells[j]
+                for path in self._parkings(anchors, robot, j, i, home, movable, sweep, soft):
+                    yield j, path, "perturb"
+
+    # -- the search ----------------------------------------------------------------------
+    def solve(self):
+        """Segments of a plan, or None when the search found none within its work."""
+        if not self.applies:
+            return None
+        W = self.W
+        anchors = tuple(a[0] * W + a[1] for a in self.world.start.anchors)
+        robot = self.world.robot[0] * W + self.world.robot[1]
+        visited = {self._key(anchors, robot)}
+        # the DFS stack: (anchors, robot, step generator, segment that led here)
+        stack = [(anchors, robot, self._steps(anchors, robot), None)]
+        try:
+            while stack:
+                anchors, robot, gen, _ = stack[-1]
+                if len(self._home(anchors)) == self.n:
+                    tail = self._finish_walk(anchors, robot)
+                    if tail is not None:
+                        segs = [s for _, _, _, s in stack[1:]]
+                        return segs + tail
+                    stack.pop()
+                    continue
+                step = next(gen, None)
+                if step is None:
+                    stack.pop()
+                    self.stats["serial_backtracks"] += 1
+                    continue
+                j, path, kind = step
+                new = anchors[:j] + (path.anchor,) + anchors[j + 1:]
+                key = self._key(new, path.robot)
+                if key in visited:
+                    continue
+                visited.add(key)
+                self.stats["serial_goal_pushes" if kind == "push" else "serial_parks"] += 1
+                seg = Segment(self.world.bodies[j].name, path.moves, path.pushes, kind=kind,
+                              goal=divmod(path.anchor, W) if kind == "perturb" else None)
+                seg.start = divmod(anchors[j], W)  # where the body was: the plan's record
+                stack.append((new, path.robot, self._steps(new, path.robot), seg))
+        except _OutOfWork:
+            return None
+        return None
+
+    def _finish_walk(self, anchors, robot):
+        rg = self.world.robot_goal
+        if rg is None:
+            return []
+        free = bytearray(frozen_blocked(self.world, self._frozen(anchors, range(self.n)),
+                                        -1).inverted().flat)
+        walk = walk_moves(free, self.W, robot, rg[0] * self.W + rg[1])
+        if walk is None:
+            return None
+        return [Segment(None, walk, 0, kind="walk")] if walk else []
+
+
+def _a_star_path(sp, a0: int, robot: int, goal: int, h: dict):
+    """Fewest pushes of one body from ``a0`` (the robot at ``robot``) to ``goal`` in its
+    pushing space, by A* (:class:`~rearrange.solver.push.search.GoalSearch`), as a
+    :class:`~rearrange.solver.push.search.PushPath` (a shortest walk to every contact);
+    None when there is none."""
+    if not sp.can_place(a0):
+        return None
+    k0 = sp.labels(a0)[robot]
+    if k0 == 0:
+        return None
+    search = GoalSearch(sp, (a0, k0), [goal], h)
+    end = search.first_goal()
+    if end is None:
+        return None
+    steps = []
+    node = end
+    while search.parent[node] is not None:
+        prev, p, q = search.parent[node]
+        steps.append((prev[0], p, node[0]))
+        node = prev
+    steps.reverse()
+    W = sp.W
+    moves, cur, anchors, cells = [], robot, [a0], [robot]
+    for a, p, a2 in steps:
+        walk = walk_moves(sp.labels(a), W, cur, p)
+        assert walk is not None  # the search pushed from p: it is in the robot's region
+        moves.append(walk)
+        name = next(n for n, st in sp.step.items() if st == a2 - a)
+        moves.append(name.upper())
+        cur = p + sp.step[name]
+        anchors.append(a2)
+        cells.append(cur)
+    return PushPath("".join(moves), len(steps), end[0], cur, sp.labels(end[0])[cur],
+                    anchors, cells)
+
+
+def serial_stage(world: GridWorld, budget, res, t0: float):
+    """ELPLAN's fallback stage before the composite search: a SOLVED Result (the plan's
+    segments are the goal pushes and parking pushes), or None to go on.  ``res`` is
+    ELPLAN's own Result (its evidence and counters are kept)."""
+    import time
+
+    from rearrange.budget import LimitReached
+    from rearrange.result import Result, Status
+    from rearrange.solver.push.elplan import Perturbation
+    from rearrange.solver.push.planners import _plan_dict
+
+    if world.n < SERIAL_MIN_N:
+        return None
+    planner = SerialPlanner(world, budget)
+    if not planner.applies:
+        return None
+    ts = time.perf_counter()
+    try:
+        segs = planner.solve()
+    except LimitReached:
+        return None  # the time ran out: the caller's budget check says limit
+    stats = dict(res.stats)
+    stats.update(planner.stats)
+    stats["time_serial"] = round(time.perf_counter() - ts, 6)
+    if segs is None:
+        res.stats.update(stats)
+        return None
+    stats["time_total"] = round(time.perf_counter() - t0, 6)
+    perts = [Perturbation(s.body, s.start, s.goal, s.pushes, None) for s in segs
+             if s.kind == "perturb"]
+    evidence = list(res.plan.get("evidence", [])) + [
+        f"serial planner: {planner.stats['serial_goal_pushes']} goal pushes and "
+        f"{planner.stats['serial_parks']} parking pushes (bodies moved aside), the others "
+        "frozen each time"]
+    plan = _plan_dict(world, Status.SOLVED, "elplan", "not shown", evidence, segs, perts,
+                      stats)
+    plan["fallback"] = "serial"
+    return Result(Status.SOLVED, plan, stats)

@@ -1,0 +1,105 @@
+"""The serial planner with parking (solver/push/serial.py), against brute force and the
+checker.
+
+It is incomplete and proves nothing, so what is checked is soundness: every plan it
+returns replays in the independent checker, it never returns one where brute force
+finds none, and ELPLAN uses it as a stage before the composite search only from
+``SERIAL_MIN_N`` bodies on (the small mazes keep their plans)."""
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from oracles.push import min_pushes, random_world
+from test_push_deadlock import sokoban_worlds
+
+import rearrange
+from rearrange.budget import Budget
+from rearrange.geometry.maze import FAMILIES, MazeSpec
+from rearrange.result import Result, Status
+from rearrange.solver.push.generate import generate_maze
+from rearrange.solver.push.serial import SERIAL_MIN_N, SerialPlanner
+
+FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def _serial_result(w, **kw):
+    """The serial planner's plan as a Result the checker replays, or None."""
+    segs = SerialPlanner(w, Budget(30), **kw).solve()
+    if segs is None:
+        return None
+    moves = "".join(s.moves for s in segs)
+    return Result(Status.SOLVED, {"status": "solved", "moves": moves}, {})
+
+
+@FAST
+@given(sokoban_worlds(max_bodies=3))
+def test_a_plan_of_one_cell_bodies_replays_and_exists_by_brute_force(w):
+    if w.groups:
+        assert not SerialPlanner(w, Budget(5)).applies
+        return
+    res = _serial_result(w)
+    if res is not None:
+        assert rearrange.check(w, res)
+        assert min_pushes(w) is not None
+
+
+@FAST
+@given(st.randoms(use_true_random=False), st.booleans())
+def test_a_plan_of_dominoes_with_contact_rules_replays(rng, reroute):
+    w = random_world(rng, max_bodies=3, dominoes=True, cof=True)
+    res = _serial_result(w, reroute=reroute)
+    if res is not None:
+        assert rearrange.check(w, res)
+        assert min_pushes(w) is not None
+
+
+def test_random_mazes_of_polyominoes_replay():
+    """Generated mazes (Sec. IX's generator): the plans found replay, and some are found."""
+    spec = MazeSpec(rows=12, cols=16, movables=6, **FAMILIES["maze"])
+    found = 0
+    for w in generate_maze(spec, 6, seed=3):
+        res = _serial_result(w)
+        if res is not None:
+            found += 1
+            assert rearrange.check(w, res)
+    assert found >= 3
+
+
+def test_elplan_plans_a_crowded_maze_serially_and_the_plan_replays():
+    """The experiment's maze of 20 movables #1 (vs_classical: 16 x 24, seed 0): ELPLAN is
+    not linear there (its MPG has cycles) and the composite search ran out of memory; the
+    serial stage plans it in seconds."""
+    spec = MazeSpec(rows=16, cols=24, movables=20, **FAMILIES["maze"])
+    w = list(generate_maze(spec, 2, seed=0))[1]
+    assert w.n >= SERIAL_MIN_N
+    res = rearrange.solve(w, "elplan", time_limit=120)
+    assert res.status == Status.SOLVED, res.plan["evidence"]
+    assert res.plan["fallback"] == "serial"
+    assert res.stats["serial_goal_pushes"] >= w.n
+    assert rearrange.check(w, res)
+    parks = [s for s in res.plan["segments"] if s["kind"] == "perturb"]
+    assert len(res.plan["perturbations"]) == len(parks) > 0
+
+
+def test_small_mazes_skip_the_serial_stage():
+    spec = MazeSpec(rows=16, cols=24, movables=6, **FAMILIES["maze"])
+    for w in generate_maze(spec, 3, seed=0):
+        res = rearrange.solve(w, "elplan", time_limit=60)
+        assert "serial_work" not in res.stats
+        assert res.plan.get("fallback") != "serial"
+        if res.plan.get("moves"):
+            assert rearrange.check(w, res)
+
+
+def test_serial_stage_can_be_switched_off():
+    spec = MazeSpec(rows=16, cols=24, movables=20, **FAMILIES["maze"])
+    w = list(generate_maze(spec, 2, seed=0))[1]
+    res = rearrange.solve(w, "elplan", time_limit=3, serial=False)
+    assert "serial_work" not in res.stats and res.plan.get("fallback") != "serial"
+
+
+def test_same_plan_twice():
+    spec = MazeSpec(rows=12, cols=16, movables=6, **FAMILIES["maze"])
+    w = next(iter(generate_maze(spec, 1, seed=5)))
+    a, b = _serial_result(w), _serial_result(w)
+    assert (a is None) == (b is None)
+    if a is not None:
+        assert a.plan["moves"] == b.plan["moves"]
