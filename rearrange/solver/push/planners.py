@@ -192,7 +192,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
         return res
     if serial:
         from rearrange.solver.push.serial import serial_stage
-        found = serial_stage(world, budget, res, t0)
+        found = serial_stage(world, budget, res, t0, seed)
         if found is not None:
             return found
     # ELPLAN ran the static infeasibility test already

@@ -31,6 +31,8 @@ interchangeable groups) with ``max_chain`` 1.
 """
 from __future__ import annotations
 
+import random
+
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
 from rearrange.solver.push.lplan import Segment
 from rearrange.solver.push.pushing import body_space, pushable_in, push_heuristic, sweep_in
@@ -53,6 +55,12 @@ TARGETS = 2
 CROSS_COST = 20
 
 
+#: Work of a restart, per body, times the Luby sequence; and the jitter of a later run's
+#: scores (a score counts the pending ways a body's goal blocks).
+RESTART_UNIT = 50
+JITTER = 2.0
+
+
 class _OutOfWork(Exception):
     pass
 
@@ -61,9 +69,9 @@ class SerialPlanner:
     """The depth-first search of goal pushes and parking pushes described above."""
 
     def __init__(self, world: GridWorld, budget, max_work: int | None = None,
-                 reroute: bool = False, targets: int = 2):
+                 reroute: bool = False, targets: int = 2, seed: int = 0):
         self.world = world
-        self.reroute = reroute  # parking places off the re-routed way too
+        self.reroute = self._reroute0 = reroute  # parking off the re-routed way too
         self.targets = targets
         self.budget = budget
         self.H, self.W = world.shape
@@ -72,8 +80,11 @@ class SerialPlanner:
         self.applies = world.max_chain == 1 and not world.groups and world.n > 0
         self.max_work = max_work if max_work is not None else WORK_PER_N * max(1, world.n)
         self.work = 0
+        self.seed = seed
+        self._rng: random.Random | None = None
+        self._run_end = self.max_work
         self.stats = {"serial_work": 0, "serial_goal_pushes": 0, "serial_parks": 0,
-                      "serial_backtracks": 0}
+                      "serial_backtracks": 0, "serial_runs": 0}
         if not self.applies:
             return
         self.goal = [b.goal[0] * W + b.goal[1] for b in world.bodies]
@@ -96,7 +107,7 @@ class SerialPlanner:
     def _tick(self, k: int = 1) -> None:
         self.work += k
         self.stats["serial_work"] = self.work
-        if self.work > self.max_work:
+        if self.work > self._run_end:
             raise _OutOfWork
         self.budget.check("serial planner")
 
@@ -153,8 +164,10 @@ class SerialPlanner:
         for i in pending:
             score[i] = sum(1 for j in pending if j != i and sweeps[j] is not None
                            and not self.goal_cells[i].isdisjoint(sweeps[j]))
-        return sorted(pending, key=lambda i: (score[i], sweeps[i] is None,
-                                              self.world.bodies[i].name))
+        rng = self._rng
+        jitter = {i: rng.random() * JITTER for i in pending} if rng is not None else {}
+        return sorted(pending, key=lambda i: (score[i] + jitter.get(i, 0.0),
+                                              sweeps[i] is None, self.world.bodies[i].name))
 
     def _goal_push(self, anchors, robot, i, home):
         """The moves that push body i home from here, or None (no way, or a way that
@@ -341,7 +354,20 @@ class SerialPlanner:
         """Yield ``(body, path, kind)`` steps from a configuration, best first."""
         home = self._home(anchors)
         order = self._order(anchors, home)
-        for i in order:
+        # goal pushes first for bodies whose way home (bodies at home frozen, the others
+        # left out) crosses no other pending body: the others' searches mostly fail, at
+        # the price of a whole pushing-space search each
+        occupied = {}
+        for j in order:
+            for c in self._cells(j, anchors[j]):
+                occupied[c] = j
+
+        def clear(i):
+            way = self._sweep(i, anchors, home)
+            return way is not None and all(occupied.get(c, i) == i for c in way)
+
+        first = [i for i in order if clear(i)]
+        for i in first + [i for i in order if i not in set(first)]:
             path = self._goal_push(anchors, robot, i, home)
             if path is not None:
                 yield i, path, "push"
@@ -362,43 +388,67 @@ class SerialPlanner:
 
     # -- the search ----------------------------------------------------------------------
     def solve(self):
-        """Segments of a plan, or None when the search found none within its work."""
+        """Segments of a plan, or None when no run found one within the work.
+
+        Restarts: a depth-first search that took a wrong turn early churns through the
+        parkings below it.  Runs are given work on the Luby schedule (units of
+        :data:`RESTART_UNIT` per body), the first two in the plain order, later ones with
+        the bodies' scores jittered by a generator seeded from ``seed`` and the run number
+        (as LPLAN's restarts, :mod:`~rearrange.solver.push.lplan`); odd runs park off the
+        way's cells only (``reroute`` False), even ones off the re-routed way too."""
         if not self.applies:
             return None
+        from rearrange.solver.push.lplan import luby
+
+        run = 0
+        while self.work < self.max_work:
+            run += 1
+            # runs 1 and 2 in the plain order, strict parking then re-routed parking; then
+            # the two in turn, jittered
+            self._rng = random.Random(self.seed * 1_000_003 + run) if run > 2 else None
+            self.reroute = self._reroute0 if run % 2 else not self._reroute0
+            self._run_end = min(self.max_work, self.work + luby(run) * RESTART_UNIT * self.n)
+            self.stats["serial_runs"] = run
+            try:
+                segs = self._dfs()
+            except _OutOfWork:
+                continue
+            if segs is not None:
+                return segs
+        return None
+
+    def _dfs(self):
         W = self.W
         anchors = tuple(a[0] * W + a[1] for a in self.world.start.anchors)
         robot = self.world.robot[0] * W + self.world.robot[1]
         visited = {self._key(anchors, robot)}
         # the DFS stack: (anchors, robot, step generator, segment that led here)
         stack = [(anchors, robot, self._steps(anchors, robot), None)]
-        try:
-            while stack:
-                anchors, robot, gen, _ = stack[-1]
-                if len(self._home(anchors)) == self.n:
-                    tail = self._finish_walk(anchors, robot)
-                    if tail is not None:
-                        segs = [s for _, _, _, s in stack[1:]]
-                        return segs + tail
-                    stack.pop()
-                    continue
-                step = next(gen, None)
-                if step is None:
-                    stack.pop()
-                    self.stats["serial_backtracks"] += 1
-                    continue
-                j, path, kind = step
-                new = anchors[:j] + (path.anchor,) + anchors[j + 1:]
-                key = self._key(new, path.robot)
-                if key in visited:
-                    continue
-                visited.add(key)
-                self.stats["serial_goal_pushes" if kind == "push" else "serial_parks"] += 1
-                seg = Segment(self.world.bodies[j].name, path.moves, path.pushes, kind=kind,
-                              goal=divmod(path.anchor, W) if kind == "perturb" else None)
-                seg.start = divmod(anchors[j], W)  # where the body was: the plan's record
-                stack.append((new, path.robot, self._steps(new, path.robot), seg))
-        except _OutOfWork:
-            return None
+        while stack:
+            anchors, robot, gen, _ = stack[-1]
+            if len(self._home(anchors)) == self.n:
+                tail = self._finish_walk(anchors, robot)
+                if tail is not None:
+                    segs = [s for _, _, _, s in stack[1:]]
+                    return segs + tail
+                stack.pop()
+                continue
+            step = next(gen, None)
+            if step is None:
+                stack.pop()
+                self.stats["serial_backtracks"] += 1
+                continue
+            j, path, kind = step
+            new = anchors[:j] + (path.anchor,) + anchors[j + 1:]
+            key = self._key(new, path.robot)
+            if key in visited:
+                continue
+            visited.add(key)
+            self.stats["serial_goal_pushes" if kind == "push" else "serial_parks"] += 1
+            seg = Segment(self.world.bodies[j].name, path.moves, path.pushes, kind=kind,
+                          goal=divmod(path.anchor, W) if kind == "perturb" else None)
+            seg.start = divmod(anchors[j], W)  # where the body was: the plan's record
+            stack.append((new, path.robot, self._steps(new, path.robot), seg))
         return None
 
     def _finish_walk(self, anchors, robot):
@@ -449,7 +499,7 @@ def _a_star_path(sp, a0: int, robot: int, goal: int, h: dict):
                     anchors, cells)
 
 
-def serial_stage(world: GridWorld, budget, res, t0: float):
+def serial_stage(world: GridWorld, budget, res, t0: float, seed: int = 0):
     """ELPLAN's fallback stage before the composite search: a SOLVED Result (the plan's
     segments are the goal pushes and parking pushes), or None to go on.  ``res`` is
     ELPLAN's own Result (its evidence and counters are kept)."""
@@ -462,7 +512,7 @@ def serial_stage(world: GridWorld, budget, res, t0: float):
 
     if world.n < SERIAL_MIN_N:
         return None
-    planner = SerialPlanner(world, budget)
+    planner = SerialPlanner(world, budget, seed=seed)
     if not planner.applies:
         return None
     ts = time.perf_counter()
