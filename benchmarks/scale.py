@@ -111,6 +111,8 @@ def main(argv=None):
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     ap.add_argument("--jobs", type=int, default=1, help="worker processes for the plans")
     ap.add_argument("--scheduler", default=None, help="a Dask scheduler for the plans")
+    ap.add_argument("--plans-only", action="store_true",
+                    help="only the whole plans (no baseline or MPG timings: minutes at n=100)")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -122,7 +124,7 @@ def main(argv=None):
         for k in range(a.per_size):
             sp = spec_for(n, a.family)
             row = {"n": n, "world": k, "size": f"{sp.rows}x{sp.cols}"}
-            for kind in ("baseline", "mpg1", "mpg2", "plan"):
+            for kind in (("plan",) if a.plans_only else ("baseline", "mpg1", "mpg2", "plan")):
                 m = plans[n, k] if kind == "plan" else measure(kind, n, k, a.seed,
                                                                  a.time_limit, a.family)
                 row[f"{kind}_s"] = round(m["seconds"], 3)
@@ -146,7 +148,7 @@ def main(argv=None):
              "whole plan | solved | peak MiB (plan) |", "|---" * 9 + "|"]
     for n in a.sizes:
         rs = [r for r in rows if r["n"] == n]
-        med = lambda k: statistics.median(r[k] for r in rs)  # noqa: E731
+        med = lambda k: statistics.median(r.get(k, float("nan")) for r in rs)  # noqa: E731
         solved = sum(r.get("status") == "solved" for r in rs)
         proved = sum(r.get("status") == "infeasible" for r in rs)
         lines.append(f"| {n} | {rs[0]['size']} | {med('baseline_s'):.2f} | {med('mpg1_s'):.2f} "
