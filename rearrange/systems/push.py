@@ -81,7 +81,7 @@ METHODS = {
             Option("fallback", bool, True, "when the problem is not shown epsilon^k-linear, "
                    "search the composite space, ELPLAN stopping after a count of PushCPath() calls "
                    "(false: the paper's ELPLAN, with its n^3 Plan() calls only)"),
-            Option("serial", bool, True, "with the fallback, from 12 bodies on: before the "
+            Option("serial", bool, True, "with the fallback, from 10 bodies on: before the "
                    "composite search, plan one body at a time with the others as obstacles, "
                    "moving blockers aside (labelled bodies, chains of 1)"),
             _weight("novelty"),

@@ -41,8 +41,11 @@ from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, Pu
 from rearrange.solver.push.space import frozen_blocked
 
 #: Below this many bodies ELPLAN's fallback goes straight to the composite search, which
-#: solves the random mazes of 3-10 bodies within a second or two (Tables II-IV).
-SERIAL_MIN_N = 12
+#: solves most random mazes of 3-9 bodies within seconds (Tables II-IV), where a failed
+#: serial search would only add its time (``maze_n07_s0_000`` of vs_classical: 4 s); at
+#: 10 bodies the serial planner solves in half a second what the composite search cannot
+#: in 60 s (``maze_n10_s0_000``).
+SERIAL_MIN_N = 10
 #: The single-body searches the serial planner may make, per body.
 WORK_PER_N = 400
 #: Pushes a parking search may look ahead, and parking placements tried per blocker.
