@@ -40,7 +40,7 @@ class Perturbation:
     start: tuple
     to: tuple
     pushes: int
-    beta: int
+    beta: int | None  # None: a parking push of the serial planner, chosen without β
 
     def to_dict(self):
         return {"body": self.body, "from": list(self.start), "to": list(self.to),
