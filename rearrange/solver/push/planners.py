@@ -167,7 +167,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
                  max_memory: float | None = None, deadlocks: bool = True,
                  corrals: bool = True, perturb: bool = True, packing: bool = True,
                  tunnels: bool = True, learned: bool = False,
-                 improve: int | str = "auto") -> Result:
+                 improve: int | str = "auto", serial: bool = True) -> Result:
     """ELPLAN (Sec. VII-C): perturb, then LPLAN; ``rounds`` k > 2 tries ε^k-linear plans
     (Def. 6) by perturbing again when LPLAN fails.  ``perturb=False`` is plain LPLAN.
     ``precedence=False`` runs Plan() with a null precedence graph (Table III).
@@ -186,7 +186,10 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     after :func:`elplan_work` PushCPath() calls.  The time limit is a hard stop for both
     stages: when it runs out in ELPLAN the answer is LIMIT, never a switch to the fallback,
     so the stage that answers is decided by counts alone.  ``fallback=False`` is the
-    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls.
+    paper's ELPLAN (Tables II-IV), with only its n^3 Plan() calls.  ``serial`` (with the
+    fallback): before the composite search, the serial planner of
+    :mod:`~rearrange.solver.push.serial` (from its ``SERIAL_MIN_N`` bodies on; a count of
+    work holds it too).
 
     ``improve``: once a plan is found, A* looks for one with fewer pushes, generating at
     most this many states (:mod:`~rearrange.solver.push.improve`; 0: off, as with
@@ -199,7 +202,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
     res = _solve_elplan(world, budget, seed, progress, epsilon, rounds, precedence, jobs,
                         max_plan_calls, flat_check, prune, linear, perturb_choice, persist,
                         fallback, weight, max_states, macros, max_memory, deadlocks, corrals,
-                        perturb, packing, tunnels, learned)
+                        perturb, packing, tunnels, learned, serial)
     budget = Budget.of(budget)
     if not (improve and fallback and perturb) or res.status != Status.SOLVED \
             or budget.expired():
@@ -222,7 +225,7 @@ def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 
 def _solve_elplan(world, budget, seed, progress, epsilon, rounds, precedence, jobs,
                   max_plan_calls, flat_check, prune, linear, perturb_choice, persist, fallback,
                   weight, max_states, macros, max_memory, deadlocks, corrals, perturb, packing,
-                  tunnels, learned) -> Result:
+                  tunnels, learned, serial=True) -> Result:
     """ELPLAN and its fallback: the first plan (see :func:`solve_elplan`)."""
     budget = Budget.of(budget)
     weight = _search_order(weight)  # a bad option fails now, not after ELPLAN's work
@@ -236,6 +239,11 @@ def _solve_elplan(world, budget, seed, progress, epsilon, rounds, precedence, jo
     if not (fallback and perturb) or res.status not in (Status.UNKNOWN, Status.LIMIT) \
             or budget.expired():
         return res
+    if serial:
+        from rearrange.solver.push.serial import serial_stage
+        found = serial_stage(world, budget, res, t0, seed)
+        if found is not None:
+            return found
     # ELPLAN ran the static infeasibility test already
     try:
         alt = solve_astar(world, budget=budget, weight=weight, max_states=max_states,
