@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from networkx.utils import UnionFind
 
+from rearrange.solver.pebble.detour import detour_step, start_detour, swept
 from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
 from rearrange.solver.pebble.signatures import arrangement_with, signature_of
 
@@ -69,18 +70,32 @@ class Frontier:
         self.best = [np.zeros(64), np.zeros(64)]                 # common poses with the match
         self.match = [np.zeros(64, dtype=np.int64) for _ in range(2)]
         self.tried = [np.zeros(64), np.zeros(64)]
-        self.seen: list[set] = [set(), set()]
+        self.floor = [np.zeros(64), np.zeros(64)]                # rank kept along a detour
+        self.plan: list[dict] = [{}, {}]                         # index -> detour's moves left
+        self.seen: list[dict] = [{}, {}]                         # arrangement -> index
+        self.last = None                                         # (side, index) selected
 
-    def add(self, side: int, node: int, arrangement) -> None:
+    def add(self, side: int, node: int, arrangement, floor: float = 0.0, plan=None) -> None:
+        """Record an arrangement of ``node`` in tree ``side``.  ``floor``: the rank it
+        gets at least (a detour's steps hold fewer of the other tree's poses than the pair
+        they started from, yet are to be expanded next); ``plan``: the detour's moves left
+        (:mod:`~rearrange.solver.pebble.detour`)."""
         arrangement = tuple(sorted(int(p) for p in arrangement))
         if arrangement in self.seen[side]:
+            i = self.seen[side][arrangement]
+            self.floor[side][i] = max(self.floor[side][i], floor)
+            if plan:
+                self.plan[side].setdefault(i, plan)
             return
-        self.seen[side].add(arrangement)
         i = self.n[side]
+        self.seen[side][arrangement] = i
         if i == len(self.rows[side]):                            # grow the arrays by doubling
             self.rows[side] = np.concatenate([self.rows[side], np.zeros_like(self.rows[side])])
-            for field in (self.best, self.match, self.tried):
+            for field in (self.best, self.match, self.tried, self.floor):
                 field[side] = np.concatenate([field[side], np.zeros_like(field[side])])
+        self.floor[side][i] = floor
+        if plan:
+            self.plan[side][i] = plan
         row = np.zeros(self.P, dtype=np.float32)
         row[list(arrangement)] = 1.0
         self.rows[side][i] = row
@@ -98,6 +113,13 @@ class Frontier:
         else:
             self.best[side][i], self.match[side][i] = -1.0, -1
 
+    def score(self, side: int) -> np.ndarray:
+        """Each arrangement's rank: its common poses with its match (at least its floor),
+        less :data:`_TRIED` per expansion."""
+        n = self.n[side]
+        return np.maximum(self.best[side][:n], self.floor[side][:n]) - \
+            _TRIED * self.tried[side][:n]
+
     def select(self, side: int, rng):
         """``(node, target, arrangement, tried)``: the node of tree ``side`` whose
         arrangement is nearest the other tree's (ties drawn at random, repeated choices
@@ -106,10 +128,11 @@ class Frontier:
         n, o = self.n[side], 1 - side
         if not n or not self.n[o]:
             return None
-        score = self.best[side][:n] - _TRIED * self.tried[side][:n]
+        score = self.score(side)
         top = np.flatnonzero(score == score.max())
         i = int(top[int(rng.integers(len(top)))])
         self.tried[side][i] += 1
+        self.last = (side, i)
         return (self.node[side][i], self.arr[o][int(self.match[side][i])], self.arr[side][i],
                 int(self.tried[side][i]) - 1)
 
@@ -150,6 +173,26 @@ def reachable_blanks(hg, seed, candidates, b: int, rng) -> list:
     return out
 
 
+def _detour(hg, frontier, picked, target, candidates, rng):
+    """A detour's next step from the selected arrangement (:mod:`detour`): ``(blank, after,
+    moves left, poses to keep empty, floor)``, or None.  A detour starts where the pair's
+    plain step was tried before and continues where one left off."""
+    side, i = frontier.last
+    stack = frontier.plan[side].get(i)
+    if stack is None and picked[3]:
+        stack = start_detour(hg, picked[2], target, rng)
+    if not stack:
+        return None
+    found = detour_step(hg, picked[2], stack, candidates, target, rng)
+    if found is None:
+        return None
+    blank, after, left = found
+    moved = next(iter(set(picked[2]) - set(after)))
+    # the rank of the pair the detour left from, before this expansion of it
+    rank = max(frontier.best[side][i], frontier.floor[side][i]) - _TRIED * picked[3]
+    return blank, after, left, swept(hg, picked[2], moved, blank), float(rank)
+
+
 def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, max_rpgs: int,
          progress=None, targets=((), ()), bias: float = 0.0) -> bool:
     """Grow ``hg`` until its start and goal nodes are connected (Sec. IV-D); False when the
@@ -184,18 +227,25 @@ def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, m
         target = set(target)
         nu = hg.nodes[u]
         comps = hg.rpgs[nu.rpg].components
-        found = (ranked_arrangement(comps, nu.signature, (target, set(picked[2])), rng)
-                 if picked is not None        # nearest the target, then the pool's own
-                 else arrangement_with(comps, nu.signature, rng, prefer=target))
-        assert found is not None              # a node's signature is attainable
-        seed = found
-        # the blanks: the target's poses, except when the pair was expanded before (its
-        # target poses gave no move then) -- poses an object of the seed can move to, to
-        # clear the way to them
-        blanks = (target - set(seed) if picked is None or not picked[3]
-                  else reachable_blanks(hg, seed, candidates, b, rng))
+        step = _detour(hg, frontier, picked, target, candidates, rng) if picked else None
+        pool = candidates
+        if step is not None:                  # a detour's step: its seed, blank and after
+            seed, blanks = picked[2], [step[0]]
+            # the RPG's other blanks off the step's path (CREATE_RPG counts them occupied)
+            pool = [z for z in candidates if z not in step[3]]
+        else:
+            found = (ranked_arrangement(comps, nu.signature, (target, set(picked[2])), rng)
+                     if picked is not None        # nearest the target, then the pool's own
+                     else arrangement_with(comps, nu.signature, rng, prefer=target))
+            assert found is not None              # a node's signature is attainable
+            seed = found
+            # the blanks: the target's poses, except when the pair was expanded before (its
+            # target poses gave no move then) -- poses an object of the seed can move to, to
+            # clear the way to them
+            blanks = (target - set(seed) if picked is None or not picked[3]
+                      else reachable_blanks(hg, seed, candidates, b, rng))
         poses = sample_pumped_arrangement(hg.overlap, hg.k + b, rng, seed=seed,
-                                          candidates=candidates, prefer=blanks,
+                                          candidates=pool, prefer=blanks,
                                           least=hg.k + min(b, 1))
         if poses is None:                     # no room for a blank pose around this seed
             misses += 1
@@ -211,9 +261,22 @@ def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, m
         new = hg.create_hypernodes(rpg, seed=seed)
         tree_root = hg.trees.find(root)
         away = set(rpg.poses) - set(seed)
+        if picked is not None:                # a detour's rank, kept while it gains ground
+            i = frontier.last[1]
+            parent_best, parent_floor = frontier.best[side][i], frontier.floor[side][i]
         for v in new:                          # the new nodes that joined this tree
             if hg.trees.find(v) == tree_root:
-                frontier.add(side, v, ranked_arrangement(rpg.components, hg.nodes[v].signature,
-                                                         (target, away), rng))
+                arr = ranked_arrangement(rpg.components, hg.nodes[v].signature,
+                                         (target, away), rng)
+                frontier.add(side, v, arr)
+                if picked is not None and parent_floor:
+                    j = frontier.seen[side][tuple(sorted(arr))]
+                    if frontier.best[side][j] >= parent_best:
+                        frontier.floor[side][j] = max(frontier.floor[side][j], parent_floor)
+        if step is not None:
+            sig = signature_of(rpg.components, step[1])
+            v = hg.index.get((len(hg.rpgs) - 1, sig))
+            if v is not None and hg.trees.find(v) == tree_root:
+                frontier.add(side, v, step[1], floor=step[4], plan=step[2])
         side ^= 1
     return True
