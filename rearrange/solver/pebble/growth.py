@@ -15,8 +15,11 @@ and each one's best match in the other tree (the most common poses), and the ste
 with the node's arrangement closest to the match and takes its blank poses from the match.  Each
 choice is penalised by how often it was expanded, so that a pair that cannot get closer (an object
 in the way of the match's poses) lets its neighbours take over: a best-first search over the
-closest pairs.  Undirected EST steps (low out-degree first) keep the growth probabilistically
-complete.
+closest pairs.  A pair expanded again starts a *detour* instead
+(:mod:`~rearrange.solver.pebble.detour`): the move that would close its gap is blocked by
+objects the arm sweeps over, and the detour's RPGs park them one at a time and then make the
+move, each of its arrangements ranked at least as the pair it left from.  Undirected EST steps
+(low out-degree first) keep the growth probabilistically complete.
 """
 from __future__ import annotations
 
