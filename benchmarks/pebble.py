@@ -110,6 +110,19 @@ def grid_data(k: int, trial: int, base) -> dict:
     return data
 
 
+def reachable_arm_poses(base) -> list:
+    """The stable poses of the base arm world with a roadmap path to some other pose
+    (:func:`rearrange.solver.pebble.reach.reachable_poses`, on the cached roadmap)."""
+    from rearrange.solver.pebble.cache import roadmap_for
+    from rearrange.solver.pebble.mcp import ConflictSearch
+    from rearrange.solver.pebble.reach import reachable_poses
+
+    if not hasattr(base, "_reachable"):
+        object.__setattr__(base, "_reachable",
+                           reachable_poses(ConflictSearch(roadmap_for(base)[0])))
+    return base._reachable
+
+
 def arm_grid_world(k: int, trial: int, base):
     """A trial of the 3-D arm's randomized grid: the base world's stable poses and cached
     grasps (no IK again), a random start at least ``SPACING`` apart, the first k grid poses."""
@@ -124,7 +137,11 @@ def arm_grid_world(k: int, trial: int, base):
                          f"{base.source} (list them in its 'poses' to run k = {k})")
     rng = np.random.default_rng(1000 * k + trial)
     minimum = 2 * base.radius + base.margin + 1e-6
-    start = spread_start(base.poses, k, rng, (0.11, 0.09, minimum))
+    # starts on poses the roadmap reaches (Sec. V's assumption): on arm_grid one stable pose
+    # has no roadmap path to or from it, and trials starting there could never be solved
+    reach = reachable_arm_poses(base)
+    start = [reach[i] for i in spread_start([base.poses[p] for p in reach], k, rng,
+                                            (0.11, 0.09, minimum))]
     if len(start) < k:
         raise SystemExit(f"arm grid: cannot place {k} start cylinders")
     from dataclasses import replace

@@ -174,3 +174,21 @@ def test_auto_is_deterministic(tiny_world, tiny_roadmap):
         assert r and rearrange.check(tiny_world, r)
         plans.append((r.stats["chosen"], r.plan["actions"]))
     assert plans[0] == plans[1]
+
+
+def test_rpg_gives_up_on_a_start_pose_no_path_leaves(tiny_world, tiny_roadmap, monkeypatch):
+    """Sec. V's assumption broken: an object stands on a pose that no roadmap path leaves
+    (here the roadmap's reachable poses, less one start pose off the goal).  The RPG planner
+    says UNKNOWN at once and names the pose, instead of growing until the budget ends."""
+    import rearrange
+    from rearrange.solver.pebble import reach
+
+    lone = min(set(tiny_world.start) - set(tiny_world.goal))
+    real = reach.reachable_poses
+    monkeypatch.setattr(reach, "reachable_poses",
+                        lambda search: [p for p in real(search) if p != lone])
+    r = rearrange.solve(tiny_world, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert r.status is rearrange.Status.UNKNOWN and f"pose {lone}" in r.stats["gave_up"]
+    monkeypatch.undo()
+    solved = rearrange.solve(tiny_world, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert solved and rearrange.check(tiny_world, solved)

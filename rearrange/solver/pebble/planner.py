@@ -41,6 +41,14 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
     if tuple(sorted(world.start)) != tuple(sorted(world.goal)):
         from rearrange.solver.pebble.choose import most_objects, room_beside
 
+        # Sec. V's assumption: an object on a pose no roadmap path leaves (or a goal pose
+        # none reaches) can never be moved there, whatever the hyper-graph holds
+        lone = sorted((set(world.start) ^ set(world.goal)) - set(candidates))
+        if lone:
+            return Result(Status.UNKNOWN, None, {"b": int(b), "seed": int(seed),
+                                                 "gave_up": f"no roadmap path from or to "
+                                                            f"pose {lone[0]}"})
+
         # every RPG holds an arrangement of a tree and at least one blank beside it: with no
         # free pose beside the start (or the goal) no RPG can ever move an object off it, and
         # growing the hyper-graph would only spend the budget (the search decides such cases)
