@@ -76,7 +76,7 @@ class Frontier:
         self.floor = [np.zeros(64), np.zeros(64)]                # rank kept along a detour
         self.plan: list[dict] = [{}, {}]                         # index -> detour's moves left
         self.seen: list[dict] = [{}, {}]                         # arrangement -> index
-        self.last = None                                         # (side, index) selected
+        self.last: tuple[int, int] = (0, -1)                     # (side, index) selected
 
     def add(self, side: int, node: int, arrangement, floor: float = 0.0, plan=None) -> None:
         """Record an arrangement of ``node`` in tree ``side``.  ``floor``: the rank it
@@ -232,7 +232,8 @@ def grow(hg, rng, b: int, start_node: int, goal_node: int, candidates, budget, m
         comps = hg.rpgs[nu.rpg].components
         step = _detour(hg, frontier, picked, target, candidates, rng) if picked else None
         pool = candidates
-        if step is not None:                  # a detour's step: its seed, blank and after
+        blanks: set | list
+        if step is not None and picked is not None:   # a detour's step: seed, blank, after
             seed, blanks = picked[2], [step[0]]
             # the RPG's other blanks off the step's path (CREATE_RPG counts them occupied)
             pool = [z for z in candidates if z not in step[3]]
