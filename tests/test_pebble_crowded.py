@@ -192,3 +192,30 @@ def test_rpg_gives_up_on_a_start_pose_no_path_leaves(tiny_world, tiny_roadmap, m
     monkeypatch.undo()
     solved = rearrange.solve(tiny_world, "rpg", time_limit=60, roadmap=tiny_roadmap)
     assert solved and rearrange.check(tiny_world, solved)
+
+
+def test_rpg_gives_up_where_no_first_move_is_free(tiny_world, tiny_roadmap, tiny_search):
+    """A start with room beside it but no conflict-free move of any object (found by brute
+    force on the tiny shelf): the roadmap holds no plan, which the complete search proves;
+    the RPG planner gives up at once instead of growing until the budget ends."""
+    import rearrange
+    from rearrange.solver.pebble.choose import room_beside
+
+    ov, P = tiny_world.pose_overlap, len(tiny_world.poses)
+    stuck = None
+    for arr in itertools.combinations(range(P), 3):
+        if any(ov[a, b] for a, b in itertools.combinations(arr, 2)):
+            continue
+        if room_beside(ov, arr, range(P)) and not any(
+                tiny_search.free_path_exists(p, z, set(arr) - {p}) for p in arr
+                for z in range(P) if z not in arr and not any(ov[z, q] for q in arr if q != p)):
+            stuck = arr
+            break
+    assert stuck is not None
+    goal = next(c for c in itertools.combinations(range(P), 3)
+                if c != stuck and all(not ov[a, b] for a, b in itertools.combinations(c, 2)))
+    w = _with(tiny_world, stuck, goal)
+    r = rearrange.solve(w, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert r.status is rearrange.Status.UNKNOWN and "start" in r.stats["gave_up"]
+    assert rearrange.solve(w, "search", time_limit=60,
+                           roadmap=tiny_roadmap).status is rearrange.Status.INFEASIBLE

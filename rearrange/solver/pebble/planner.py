@@ -59,6 +59,17 @@ def solve_rpg(world, *, budget: Budget | None = None, seed: int = 0, progress: b
         # more blanks than the pose set can hold beside k objects: RPGs of what fits
         b = max(1, min(int(b), most_objects(world.pose_overlap, candidates) - k))
     hg = HyperGraph(search, world.pose_overlap, k, signatures=signatures)
+    if tuple(sorted(world.start)) != tuple(sorted(world.goal)):
+        from rearrange.solver.pebble.growth import reachable_blanks
+
+        # a plan's first move is conflict-free with the other objects standing, and so is
+        # its last (paths reverse): with no such move from the start (or into the goal) the
+        # roadmap holds no plan, and no RPG around it could move an object
+        for name, arr in (("start", world.start), ("goal", world.goal)):
+            if not reachable_blanks(hg, arr, candidates, 1, np.random.default_rng(0)):
+                return Result(Status.UNKNOWN, None, {"b": int(b), "seed": int(seed),
+                                                     "gave_up": f"no object of the {name} "
+                                                                "has a conflict-free move"})
     start_node = hg.create_hypernodes(create_rpg(search, world.start, hg.cache, k=k))[0]
     goal_node = hg.create_hypernodes(create_rpg(search, world.goal, hg.cache, k=k))[0]
     with Progress(max_rpgs if budget.time_limit is None else int(max(1, budget.time_limit)),
