@@ -174,3 +174,48 @@ def test_auto_is_deterministic(tiny_world, tiny_roadmap):
         assert r and rearrange.check(tiny_world, r)
         plans.append((r.stats["chosen"], r.plan["actions"]))
     assert plans[0] == plans[1]
+
+
+def test_rpg_gives_up_on_a_start_pose_no_path_leaves(tiny_world, tiny_roadmap, monkeypatch):
+    """Sec. V's assumption broken: an object stands on a pose that no roadmap path leaves
+    (here the roadmap's reachable poses, less one start pose off the goal).  The RPG planner
+    says UNKNOWN at once and names the pose, instead of growing until the budget ends."""
+    import rearrange
+    from rearrange.solver.pebble import reach
+
+    lone = min(set(tiny_world.start) - set(tiny_world.goal))
+    real = reach.reachable_poses
+    monkeypatch.setattr(reach, "reachable_poses",
+                        lambda search: [p for p in real(search) if p != lone])
+    r = rearrange.solve(tiny_world, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert r.status is rearrange.Status.UNKNOWN and f"pose {lone}" in r.stats["gave_up"]
+    monkeypatch.undo()
+    solved = rearrange.solve(tiny_world, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert solved and rearrange.check(tiny_world, solved)
+
+
+def test_rpg_gives_up_where_no_first_move_is_free(tiny_world, tiny_roadmap, tiny_search):
+    """A start with room beside it but no conflict-free move of any object (found by brute
+    force on the tiny shelf): the roadmap holds no plan, which the complete search proves;
+    the RPG planner gives up at once instead of growing until the budget ends."""
+    import rearrange
+    from rearrange.solver.pebble.choose import room_beside
+
+    ov, P = tiny_world.pose_overlap, len(tiny_world.poses)
+    stuck = None
+    for arr in itertools.combinations(range(P), 3):
+        if any(ov[a, b] for a, b in itertools.combinations(arr, 2)):
+            continue
+        if room_beside(ov, arr, range(P)) and not any(
+                tiny_search.free_path_exists(p, z, set(arr) - {p}) for p in arr
+                for z in range(P) if z not in arr and not any(ov[z, q] for q in arr if q != p)):
+            stuck = arr
+            break
+    assert stuck is not None
+    goal = next(c for c in itertools.combinations(range(P), 3)
+                if c != stuck and all(not ov[a, b] for a, b in itertools.combinations(c, 2)))
+    w = _with(tiny_world, stuck, goal)
+    r = rearrange.solve(w, "rpg", time_limit=60, roadmap=tiny_roadmap)
+    assert r.status is rearrange.Status.UNKNOWN and "start" in r.stats["gave_up"]
+    assert rearrange.solve(w, "search", time_limit=60,
+                           roadmap=tiny_roadmap).status is rearrange.Status.INFEASIBLE
