@@ -149,7 +149,7 @@ def main(argv=None):
     for n in a.sizes:
         rs = [r for r in rows if r["n"] == n]
         med = lambda k: statistics.median(r.get(k, float("nan")) for r in rs)  # noqa: E731
-        solved = sum(r.get("status") == "solved" for r in rs)
+        solved = sum(r.get("status") in ("solved", "optimal") for r in rs)
         proved = sum(r.get("status") == "infeasible" for r in rs)
         lines.append(f"| {n} | {rs[0]['size']} | {med('baseline_s'):.2f} | {med('mpg1_s'):.2f} "
                      f"| {med('mpg2_s'):.2f} | {med('mpg1_s') / max(1e-9, med('baseline_s')):.2f} "

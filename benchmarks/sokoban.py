@@ -26,9 +26,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
+#: A plan was found (``optimal``: and it has the fewest pushes).
+SOLVED = ("solved", "optimal")
+
+
 def reason(plan: dict, status: str) -> str:
     ev = " ".join(plan.get("evidence", []))
-    if status in ("solved", "optimal"):
+    if status in SOLVED:
         return "solved by the fallback" if plan.get("fallback") else "solved by ELPLAN"
     if status == "infeasible":
         return "infeasible (proved)"
@@ -160,7 +164,7 @@ def main(argv=None):
         rs = [r for r in rows if r["variant"] == v]
         if not rs:
             continue
-        solved = [r for r in rs if r["elplan_status"] == "solved" and r["elplan_valid"]]
+        solved = [r for r in rs if r["elplan_status"] in SOLVED and r["elplan_valid"]]
         by_fallback = sum(r["elplan_reason"] == "solved by the fallback" for r in solved)
         basic = sum(r.get("basic_status") in ("optimal", "solved") for r in rs)
         times = sorted(r["elplan_seconds"] for r in solved)
@@ -172,7 +176,7 @@ def main(argv=None):
               "| variant | reason | levels |", "|---|---|---|"]
     for v in ("unlabelled", "labelled"):
         c = Counter(r["elplan_reason"] for r in rows if r["variant"] == v and
-                    r["elplan_status"] != "solved")
+                    r["elplan_status"] not in SOLVED)
         for why, cnt in c.most_common():
             lines.append(f"| {v} | {why} | {cnt} |")
     md = "\n".join(lines) + "\n"

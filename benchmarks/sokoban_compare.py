@@ -27,7 +27,7 @@ def load(run: Path, stem: str) -> dict:
 
 
 def solved(r) -> bool:
-    return r is not None and r["elplan_status"] == "solved" and r["elplan_valid"] == "True"
+    return r is not None and r["elplan_status"] in ("solved", "optimal") and r["elplan_valid"] == "True"
 
 
 def main(argv=None) -> int:
