@@ -23,10 +23,10 @@ import time
 from rearrange.budget import Budget, LimitReached
 from rearrange.result import Result, Status
 
-#: The improvement's default cap on generated states: on the 3-10 movable mazes and on
-#: Microban I (``benchmarks/sokoban_optimal.py``, docs/push_search.md) it is what keeps the
-#: total time within a few per cent of the first plan's.
-IMPROVE_STATES = 20_000
+#: The improvement's default cap on generated states.  On Microban I at 60 s a level
+#: (``benchmarks/sokoban_optimal.py``, docs/push_search.md) it brings every plan LM-cut can
+#: check to the fewest pushes (20,000 left #83 at 1.34 times), for 7 % more time in all.
+IMPROVE_STATES = 50_000
 
 
 def fewer_pushes(world, res: Result, budget: Budget, max_states: int, segments_of,
