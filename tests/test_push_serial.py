@@ -94,12 +94,16 @@ def test_serial_stage_can_be_switched_off():
     w = list(generate_maze(spec, 2, seed=0))[1]
     res = rearrange.solve(w, "elplan", time_limit=3, serial=False)
     assert "serial_work" not in res.stats and res.plan.get("fallback") != "serial"
+    if res:  # only solved results are truthy
+        assert rearrange.check(w, res)
 
 
 def test_same_plan_twice():
-    spec = MazeSpec(rows=12, cols=16, movables=6, **FAMILIES["maze"])
-    w = next(iter(generate_maze(spec, 1, seed=5)))
+    # the crowded maze above: a world the serial planner does plan, so the comparison
+    # is of two plans, not of two failures
+    spec = MazeSpec(rows=16, cols=24, movables=20, **FAMILIES["maze"])
+    w = list(generate_maze(spec, 2, seed=0))[1]
     a, b = _serial_result(w), _serial_result(w)
-    assert (a is None) == (b is None)
-    if a is not None:
-        assert a.plan["moves"] == b.plan["moves"]
+    assert a is not None and b is not None
+    assert a.plan["moves"] == b.plan["moves"]
+    assert rearrange.check(w, a)
