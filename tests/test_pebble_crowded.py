@@ -7,7 +7,7 @@ import dataclasses
 import itertools
 
 import numpy as np
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from test_pebble_fixtures import pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
@@ -73,11 +73,17 @@ def test_pumped_arrangement_takes_what_fits(points, n, data):
 
 
 def _subset(world, k, data):
-    P = len(world.poses)
-    a = tuple(sorted(data.draw(st.lists(st.integers(0, P - 1), min_size=k, max_size=k,
-                                        unique=True))))
-    assume(all(not world.pose_overlap[p, q] for p, q in itertools.combinations(a, 2)))
-    return a
+    """Up to ``k`` poses no two of which overlap, each drawn among those that still fit
+    (drawn, not filtered: rejecting overlapping draws threw most of them away on the
+    crowded shelf and tripped hypothesis's health check)."""
+    chosen: list = []
+    for _ in range(k):
+        fits = [p for p in range(len(world.poses)) if p not in chosen
+                and not any(world.pose_overlap[p, q] for q in chosen)]
+        if not fits:
+            break
+        chosen.append(data.draw(st.sampled_from(fits)))
+    return tuple(sorted(chosen))
 
 
 def _with(world, start, goal):
@@ -96,8 +102,9 @@ def test_auto_agrees_with_complete_search(tiny_world, tiny_roadmap, data):
 
     top = most_objects(tiny_world.pose_overlap, range(len(tiny_world.poses)))
     k = data.draw(st.integers(2, top))
-    w = _with(tiny_world, _subset(tiny_world, k, data), _subset(tiny_world, k, data))
-    assume(w.k == k)
+    start, goal = _subset(tiny_world, k, data), _subset(tiny_world, k, data)
+    k = min(len(start), len(goal))  # a greedy draw may stop short on a jammed shelf
+    w = _with(tiny_world, start[:k], goal[:k])
     base = rearrange.solve(w, "search", roadmap=tiny_roadmap)
     auto = rearrange.solve(w, "auto", time_limit=30, roadmap=tiny_roadmap, seed=1,
                            search_queries=data.draw(st.sampled_from([0, 50, 1000])))
