@@ -72,7 +72,7 @@ def test_elplan_improved_plans_have_the_fewest_pushes_when_optimal(seed, groups)
 @given(WORLDS, st.booleans())
 def test_auto_improves_sokoban_like_problems_only(seed, groups):
     w = _world(seed, groups)
-    grouped = w.n > 0 and all(g is not None for g in w.group_of)
+    grouped = w.n > 0 and all(g is not None for g in w.group_of)  # stated again, not imported
     assert auto_improve(w) == (IMPROVE_STATES if grouped else 0)
     res = rearrange.solve(w, "elplan")
     if res.status.value in ("solved", "optimal"):

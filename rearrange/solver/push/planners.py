@@ -138,14 +138,19 @@ def elplan_work(n: int) -> int:
     return max(ELPLAN_WORK_MIN, ELPLAN_WORK_PER_N2 * n * n)
 
 
+def all_grouped(world: GridWorld) -> bool:
+    """Whether every body belongs to an interchangeable group (Sokoban's boxes): what the
+    ``auto`` choices of the search order and of the improvement go by."""
+    return world.n > 0 and all(g is not None for g in world.group_of)
+
+
 def auto_order(world: GridWorld) -> str:
     """The composite search's order for ``weight="auto"``: the portfolio of novelty and
     greedy when every body belongs to an interchangeable group (Sokoban's boxes), novelty
     otherwise.  Measured (docs/push_search.md): on Microban the portfolio is much faster on
     some levels and loses others; on the labelled random mazes of 3-10 movables its greedy
     queue only costs (``maze_n06_s0_000``: 5 152 expansions instead of 1 860)."""
-    grouped = world.n > 0 and all(g is not None for g in world.group_of)
-    return "portfolio" if grouped else "novelty"
+    return "portfolio" if all_grouped(world) else "novelty"
 
 
 def auto_improve(world: GridWorld) -> int:
@@ -154,8 +159,7 @@ def auto_improve(world: GridWorld) -> int:
     pushes), else 0.  Measured (docs/push_search.md): on Microban I it brings most plans to
     the fewest pushes; on the labelled mazes of 3-10 movables its cap runs out without a
     shorter plan on the larger ones and would triple a solve's time."""
-    grouped = world.n > 0 and all(g is not None for g in world.group_of)
-    return IMPROVE_STATES if grouped else 0
+    return IMPROVE_STATES if all_grouped(world) else 0
 
 
 def solve_elplan(world: GridWorld, *, budget: Budget | None = None, seed: int = 0, progress: bool = False,
