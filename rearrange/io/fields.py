@@ -87,3 +87,23 @@ def team(source, rob: dict, position, limit: int) -> tuple[int | None, tuple | N
                                 f"count {count} but {len(starts)} start positions")
         count = len(starts)
     return count, starts
+
+
+def world_dict(world, workspace, obstacles, obj: dict, rob: dict) -> dict:
+    """The instance-file form of a multirobot world (box or disc): ``obj`` and ``rob`` hold
+    the object's and the robots' own fields; the goal, the team and the optional fields
+    (tolerance when not the default, name, note) are the same for both kinds."""
+    if world.object_goal is not None:
+        obj["goal"] = list(world.object_goal)
+    if world.robot_count is not None:
+        rob["count"] = world.robot_count
+    if world.robot_starts is not None:
+        rob["start"] = [list(p) for p in world.robot_starts]
+    out = {"kind": world.kind, "workspace": workspace, "obstacles": obstacles,
+           "object": obj, "robots": rob}
+    if world.tolerance != 1e-6:
+        out["tolerance"] = world.tolerance
+    for f in ("name", "note"):
+        if getattr(world, f):
+            out[f] = getattr(world, f)
+    return out

@@ -23,7 +23,7 @@ from typing import Any
 
 from rearrange.errors import InstanceError, PlanError
 from rearrange.geometry.boxes import BoxWorld, unit_world
-from rearrange.io.fields import listed, section, team, vector
+from rearrange.io.fields import listed, section, team, vector, world_dict
 from rearrange.io.fields import number as _num
 from rearrange.io.files import check_top_level
 
@@ -201,22 +201,9 @@ def _step(source, where, st, robots):
 
 def to_dict(world: BoxWorld) -> dict:
     """The instance-file form of a world (inverse of :func:`parse`)."""
-    obj: dict[str, Any] = {"size": list(world.object_size), "start": list(world.object_start)}
-    if world.object_goal is not None:
-        obj["goal"] = list(world.object_goal)
-    rob: dict[str, Any] = {"size": list(world.robot_size)}
-    if world.robot_count is not None:
-        rob["count"] = world.robot_count
-    if world.robot_starts is not None:
-        rob["start"] = [list(p) for p in world.robot_starts]
-    out: dict[str, Any] = {"kind": world.kind, "workspace": list(world.workspace),
-           "obstacles": [list(o) for o in world.obstacles], "object": obj, "robots": rob}
-    if world.tolerance != 1e-6:
-        out["tolerance"] = world.tolerance
-    for f in ("name", "note"):
-        if getattr(world, f):
-            out[f] = getattr(world, f)
-    return out
+    return world_dict(world, list(world.workspace), [list(o) for o in world.obstacles],
+                      {"size": list(world.object_size), "start": list(world.object_start)},
+                      {"size": list(world.robot_size)})
 
 
 def from_ascii(rows, name: str = "", note: str = "", object_size=(1, 1)) -> dict:

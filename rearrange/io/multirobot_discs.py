@@ -24,7 +24,6 @@ instance fixes (robot starts, robot count).
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import shapely
 from shapely.geometry import Point, Polygon
@@ -33,7 +32,7 @@ from shapely.validation import explain_validity
 from rearrange.errors import InstanceError, PlanError
 from rearrange.geometry.discs import DiscWorld
 from rearrange.io.fields import item as _item
-from rearrange.io.fields import listed, number, section, team, vector
+from rearrange.io.fields import listed, number, section, team, vector, world_dict
 from rearrange.io.files import check_top_level
 
 KNOWN = {"kind", "workspace", "obstacles", "object", "robots", "tolerance", "name", "note"}
@@ -176,19 +175,6 @@ def parse_plan(world: DiscWorld, plan: dict, source: str | None = None):
 
 def to_dict(world: DiscWorld) -> dict:
     """The instance-file form of a world (inverse of :func:`parse`), WKT polygons."""
-    obj: dict[str, Any] = {"radius": world.object_radius, "start": list(world.object_start)}
-    if world.object_goal is not None:
-        obj["goal"] = list(world.object_goal)
-    rob: dict[str, Any] = {"radius": world.robot_radius}
-    if world.robot_count is not None:
-        rob["count"] = world.robot_count
-    if world.robot_starts is not None:
-        rob["start"] = [list(p) for p in world.robot_starts]
-    out: dict[str, Any] = {"kind": world.kind, "workspace": world.workspace,
-           "obstacles": list(world.obstacles), "object": obj, "robots": rob}
-    if world.tolerance != 1e-6:
-        out["tolerance"] = world.tolerance
-    for f in ("name", "note"):
-        if getattr(world, f):
-            out[f] = getattr(world, f)
-    return out
+    return world_dict(world, world.workspace, list(world.obstacles),
+                      {"radius": world.object_radius, "start": list(world.object_start)},
+                      {"radius": world.robot_radius})
