@@ -120,7 +120,7 @@ METHODS = {
         options=(_weight(1.0),) + _SEARCH,
         stats=stats_keys("states", "expanded", "generated", "dead_ends", "deadlocks_freeze",
                          "deadlocks_corral", "corral_pruned", "goal_macros",
-                         "tunnel_macros", "deadlocks_learned")),
+                         "tunnel_macros", "deadlocks_learned", "deadlocks_frozen_bound")),
 }
 DEFAULT_METHOD = "elplan"
 

@@ -73,14 +73,19 @@ def _reverse_distances(sp: PushSpace, goal: int, regions: bool) -> dict:
 class PushLowerBound:
     """``h(anchors, robot)``: the relaxation's pushes, or None for a dead end."""
 
-    def __init__(self, world: GridWorld, budget=None):
+    def __init__(self, world: GridWorld, budget=None, fixed=()):
         """``budget`` (a :class:`~rearrange.budget.Budget`) is checked between tables:
-        LimitReached when it runs out."""
+        LimitReached when it runs out.  ``fixed``: flat cells of one-cell bodies that stay
+        where they are for ever (frozen on a goal, :mod:`~rearrange.solver.push.frozen`),
+        walls for every other body; a goal they cover is theirs alone."""
         self.world = world
         self.regions = world.max_chain == 1
         self.W = world.shape[1]
         empty = [None] * world.n
         blocked = frozen_blocked(world, empty, -1)
+        fixed = frozenset(fixed)
+        if fixed:
+            blocked = blocked.with_cells(divmod(a, self.W) for a in fixed)
         spaces: dict = {}
         tables: dict = {}
         self.space = []
@@ -103,7 +108,10 @@ class PushLowerBound:
                 if tkey not in tables:
                     if budget is not None and budget.expired():
                         raise LimitReached("time", "computing the lower bound")
-                    tables[tkey] = _reverse_distances(self.space[i], g, self.regions)
+                    # a fixed body's goal: only the body on it is there (distance 0, see
+                    # term()); no other reaches it
+                    tables[tkey] = {} if g in fixed else \
+                        _reverse_distances(self.space[i], g, self.regions)
                 row.append(tables[tkey])
             self.table.append(row)
         self._rows: dict = {}
@@ -116,11 +124,14 @@ class PushLowerBound:
         self._siblings: tuple = (None, {})
         self.singles = [i for i in range(world.n) if world.group_of[i] is None]
         self.position = {i: pos for pos, i in enumerate(self.singles)}
+        self.fixed = fixed
 
     def term(self, i: int, a: int, robot: int, j: int = 0) -> int:
         """Pushes body i needs from anchor a to its j-th goal anchor."""
         if a == self.goals[i][j]:
             return 0
+        if a in self.fixed:
+            return INF  # a fixed body never leaves its goal
         t = self.table[i][j]
         if self.regions:
             k = self.space[i].labels(a)[robot]
@@ -159,7 +170,7 @@ class PushLowerBound:
         may end on, and the index of the least (cached per placement and robot region:
         the rows of a group's assignment repeat)."""
         sp = self.space[i]
-        k = sp.labels(a)[robot] if self.regions else 0
+        k = sp.labels(a)[robot] if self.regions and a not in self.fixed else 0
         key = (self._rowkey[i], a, k)
         r = self._rows.get(key)
         if r is None:

@@ -301,6 +301,10 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         freeze = FreezeTest(world, heuristic)
         if not freeze.applies:
             freeze = None
+    fbounds = None
+    if freeze is not None:
+        from rearrange.solver.push.frozen import FrozenBounds
+        fbounds = FrozenBounds(world, heuristic, budget)
     corral = None
     if corrals:
         from rearrange.solver.push.corral import CorralPruning
@@ -334,26 +338,39 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
     # the tests' counters are kept (0) where a test does not apply: one set of keys
     stats = {"states": 0, "expanded": 0, "generated": 1, "dead_ends": 0,
              "deadlocks_freeze": 0, "deadlocks_corral": 0, "corral_pruned": 0,
-             "goal_macros": 0, "tunnel_macros": 0, "deadlocks_learned": 0}
+             "goal_macros": 0, "tunnel_macros": 0, "deadlocks_learned": 0,
+             "deadlocks_frozen_bound": 0}
 
     def priority(g, anchors, robot, old=None, moved=(), frozen=0, occ=None, parent=()):
         """(priority, heuristic terms, frozen bodies), or None for a dead end."""
         if heuristic is None:
             return [order(g, anchors, 0) for order in orders], None, 0
-        terms = heuristic.terms(anchors, robot, old, moved)
+        hb = heuristic
+        if frozen:
+            if any(frozen >> i & 1 for i in moved):
+                return None  # a frozen body moved: no plan does that (the freeze proof)
+            hb = fbounds.get(anchors, frozen)
+        terms = hb.terms(anchors, robot, old, moved)
         if terms is None:
             return None
         if freeze is not None:
+            before = frozen
             dead, frozen = freeze.dead(anchors, moved if old is not None else
                                        range(len(anchors)), frozen, robot)
             if dead:
                 stats["deadlocks_freeze"] += 1
                 return None
+            if frozen != before:
+                # the frozen bodies are walls from here on: the smaller problem's bound
+                terms = fbounds.get(anchors, frozen).terms(anchors, robot)
+                if terms is None:
+                    stats["deadlocks_frozen_bound"] += 1
+                    return None
             if table is not None and old is not None and \
                     table.dead(anchors, moved[0], occ, parent[moved[0]]):
                 stats["deadlocks_learned"] += 1
                 return None
-        h = heuristic.bound(terms)
+        h = hb.bound(terms)
         if bound is not None and g + h >= bound:
             return None  # no plan through here has fewer than ``bound`` pushes
         return [order(g, anchors, h, moved) for order in orders], terms, frozen

@@ -1,0 +1,60 @@
+"""The lower bound with the frozen bodies as walls (one-cell bodies, beyond the paper).
+
+The freeze test (:mod:`~rearrange.solver.push.deadlock`) proves of a set X of bodies that
+no plan from the state moves any of them again; a state survives it only when every body
+of X stands on a goal it may end on.  From then on the state is the smaller problem of the
+other bodies in a world whose walls include X's cells, with X's goals taken.  Its lower
+bound (:class:`~rearrange.solver.push.ccs_heuristic.PushLowerBound` built with ``fixed``:
+X's cells) is one of the original state, since every plan of the state is one of the
+smaller problem.  It is never below the bound of the open world: walls only remove pushes,
+and the cheapest assignment with X's members held on their goals is one of the
+assignments the open world minimizes over.
+
+Two gains, both sound:
+
+* **dead ends the open world cannot see**: a body that reaches no free goal once X's cells
+  are walls (a goal corner or a corridor shut by bodies frozen on goals: Junghanns &
+  Schaeffer 2001 Sec. 4 treat frozen bodies as new walls the same way), or a group with no
+  assignment of its free members to the untaken goals;
+* **a tighter bound** below every state whose frozen set is X.
+
+Consistency, which A* at weight 1 needs for its plans to have the fewest pushes: along a
+push the frozen set only grows (a frozen body never moves, and what blocks it stays), so
+the child's bound is taken in a world with the parent's walls or more, and the parent's
+bound in the child's world is at least the parent's bound in its own world minus one.  A
+push that moves a body of X leads to no plan (the freeze proof), so it is cut.
+
+Bounds are built per set of fixed cells (about a millisecond each on Microban) and kept
+in a bounded cache; a rebuilt bound has the same values, so the search is as
+deterministic as before.
+"""
+from __future__ import annotations
+
+from rearrange.geometry.grid import GridWorld
+from rearrange.solver.push.ccs_heuristic import PushLowerBound
+
+#: Bounds kept at once (then forgotten all at once, like the assignment memo): each holds
+#: its distance tables, some kB on a Microban level.
+KEPT = 512
+
+
+class FrozenBounds:
+    """``get(anchors, frozen)``: the lower bound of the state's smaller problem (the open
+    world's for an empty frozen set).  ``frozen`` is the freeze test's bit mask."""
+
+    def __init__(self, world: GridWorld, base: PushLowerBound, budget=None):
+        self.world, self.base, self.budget = world, base, budget
+        self._cache: dict = {}
+        self.built = 0
+
+    def get(self, anchors, frozen: int) -> PushLowerBound:
+        if not frozen:
+            return self.base
+        key = tuple(sorted(a for j, a in enumerate(anchors) if frozen >> j & 1))
+        b = self._cache.get(key)
+        if b is None:
+            if len(self._cache) >= KEPT:
+                self._cache.clear()
+            b = self._cache[key] = PushLowerBound(self.world, self.budget, fixed=key)
+            self.built += 1
+        return b

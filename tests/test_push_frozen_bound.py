@@ -1,0 +1,93 @@
+"""The lower bound with frozen bodies as walls, against brute force.
+
+Worlds are drawn as structure (the walled boards of ``test_push_deadlock``).  On every
+reachable state the freeze test leaves alive with bodies frozen on goals, the smaller
+problem's bound must say "dead" only when brute force finds no plan, and otherwise lie
+between the open world's bound and the fewest pushes; A* with it stays push-optimal.
+"""
+from hypothesis import HealthCheck, given, settings, target
+from oracles.push import min_pushes
+from test_push_deadlock import _at, _board, _flat, _reachable, sokoban_worlds
+
+import rearrange
+from rearrange.solver.push.ccs_heuristic import PushLowerBound
+from rearrange.solver.push.deadlock import FreezeTest
+from rearrange.solver.push.frozen import FrozenBounds
+
+FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@FAST
+@given(sokoban_worlds(max_bodies=4))
+def test_the_frozen_bound_is_sound_and_admissible(w):
+    h = PushLowerBound(w)
+    freeze = FreezeTest(w, h)
+    bounds = FrozenBounds(w, h)
+    checked = 0
+    for c in _reachable(w, limit=1500):
+        wc = _at(w, c)
+        anchors, robot = _flat(wc)
+        open_terms = h.terms(anchors, robot)
+        if open_terms is None:
+            continue
+        dead, frozen = freeze.dead(anchors, range(w.n), 0, robot)
+        if dead or not frozen or checked >= 5:
+            continue
+        checked += 1
+        terms = bounds.get(anchors, frozen).terms(anchors, robot)
+        truth = min_pushes(wc)
+        if terms is None:
+            assert truth is None, c
+        else:
+            assert h.bound(terms) >= h.bound(open_terms)
+            assert truth is None or h.bound(terms) <= truth, c
+    target(float(checked))  # steer the drawing towards worlds with frozen bodies
+
+
+@FAST
+@given(sokoban_worlds(max_bodies=4))
+def test_astar_with_the_frozen_bound_stays_push_optimal(w):
+    truth = min_pushes(w)
+    res = rearrange.solve(w, "astar")
+    if truth is None:
+        assert res.status == rearrange.Status.INFEASIBLE
+    else:
+        assert res.status == rearrange.Status.OPTIMAL, res.plan["evidence"]
+        assert res.plan["n_pushes"] == truth
+        assert rearrange.check(w, res)
+
+
+def test_a_body_frozen_on_a_goal_walls_the_robot_out():
+    # B is frozen on its goal (a wall to its right, dead corners above and below); A can
+    # reach the goal on its left only if the robot gets behind it, through B's cell
+    w = _board(["######", "#@ A #", "#   B#", "#    #", "##  ##", "######"],
+               ["######", "# A  #", "#   B#", "#    #", "##  ##", "######"])
+    h = PushLowerBound(w)
+    anchors, robot = _flat(w)
+    assert h.terms(anchors, robot) is not None  # the open world's bound does not see it
+    dead, frozen = FreezeTest(w, h).dead(anchors, range(w.n), 0, robot)
+    assert not dead and frozen == 0b10
+    assert FrozenBounds(w, h).get(anchors, frozen).terms(anchors, robot) is None
+    assert min_pushes(w) is None
+    res = rearrange.solve(w, "astar")
+    assert res.status == rearrange.Status.INFEASIBLE
+    assert res.stats["deadlocks_frozen_bound"] == 1  # cut at the start, before any push
+    assert res.stats["dead_ends"] == 1
+
+
+def test_the_frozen_bound_cuts_during_a_search_and_the_plan_replays():
+    # the robot must not push B onto its goal before A is home: that freezes B and walls
+    # the robot out of the corner behind A
+    w = _board(["######", "#@ A #", "#  B #", "#    #", "##  ##", "######"],
+               ["######", "# A  #", "#   B#", "#    #", "##  ##", "######"])
+    truth = min_pushes(w)
+    for weight in (1.0, "novelty"):
+        res = rearrange.solve(w, "astar", weight=weight)
+        if truth is None:
+            assert res.status == rearrange.Status.INFEASIBLE
+            continue
+        assert res.status in (rearrange.Status.OPTIMAL, rearrange.Status.SOLVED)
+        assert rearrange.check(w, res)
+        assert res.stats["deadlocks_frozen_bound"] > 0  # B pushed home too soon was cut
+        if weight == 1.0:
+            assert res.plan["n_pushes"] == truth
