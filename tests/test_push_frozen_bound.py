@@ -10,6 +10,8 @@ from oracles.push import min_pushes
 from test_push_deadlock import _at, _board, _flat, _reachable, sokoban_worlds
 
 import rearrange
+from rearrange.io.grid_push import load_grid_push
+from rearrange.io.xsb import level_to_instance
 from rearrange.solver.push.ccs_heuristic import PushLowerBound
 from rearrange.solver.push.deadlock import FreezeTest
 from rearrange.solver.push.frozen import FrozenBounds
@@ -42,6 +44,33 @@ def test_the_frozen_bound_is_sound_and_admissible(w):
             assert h.bound(terms) >= h.bound(open_terms)
             assert truth is None or h.bound(terms) <= truth, c
     target(float(checked))  # steer the drawing towards worlds with frozen bodies
+
+
+@FAST
+@given(sokoban_worlds(max_bodies=4))
+def test_the_freeze_test_with_the_frozen_worlds_dead_placements_is_sound(w):
+    """Run again with the placements dead once the frozen bodies are walls, the freeze
+    test may find more frozen bodies; a state it then calls dead has no plan."""
+    h = PushLowerBound(w)
+    freeze = FreezeTest(w, h)
+    bounds = FrozenBounds(w, h)
+    checked = 0
+    for c in _reachable(w, limit=1500):
+        wc = _at(w, c)
+        anchors, robot = _flat(wc)
+        if h.terms(anchors, robot) is None:
+            continue
+        dead, frozen = freeze.dead(anchors, range(w.n), 0, robot)
+        if dead or not frozen or bounds.get(anchors, frozen).terms(anchors, robot) is None:
+            continue
+        live = bounds.live(anchors, frozen)
+        assert all(anchors[j] in live[j] for j in range(w.n))
+        dead2, frozen2 = freeze.dead(anchors, range(w.n), frozen, robot, live)
+        assert frozen2 & frozen == frozen
+        if dead2 and checked < 5:
+            checked += 1
+            assert min_pushes(wc) is None, c
+    target(float(checked))
 
 
 @FAST
@@ -91,3 +120,23 @@ def test_the_frozen_bound_cuts_during_a_search_and_the_plan_replays():
         assert res.stats["deadlocks_frozen_bound"] > 0  # B pushed home too soon was cut
         if weight == 1.0:
             assert res.plan["n_pushes"] == truth
+
+
+def test_dead_placements_of_the_frozen_world_freeze_more_bodies():
+    # the box on the goal in the bottom-left corner is frozen; with it a wall, the cell
+    # right of it is a dead corner, so the box on the bottom-right goal (dead cells on both
+    # sides, the wall below) freezes too, and with it the box above it, off every goal
+    rows = ["######", "#@  .#", "#$   #", "#.#$ #", "#* * #", "######"]
+    w = load_grid_push(level_to_instance(rows, "frozen"), "frozen")
+    h = PushLowerBound(w)
+    freeze, bounds = FreezeTest(w, h), FrozenBounds(w, h)
+    anchors, robot = _flat(w)
+    dead, frozen = freeze.dead(anchors, range(w.n), 0, robot)
+    assert not dead and frozen
+    assert bounds.get(anchors, frozen).terms(anchors, robot) is not None
+    dead, more = freeze.dead(anchors, range(w.n), frozen, robot, bounds.live(anchors, frozen))
+    assert dead and more & frozen == frozen and more != frozen
+    assert min_pushes(w) is None
+    res = rearrange.solve(w, "astar")
+    assert res.status == rearrange.Status.INFEASIBLE
+    assert res.stats["expanded"] == 0 and res.stats["deadlocks_frozen_bound"] == 1

@@ -356,14 +356,22 @@ def _search(world, budget, max_states, heuristic, weight, macros, bar, max_memor
         if freeze is not None:
             before = frozen
             dead, frozen = freeze.dead(anchors, moved if old is not None else
-                                       range(len(anchors)), frozen, robot)
+                                       range(len(anchors)), frozen, robot,
+                                       fbounds.live(anchors, frozen))
             if dead:
                 stats["deadlocks_freeze"] += 1
                 return None
-            if frozen != before:
-                # the frozen bodies are walls from here on: the smaller problem's bound
+            while frozen != before:
+                # the frozen bodies are walls from here on: the smaller problem's bound,
+                # and its dead placements may freeze more bodies, any of them
                 terms = fbounds.get(anchors, frozen).terms(anchors, robot)
                 if terms is None:
+                    stats["deadlocks_frozen_bound"] += 1
+                    return None
+                before = frozen
+                dead, frozen = freeze.dead(anchors, range(len(anchors)), frozen, robot,
+                                           fbounds.live(anchors, frozen))
+                if dead:
                     stats["deadlocks_frozen_bound"] += 1
                     return None
             if table is not None and old is not None and \

@@ -68,49 +68,56 @@ class FreezeTest:
         self.axes = ((-1, 1), (-W, W))  # neighbours along the horizontal, vertical axis
 
     # -- freeze ------------------------------------------------------------------------
-    def _blocked(self, i, a, axis, occ, walls_now, used):
+    def _blocked(self, i, a, axis, occ, walls_now, used, live):
         lo, hi = a + axis[0], a + axis[1]
         if self.wall[lo] or self.wall[hi] or lo in walls_now or hi in walls_now:
             return True
-        live = self.live[i]
-        if lo not in live and hi not in live:
+        live_i = live[i]
+        if lo not in live_i and hi not in live_i:
             return True
         for n in (lo, hi):
             j = occ.get(n)
-            if j is not None and self._frozen(j, n, occ, walls_now | {a}, used):
+            if j is not None and self._frozen(j, n, occ, walls_now | {a}, used, live):
                 return True
         return False
 
-    def _frozen(self, i, a, occ, walls_now, used):
+    def _frozen(self, i, a, occ, walls_now, used, live):
         mark = len(used)
-        if self._blocked(i, a, self.axes[0], occ, walls_now, used) and \
-                self._blocked(i, a, self.axes[1], occ, walls_now, used):
+        if self._blocked(i, a, self.axes[0], occ, walls_now, used, live) and \
+                self._blocked(i, a, self.axes[1], occ, walls_now, used, live):
             used.append(i)
             return True
         del used[mark:]  # the derivations below did not serve: forget them
         return False
 
-    def frozen_set(self, anchors, i, frozen: int) -> int:
+    def frozen_set(self, anchors, i, frozen: int, live=None) -> int:
         """The frozen bodies after body ``i`` moved (a bit mask): the parent's plus the set
-        whose freezing involves ``i``, if any."""
+        whose freezing involves ``i``, if any.  ``live``: per body, the placements it may
+        still take (default the open world's; see :meth:`dead`)."""
         if frozen >> i & 1:
             return frozen
         occ = {a: j for j, a in enumerate(anchors)}
         # bodies already frozen are walls for the test (they never move again)
         walls_now = {anchors[j] for j in range(len(anchors)) if frozen >> j & 1}
         used: list = []
-        if self._frozen(i, anchors[i], occ, walls_now, used):
+        if self._frozen(i, anchors[i], occ, walls_now, used, live or self.live):
             for j in used:
                 frozen |= 1 << j
         return frozen
 
-    def dead(self, anchors, moved, frozen: int, robot: int):
-        """``(is_dead, frozen set)`` for the state after a push of the bodies ``moved``."""
+    def dead(self, anchors, moved, frozen: int, robot: int, live=None):
+        """``(is_dead, frozen set)`` for the state after a push of the bodies ``moved``.
+
+        ``live`` (per body, a set of placements) replaces the open world's live placements:
+        those of the world with the parent's frozen bodies as walls
+        (:meth:`~rearrange.solver.push.frozen.FrozenBounds.live`).  Those bodies never move
+        in any plan from here, so no plan puts a body where it could no longer reach a goal
+        they leave free: a dead placement of that world is one for the axis argument."""
         if not self.applies:
             return False, 0
         new = frozen
         for i in moved:
-            new = self.frozen_set(anchors, i, new)
+            new = self.frozen_set(anchors, i, new, live)
         if new == frozen:
             return False, new
         fresh = new & ~frozen

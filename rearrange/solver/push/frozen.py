@@ -58,3 +58,21 @@ class FrozenBounds:
             b = self._cache[key] = PushLowerBound(self.world, self.budget, fixed=key)
             self.built += 1
         return b
+
+    def live(self, anchors, frozen: int) -> list | None:
+        """Per body, the placements from which it still reaches a goal in the world of
+        ``get(anchors, frozen)`` (from some robot region; its goals included), for the
+        freeze test; None for an empty frozen set (the open world's are the test's own)."""
+        if not frozen:
+            return None
+        b = self.get(anchors, frozen)
+        out = getattr(b, "live", None)
+        if out is None:
+            out = []
+            for i in range(self.world.n):
+                cells = set(b.goals[i])
+                for t in b.table[i]:
+                    cells.update(k[0] if isinstance(k, tuple) else k for k in t)
+                out.append(cells)
+            b.live = out
+        return out
