@@ -19,10 +19,15 @@ Two gains, both sound:
 * **a tighter bound** below every state whose frozen set is X.
 
 Consistency, which A* at weight 1 needs for its plans to have the fewest pushes: along a
-push the frozen set only grows (a frozen body never moves, and what blocks it stays), so
-the child's bound is taken in a world with the parent's walls or more, and the parent's
-bound in the child's world is at least the parent's bound in its own world minus one.  A
-push that moves a body of X leads to no plan (the freeze proof), so it is cut.
+push the frozen set only grows from X to X' (a frozen body never moves, and what blocks it
+stays), so h_X'(child) >= h_X(child) >= h_X(parent) - 1: the first as X' only adds walls
+and taken goals, the second as h_X is the bound of a fixed world, consistent as the open
+world's is (the push is one of that world too).  A push that moves a body of X leads to no
+plan (the freeze proof), so it is cut.
+
+The smaller problem's dead placements also serve the freeze test (:meth:`FrozenBounds.live`,
+``FreezeTest.dead(..., live)``): no plan from the state puts a body where it can no longer
+reach a goal X leaves free, which is all "dead placements on both sides" asks.
 
 Bounds are built per set of fixed cells (about a millisecond each on Microban) and kept
 in a bounded cache; a rebuilt bound has the same values, so the search is as
