@@ -2,7 +2,7 @@
 
 Each level is imported as a grid-push instance (one interchangeable group: unlabelled), and,
 with ``--labelled``, also as a labelled variant (each box to the goal assigned in row-major
-order).  Every level is solved with ELPLAN (the default method) under a per-level time
+order; ``--labelled-only``: that variant alone).  Every level is solved with ELPLAN (the default method) under a per-level time
 limit, each level in a worker process of the batch layer (``--jobs`` local workers
 or ``--scheduler`` a Dask cluster; raw records in ``sokoban_<file>_records.jsonl``); ELPLAN falls back to the composite search when it
 cannot show a level ε^k-linear (``--no-fallback``: the paper's ELPLAN alone), and the table
@@ -81,6 +81,8 @@ def main(argv=None):
     ap.add_argument("levels")
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--labelled", action="store_true", help="also the labelled variants")
+    ap.add_argument("--labelled-only", action="store_true",
+                    help="only the labelled variants (files named ..._labelled)")
     ap.add_argument("--basic", action="store_true",
                     help="composite search on the levels ELPLAN does not solve")
     ap.add_argument("--no-fallback", action="store_true",
@@ -120,7 +122,9 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows, datas = [], []
-    variants = [False, True] if a.labelled else [False]
+    variants = [True] if a.labelled_only else [False, True] if a.labelled else [False]
+    if a.labelled_only:
+        stem += "_labelled"
     for k, (title, board) in levels:
         for labelled in variants:
             data = level_to_instance(board, title, labelled=labelled)

@@ -15,6 +15,7 @@ from rearrange.budget import Budget
 from rearrange.geometry.maze import FAMILIES, MazeSpec
 from rearrange.result import Result, Status
 from rearrange.solver.push.generate import generate_maze
+from rearrange.solver.push.pushing import body_space, pushable_in, relaxed_pushable
 from rearrange.solver.push.serial import SERIAL_MIN_N, SerialPlanner
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -107,3 +108,31 @@ def test_same_plan_twice():
     assert a is not None and b is not None
     assert a.plan["moves"] == b.plan["moves"]
     assert rearrange.check(w, a)
+
+
+@FAST
+@given(st.randoms(use_true_random=False), st.booleans())
+def test_the_relaxed_test_holds_wherever_a_body_is_pushable(rng, cof):
+    """relaxed_pushable rules out only searches that fail: on tiny worlds (dominoes,
+    contact rules), for every body with the others frozen and every anchor it fits at,
+    IsPushable (brute force over its pushing space) implies the relaxation."""
+    w = random_world(rng, max_bodies=3, dominoes=True, cof=cof, movable=False)
+    W = w.shape[1]
+    for i, b in enumerate(w.bodies):
+        sp = body_space(w, i)
+        goal = [b.goal[0] * W + b.goal[1]]
+        for a in range(w.shape[0] * W):
+            if sp.can_place(a) and pushable_in(sp, a, goal):
+                assert relaxed_pushable(sp, a, goal)
+
+
+def test_parking_never_ends_on_the_bodys_own_goal():
+    """Home is reached by goal pushes only, which pass the forward check (a parking push
+    skips it): in the crowded maze's plan no perturbation ends where its body belongs."""
+    spec = MazeSpec(rows=16, cols=24, movables=20, **FAMILIES["maze"])
+    w = list(generate_maze(spec, 2, seed=0))[1]
+    segs = SerialPlanner(w, Budget(60)).solve()
+    assert segs is not None
+    goals = {b.name: b.goal for b in w.bodies}
+    parks = [s for s in segs if s.kind == "perturb"]
+    assert parks and all(s.goal != goals[s.body] for s in parks)

@@ -100,6 +100,46 @@ def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
     return dist
 
 
+def relaxed_pushable(sp: PushSpace, a0: int, goals) -> bool:
+    """Whether a goal anchor can be reached from ``a0`` by pushes whose contact cell is
+    free, wherever the robot is (the relaxation of :func:`push_heuristic`, searched
+    forward and stopped at the first goal).  It holds whenever IsPushable does, at a
+    fraction of its cost (no labelling of robot regions): a cheap test that rules a
+    failing search out before it runs."""
+    if not sp.can_place(a0):
+        return False
+    goals = set(goals)
+    if a0 in goals:
+        return True
+    H, W, fits, free = sp.H, sp.W, sp.fits, sp.free
+    seen = bytearray(H * W)
+    seen[a0] = 1
+    frontier = [a0]
+    pushes = [(step, dr, dc, [(orow, ocol, orow * W + ocol) for orow, ocol in sp.contacts[name]])
+              for name, step in sp.step.items() for dr, dc in (DIRECTIONS[name],)]
+    while frontier:
+        nxt = []
+        for a in frontier:
+            ar, ac = divmod(a, W)
+            for step, dr, dc, offs in pushes:
+                if not (0 <= ar + dr < H and 0 <= ac + dc < W):
+                    continue
+                a2 = a + step
+                if seen[a2] or not fits[a2]:
+                    continue
+                for orow, ocol, oflat in offs:
+                    if 0 <= ar + orow < H and 0 <= ac + ocol < W and free[a + oflat]:
+                        break
+                else:
+                    continue
+                if a2 in goals:
+                    return True
+                seen[a2] = 1
+                nxt.append(a2)
+        frontier = nxt
+    return False
+
+
 def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) -> set[int] | None:
     """The cells one pushing path from a0 to a goal touches (body cells at every
     placement, robot cells of every walk and push), or None when there is none.

@@ -35,7 +35,8 @@ import random
 
 from rearrange.geometry.grid import DIRECTIONS, GridWorld
 from rearrange.solver.push.lplan import Segment
-from rearrange.solver.push.pushing import body_space, pushable_in, push_heuristic, sweep_in
+from rearrange.solver.push.pushing import (body_space, push_heuristic, pushable_in,
+                                           relaxed_pushable, sweep_in)
 from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, PushPath,
                                          walk_distances, walk_moves)
 from rearrange.solver.push.space import frozen_blocked
@@ -61,6 +62,7 @@ CROSS_COST = 20
 #: Work of a restart, per body, times the Luby sequence; and the jitter of a later run's
 #: scores (a score counts the pending ways a body's goal blocks).
 RESTART_UNIT = 50
+RESTART_N = 20
 JITTER = 2.0
 
 
@@ -104,7 +106,8 @@ class SerialPlanner:
         # single-body searches' A* heuristic
         self._h = [push_heuristic(sp, [self.goal[i]]) for i, (sp, _) in
                    enumerate(self.static)]
-        self._sweeps: dict = {}
+        self._sweeps: dict = {}  # (body, anchor) -> (home, the last way found)
+        self._ways: dict = {}  # ((body, anchor), home) -> the way found with that home
 
     # -- helpers ---------------------------------------------------------------------------
     def _tick(self, k: int = 1) -> None:
@@ -133,6 +136,9 @@ class SerialPlanner:
         there is none).  A way found before from the same placement is kept while it
         touches no body at home (bodies that left home only free space)."""
         key = (i, anchors[i])
+        cells = self._ways.get((key, home), False)
+        if cells is not False:
+            return cells
         old = self._sweeps.get(key)
         if old is not None:
             home0, cells = old
@@ -143,10 +149,13 @@ class SerialPlanner:
                 return cells
         self._tick()
         sp = body_space(self.world, i, self._frozen(anchors, home - {i}), self.budget)
-        cells = sweep_in(sp, anchors[i], [self.goal[i]], self._h[i])
+        cells = (sweep_in(sp, anchors[i], [self.goal[i]], self._h[i])
+                 if relaxed_pushable(sp, anchors[i], [self.goal[i]]) else None)
         if len(self._sweeps) > 50_000:
             self._sweeps.clear()
+            self._ways.clear()
         self._sweeps[key] = (home, cells)
+        self._ways[key, home] = cells
         return cells
 
     def _home(self, anchors) -> frozenset:
@@ -180,6 +189,8 @@ class SerialPlanner:
                         self.budget)
         if not sp.can_place(anchors[i]) or sp.labels(anchors[i])[robot] == 0:
             return None
+        if not relaxed_pushable(sp, anchors[i], [self.goal[i]]):
+            return None  # walled in by the frozen bodies: no search needed
         path = _a_star_path(sp, anchors[i], robot, self.goal[i], self._h[i])
         if path is None:
             return None
@@ -191,9 +202,8 @@ class SerialPlanner:
             s = self._sweep(j, anchors, home)
             if s is not None and self.goal_cells[i].isdisjoint(s):
                 continue  # i at home leaves that way open
-            self._tick()
-            spj = body_space(self.world, j, self._frozen(new, home2), self.budget)
-            if not pushable_in(spj, anchors[j], [self.goal[j]], self._h[j]):
+            # the way found here is the one the next configuration's order asks for
+            if self._sweep(j, new, home2) is None:
                 return None
         return path
 
@@ -316,7 +326,10 @@ class SerialPlanner:
         fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
         cands = []
         for (a, k), d in fs.dist.items():
-            if d == 0 or not self._alive_static(j, a):
+            # home is a goal push's business: there it passes the forward check, which
+            # a parking push skips (a body parked on its goal in a doorway strands the
+            # bodies still to come through it)
+            if d == 0 or a == self.goal[j] or not self._alive_static(j, a):
                 continue
             cells = self._cells(j, a)
             cands.append((not avoid.isdisjoint(cells), not soft.isdisjoint(cells), d, a, k))
@@ -338,7 +351,7 @@ class SerialPlanner:
                 if tries > PARK_TRIES:
                     break
             self._tick()
-            if not pushable_in(sph, a, [self.goal[j]], hj):
+            if not _pushable(sph, a, self.goal[j], hj):
                 continue
             path = fs.path_to(a0, robot, (a, k))
             if path is None:
@@ -395,7 +408,7 @@ class SerialPlanner:
 
         Restarts: a depth-first search that took a wrong turn early churns through the
         parkings below it.  Runs are given work on the Luby schedule (units of
-        :data:`RESTART_UNIT` per body), the first two in the plain order, later ones with
+        :meth:`_run_unit`), the first two in the plain order, later ones with
         the bodies' scores jittered by a generator seeded from ``seed`` and the run number
         (as LPLAN's restarts, :mod:`~rearrange.solver.push.lplan`); odd runs park off the
         way's cells only (``reroute`` False), even ones off the re-routed way too."""
@@ -410,7 +423,7 @@ class SerialPlanner:
             # the two in turn, jittered
             self._rng = random.Random(self.seed * 1_000_003 + run) if run > 2 else None
             self.reroute = self._reroute0 if run % 2 else not self._reroute0
-            self._run_end = min(self.max_work, self.work + luby(run) * RESTART_UNIT * self.n)
+            self._run_end = min(self.max_work, self.work + luby(run) * self._run_unit())
             self.stats["serial_runs"] = run
             try:
                 segs = self._dfs()
@@ -419,6 +432,14 @@ class SerialPlanner:
             if segs is not None:
                 return segs
         return None
+
+    def _run_unit(self) -> int:
+        """Work of a run of Luby length 1: :data:`RESTART_UNIT` per body, times n /
+        :data:`RESTART_N` beyond that many bodies, since a configuration's step costs grow
+        with n too (its order asks for every pending body's way home, and goal pushes
+        are tried body after body): at 100 bodies a run of 50 n units ended before half
+        the bodies were home, and each restart began again from the start."""
+        return RESTART_UNIT * self.n * max(1, self.n // RESTART_N)
 
     def _dfs(self):
         W = self.W
@@ -464,6 +485,13 @@ class SerialPlanner:
         if walk is None:
             return None
         return [Segment(None, walk, 0, kind="walk")] if walk else []
+
+
+def _pushable(sp, a0: int, goal: int, h: dict) -> bool:
+    """IsPushable (A* with ``h``), its exhaustive failures ruled out first by the cheap
+    relaxation :func:`~rearrange.solver.push.pushing.relaxed_pushable` (the same
+    answer)."""
+    return relaxed_pushable(sp, a0, [goal]) and pushable_in(sp, a0, [goal], h)
 
 
 def _a_star_path(sp, a0: int, robot: int, goal: int, h: dict):
