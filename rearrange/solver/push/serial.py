@@ -191,9 +191,8 @@ class SerialPlanner:
             return None
         if not relaxed_pushable(sp, anchors[i], [self.goal[i]]):
             return None  # walled in by the frozen bodies: no search needed
-        path = _a_star_path(sp, anchors[i], robot, self.goal[i], self._h[i])
-        if path is None:
-            return None
+        # the forward check first: it needs only where body i ends, and its ways are
+        # mostly known already (the next configuration's order asks for them)
         new = anchors[:i] + (self.goal[i],) + anchors[i + 1:]
         home2 = home | {i}
         for j in range(self.n):
@@ -202,10 +201,9 @@ class SerialPlanner:
             s = self._sweep(j, anchors, home)
             if s is not None and self.goal_cells[i].isdisjoint(s):
                 continue  # i at home leaves that way open
-            # the way found here is the one the next configuration's order asks for
             if self._sweep(j, new, home2) is None:
                 return None
-        return path
+        return _a_star_path(sp, anchors[i], robot, self.goal[i], self._h[i])
 
     def _way(self, i, anchors, robot, home, movable):
         """The cells of the way home of body i that crosses the fewest cells of the bodies
