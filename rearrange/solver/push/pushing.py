@@ -188,3 +188,44 @@ def _walk_cells(p: int, walk: str, W: int) -> list[int]:
     return out
 
 
+def pushable_to(sp, a0: int, goal: int, h: dict) -> bool:
+    """IsPushable (A* with ``h``), its exhaustive failures ruled out first by the cheap
+    relaxation :func:`relaxed_pushable` (the same
+    answer)."""
+    return relaxed_pushable(sp, a0, [goal]) and pushable_in(sp, a0, [goal], h)
+
+
+def a_star_push_path(sp, a0: int, robot: int, goal: int, h: dict):
+    """Fewest pushes of one body from ``a0`` (the robot at ``robot``) to ``goal`` in its
+    pushing space, by A* (:class:`~rearrange.solver.push.search.GoalSearch`), as a
+    :class:`~rearrange.solver.push.search.PushPath` (a shortest walk to every contact);
+    None when there is none."""
+    if not sp.can_place(a0):
+        return None
+    k0 = sp.labels(a0)[robot]
+    if k0 == 0:
+        return None
+    search = GoalSearch(sp, (a0, k0), [goal], h)
+    end = search.first_goal()
+    if end is None:
+        return None
+    steps = []
+    node = end
+    while search.parent[node] is not None:
+        prev, p, q = search.parent[node]
+        steps.append((prev[0], p, node[0]))
+        node = prev
+    steps.reverse()
+    W = sp.W
+    moves, cur, anchors, cells = [], robot, [a0], [robot]
+    for a, p, a2 in steps:
+        walk = walk_moves(sp.labels(a), W, cur, p)
+        assert walk is not None  # the search pushed from p: it is in the robot's region
+        moves.append(walk)
+        name = next(n for n, st in sp.step.items() if st == a2 - a)
+        moves.append(name.upper())
+        cur = p + sp.step[name]
+        anchors.append(a2)
+        cells.append(cur)
+    return PushPath("".join(moves), len(steps), end[0], cur, sp.labels(end[0])[cur],
+                    anchors, cells)

@@ -25,6 +25,8 @@ back to one; a branch whose steps all fail or revisit is backtracked.  The work,
 single-body searches, is capped (:data:`WORK_PER_N`), never the clock, so that the same
 instance, seed and options give the same plan.
 
+The parking steps are in :mod:`~rearrange.solver.push.parking`.
+
 It is incomplete: it proves nothing when it fails (the composite search, which is
 complete, then takes the time that is left).  It applies to labelled bodies (no
 interchangeable groups) with ``max_chain`` 1.
@@ -33,12 +35,12 @@ from __future__ import annotations
 
 import random
 
-from rearrange.geometry.grid import DIRECTIONS, GridWorld
+from rearrange.geometry.grid import GridWorld
 from rearrange.solver.push.lplan import Segment
-from rearrange.solver.push.pushing import (body_space, push_heuristic, pushable_in,
+from rearrange.solver.push.parking import ParkingSteps
+from rearrange.solver.push.pushing import (a_star_push_path, body_space, push_heuristic,
                                            relaxed_pushable, sweep_in)
-from rearrange.solver.push.search import (CostMap, ForwardSearch, GoalSearch, PushPath,
-                                         walk_distances, walk_moves)
+from rearrange.solver.push.search import CostMap, walk_distances, walk_moves
 from rearrange.solver.push.space import frozen_blocked
 
 #: Below this many bodies ELPLAN's fallback goes straight to the composite search, which
@@ -49,14 +51,8 @@ from rearrange.solver.push.space import frozen_blocked
 SERIAL_MIN_N = 10
 #: The single-body searches the serial planner may make, per body.
 WORK_PER_N = 400
-#: Pushes a parking search may look ahead, and parking placements tried per blocker.
-PARK_PUSHES = 40
-PARK_CHOICES = 2
-PARK_TRIES = 12
 #: Pending bodies whose blockers a configuration's parking pushes clear, best first.
 TARGETS = 2
-#: The cost of a cell of another body on a way home, against 1 a push (see ``_way``).
-CROSS_COST = 20
 
 
 #: Work of a restart, per body, times the Luby sequence; and the jitter of a later run's
@@ -70,8 +66,9 @@ class _OutOfWork(Exception):
     pass
 
 
-class SerialPlanner:
-    """The depth-first search of goal pushes and parking pushes described above."""
+class SerialPlanner(ParkingSteps):
+    """The depth-first search of goal pushes and parking pushes described above (the
+    parking steps in :class:`~rearrange.solver.push.parking.ParkingSteps`)."""
 
     def __init__(self, world: GridWorld, budget, max_work: int | None = None,
                  reroute: bool = False, targets: int = 2, seed: int = 0):
@@ -203,166 +200,7 @@ class SerialPlanner:
                 continue  # i at home leaves that way open
             if self._sweep(j, new, home2) is None:
                 return None
-        return _a_star_path(sp, anchors[i], robot, self.goal[i], self._h[i])
-
-    def _way(self, i, anchors, robot, home, movable):
-        """The cells of the way home of body i that crosses the fewest cells of the bodies
-        in ``movable`` (they are left out, the others frozen): Dijkstra over its
-        placements, each push costing 1 plus :data:`CROSS_COST` per such cell under the
-        body or the robot; then the robot's walks between the pushes.  None: no way."""
-        import heapq
-
-        self._tick()
-        keep = set(range(self.n)) - movable - {i}
-        sp = body_space(self.world, i, self._frozen(anchors, keep), self.budget)
-        a0, goal = anchors[i], self.goal[i]
-        if not sp.can_place(a0):
-            return None
-        occ = set()
-        for j in movable:
-            if j != i:
-                occ.update(self._cells(j, anchors[j]))
-        H, W = self.H, self.W
-        dist, parent = {a0: 0}, {a0: None}
-        heap = [(0, a0)]
-        while heap:
-            d, a = heapq.heappop(heap)
-            if d != dist[a]:
-                continue
-            if a == goal:
-                break
-            ar, ac = divmod(a, W)
-            for name, step in sp.step.items():
-                dr, dc = DIRECTIONS[name]
-                if not (0 <= ar + dr < H and 0 <= ac + dc < W):
-                    continue
-                a2 = a + step
-                if not sp.fits[a2]:
-                    continue
-                best = None
-                for off in sp.contacts[name]:
-                    p = sp.contact_cell(a, off)
-                    if p is not None and sp.free[p]:
-                        c = p in occ
-                        best = c if best is None else min(best, c)
-                if best is None:
-                    continue
-                over = sum(1 for x in self._cells(i, a2) if x in occ) + best
-                d2 = d + 1 + CROSS_COST * over
-                if d2 < dist.get(a2, 1 << 60):
-                    dist[a2] = d2
-                    parent[a2] = (a, name)
-                    heapq.heappush(heap, (d2, a2))
-        if goal not in dist:
-            return None
-        steps = []
-        a = goal
-        while parent[a] is not None:
-            prev, name = parent[a]
-            steps.append((prev, name))
-            a = prev
-        steps.reverse()
-        cells = set(self._cells(i, a0))
-        walk_from = robot
-        for a, name in steps:
-            cs = [p for off in sp.contacts[name]
-                  if (p := sp.contact_cell(a, off)) is not None and sp.free[p]]
-            p = min(cs, key=lambda x: (x in occ, x))
-            free = bytearray(sp.free)
-            for x in self._cells(i, a):
-                free[x] = 0
-            walk = walk_moves(free, W, walk_from, p) if free[walk_from] else None
-            if walk is None:
-                # a body at home walls the robot off: through the walls only, so that the
-                # bodies on that walk become blockers
-                free = bytearray(self.world.walls.inverted().flat)
-                for x in self._cells(i, a):
-                    free[x] = 0
-                walk = walk_moves(free, W, walk_from, p)
-            if walk is not None:
-                q = walk_from
-                for ch in walk:
-                    q += {"u": -W, "d": W, "l": -1, "r": 1}[ch]
-                    cells.add(q)
-            cells.add(p)
-            cells.update(self._cells(i, a + sp.step[name]))
-            walk_from = p + sp.step[name]
-        return cells
-
-    def _blockers(self, anchors, robot, i, home):
-        """Bodies on the cells of body i's way home that crosses fewest of them (the
-        robot's walk to the body included), nearest to the robot first."""
-        movable = set(range(self.n)) - home
-        sweep = self._way(i, anchors, robot, home, movable)
-        if sweep is None:  # a body at home is in the way: any other body may have to move
-            movable = set(range(self.n))
-            sweep = self._way(i, anchors, robot, home, movable)
-            if sweep is None:
-                return [], movable, set()
-        free = bytearray(self.world.walls.inverted().flat)
-        dist = walk_distances(free, self.W, robot)
-        out = [j for j in range(self.n)
-               if j != i and not sweep.isdisjoint(self._cells(j, anchors[j]))]
-        out.sort(key=lambda j: (min(dist.get(c, 1 << 30) for c in self._cells(j, anchors[j])), j))
-        return out, movable, sweep
-
-    def _parkings(self, anchors, robot, j, i, home, movable, avoid, soft):
-        """Up to PARK_CHOICES pushing paths of body j (a blocker of body i's way home) to
-        placements off that way's cells ``avoid``, or else off the way that body i then
-        takes (recomputed with j parked: the way may go round it); fewest pushes first and
-        those off ``soft`` (goals still to fill) before the others; j must keep a way home
-        past the bodies at home."""
-        self._tick()
-        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
-                        self.budget)
-        a0 = anchors[j]
-        if not sp.can_place(a0):
-            return []
-        k0 = sp.labels(a0)[robot]
-        if k0 == 0:
-            return []
-        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
-        cands = []
-        for (a, k), d in fs.dist.items():
-            # home is a goal push's business: there it passes the forward check, which
-            # a parking push skips (a body parked on its goal in a doorway strands the
-            # bodies still to come through it)
-            if d == 0 or a == self.goal[j] or not self._alive_static(j, a):
-                continue
-            cells = self._cells(j, a)
-            cands.append((not avoid.isdisjoint(cells), not soft.isdisjoint(cells), d, a, k))
-        cands.sort()
-        # a parking place must leave the body a way home past the bodies at home (they
-        # never move again unless they block a way): else the search strands it there
-        others = home - {j}
-        sph = body_space(self.world, j, self._frozen(anchors, others), self.budget)
-        hj = self._h[j]
-        out, seen, tries = [], set(), 0
-        for on_way, _, _, a, k in cands:
-            if a in seen:
-                continue
-            seen.add(a)
-            if on_way:
-                if not self.reroute:
-                    break
-                tries += 1
-                if tries > PARK_TRIES:
-                    break
-            self._tick()
-            if not _pushable(sph, a, self.goal[j], hj):
-                continue
-            path = fs.path_to(a0, robot, (a, k))
-            if path is None:
-                continue
-            if on_way:
-                new = anchors[:j] + (a,) + anchors[j + 1:]
-                way = self._way(i, new, path.robot, home - {j}, movable)
-                if way is None or not way.isdisjoint(self._cells(j, a)):
-                    continue
-            out.append(path)
-            if len(out) >= PARK_CHOICES:
-                break
-        return out
+        return a_star_push_path(sp, anchors[i], robot, self.goal[i], self._h[i])
 
     def _steps(self, anchors, robot):
         """Yield ``(body, path, kind)`` steps from a configuration, best first."""
@@ -483,49 +321,6 @@ class SerialPlanner:
         if walk is None:
             return None
         return [Segment(None, walk, 0, kind="walk")] if walk else []
-
-
-def _pushable(sp, a0: int, goal: int, h: dict) -> bool:
-    """IsPushable (A* with ``h``), its exhaustive failures ruled out first by the cheap
-    relaxation :func:`~rearrange.solver.push.pushing.relaxed_pushable` (the same
-    answer)."""
-    return relaxed_pushable(sp, a0, [goal]) and pushable_in(sp, a0, [goal], h)
-
-
-def _a_star_path(sp, a0: int, robot: int, goal: int, h: dict):
-    """Fewest pushes of one body from ``a0`` (the robot at ``robot``) to ``goal`` in its
-    pushing space, by A* (:class:`~rearrange.solver.push.search.GoalSearch`), as a
-    :class:`~rearrange.solver.push.search.PushPath` (a shortest walk to every contact);
-    None when there is none."""
-    if not sp.can_place(a0):
-        return None
-    k0 = sp.labels(a0)[robot]
-    if k0 == 0:
-        return None
-    search = GoalSearch(sp, (a0, k0), [goal], h)
-    end = search.first_goal()
-    if end is None:
-        return None
-    steps = []
-    node = end
-    while search.parent[node] is not None:
-        prev, p, q = search.parent[node]
-        steps.append((prev[0], p, node[0]))
-        node = prev
-    steps.reverse()
-    W = sp.W
-    moves, cur, anchors, cells = [], robot, [a0], [robot]
-    for a, p, a2 in steps:
-        walk = walk_moves(sp.labels(a), W, cur, p)
-        assert walk is not None  # the search pushed from p: it is in the robot's region
-        moves.append(walk)
-        name = next(n for n, st in sp.step.items() if st == a2 - a)
-        moves.append(name.upper())
-        cur = p + sp.step[name]
-        anchors.append(a2)
-        cells.append(cur)
-    return PushPath("".join(moves), len(steps), end[0], cur, sp.labels(end[0])[cur],
-                    anchors, cells)
 
 
 def serial_stage(world: GridWorld, budget, res, t0: float, seed: int = 0):

@@ -1,0 +1,186 @@
+"""Parking pushes of the serial planner: a blocker of the next body's way home moved
+aside (the paper's perturbation, Sec. VII-A, without its ε bound).
+
+The way home of a pending body is the one that crosses fewest cells of the other bodies
+(a Dijkstra over its placements, :meth:`ParkingSteps._way`); the bodies on it are its
+blockers (:meth:`ParkingSteps._blockers`), and each is pushed to the nearest placements
+off that way (and, when possible, off the goals still to fill) from which it keeps a way
+home past the bodies at home (:meth:`ParkingSteps._parkings`).  The methods are those of
+:class:`~rearrange.solver.push.serial.SerialPlanner` (a mixin: they use its world, its
+work counter and its helpers), kept here so that each module stays small.
+"""
+from __future__ import annotations
+
+from rearrange.geometry.grid import DIRECTIONS
+from rearrange.solver.push.pushing import body_space, pushable_to
+from rearrange.solver.push.search import ForwardSearch, walk_distances, walk_moves
+
+#: Pushes a parking search may look ahead, and parking placements tried per blocker.
+PARK_PUSHES = 40
+PARK_CHOICES = 2
+PARK_TRIES = 12
+#: The cost of a cell of another body on a way home, against 1 a push (see ``_way``).
+CROSS_COST = 20
+
+
+class ParkingSteps:
+    """The parking steps of :class:`~rearrange.solver.push.serial.SerialPlanner`."""
+
+    def _way(self, i, anchors, robot, home, movable):
+        """The cells of the way home of body i that crosses the fewest cells of the bodies
+        in ``movable`` (they are left out, the others frozen): Dijkstra over its
+        placements, each push costing 1 plus :data:`CROSS_COST` per such cell under the
+        body or the robot; then the robot's walks between the pushes.  None: no way."""
+        import heapq
+
+        self._tick()
+        keep = set(range(self.n)) - movable - {i}
+        sp = body_space(self.world, i, self._frozen(anchors, keep), self.budget)
+        a0, goal = anchors[i], self.goal[i]
+        if not sp.can_place(a0):
+            return None
+        occ = set()
+        for j in movable:
+            if j != i:
+                occ.update(self._cells(j, anchors[j]))
+        H, W = self.H, self.W
+        dist, parent = {a0: 0}, {a0: None}
+        heap = [(0, a0)]
+        while heap:
+            d, a = heapq.heappop(heap)
+            if d != dist[a]:
+                continue
+            if a == goal:
+                break
+            ar, ac = divmod(a, W)
+            for name, step in sp.step.items():
+                dr, dc = DIRECTIONS[name]
+                if not (0 <= ar + dr < H and 0 <= ac + dc < W):
+                    continue
+                a2 = a + step
+                if not sp.fits[a2]:
+                    continue
+                best = None
+                for off in sp.contacts[name]:
+                    p = sp.contact_cell(a, off)
+                    if p is not None and sp.free[p]:
+                        c = p in occ
+                        best = c if best is None else min(best, c)
+                if best is None:
+                    continue
+                over = sum(1 for x in self._cells(i, a2) if x in occ) + best
+                d2 = d + 1 + CROSS_COST * over
+                if d2 < dist.get(a2, 1 << 60):
+                    dist[a2] = d2
+                    parent[a2] = (a, name)
+                    heapq.heappush(heap, (d2, a2))
+        if goal not in dist:
+            return None
+        steps = []
+        a = goal
+        while parent[a] is not None:
+            prev, name = parent[a]
+            steps.append((prev, name))
+            a = prev
+        steps.reverse()
+        cells = set(self._cells(i, a0))
+        walk_from = robot
+        for a, name in steps:
+            cs = [p for off in sp.contacts[name]
+                  if (p := sp.contact_cell(a, off)) is not None and sp.free[p]]
+            p = min(cs, key=lambda x: (x in occ, x))
+            free = bytearray(sp.free)
+            for x in self._cells(i, a):
+                free[x] = 0
+            walk = walk_moves(free, W, walk_from, p) if free[walk_from] else None
+            if walk is None:
+                # a body at home walls the robot off: through the walls only, so that the
+                # bodies on that walk become blockers
+                free = bytearray(self.world.walls.inverted().flat)
+                for x in self._cells(i, a):
+                    free[x] = 0
+                walk = walk_moves(free, W, walk_from, p)
+            if walk is not None:
+                q = walk_from
+                for ch in walk:
+                    q += {"u": -W, "d": W, "l": -1, "r": 1}[ch]
+                    cells.add(q)
+            cells.add(p)
+            cells.update(self._cells(i, a + sp.step[name]))
+            walk_from = p + sp.step[name]
+        return cells
+
+    def _blockers(self, anchors, robot, i, home):
+        """Bodies on the cells of body i's way home that crosses fewest of them (the
+        robot's walk to the body included), nearest to the robot first."""
+        movable = set(range(self.n)) - home
+        sweep = self._way(i, anchors, robot, home, movable)
+        if sweep is None:  # a body at home is in the way: any other body may have to move
+            movable = set(range(self.n))
+            sweep = self._way(i, anchors, robot, home, movable)
+            if sweep is None:
+                return [], movable, set()
+        free = bytearray(self.world.walls.inverted().flat)
+        dist = walk_distances(free, self.W, robot)
+        out = [j for j in range(self.n)
+               if j != i and not sweep.isdisjoint(self._cells(j, anchors[j]))]
+        out.sort(key=lambda j: (min(dist.get(c, 1 << 30) for c in self._cells(j, anchors[j])), j))
+        return out, movable, sweep
+
+    def _parkings(self, anchors, robot, j, i, home, movable, avoid, soft):
+        """Up to PARK_CHOICES pushing paths of body j (a blocker of body i's way home) to
+        placements off that way's cells ``avoid``, or else off the way that body i then
+        takes (recomputed with j parked: the way may go round it); fewest pushes first and
+        those off ``soft`` (goals still to fill) before the others; j must keep a way home
+        past the bodies at home."""
+        self._tick()
+        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
+                        self.budget)
+        a0 = anchors[j]
+        if not sp.can_place(a0):
+            return []
+        k0 = sp.labels(a0)[robot]
+        if k0 == 0:
+            return []
+        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
+        cands = []
+        for (a, k), d in fs.dist.items():
+            # home is a goal push's business: there it passes the forward check, which
+            # a parking push skips (a body parked on its goal in a doorway strands the
+            # bodies still to come through it)
+            if d == 0 or a == self.goal[j] or not self._alive_static(j, a):
+                continue
+            cells = self._cells(j, a)
+            cands.append((not avoid.isdisjoint(cells), not soft.isdisjoint(cells), d, a, k))
+        cands.sort()
+        # a parking place must leave the body a way home past the bodies at home (they
+        # never move again unless they block a way): else the search strands it there
+        others = home - {j}
+        sph = body_space(self.world, j, self._frozen(anchors, others), self.budget)
+        hj = self._h[j]
+        out, seen, tries = [], set(), 0
+        for on_way, _, _, a, k in cands:
+            if a in seen:
+                continue
+            seen.add(a)
+            if on_way:
+                if not self.reroute:
+                    break
+                tries += 1
+                if tries > PARK_TRIES:
+                    break
+            self._tick()
+            if not pushable_to(sph, a, self.goal[j], hj):
+                continue
+            path = fs.path_to(a0, robot, (a, k))
+            if path is None:
+                continue
+            if on_way:
+                new = anchors[:j] + (a,) + anchors[j + 1:]
+                way = self._way(i, new, path.robot, home - {j}, movable)
+                if way is None or not way.isdisjoint(self._cells(j, a)):
+                    continue
+            out.append(path)
+            if len(out) >= PARK_CHOICES:
+                break
+        return out
