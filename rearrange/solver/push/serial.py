@@ -105,6 +105,7 @@ class SerialPlanner(ParkingSteps):
                    enumerate(self.static)]
         self._sweeps: dict = {}  # (body, anchor) -> (home, the last way found)
         self._ways: dict = {}  # ((body, anchor), home) -> the way found with that home
+        self._static_ways: dict = {}  # (body, anchor) -> its way in the walls-only world
 
     # -- helpers ---------------------------------------------------------------------------
     def _tick(self, k: int = 1) -> None:
@@ -144,16 +145,32 @@ class SerialPlanner(ParkingSteps):
             if cells is not None and all(cells.isdisjoint(self.goal_cells[j])
                                          for j in home if j != i):
                 return cells
-        self._tick()
-        sp = body_space(self.world, i, self._frozen(anchors, home - {i}), self.budget)
-        cells = (sweep_in(sp, anchors[i], [self.goal[i]], self._h[i])
-                 if relaxed_pushable(sp, anchors[i], [self.goal[i]]) else None)
+        cells = self._static_way(i, anchors[i])
+        if cells is not None and not all(cells.isdisjoint(self.goal_cells[j])
+                                         for j in home if j != i):
+            self._tick()
+            sp = body_space(self.world, i, self._frozen(anchors, home - {i}), self.budget)
+            cells = (sweep_in(sp, anchors[i], [self.goal[i]], self._h[i])
+                     if relaxed_pushable(sp, anchors[i], [self.goal[i]]) else None)
         if len(self._sweeps) > 50_000:
             self._sweeps.clear()
             self._ways.clear()
         self._sweeps[key] = (home, cells)
         self._ways[key, home] = cells
         return cells
+
+    def _static_way(self, i: int, a: int):
+        """The cells of one way home of body i from anchor a in the walls-only world (None:
+        there is none, in any world).  While they touch no body at home, that way is one
+        with the bodies at home frozen too; the static space keeps its robot regions from
+        search to search, where a fresh space labels every placement again (at 100
+        bodies, a tenth of a second a way)."""
+        key = (i, a)
+        if key not in self._static_ways:
+            self._tick()
+            self._static_ways[key] = sweep_in(self.static[i][0], a, [self.goal[i]],
+                                              self._h[i])
+        return self._static_ways[key]
 
     def _home(self, anchors) -> frozenset:
         return frozenset(i for i in range(self.n) if anchors[i] == self.goal[i])
