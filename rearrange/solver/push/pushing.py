@@ -100,6 +100,46 @@ def push_heuristic(sp: PushSpace, goals: list[int]) -> dict[int, int]:
     return dist
 
 
+def relaxed_pushable(sp: PushSpace, a0: int, goals) -> bool:
+    """Whether a goal anchor can be reached from ``a0`` by pushes whose contact cell is
+    free, wherever the robot is (the relaxation of :func:`push_heuristic`, searched
+    forward and stopped at the first goal).  It holds whenever IsPushable does, at a
+    fraction of its cost (no labelling of robot regions): a cheap test that rules a
+    failing search out before it runs."""
+    if not sp.can_place(a0):
+        return False
+    goals = set(goals)
+    if a0 in goals:
+        return True
+    H, W, fits, free = sp.H, sp.W, sp.fits, sp.free
+    seen = bytearray(H * W)
+    seen[a0] = 1
+    frontier = [a0]
+    pushes = [(step, dr, dc, [(orow, ocol, orow * W + ocol) for orow, ocol in sp.contacts[name]])
+              for name, step in sp.step.items() for dr, dc in (DIRECTIONS[name],)]
+    while frontier:
+        nxt = []
+        for a in frontier:
+            ar, ac = divmod(a, W)
+            for step, dr, dc, offs in pushes:
+                if not (0 <= ar + dr < H and 0 <= ac + dc < W):
+                    continue
+                a2 = a + step
+                if seen[a2] or not fits[a2]:
+                    continue
+                for orow, ocol, oflat in offs:
+                    if 0 <= ar + orow < H and 0 <= ac + ocol < W and free[a + oflat]:
+                        break
+                else:
+                    continue
+                if a2 in goals:
+                    return True
+                seen[a2] = 1
+                nxt.append(a2)
+        frontier = nxt
+    return False
+
+
 def sweep_in(sp: PushSpace, a0: int, goals: list[int], h: dict | None = None) -> set[int] | None:
     """The cells one pushing path from a0 to a goal touches (body cells at every
     placement, robot cells of every walk and push), or None when there is none.
@@ -148,3 +188,44 @@ def _walk_cells(p: int, walk: str, W: int) -> list[int]:
     return out
 
 
+def pushable_to(sp, a0: int, goal: int, h: dict) -> bool:
+    """IsPushable (A* with ``h``), its exhaustive failures ruled out first by the cheap
+    relaxation :func:`relaxed_pushable` (the same
+    answer)."""
+    return relaxed_pushable(sp, a0, [goal]) and pushable_in(sp, a0, [goal], h)
+
+
+def a_star_push_path(sp, a0: int, robot: int, goal: int, h: dict):
+    """Fewest pushes of one body from ``a0`` (the robot at ``robot``) to ``goal`` in its
+    pushing space, by A* (:class:`~rearrange.solver.push.search.GoalSearch`), as a
+    :class:`~rearrange.solver.push.search.PushPath` (a shortest walk to every contact);
+    None when there is none."""
+    if not sp.can_place(a0):
+        return None
+    k0 = sp.labels(a0)[robot]
+    if k0 == 0:
+        return None
+    search = GoalSearch(sp, (a0, k0), [goal], h)
+    end = search.first_goal()
+    if end is None:
+        return None
+    steps = []
+    node = end
+    while search.parent[node] is not None:
+        prev, p, q = search.parent[node]
+        steps.append((prev[0], p, node[0]))
+        node = prev
+    steps.reverse()
+    W = sp.W
+    moves, cur, anchors, cells = [], robot, [a0], [robot]
+    for a, p, a2 in steps:
+        walk = walk_moves(sp.labels(a), W, cur, p)
+        assert walk is not None  # the search pushed from p: it is in the robot's region
+        moves.append(walk)
+        name = next(n for n, st in sp.step.items() if st == a2 - a)
+        moves.append(name.upper())
+        cur = p + sp.step[name]
+        anchors.append(a2)
+        cells.append(cur)
+    return PushPath("".join(moves), len(steps), end[0], cur, sp.labels(end[0])[cur],
+                    anchors, cells)
