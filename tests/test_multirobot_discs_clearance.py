@@ -123,3 +123,24 @@ def test_a_robot_parked_by_the_pushers_turn_is_clear_of_them():
     assert r.status.value in ("solved", "optimal")
     report = rearrange.check(w, r)
     assert report, report
+
+
+def test_a_robot_waits_in_the_pocket_a_pusher_leaves():
+    """The wedge room with the object moved to the ends of the pair P4 names, from the
+    instance's robot starts: the first push closes off a pocket in the lower left corner
+    where robot 0, a pusher, stands, and robot 2 must wait there.  The executor used to
+    find "no room for robot 2 to wait" (the pusher still stood there), and then robots
+    left 2 R_R apart by a step back could not start a transit (the buffered discs
+    circumscribe the robots)."""
+    import dataclasses
+    import os
+
+    w = rearrange.load(os.path.join(os.path.dirname(__file__), "..", "instances",
+                                    "multirobot", "discs_wedge_corner.json"))
+    w = dataclasses.replace(w, object_start=(0.7047774841000212, 2.328892579154424),
+                            object_goal=(1.012594, 2.691031))
+    r = rearrange.solve(w, "ftg", time_limit=240)
+    assert r.status.value == "solved", r.stats.get("execution_error")
+    report = rearrange.check(w, r)
+    assert report, report
+    assert r.plan["robot_count"] == 3

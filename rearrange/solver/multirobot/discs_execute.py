@@ -107,10 +107,31 @@ class Executor:
         a = self.robots[r]
         if others is not None:
             region = region.difference(others)
-        part = next((p for p in parts(region) if p.covers(Point(a))), None)
-        if part is None:
+        here = Point(a)
+        pieces = parts(region)
+        part = next((p for p in pieces if p.covers(here)), None)
+        if part is not None:
+            return transit_path(part, a, target, self.h)
+        # The robot stands a hair inside another's buffered disc: the buffers circumscribe
+        # the discs (by ARC), while robots may legally stand 2 R_R apart (a pusher's
+        # step-back point).  It steps out to the free part nearest it first, if that step
+        # keeps the exact distance 2 R_R to every other robot.
+        slack = 4 * self.world.robot_radius * (ARC - 1) + self.world.tolerance
+        near = min(((p.distance(here), k) for k, p in enumerate(pieces)), default=None)
+        if near is None or near[0] > slack:
             return None
-        return transit_path(part, a, target, self.h)
+        part = pieces[near[1]]
+        inner = part.buffer(-10 * self.world.tolerance)  # nearest_points lands on the edge
+        out = shapely.ops.nearest_points(inner if not inner.is_empty else part, here)[0]
+        out = (out.x, out.y)
+        if not part.covers(Point(out)):
+            return None
+        step = LineString([a, out])
+        if any(step.distance(Point(p)) < 2 * self.world.robot_radius - self.world.tolerance
+               for k, p in enumerate(self.robots) if k != r):
+            return None
+        rest = transit_path(part, out, target, self.h)
+        return None if rest is None else [a] + rest
 
     # -- one push ----------------------------------------------------------------------
     def push(self, q1, q2, pushers, normals, targets, depth=0):
@@ -139,12 +160,21 @@ class Executor:
                     self._clear(r, p, spots) and \
                     all(math.dist(p, g[2]) >= 2 * w.rr * 1.01 for g in geo):
                 spots[r] = p
+        deferred = []  # robots whose only room is where a pusher stands now
         for r in sorted(regions):
             if r in spots:
                 continue
-            spot = self._spot(r, regions[r], spots, geo)
+            try:
+                spot = self._spot(r, regions[r], spots, geo)
+            except ExecutionError:
+                # a pusher may stand in the one region the robot can wait in (a pocket
+                # the push closes off): the robot goes there once the pushers have left
+                # for their stand-offs
+                spot = self._spot(r, regions[r], spots, geo, leaving=pushers)
+                deferred.append(r)
             spots[r] = spot
-            self.transit(r, spot, comps1)
+            if r not in deferred:
+                self.transit(r, spot, comps1)
         d = 2 * w.robot_radius * ARC
         blocks = lambda a, b: math.dist(geo[b][2], self.robots[pushers[a]]) < d
         options = [pushers]
@@ -161,6 +191,10 @@ class Executor:
         for k, option in enumerate(options):
             try:
                 self._approach(option, geo, comps1, spots)
+                for r in deferred:
+                    self.transit(r, spots[r], comps1)
+                for r, g in zip(option, geo):  # a pusher moved aside goes back
+                    self.transit(r, g[2], comps1)
                 pushers = option
                 break
             except ExecutionError:
@@ -199,11 +233,12 @@ class Executor:
                    if k != r and k not in spots) and \
             all(math.dist(p, s) >= d for k, s in spots.items() if k != r)
 
-    def _spot(self, r, regions, spots, geo):
-        """A point of ``regions`` nearest robot ``r``, clear of every other robot and spot."""
+    def _spot(self, r, regions, spots, geo, leaving=()):
+        """A point of ``regions`` nearest robot ``r``, clear of every other robot (but
+        the robots ``leaving``, which go to their stand-offs first) and every spot."""
         w = self.world
         avoid = [self.robots[k] for k in range(len(self.robots))
-                 if k != r and k not in spots] + list(spots.values())
+                 if k != r and k not in spots and k not in leaving] + list(spots.values())
         avoid += [s1 for _, _, s1, _ in geo]
         here = Point(self.robots[r])
         best = None
