@@ -75,6 +75,7 @@ class WalkVars:
     team: Any = None  # the CP-SAT variable N (or a constant)
     ncomp: dict = field(default_factory=dict)   # node -> number of components
     edges: dict = field(default_factory=dict)   # (u, v) -> FTGEdge
+    waits: frozenset = frozenset()              # nodes with optional waits
 
 
 def build_walk_model(ftg, start: int, goal: int, horizon: int, *, team: int | None = None,
@@ -90,8 +91,9 @@ def build_walk_model(ftg, start: int, goal: int, horizon: int, *, team: int | No
     dg = dist_to if dist_to is not None else distances(ftg, goal, reverse=True)
     nmax = int(team if team is not None else (team_max if team_max is not None else 1))
     model = cp_model.CpModel()
-    layers = [sorted(v for v in ds if v in dg and ds[v] <= t and dg[v] <= T - t)
-              for t in range(T + 1)]
+    # only nodes on some walk of at most T steps (the others would be tested per layer)
+    near = sorted(v for v, d in ds.items() if d + dg.get(v, T + 1) <= T)
+    layers = [[v for v in near if ds[v] <= t and dg[v] <= T - t] for t in range(T + 1)]
     if not layers[0] or not layers[T]:
         vm = WalkVars(T, layers, goal=goal)
         model.add_bool_or([])  # no walk of at most T steps: infeasible
@@ -108,6 +110,43 @@ def build_walk_model(ftg, start: int, goal: int, horizon: int, *, team: int | No
     return model, vm
 
 
+def build_bridge_model(ftg, sources: dict, targets: dict, horizon: int, team: int,
+                       dist_from: dict, dist_to: dict):
+    """A walk of ``team`` robots and at most ``horizon`` steps from a state of
+    ``sources`` to a state of ``targets``: (model, WalkVars).  Each maps a node to the
+    robot counts allowed there (a list of tuples), or to ``None`` for every assignment;
+    ``dist_from``/``dist_to`` are the FTG distances from the nearest source node and to
+    the nearest target node.  The walk model's variables and constraints, with the first
+    and last layers restricted to those nodes and states; the walk may wait at a target
+    node (waits change nothing, and shorter walks end early).  Used by P4 to join a start
+    to walks already found, instead of a walk of its own to every goal."""
+    T = int(horizon)
+    model = cp_model.CpModel()
+    near = sorted(v for v, d in dist_from.items() if d + dist_to.get(v, T + 1) <= T)
+    layers = [[v for v in near if dist_from[v] <= t and dist_to[v] <= T - t]
+              for t in range(T + 1)]
+    layers[0] = [v for v in layers[0] if v in sources]
+    layers[T] = [v for v in layers[T] if v in targets]
+    if not layers[0] or not layers[T]:
+        vm = WalkVars(T, layers)
+        model.add_bool_or([])  # no walk of at most T steps: infeasible
+        vm.team = model.new_constant(0)
+        return model, vm
+    vm = add_path(model, ftg, layers, team, team=team, least=team, waits=set(targets))
+    for t, allowed in ((0, sources), (T, targets)):
+        for v in layers[t]:
+            if allowed[v] is None:
+                continue
+            picks = []
+            for i, counts in enumerate(allowed[v]):
+                z = model.new_bool_var(f"state[{t},{v},{i}]")
+                picks.append(z)
+                for k, c in enumerate(counts):
+                    model.add(vm.m[t, k] == c).only_enforce_if(z)
+            model.add(sum(picks) == vm.at[t, v])
+    return model, vm
+
+
 def fix_counts(model, vm: WalkVars, t: int, counts) -> None:
     """The assignment after ``t`` steps is ``counts`` (zero beyond its length)."""
     k = 0
@@ -117,14 +156,16 @@ def fix_counts(model, vm: WalkVars, t: int, counts) -> None:
 
 
 def add_path(model, ftg, layers, nmax: int, *, team: int | None = None, least: int = 1,
-             goal: int = -1) -> WalkVars:
+             goal: int = -1, waits=frozenset()) -> WalkVars:
     """The variables and constraints of a walk through ``layers`` (``layers[t]``: the
     nodes allowed after t steps), shared by the walk model and the loop-free paths of
     ``encodings.multirobot_induction``: positions, moves, counts and flows, the team size
     ``N`` (fixed to ``team``, else in ``least``..``nmax``).  Waits exist only at ``goal``
-    (none when it is -1)."""
+    (none when it is -1), where the walk stays once it arrives, and, optional, at the
+    nodes ``waits``."""
     T = len(layers) - 1
     vm = WalkVars(T, layers, goal=goal)
+    vm.waits = frozenset(waits)
     ncomp = {v: ftg.nodes[v]["ncomp"] for layer in layers for v in layer}
     vm.ncomp = ncomp
     width = [max([ncomp[v] for v in layer] + [0]) for layer in layers]
@@ -173,17 +214,20 @@ def _step(model, vm, ftg, t, ncomp, width, nmax):
             if len(opts) > 1:
                 model.add(sum(y for y, _ in opts) == x)
             vm.teams[t, u, v] = opts
-    goal = vm.goal
-    if goal in here and goal in there:
-        # waiting is only needed once the goal is reached (elsewhere it changes nothing),
-        # and the walk stops there: no waits to place anywhere else, no symmetric models
+    for goal in sorted({vm.goal} | vm.waits):
+        if goal not in here or goal not in there:
+            continue
         x = model.new_bool_var(f"w[{t},{goal}]")
         moves.append((x, "wait", goal))
         out_of.setdefault(goal, []).append(x)
         into.setdefault(goal, []).append(x)
         for a in range(ncomp[goal]):
             related.setdefault((a, a), []).append(x)
-        model.add_implication(vm.at[t, goal], x)
+        if goal == vm.goal:
+            # waiting is only needed once the goal is reached (elsewhere it changes
+            # nothing), and the walk stops there: no waits to place anywhere else, no
+            # symmetric models
+            model.add_implication(vm.at[t, goal], x)
     vm.moves[t] = moves
     model.add_exactly_one(x for x, _, _ in moves)
     for u in here:

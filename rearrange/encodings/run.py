@@ -57,14 +57,16 @@ class CpOutcome:
 
 
 def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0, workers: int = 1,
-                 on_limit: str = "raise", work: float | None = None) -> CpOutcome:
+                 on_limit: str = "raise", work: float | None = None,
+                 params: dict | None = None) -> CpOutcome:
     """Solve a CP-SAT model within the budget (see the module docstring for the statuses).
 
     ``on_limit="return"`` returns ``CpOutcome("limit", solver)`` instead of raising, for
     callers that keep a feasible answer found so far (``"feasible"`` is returned whenever
     CP-SAT has one).  ``work``: CP-SAT's deterministic time limit (its own unit, about a
     second of one worker), for a call whose giving up must not depend on the machine's
-    load; running out of it raises ``LimitReached("work")``."""
+    load; running out of it raises ``LimitReached("work")``.  ``params``: further CP-SAT
+    parameters by name (search tuning for a family of models, never their meaning)."""
     from ortools.sat.python import cp_model
 
     budget = Budget.of(budget)
@@ -77,6 +79,8 @@ def solve_cp_sat(model: CpModel, budget: Budget | None = None, *, seed: int = 0,
         solver.parameters.max_deterministic_time = float(work)
     solver.parameters.random_seed = int(seed)
     solver.parameters.num_workers = int(workers)
+    for name, value in (params or {}).items():
+        setattr(solver.parameters, name, value)
     code = solver.solve(model)
     if code == cp_model.OPTIMAL:
         return CpOutcome("optimal", solver)

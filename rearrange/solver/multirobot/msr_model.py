@@ -35,16 +35,16 @@ can hurt the split is unsound, and every pair gets its own minimisation.
 """
 from __future__ import annotations
 
-import networkx as nx
 import numpy as np
 
 from rearrange.budget import LimitReached
 from rearrange.encodings.multirobot_invariant import build_invariant_model, decode_pair
+from rearrange.encodings.multirobot_walk import build_bridge_model, decode_walk
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot import search as S
 from rearrange.solver.multirobot.prepare import ncomp
-from rearrange.solver.multirobot.walk import (cp_walk, monotone, occupancy_bound, relevant,
-                                              too_few)
+from rearrange.solver.multirobot.walk import (FIND_PARAMS, cp_walk, hops, monotone,
+                                              occupancy_bound, relevant, to_walk, too_few)
 
 #: CP-SAT's deterministic time (about seconds) the pair-choosing invariant may take per
 #: team size: deterministic, so that whether it speeds the question up does not depend on
@@ -64,8 +64,11 @@ def msr_by_model(prep, sids, budget, seed, stats):
     sset = set(sids)
     # pairs an FTG path joins, less those the occupancy invariant proves no team joins
     may = may_reach(prep.ftg)
-    pairs = [(s, g) for s in sids for g in sorted(nx.descendants(prep.ftg, s) & sset)
-             if may[g] >> s & 1]
+    nodes, row, hop = hops(prep.ftg)
+    pairs = []
+    for s in sids:
+        after = (hop[row[s]] > 0).nonzero()[0]  # rows in node order
+        pairs += [(s, nodes[i]) for i in after if nodes[i] in sset and may[nodes[i]] >> s & 1]
     stats.update(msr_pairs=len(pairs), msr_invariants=0, msr_walks=0,
                  msr_team_sizes_tried=0)
     if not pairs:
@@ -92,22 +95,25 @@ def msr_by_model(prep, sids, budget, seed, stats):
         n, witness = m, pair  # m > n: the invariant proved n too few
         done |= _stretches(walk, sset)
     # does n suffice for every pair?  (walks of the walk model, composed)
-    graph = nx.DiGraph()  # the state transitions walks for n robots took
+    graph = WalkGraph(row)  # the state transitions walks for n robots took
     reach: dict = {}
     # the farthest pairs first: their walks are long, and their stretches join many pairs
-    far = {s: nx.single_source_shortest_path_length(prep.ftg, s) for s in sids}
-    for s, g in sorted(pairs, key=lambda p: (-far[p[0]][p[1]], p)):
+    for s, g in sorted(pairs, key=lambda p: (-hop[row[p[0]], row[p[1]]], p)):
         if (s, g) in done or (s, g) in unjoined:
             continue
-        if g in reach.get(s, ()):
+        if reach.get(s, 0) >> row[g] & 1:
             continue
         # the walks only grow, so a cached set holds nodes still reached; it is
         # brought up to date only when it lacks the goal
-        reach[s] = _reached(prep, graph, s, n)
-        if g in reach[s]:
+        reach[s] = graph.reached(prep, s, n)
+        if reach[s] >> row[g] & 1:
             continue
         budget.check("P4 model")
         stats["msr_walks"] += 1
+        walk = _bridge(prep, graph, s, g, n, budget, seed, stats) if graph.bits else None
+        if walk is not None:
+            graph.add_path([state for state, _, _, _ in walk])
+            continue
         found, walk, _, _ = cp_walk(prep, s, g, budget, seed, team=n, stats=stats,
                                     deepen=DEEPEN)
         if found != "found":  # proved: n robots cannot; does any team?
@@ -117,13 +123,14 @@ def msr_by_model(prep, sids, budget, seed, stats):
                 continue
             # a bound m > n; what n robots did, m robots do (monotone)
             stats["msr_team_sizes_tried"] += 1
-            done |= {(a, b) for a in sids for b in _reached(prep, graph, a, n)
-                     if b in sset and b != a}
+            for a in sids:
+                bits = graph.reached(prep, a, n)
+                done |= {(a, b) for b in sset if b != a and bits >> row[b] & 1}
             n, witness = m, (s, g)
-            graph, reach = nx.DiGraph(), {}
+            graph, reach = WalkGraph(row), {}
             done |= _stretches(walk, sset)
             continue
-        nx.add_path(graph, [state for state, _, _, _ in walk])
+        graph.add_path([state for state, _, _, _ in walk])
     if witness is None:  # nobody needs more than the smallest team: any joined pair
         witness = next((p for p in pairs if p not in unjoined), None)
         if witness is None:
@@ -243,6 +250,50 @@ def _pair_beyond(prep, pairs, n, budget, seed, stats):
     return decode_pair(out.solver, vm)
 
 
+#: Horizons a bridge gets (the distance between the two sets of states, then doubled)
+#: before the pair is asked of the walk model of its own.
+BRIDGE_TRIES = 2
+
+
+def _bridge(prep, graph, s, g, n, budget, seed, stats):
+    """A walk of the walk model for ``n`` robots that joins the pair (s, g) through the
+    walks already found: from a state at s or one the transitions reach from s, to a
+    state at g or one from which they reach g (``encodings.multirobot_walk``
+    ``build_bridge_model``), or ``None``.  The transitions are the models' walks, so the
+    composition is a walk for the pair; most bridges are a push or two, where a walk
+    of the pair's own crossed the roadmap.  ``None`` proves nothing (the pair's own walk
+    model decides)."""
+    nodes, row, hop = hops(prep.ftg)
+    starts = [(s, c) for c in S.initial_assignments(ncomp(prep, s), n)]
+    sources: dict = {s: None}
+    for v, c in sorted(graph.states_from(starts)):
+        if v != s:
+            sources.setdefault(v, []).append(c)
+    targets: dict = {g: None}
+    for v, c in sorted(graph.states_to(g)):
+        if v != g:  # (none is at s: s's every state is a start, and g is not joined)
+            targets.setdefault(v, []).append(c)
+    src = np.asarray([row[v] for v in sources])
+    tgt = np.asarray([row[v] for v in targets])
+    big = np.iinfo(np.int32).max
+    d_from = np.where(hop[src] < 0, big, hop[src]).min(axis=0)
+    d_to = np.where(hop[:, tgt] < 0, big, hop[:, tgt]).min(axis=1)
+    T = int(d_from[tgt].min())
+    if T >= big:
+        return None
+    ds = {nodes[i]: int(x) for i, x in enumerate(d_from) if x < big}
+    dt = {nodes[i]: int(x) for i, x in enumerate(d_to) if x < big}
+    for _ in range(BRIDGE_TRIES):
+        budget.check("P4 bridge")
+        model, vm = build_bridge_model(prep.ftg, sources, targets, max(1, T), n, ds, dt)
+        out = solve_cp_sat(model, budget, seed=seed, params=FIND_PARAMS)
+        stats["msr_bridges"] = stats.get("msr_bridges", 0) + 1
+        if out.feasible:
+            return to_walk(prep, decode_walk(out.solver, vm))
+        T = 2 * max(1, T)
+    return None
+
+
 def _stretches(walk, sids) -> set:
     """The pairs (a, b) of ``sids`` that stretches of ``walk`` join."""
     nodes = [state[0] for state, _, _, _ in walk]
@@ -250,13 +301,67 @@ def _stretches(walk, sids) -> set:
             if a != b and a in sids and b in sids}
 
 
-def _reached(prep, graph, s, n) -> set:
-    """The nodes the walks in ``graph`` reach from a placement of ``n`` robots at s."""
-    out = set()
-    for counts in S.initial_assignments(ncomp(prep, s), n):
-        if (s, counts) in graph:
-            out |= {v for v, _ in nx.descendants(graph, (s, counts))}
-    return out
+class WalkGraph:
+    """The state transitions the walks for n robots took, with, per state, the FTG nodes
+    the transitions reach from it (itself included) as a bitset over the rows of
+    ``hops``.  The graph only grows, so the bitsets are kept up to date as each walk is
+    added: the walk's own states from its end backwards, then every state whose
+    successor's set grew, to the fixpoint.  (A search per query over the composed walks
+    was a quarter of P4's time on the random roadmaps.)"""
+
+    def __init__(self, row):
+        self.row = row
+        self.pred: dict = {}   # state -> states with a transition into it
+        self.succ: dict = {}   # state -> states it has a transition into
+        self.bits: dict = {}   # state -> bitset of the nodes it reaches
+
+    def __contains__(self, state):
+        return state in self.bits
+
+    def add_path(self, states) -> None:
+        bits, pred = self.bits, self.pred
+        for x in states:
+            if x not in bits:
+                bits[x] = 1 << self.row[x[0]]
+                pred[x], self.succ[x] = set(), set()
+        grown = []
+        for a, b in zip(states, states[1:]):
+            pred[b].add(a)
+            self.succ[a].add(b)
+        for a, b in reversed(list(zip(states, states[1:]))):
+            if bits[a] | bits[b] != bits[a]:
+                bits[a] |= bits[b]
+                grown.append(a)
+        while grown:
+            x = grown.pop()
+            for p in pred[x]:
+                if bits[p] | bits[x] != bits[p]:
+                    bits[p] |= bits[x]
+                    grown.append(p)
+
+    def states_from(self, starts) -> set:
+        """The states the transitions reach from ``starts`` (those in the graph)."""
+        seen = {x for x in starts if x in self.bits}
+        stack = list(seen)
+        while stack:
+            for y in self.succ[stack.pop()]:
+                if y not in seen:
+                    seen.add(y)
+                    stack.append(y)
+        return seen
+
+    def states_to(self, g) -> list:
+        """The states from which the transitions reach a state at node ``g``."""
+        bit = 1 << self.row[g]
+        return [x for x, b in self.bits.items() if b & bit]
+
+    def reached(self, prep, s, n) -> int:
+        """The nodes the walks reach from a placement of ``n`` robots at s, as a bitset
+        over the rows of ``hops`` (s's own bit is set: callers ask about other nodes)."""
+        out = 0
+        for counts in S.initial_assignments(ncomp(prep, s), n):
+            out |= self.bits.get((s, counts), 0)
+        return out
 
 
 def _pair_by_pair(prep, pairs, budget, seed, stats):
