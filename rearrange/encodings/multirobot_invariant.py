@@ -149,6 +149,7 @@ def _choose_pair(model, vm, sets, keep, n, pairs):
             goals.setdefault(s, []).append(g)
     chosen = {s: model.new_bool_var(f"start[{s}]") for s in sorted(goals)}
     model.add_exactly_one(chosen.values())
+    outside = {v: vm.inside[v].Not() for v in keep}  # one negation a node, not a pair
     for s, x in chosen.items():
         model.add_implication(x, vm.inside[s])
         for S in sets[s][:-1]:
@@ -157,7 +158,7 @@ def _choose_pair(model, vm, sets, keep, n, pairs):
         outs = [g for g in goals[s] if g in keep]
         if len(outs) < len(goals[s]):  # a goal off the given nodes is never reached
             continue
-        model.add_bool_or([vm.inside[g].Not() for g in outs]).only_enforce_if(x)
+        model.add_bool_or([outside[g] for g in outs]).only_enforce_if(x)
     for s, gs in goals.items():
         for g in gs:
             vm.pair[s, g] = (chosen[s], vm.inside[g] if g in keep else None)
