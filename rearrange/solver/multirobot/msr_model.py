@@ -25,8 +25,9 @@ found for n robots join where one ends in a state another passes through (the st
 transitions of the state graph for n robots: their closure is reachability the models
 proved).  A pair they do not join yet is first given a *bridge*, a walk model from the
 states s's walks reach to the states that reach g (:func:`_bridge`): composed with the
-walks at both ends it is a walk for the pair, mostly a push or two long.  A pair that the walk model proves n robots cannot join (its horizon bound and
-completeness threshold make that exact) is either joined by no team (``cp_walk`` without a
+walks at both ends it is a walk for the pair, mostly a push or two long.  A pair that
+the walk model proves n robots cannot join (its horizon bound and completeness threshold
+make that exact) is either joined by no team (``cp_walk`` without a
 team: skipped) or has a minimum m > n, which becomes the bound; monotonicity keeps what
 n robots were shown to do true for m.
 

@@ -56,7 +56,7 @@ from math import comb
 from rearrange.budget import LimitReached
 from rearrange.encodings.multirobot_induction import build_loop_free_model
 from rearrange.encodings.multirobot_invariant import build_invariant_model
-from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk, distances
+from rearrange.encodings.multirobot_walk import build_walk_model, decode_walk
 from rearrange.encodings.run import solve_cp_sat
 from rearrange.solver.multirobot.prepare import ncomp
 from rearrange.solver.multirobot.recurrence import visit_caps
