@@ -58,7 +58,7 @@ class InvariantVars:
     high: dict = field(default_factory=dict)    # (v, k) -> U[v,k]
     nodes: list = field(default_factory=list)
     ncomp: dict = field(default_factory=dict)
-    pair: dict = field(default_factory=dict)    # (start, goal) -> (start[s], s[g]), when chosen
+    pair: dict = field(default_factory=dict)    # start -> (start[s], its goals), when chosen
 
 
 def _need(team) -> tuple[dict, dict]:
@@ -93,10 +93,10 @@ def build_invariant_model(ftg, start: int | None, goal: int | None, n: int, *,
     edge into a node left out imposes nothing, as no walk reaches the goal from there.
 
     ``pairs`` (a list of (start, goal), with ``start`` and ``goal`` ``None``): the model
-    chooses the pair too, ``x[p]`` (bool, exactly one): a feasible model is a pair of the
-    list that ``n`` robots cannot join, from any placement (P4's question "does some
-    pair need more than n robots?", one model for all pairs; ``vm.pair`` maps each pair
-    to its variable)."""
+    chooses the pair too, ``start[s]`` (bool, exactly one): a feasible model is a pair of
+    the list that ``n`` robots cannot join, from any placement (P4's question "does some
+    pair need more than n robots?", one model for all pairs; ``vm.pair`` maps each start
+    to its variable and goals, :func:`decode_pair` reads the pair)."""
     model = cp_model.CpModel()
     vm = InvariantVars()
     vm.nodes = sorted(ftg.nodes if nodes is None else nodes)
@@ -140,13 +140,14 @@ def _choose_pair(model, vm, sets, keep, n, pairs):
     """Exactly one start of ``pairs`` (``start[s]``): in S with every placement of the
     ``n`` robots within its bounds, and some goal it is paired with out of S.  The goal
     is not a variable: any of the start's goals outside S is proved unreachable, and
-    ``vm.pair`` maps each pair to ``(start[s], s[g])``.  (A boolean per pair, exactly
-    one of them, was 58,000 literals on a 266-node roadmap, and CP-SAT's presolve spent
-    most of a minute on them.)"""
+    ``vm.pair`` maps each start to ``(start[s], its sorted goals)``.  (A boolean per
+    pair, exactly one of them, was 58,000 literals on a 266-node roadmap, and CP-SAT's
+    presolve spent most of a minute on them.)"""
     goals: dict = {}
-    for s, g in sorted(set(pairs)):
+    for s, g in pairs:  # (a set per start: sorting 600,000 tuples took a second)
         if s in keep:
-            goals.setdefault(s, []).append(g)
+            goals.setdefault(s, set()).add(g)
+    goals = {s: sorted(gs) for s, gs in goals.items()}
     chosen = {s: model.new_bool_var(f"start[{s}]") for s in sorted(goals)}
     model.add_exactly_one(chosen.values())
     outside = {v: vm.inside[v].Not() for v in keep}  # one negation a node, not a pair
@@ -159,9 +160,7 @@ def _choose_pair(model, vm, sets, keep, n, pairs):
         if len(outs) < len(goals[s]):  # a goal off the given nodes is never reached
             continue
         model.add_bool_or([outside[g] for g in outs]).only_enforce_if(x)
-    for s, gs in goals.items():
-        for g in gs:
-            vm.pair[s, g] = (chosen[s], vm.inside[g] if g in keep else None)
+    vm.pair = {s: (chosen[s], gs) for s, gs in goals.items()}
 
 
 def _team(model, vm, sets, keep, n, j, i, u, v, edge, team):
@@ -271,5 +270,6 @@ def decode_invariant(solver, vm: InvariantVars) -> dict:
 def decode_pair(solver, vm: InvariantVars):
     """The first pair (start, goal) of a pair-choosing model's solution: its start
     chosen, its goal outside S (every such pair is proved out of reach)."""
-    return next(p for p, (x, inside) in sorted(vm.pair.items())
-                if solver.value(x) and (inside is None or not solver.value(inside)))
+    s = next(s for s, (x, _) in sorted(vm.pair.items()) if solver.value(x))
+    return s, next(g for g in vm.pair[s][1]
+                   if g not in vm.inside or not solver.value(vm.inside[g]))
