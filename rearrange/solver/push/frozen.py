@@ -50,6 +50,7 @@ class FrozenBounds:
     def __init__(self, world: GridWorld, base: PushLowerBound, budget=None):
         self.world, self.base, self.budget = world, base, budget
         self._cache: dict = {}
+        self._live: dict = {}  # id of a cached bound -> its live placements, per body
         self.built = 0
 
     def get(self, anchors, frozen: int) -> PushLowerBound:
@@ -60,6 +61,7 @@ class FrozenBounds:
         if b is None:
             if len(self._cache) >= KEPT:
                 self._cache.clear()
+                self._live.clear()  # keyed by the bounds' ids: forgotten with them
             b = self._cache[key] = PushLowerBound(self.world, self.budget, fixed=key)
             self.built += 1
         return b
@@ -71,7 +73,7 @@ class FrozenBounds:
         if not frozen:
             return None
         b = self.get(anchors, frozen)
-        out = getattr(b, "live", None)
+        out = self._live.get(id(b))
         if out is None:
             out = []
             for i in range(self.world.n):
@@ -79,5 +81,5 @@ class FrozenBounds:
                 for t in b.table[i]:
                     cells.update(k[0] if isinstance(k, tuple) else k for k in t)
                 out.append(cells)
-            b.live = out
+            self._live[id(b)] = out
         return out
