@@ -7,6 +7,7 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from test_pebble_fixtures import pebble_cache, tiny_roadmap, tiny_search, tiny_world  # noqa: F401
@@ -92,3 +93,26 @@ def test_detour_steps_are_free_moves(tiny_world, tiny_search, data):
         if popped and popped[0][0] in before and popped[0][1] not in before:
             assert not pushed and popped[0] == (moved, blank)
         arr, stack = after, left
+
+
+@pytest.mark.slow
+def test_crowded_trial_solved_through_gap_detours(pebble_cache, monkeypatch):  # noqa: F811
+    """The k = 12 trial whose growth stalled one pose from the goal tree for 560 RPGs without
+    a detour (b = 3, trial 6 of the benchmark's randomized grid on grid_wide): with the
+    frontier counting selections per gap it is solved, and the plan replays valid."""
+    import importlib.util
+
+    from test_pebble_fixtures import ROOT
+
+    import rearrange
+    from rearrange.io.pebble import load_pebble
+
+    monkeypatch.setenv("REARRANGE_CACHE", str(pebble_cache))
+    spec = importlib.util.spec_from_file_location("pebble_bench", ROOT / "benchmarks" / "pebble.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    base = rearrange.load(ROOT / "instances/pebble/grid_wide.json")
+    world = load_pebble(bench.grid_data(12, 6, base), "grid k=12 trial=6")
+    result = rearrange.solve(world, "rpg", time_limit=300, seed=6, b=3)
+    assert result.status.value == "solved"
+    assert bool(rearrange.check(world, result))

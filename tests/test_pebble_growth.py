@@ -60,6 +60,37 @@ def test_frontier_keeps_nearest_matches(a, b, order):
     assert max(len(set(x) & set(target)) for x in f.arr[0]) == best
 
 
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.frozensets(st.integers(0, 9), min_size=3, max_size=3), min_size=2,
+                max_size=10, unique=True), st.integers(0, 2 ** 16))
+def test_frontier_counts_selections_per_gap(a, draw):
+    """A pair reports itself as expanded before once it was, or once pairs with its gap (the
+    poses to close on either side) were selected ``_GAP`` times and the gap is not marked
+    stuck (no detour starts on it): the count the directed step starts a detour on.  Checked
+    against a brute-force tally of the selections made."""
+    from collections import Counter
+
+    from rearrange.solver.pebble.growth import _GAP, Frontier
+
+    f = Frontier(10)
+    f.add(1, 0, (0, 1, 2))                    # the other tree: one arrangement
+    for i, arr in enumerate(a):
+        f.add(0, i, arr)
+    rng = np.random.default_rng(draw)
+    gaps, pairs = Counter(), Counter()
+    live = {(frozenset(x) - {0, 1, 2}, frozenset({0, 1, 2}) - frozenset(x)) for x in a}
+    for _ in range(3 * len(a) + _GAP):
+        node, target, own, tried = f.select(0, rng)
+        gap = (frozenset(own) - frozenset(target), frozenset(target) - frozenset(own))
+        assert tried == max(pairs[own], int(gaps[gap] >= _GAP and gap in live))
+        assert f.last_gap == (0, *gap)
+        gaps[gap] += 1
+        pairs[own] += 1
+        if rng.random() < 0.2:                # no detour starts on this gap: pairs alone
+            f.stuck.add(f.last_gap)
+            live.discard(gap)
+
 def _rpgs(world, search, n, count):
     from rearrange.solver.pebble.rpg import create_rpg, sample_pumped_arrangement
 

@@ -33,6 +33,13 @@ from rearrange.solver.pebble.signatures import arrangement_with, signature_of
 #: how much one expansion of a pair lowers its rank, in common poses: after two expansions a
 #: pair yields to the pairs one pose farther apart
 _TRIED = 0.5
+#: selections of pairs with one gap (the same poses to close on either side) after which a
+#: fresh pair with that gap counts as expanded before, so that its step starts a detour: on
+#: a crowded shelf every RPG adds new arrangements as close as the best, each with the same
+#: blocked closing move, and a per-pair count alone never reaches the detour (k = 12, b = 3:
+#: 570 RPGs, none a detour).  Fewer (3) started futile detours on pairs a plain step would
+#: soon close (k = 12, b = 1 and 4 took 2-3x longer); measured in docs/pebble.md
+_GAP = 8
 
 
 class Trees(UnionFind):
@@ -77,6 +84,9 @@ class Frontier:
         self.plan: list[dict] = [{}, {}]                         # index -> detour's moves left
         self.seen: list[dict] = [{}, {}]                         # arrangement -> index
         self.last: tuple[int, int] = (0, -1)                     # (side, index) selected
+        self.gaps: dict = {}                                     # gap -> times selected
+        self.stuck: set = set()                                  # gaps no detour starts on
+        self.last_gap = None
 
     def add(self, side: int, node: int, arrangement, floor: float = 0.0, plan=None) -> None:
         """Record an arrangement of ``node`` in tree ``side``.  ``floor``: the rank it
@@ -136,8 +146,15 @@ class Frontier:
         i = int(top[int(rng.integers(len(top)))])
         self.tried[side][i] += 1
         self.last = (side, i)
-        return (self.node[side][i], self.arr[o][int(self.match[side][i])], self.arr[side][i],
-                int(self.tried[side][i]) - 1)
+        mine, match = self.arr[side][i], self.arr[o][int(self.match[side][i])]
+        # a pair's history is its gap's: another pair with the same poses to close (the same
+        # closing moves, so the same blockers) counts as this one expanded before
+        gap = (side, frozenset(mine) - frozenset(match), frozenset(match) - frozenset(mine))
+        seen = self.gaps.get(gap, 0)
+        before = max(int(self.tried[side][i]) - 1, int(seen >= _GAP and gap not in self.stuck))
+        self.gaps[gap] = seen + 1
+        self.last_gap = gap
+        return self.node[side][i], match, mine, before
 
 
 def ranked_arrangement(components, signature, tiers, rng) -> tuple:
@@ -184,6 +201,8 @@ def _detour(hg, frontier, picked, target, candidates, rng):
     stack = frontier.plan[side].get(i)
     if stack is None and picked[3]:
         stack = start_detour(hg, picked[2], target, rng)
+        if stack is None:                 # every closing move of the gap has many blockers:
+            frontier.stuck.add(frontier.last_gap)   # its fresh pairs get plain steps again
     if not stack:
         return None
     found = detour_step(hg, picked[2], stack, candidates, target, rng)
