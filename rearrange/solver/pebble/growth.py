@@ -18,7 +18,11 @@ in the way of the match's poses) lets its neighbours take over: a best-first sea
 closest pairs.  A pair expanded again starts a *detour* instead
 (:mod:`~rearrange.solver.pebble.detour`): the move that would close its gap is blocked by
 objects the arm sweeps over, and the detour's RPGs park them one at a time and then make the
-move, each of its arrangements ranked at least as the pair it left from.  Undirected EST steps
+move, each of its arrangements ranked at least as the pair it left from.  A pair's history is
+also its *gap*'s (the poses to close on either side, hence the same closing moves and
+blockers): on a crowded shelf every RPG adds fresh pairs as close as the best, each selected
+once, so a fresh pair whose gap was selected :data:`_GAP` times starts the detour at once
+(unless the gap is *stuck*: no detour can start on it).  Undirected EST steps
 (low out-degree first) keep the growth probabilistically complete.
 """
 from __future__ import annotations
