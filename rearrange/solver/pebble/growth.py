@@ -90,7 +90,7 @@ class Frontier:
         self.last: tuple[int, int] = (0, -1)                     # (side, index) selected
         self.gaps: dict = {}                                     # gap -> times selected
         self.stuck: set = set()                                  # gaps no detour starts on
-        self.last_gap: tuple | None = None                    # the gap selected last
+        self.last_gap: tuple | None = None                       # the gap selected last
 
     def add(self, side: int, node: int, arrangement, floor: float = 0.0, plan=None) -> None:
         """Record an arrangement of ``node`` in tree ``side``.  ``floor``: the rank it
