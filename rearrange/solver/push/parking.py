@@ -12,7 +12,7 @@ work counter and its helpers), kept here so that each module stays small.
 from __future__ import annotations
 
 from rearrange.geometry.grid import DIRECTIONS
-from rearrange.solver.push.pushing import body_space, pushable_to
+from rearrange.solver.push.pushing import a_star_push_path, body_space, pushable_to
 from rearrange.solver.push.search import ForwardSearch, walk_distances, walk_moves
 
 #: Pushes a parking search may look ahead, and parking placements tried per blocker.
@@ -180,6 +180,64 @@ class ParkingSteps:
                 way = self._way(i, new, path.robot, home - {j}, movable)
                 if way is None or not way.isdisjoint(self._cells(j, a)):
                     continue
+            out.append(path)
+            if len(out) >= PARK_CHOICES:
+                break
+        return out
+
+    def _unstrandings(self, anchors, robot, i, j, home):
+        """Up to PARK_CHOICES pushing paths of body j to placements from which it keeps a
+        way home with body i at home too, when body i could go home now but its goal
+        lies across every way home of body j (the goal push's forward check fails on
+        j): a cycle of the MPG's precedence (Sec. VI-A) between where the bodies are and
+        where they go, broken as the paper's perturbation does (Sec. VII-A, without its
+        ε bound).  Placements off body i's own path home first, fewest pushes first."""
+        self._tick()
+        spi = body_space(self.world, i, self._frozen(anchors, set(range(self.n)) - {i}),
+                         self.budget)
+        if not spi.can_place(anchors[i]) or spi.labels(anchors[i])[robot] == 0:
+            return []
+        way = a_star_push_path(spi, anchors[i], robot, self.goal[i], self._h[i])
+        if way is None:
+            return []  # body i cannot go home anyway: nothing to make room for
+        avoid = set(way.robot_cells)
+        for a in way.anchors:
+            avoid.update(self._cells(i, a))
+        self._tick()
+        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
+                        self.budget)
+        a0 = anchors[j]
+        if not sp.can_place(a0):
+            return []
+        k0 = sp.labels(a0)[robot]
+        if k0 == 0:
+            return []
+        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
+        cands = []
+        for (a, k), d in fs.dist.items():
+            if d == 0 or a == self.goal[j] or not self._alive_static(j, a):
+                continue
+            cells = self._cells(j, a)
+            if not self.goal_cells[i].isdisjoint(cells):
+                continue
+            cands.append((not avoid.isdisjoint(cells), d, a, k))
+        cands.sort()
+        home2 = home | {i}
+        out, seen, tries = [], set(), 0
+        for _, _, a, k in cands:
+            if a in seen:
+                continue
+            seen.add(a)
+            tries += 1
+            if tries > PARK_TRIES:
+                break
+            new = anchors[:j] + (a,) + anchors[j + 1:]
+            new = new[:i] + (self.goal[i],) + new[i + 1:]
+            if self._sweep(j, new, home2) is None:
+                continue
+            path = fs.path_to(a0, robot, (a, k))
+            if path is None:
+                continue
             out.append(path)
             if len(out) >= PARK_CHOICES:
                 break

@@ -195,9 +195,9 @@ class SerialPlanner(ParkingSteps):
         return sorted(pending, key=lambda i: (score[i] + jitter.get(i, 0.0),
                                               sweeps[i] is None, self.world.bodies[i].name))
 
-    def _goal_push(self, anchors, robot, i, home):
+    def _goal_push(self, anchors, robot, i, home, stranded=None):
         """The moves that push body i home from here, or None (no way, or a way that
-        strands another pending body)."""
+        strands another pending body: then ``stranded[i]`` is that body)."""
         self._tick()
         sp = body_space(self.world, i, self._frozen(anchors, set(range(self.n)) - {i}),
                         self.budget)
@@ -216,8 +216,30 @@ class SerialPlanner(ParkingSteps):
             if s is not None and self.goal_cells[i].isdisjoint(s):
                 continue  # i at home leaves that way open
             if self._sweep(j, new, home2) is None:
+                if stranded is not None:
+                    stranded[i] = j
                 return None
         return a_star_push_path(sp, anchors[i], robot, self.goal[i], self._h[i])
+
+    def _sealed_off(self, anchors, robot: int, home) -> bool:
+        """Whether some body away from home is walled off from the robot by the walls and
+        the bodies at home (the others left out): the forward check's ways start from any
+        side of a body, but a goal that closes a doorway behind the robot leaves the
+        bodies beyond it where no push can reach them (at 100 bodies, the search stalled
+        three quarters done, every body left in a region four bodies at home sealed).
+        Such a goal push is tried after the others, not ruled out: a body at home may
+        still be moved aside later, and some plans need that."""
+        free = bytearray(frozen_blocked(self.world, self._frozen(anchors, home), -1)
+                         .inverted().flat)
+        region = walk_distances(free, self.W, robot)
+        W = self.W
+        for j in range(self.n):
+            if j in home:
+                continue
+            cells = self._cells(j, anchors[j])
+            if not any(c + d in region for c in cells for d in (-W, -1, 1, W)):
+                return True
+        return False
 
     def _steps(self, anchors, robot):
         """Yield ``(body, path, kind)`` steps from a configuration, best first."""
@@ -236,10 +258,19 @@ class SerialPlanner(ParkingSteps):
             return way is not None and all(occupied.get(c, i) == i for c in way)
 
         first = [i for i in order if clear(i)]
+        stranded: dict = {}
+        sealing = []
         for i in first + [i for i in order if i not in set(first)]:
-            path = self._goal_push(anchors, robot, i, home)
-            if path is not None:
-                yield i, path, "push"
+            path = self._goal_push(anchors, robot, i, home, stranded)
+            if path is None:
+                continue
+            new = anchors[:i] + (self.goal[i],) + anchors[i + 1:]
+            if self._sealed_off(new, path.robot, home | {i}):
+                sealing.append((i, path))
+                continue
+            yield i, path, "push"
+        for i, path in sealing:
+            yield i, path, "push"
         pending_goals = set()
         for i in order:
             pending_goals |= self.goal_cells[i]
@@ -254,6 +285,12 @@ class SerialPlanner(ParkingSteps):
                 soft = pending_goals - self.goal_cells[j]
                 for path in self._parkings(anchors, robot, j, i, home, movable, sweep, soft):
                     yield j, path, "perturb"
+        # bodies kept from home only by the forward check: the body they would strand is
+        # moved to where its way home avoids their goal
+        for i in [i for i in order if i in stranded][:self.targets]:
+            j = stranded[i]
+            for path in self._unstrandings(anchors, robot, i, j, home):
+                yield j, path, "perturb"
 
     # -- the search ----------------------------------------------------------------------
     def solve(self):
