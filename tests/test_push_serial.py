@@ -136,3 +136,23 @@ def test_parking_never_ends_on_the_bodys_own_goal():
     goals = {b.name: b.goal for b in w.bodies}
     parks = [s for s in segs if s.kind == "perturb"]
     assert parks and all(s.goal != goals[s.body] for s in parks)
+
+
+def test_a_goal_in_the_only_doorway_seals_off_the_bodies_beyond_it():
+    """_sealed_off: with A at home in the doorway and the robot on the left, B in the
+    right room is walled off (walls and bodies at home only); with B on the robot's
+    side, or A away from the doorway, it is not."""
+    from rearrange.io.grid_push import load_grid_push
+
+    w = load_grid_push({"kind": "grid-push",
+                        "map": ["#########", "#...#...#", "#@A....B#", "#...#...#",
+                                "#########"],
+                        "goal": ["#########", "#...#...#", "#...AB..#", "#...#...#",
+                                 "#########"]})
+    p = SerialPlanner(w, Budget(5))
+    W = w.shape[1]
+    a_home, b_right, b_left = 2 * W + 4, 2 * W + 7, 1 * W + 1
+    robot = 2 * W + 3
+    assert p._sealed_off((a_home, b_right), robot, frozenset({0}))
+    assert not p._sealed_off((a_home, b_left), robot, frozenset({0}))
+    assert not p._sealed_off((2 * W + 2, b_right), robot, frozenset())
