@@ -5,7 +5,11 @@ The way home of a pending body is the one that crosses fewest cells of the other
 (a Dijkstra over its placements, :meth:`ParkingSteps._way`); the bodies on it are its
 blockers (:meth:`ParkingSteps._blockers`), and each is pushed to the nearest placements
 off that way (and, when possible, off the goals still to fill) from which it keeps a way
-home past the bodies at home (:meth:`ParkingSteps._parkings`).  The methods are those of
+home past the bodies at home (:meth:`ParkingSteps._parkings`).  A body kept from home
+only by the forward check has the body it would strand parked where that one's way home
+avoids its goal (:meth:`ParkingSteps._unstrandings`).  With them is the test of whether a
+goal push walls bodies off from the robot (:meth:`ParkingSteps._sealed_off`), which
+orders the goal pushes.  The methods are those of
 :class:`~rearrange.solver.push.serial.SerialPlanner` (a mixin: they use its world, its
 work counter and its helpers), kept here so that each module stays small.
 """
@@ -14,6 +18,7 @@ from __future__ import annotations
 from rearrange.geometry.grid import DIRECTIONS
 from rearrange.solver.push.pushing import a_star_push_path, body_space, pushable_to
 from rearrange.solver.push.search import ForwardSearch, walk_distances, walk_moves
+from rearrange.solver.push.space import frozen_blocked
 
 #: Pushes a parking search may look ahead, and parking placements tried per blocker.
 PARK_PUSHES = 40
@@ -242,3 +247,23 @@ class ParkingSteps:
             if len(out) >= PARK_CHOICES:
                 break
         return out
+
+    def _sealed_off(self, anchors, robot: int, home) -> bool:
+        """Whether some body away from home is walled off from the robot by the walls and
+        the bodies at home (the others left out): the forward check's ways start from any
+        side of a body, but a goal that closes a doorway behind the robot leaves the
+        bodies beyond it where no push can reach them (at 100 bodies, the search stalled
+        three quarters done, every body left in a region four bodies at home sealed).
+        Such a goal push is tried after the others, not ruled out: a body at home may
+        still be moved aside later, and some plans need that."""
+        free = bytearray(frozen_blocked(self.world, self._frozen(anchors, home), -1)
+                         .inverted().flat)
+        region = walk_distances(free, self.W, robot)
+        W = self.W
+        for j in range(self.n):
+            if j in home:
+                continue
+            cells = self._cells(j, anchors[j])
+            if not any(c + d in region for c in cells for d in (-W, -1, 1, W)):
+                return True
+        return False

@@ -221,26 +221,6 @@ class SerialPlanner(ParkingSteps):
                 return None
         return a_star_push_path(sp, anchors[i], robot, self.goal[i], self._h[i])
 
-    def _sealed_off(self, anchors, robot: int, home) -> bool:
-        """Whether some body away from home is walled off from the robot by the walls and
-        the bodies at home (the others left out): the forward check's ways start from any
-        side of a body, but a goal that closes a doorway behind the robot leaves the
-        bodies beyond it where no push can reach them (at 100 bodies, the search stalled
-        three quarters done, every body left in a region four bodies at home sealed).
-        Such a goal push is tried after the others, not ruled out: a body at home may
-        still be moved aside later, and some plans need that."""
-        free = bytearray(frozen_blocked(self.world, self._frozen(anchors, home), -1)
-                         .inverted().flat)
-        region = walk_distances(free, self.W, robot)
-        W = self.W
-        for j in range(self.n):
-            if j in home:
-                continue
-            cells = self._cells(j, anchors[j])
-            if not any(c + d in region for c in cells for d in (-W, -1, 1, W)):
-                return True
-        return False
-
     def _steps(self, anchors, robot):
         """Yield ``(body, path, kind)`` steps from a configuration, best first."""
         home = self._home(anchors)
