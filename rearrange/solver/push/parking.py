@@ -248,7 +248,7 @@ class ParkingSteps:
                 break
         return out
 
-    def _sealed_off(self, anchors, robot: int, home) -> bool:
+    def _sealed_off(self, anchors, robot, home):
         """Whether some body away from home is walled off from the robot by the walls and
         the bodies at home (the others left out): the forward check's ways start from any
         side of a body, but a goal that closes a doorway behind the robot leaves the
