@@ -156,3 +156,14 @@ def test_a_goal_in_the_only_doorway_seals_off_the_bodies_beyond_it():
     assert p._sealed_off((a_home, b_right), robot, frozenset({0}))
     assert not p._sealed_off((a_home, b_left), robot, frozenset({0}))
     assert not p._sealed_off((2 * W + 2, b_right), robot, frozenset())
+
+
+def test_every_body_home_and_the_robot_walled_off_its_goal_ends():
+    """A world whose bodies start home but whose robot cannot reach its goal: no step
+    exists, and the planner says so (it used to restart for ever)."""
+    from rearrange.io.grid_push import load_grid_push
+
+    rows = ["#######", "#@#A..#", "#######"]
+    w = load_grid_push({"kind": "grid-push", "map": rows,
+                        "goal": ["#######", "# #A.@#", "#######"]})
+    assert SerialPlanner(w, Budget(5)).solve() is None

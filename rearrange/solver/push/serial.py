@@ -295,12 +295,17 @@ class SerialPlanner(ParkingSteps):
             self.reroute = self._reroute0 if run % 2 else not self._reroute0
             self._run_end = min(self.max_work, self.work + luby(run) * self._run_unit())
             self.stats["serial_runs"] = run
+            work0 = self.work
             try:
                 segs = self._dfs()
             except _OutOfWork:
                 continue
             if segs is not None:
                 return segs
+            if self.work == work0:
+                # a search that tried no step (every body home, the robot's goal out of
+                # reach) comes out the same in every run: without this, the loop spun
+                return None
         return None
 
     def _run_unit(self) -> int:
