@@ -132,31 +132,41 @@ class ParkingSteps:
         out.sort(key=lambda j: (min(dist.get(c, 1 << 30) for c in self._cells(j, anchors[j])), j))
         return out, movable, sweep
 
+    def _moves(self, anchors, robot, j):
+        """Where body j can be parked: the forward search of its pushes from where it
+        stands, the others frozen (at most PARK_PUSHES pushes), and the placements
+        ``(anchor, robot region, pushes, cells)`` it reaches, other than where it is,
+        that stay alive on the walls alone and are not its own goal: home is a goal
+        push's business, which passes the forward check a parking push skips (a body
+        parked on its goal in a doorway strands the bodies still to come through it).
+        None when body j cannot be pushed from here."""
+        self._tick()
+        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
+                        self.budget)
+        a0 = anchors[j]
+        if not sp.can_place(a0):
+            return None
+        k0 = sp.labels(a0)[robot]
+        if k0 == 0:
+            return None
+        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
+        moves = [(a, k, d, self._cells(j, a)) for (a, k), d in fs.dist.items()
+                 if d and a != self.goal[j] and self._alive_static(j, a)]
+        return fs, moves
+
     def _parkings(self, anchors, robot, j, i, home, movable, avoid, soft):
         """Up to PARK_CHOICES pushing paths of body j (a blocker of body i's way home) to
         placements off that way's cells ``avoid``, or else off the way that body i then
         takes (recomputed with j parked: the way may go round it); fewest pushes first and
         those off ``soft`` (goals still to fill) before the others; j must keep a way home
         past the bodies at home."""
-        self._tick()
-        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
-                        self.budget)
+        found = self._moves(anchors, robot, j)
+        if found is None:
+            return []
+        fs, moves = found
         a0 = anchors[j]
-        if not sp.can_place(a0):
-            return []
-        k0 = sp.labels(a0)[robot]
-        if k0 == 0:
-            return []
-        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
-        cands = []
-        for (a, k), d in fs.dist.items():
-            # home is a goal push's business: there it passes the forward check, which
-            # a parking push skips (a body parked on its goal in a doorway strands the
-            # bodies still to come through it)
-            if d == 0 or a == self.goal[j] or not self._alive_static(j, a):
-                continue
-            cells = self._cells(j, a)
-            cands.append((not avoid.isdisjoint(cells), not soft.isdisjoint(cells), d, a, k))
+        cands = [(not avoid.isdisjoint(cells), not soft.isdisjoint(cells), d, a, k)
+                 for a, k, d, cells in moves]
         cands.sort()
         # a parking place must leave the body a way home past the bodies at home (they
         # never move again unless they block a way): else the search strands it there
@@ -208,24 +218,13 @@ class ParkingSteps:
         avoid = set(way.robot_cells)
         for a in way.anchors:
             avoid.update(self._cells(i, a))
-        self._tick()
-        sp = body_space(self.world, j, self._frozen(anchors, set(range(self.n)) - {j}),
-                        self.budget)
+        found = self._moves(anchors, robot, j)
+        if found is None:
+            return []
+        fs, moves = found
         a0 = anchors[j]
-        if not sp.can_place(a0):
-            return []
-        k0 = sp.labels(a0)[robot]
-        if k0 == 0:
-            return []
-        fs = ForwardSearch(sp, [(a0, k0)], max_pushes=PARK_PUSHES)
-        cands = []
-        for (a, k), d in fs.dist.items():
-            if d == 0 or a == self.goal[j] or not self._alive_static(j, a):
-                continue
-            cells = self._cells(j, a)
-            if not self.goal_cells[i].isdisjoint(cells):
-                continue
-            cands.append((not avoid.isdisjoint(cells), d, a, k))
+        cands = [(not avoid.isdisjoint(cells), d, a, k) for a, k, d, cells in moves
+                 if self.goal_cells[i].isdisjoint(cells)]
         cands.sort()
         home2 = home | {i}
         out, seen, tries = [], set(), 0
