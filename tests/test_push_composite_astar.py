@@ -45,10 +45,9 @@ def test_lower_bound_is_admissible_and_dead_ends_are_sound(seed, kind):
         assert h <= truth
 
 
-@FAST
-@given(SEEDS, st.sampled_from(["plain", "cof", "groups", "chain"]))
-def test_astar_at_weight_one_is_push_optimal(seed, kind):
-    w = _world(seed, kind)
+def assert_astar_is_push_optimal(w):
+    """A* at weight 1 against brute force: INFEASIBLE exactly when no plan exists, else an
+    OPTIMAL plan with the fewest pushes, replayed by the checker."""
     truth = min_pushes(w)
     res = rearrange.solve(w, "astar")
     if truth is None:
@@ -57,6 +56,12 @@ def test_astar_at_weight_one_is_push_optimal(seed, kind):
         assert res.status == rearrange.Status.OPTIMAL, res.plan["evidence"]
         assert res.plan["n_pushes"] == truth
         assert rearrange.check(w, res)
+
+
+@FAST
+@given(SEEDS, st.sampled_from(["plain", "cof", "groups", "chain"]))
+def test_astar_at_weight_one_is_push_optimal(seed, kind):
+    assert_astar_is_push_optimal(_world(seed, kind))
 
 
 @FAST

@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings, target
 from hypothesis import strategies as st
 from oracles import WORLDS
 from oracles.push import _moves, min_pushes, random_world
+from test_push_composite_astar import assert_astar_is_push_optimal
 
 import rearrange
 from rearrange.budget import Budget
@@ -100,14 +101,7 @@ def test_a_freeze_deadlock_has_no_plan(w):
 @FAST
 @given(sokoban_worlds())
 def test_astar_with_deadlock_tests_stays_push_optimal(w):
-    truth = min_pushes(w)
-    res = rearrange.solve(w, "astar")
-    if truth is None:
-        assert res.status == rearrange.Status.INFEASIBLE
-    else:
-        assert res.status == rearrange.Status.OPTIMAL, res.plan["evidence"]
-        assert res.plan["n_pushes"] == truth
-        assert rearrange.check(w, res)
+    assert_astar_is_push_optimal(w)
 
 
 def _board(rows, goal_rows):

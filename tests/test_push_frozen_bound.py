@@ -7,6 +7,7 @@ between the open world's bound and the fewest pushes; A* with it stays push-opti
 """
 from hypothesis import HealthCheck, given, settings, target
 from oracles.push import min_pushes
+from test_push_composite_astar import assert_astar_is_push_optimal
 from test_push_deadlock import _at, _board, _flat, _reachable, sokoban_worlds
 
 import rearrange
@@ -76,14 +77,7 @@ def test_the_freeze_test_with_the_frozen_worlds_dead_placements_is_sound(w):
 @FAST
 @given(sokoban_worlds(max_bodies=4))
 def test_astar_with_the_frozen_bound_stays_push_optimal(w):
-    truth = min_pushes(w)
-    res = rearrange.solve(w, "astar")
-    if truth is None:
-        assert res.status == rearrange.Status.INFEASIBLE
-    else:
-        assert res.status == rearrange.Status.OPTIMAL, res.plan["evidence"]
-        assert res.plan["n_pushes"] == truth
-        assert rearrange.check(w, res)
+    assert_astar_is_push_optimal(w)
 
 
 def test_a_body_frozen_on_a_goal_walls_the_robot_out():
