@@ -20,13 +20,13 @@ from rearrange.solver.push.frozen import FrozenBounds
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
-@FAST
-@given(sokoban_worlds(max_bodies=4))
-def test_the_frozen_bound_is_sound_and_admissible(w):
+def _frozen_states(w):
+    """The world's lower bound, freeze test and frozen bounds, and each reachable state
+    (its world, anchors, robot cell, open-world terms and frozen set) that the freeze test
+    leaves alive with bodies frozen on goals."""
     h = PushLowerBound(w)
     freeze = FreezeTest(w, h)
     bounds = FrozenBounds(w, h)
-    checked = 0
     for c in _reachable(w, limit=1500):
         wc = _at(w, c)
         anchors, robot = _flat(wc)
@@ -34,8 +34,17 @@ def test_the_frozen_bound_is_sound_and_admissible(w):
         if open_terms is None:
             continue
         dead, frozen = freeze.dead(anchors, range(w.n), 0, robot)
-        if dead or not frozen or checked >= 5:
-            continue
+        if not dead and frozen:
+            yield (h, freeze, bounds), (c, wc, anchors, robot, open_terms, frozen)
+
+
+@FAST
+@given(sokoban_worlds(max_bodies=4))
+def test_the_frozen_bound_is_sound_and_admissible(w):
+    checked = 0
+    for (h, _, bounds), (c, wc, anchors, robot, open_terms, frozen) in _frozen_states(w):
+        if checked >= 5:
+            break
         checked += 1
         terms = bounds.get(anchors, frozen).terms(anchors, robot)
         truth = min_pushes(wc)
@@ -52,17 +61,9 @@ def test_the_frozen_bound_is_sound_and_admissible(w):
 def test_the_freeze_test_with_the_frozen_worlds_dead_placements_is_sound(w):
     """Run again with the placements dead once the frozen bodies are walls, the freeze
     test may find more frozen bodies; a state it then calls dead has no plan."""
-    h = PushLowerBound(w)
-    freeze = FreezeTest(w, h)
-    bounds = FrozenBounds(w, h)
     checked = 0
-    for c in _reachable(w, limit=1500):
-        wc = _at(w, c)
-        anchors, robot = _flat(wc)
-        if h.terms(anchors, robot) is None:
-            continue
-        dead, frozen = freeze.dead(anchors, range(w.n), 0, robot)
-        if dead or not frozen or bounds.get(anchors, frozen).terms(anchors, robot) is None:
+    for (_, freeze, bounds), (c, wc, anchors, robot, _, frozen) in _frozen_states(w):
+        if bounds.get(anchors, frozen).terms(anchors, robot) is None:
             continue
         live = bounds.live(anchors, frozen)
         assert all(anchors[j] in live[j] for j in range(w.n))
@@ -104,11 +105,9 @@ def test_the_frozen_bound_cuts_during_a_search_and_the_plan_replays():
     w = _board(["######", "#@ A #", "#  B #", "#    #", "##  ##", "######"],
                ["######", "# A  #", "#   B#", "#    #", "##  ##", "######"])
     truth = min_pushes(w)
+    assert truth is not None  # A first, then B: the cut must not cost the plan
     for weight in (1.0, "novelty"):
         res = rearrange.solve(w, "astar", weight=weight)
-        if truth is None:
-            assert res.status == rearrange.Status.INFEASIBLE
-            continue
         assert res.status in (rearrange.Status.OPTIMAL, rearrange.Status.SOLVED)
         assert rearrange.check(w, res)
         assert res.stats["deadlocks_frozen_bound"] > 0  # B pushed home too soon was cut

@@ -78,6 +78,10 @@ def test_elplan_plans_a_crowded_maze_serially_and_the_plan_replays():
     assert rearrange.check(w, res)
     parks = [s for s in res.plan["segments"] if s["kind"] == "perturb"]
     assert len(res.plan["perturbations"]) == len(parks) > 0
+    # home is reached by goal pushes only, which pass the forward check (a parking push
+    # skips it): no perturbation of the replayed plan ends where its body belongs
+    goals = {b.name: tuple(b.goal) for b in w.bodies}
+    assert all(tuple(p["to"]) != goals[p["body"]] for p in res.plan["perturbations"])
 
 
 def test_small_mazes_skip_the_serial_stage():
@@ -124,18 +128,6 @@ def test_the_relaxed_test_holds_wherever_a_body_is_pushable(rng, cof):
         for a in range(w.shape[0] * W):
             if sp.can_place(a) and pushable_in(sp, a, goal):
                 assert relaxed_pushable(sp, a, goal)
-
-
-def test_parking_never_ends_on_the_bodys_own_goal():
-    """Home is reached by goal pushes only, which pass the forward check (a parking push
-    skips it): in the crowded maze's plan no perturbation ends where its body belongs."""
-    spec = MazeSpec(rows=16, cols=24, movables=20, **FAMILIES["maze"])
-    w = list(generate_maze(spec, 2, seed=0))[1]
-    segs = SerialPlanner(w, Budget(60)).solve()
-    assert segs is not None
-    goals = {b.name: b.goal for b in w.bodies}
-    parks = [s for s in segs if s.kind == "perturb"]
-    assert parks and all(s.goal != goals[s.body] for s in parks)
 
 
 def test_a_goal_in_the_only_doorway_seals_off_the_bodies_beyond_it():
