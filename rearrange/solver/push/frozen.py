@@ -50,18 +50,23 @@ class FrozenBounds:
     def __init__(self, world: GridWorld, base: PushLowerBound, budget=None):
         self.world, self.base, self.budget = world, base, budget
         self._cache: dict = {}
-        self._live: dict = {}  # id of a cached bound -> its live placements, per body
+        self._live: dict = {}  # fixed cells -> the live placements, per body
         self.built = 0
+
+    @staticmethod
+    def _key(anchors, frozen: int) -> tuple:
+        """The fixed cells of a state: what its smaller problem depends on."""
+        return tuple(sorted(a for j, a in enumerate(anchors) if frozen >> j & 1))
 
     def get(self, anchors, frozen: int) -> PushLowerBound:
         if not frozen:
             return self.base
-        key = tuple(sorted(a for j, a in enumerate(anchors) if frozen >> j & 1))
+        key = self._key(anchors, frozen)
         b = self._cache.get(key)
         if b is None:
             if len(self._cache) >= KEPT:
                 self._cache.clear()
-                self._live.clear()  # keyed by the bounds' ids: forgotten with them
+                self._live.clear()  # forgotten with the bounds they were read from
             b = self._cache[key] = PushLowerBound(self.world, self.budget, fixed=key)
             self.built += 1
         return b
@@ -72,14 +77,15 @@ class FrozenBounds:
         freeze test; None for an empty frozen set (the open world's are the test's own)."""
         if not frozen:
             return None
-        b = self.get(anchors, frozen)
-        out = self._live.get(id(b))
+        key = self._key(anchors, frozen)
+        out = self._live.get(key)
         if out is None:
+            b = self.get(anchors, frozen)
             out = []
             for i in range(self.world.n):
                 cells = set(b.goals[i])
                 for t in b.table[i]:
                     cells.update(k[0] if isinstance(k, tuple) else k for k in t)
                 out.append(cells)
-            self._live[id(b)] = out
+            self._live[key] = out
         return out
