@@ -159,3 +159,24 @@ def test_every_body_home_and_the_robot_walled_off_its_goal_ends():
     w = load_grid_push({"kind": "grid-push", "map": rows,
                         "goal": ["#######", "# #A.@#", "#######"]})
     assert SerialPlanner(w, Budget(5)).solve() is None
+
+
+def test_the_stage_keeps_its_counters_when_the_time_runs_out(monkeypatch):
+    """The time running out inside the serial stage is a LIMIT for the caller to report,
+    with the stage's counters in the result's stats, as when the stage fails."""
+    from rearrange.budget import LimitReached
+    from rearrange.solver.push import serial
+
+    spec = MazeSpec(rows=16, cols=24, movables=20, **FAMILIES["maze"])
+    w = list(generate_maze(spec, 2, seed=0))[1]
+    tick = serial.SerialPlanner._tick
+
+    def tick_then_run_out(self, k=1):
+        tick(self, k)
+        if self.work > 5:
+            raise LimitReached("time", "serial planner")
+
+    monkeypatch.setattr(serial.SerialPlanner, "_tick", tick_then_run_out)
+    res = Result(Status.UNKNOWN, {"evidence": []}, {})
+    assert serial.serial_stage(w, Budget(60), res, 0.0) is None
+    assert res.stats["serial_work"] > 5 and "time_serial" in res.stats

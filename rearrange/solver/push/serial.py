@@ -382,8 +382,8 @@ def serial_stage(world: GridWorld, budget, res, t0: float, seed: int = 0):
     try:
         segs = planner.solve()
     except LimitReached:
-        return None  # the time ran out: the caller's budget check says limit
-    stats = dict(res.stats)
+        segs = None  # the time ran out: the caller's budget check says limit
+    stats = dict(res.stats)  # the stage's counters are kept whether or not it finished
     stats.update(planner.stats)
     stats["time_serial"] = round(time.perf_counter() - ts, 6)
     if segs is None:
