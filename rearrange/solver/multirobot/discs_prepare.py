@@ -12,7 +12,6 @@ import dataclasses
 import math
 
 import shapely
-from shapely.geometry import Point
 
 from rearrange.geometry.discs import DiscWorld, component_of
 from rearrange.geometry.discs_decomposition import decompose, node_labels

@@ -38,9 +38,8 @@ import networkx as nx
 import numpy as np
 import shapely
 from scipy.spatial import cKDTree
-from shapely.geometry import LineString, Point
 
-from rearrange.geometry.discs import (DiscWorld, component_of, relation, robot_components,
+from rearrange.geometry.discs import (DiscWorld, relation, robot_components,
                                       segment_free, spaces)
 from rearrange.solver.multirobot.ftg import FTGEdge
 
